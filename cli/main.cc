@@ -1,0 +1,131 @@
+// swarm: the project's command line.
+//   swarm validate SCENARIO          check a scenario file and describe it
+//   swarm sim SCENARIO --out DIR     run it in one process (in-process engine)
+// Exit codes: 0 success, 2 bad input, 1 runtime failure.
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+#include "engine/output.h"
+#include "engine/scenario_loader.h"
+#include "engine/summary.h"
+
+namespace {
+
+using namespace swarm;
+
+constexpr int kOk = 0, kRuntime = 1, kBadInput = 2;
+
+const char* kUsage =
+    "usage: swarm <command> [options]\n"
+    "commands:\n"
+    "  validate SCENARIO                 check a scenario file and print what it describes\n"
+    "  sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc]\n"
+    "                                    run the scenario in one process; writes DIR/timeseries.csv\n"
+    "                                    and DIR/summary.json\n"
+    "Run 'swarm <command> --help' for a command's options.\n"
+    "Exit codes: 0 success, 2 bad input, 1 runtime failure.\n";
+
+struct BadUsage : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+bool HasHelp(const std::vector<std::string>& args) {
+  for (const auto& a : args) {
+    if (a == "--help" || a == "-h") return true;
+  }
+  return false;
+}
+
+int Validate(const std::vector<std::string>& args) {
+  if (HasHelp(args)) {
+    std::cout << "usage: swarm validate SCENARIO\n"
+                 "Parses and checks SCENARIO (Protobuf text format, idl/scenario.proto) and prints\n"
+                 "its vehicles, graph, controller and the Eq. (57) bound against the configured eta.\n";
+    return kOk;
+  }
+  if (args.size() != 1) throw BadUsage("validate takes exactly one scenario file");
+  const engine::LoadedScenario s = engine::LoadScenarioFile(args[0]);
+  std::cout << engine::DescribeScenario(s);
+  return kOk;
+}
+
+int Sim(const std::vector<std::string>& args) {
+  if (HasHelp(args)) {
+    std::cout << "usage: swarm sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc]\n"
+                 "Runs SCENARIO in one process: RK4 at the physics step, controllers every control\n"
+                 "period with zero-order hold. Writes DIR/timeseries.csv (docs/output-format.md)\n"
+                 "and DIR/summary.json.\n";
+    return kOk;
+  }
+  std::string scenario, out, controller;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--out" && i + 1 < args.size()) {
+      out = args[++i];
+    } else if (args[i] == "--controller" && i + 1 < args.size()) {
+      controller = args[++i];
+    } else if (args[i].rfind("--", 0) == 0) {
+      throw BadUsage("unknown or incomplete option " + args[i]);
+    } else if (scenario.empty()) {
+      scenario = args[i];
+    } else {
+      throw BadUsage("unexpected argument " + args[i]);
+    }
+  }
+  if (scenario.empty() || out.empty()) throw BadUsage("sim needs SCENARIO and --out DIR");
+  engine::LoadedScenario s = engine::LoadScenarioFile(scenario);
+  if (!controller.empty()) {
+    core::ControllerType type;
+    if (!core::ParseControllerName(controller, &type)) {
+      throw BadUsage("--controller: expected lpf_smc, smc, pd or sat_smc, got " + controller);
+    }
+    engine::OverrideController(&s, type);
+  }
+  for (const std::string& w : core::BoundWarnings(s.scenario)) std::cerr << "warning: " << w << "\n";
+
+  engine::Engine eng(s.scenario);
+  engine::TimeseriesWriter csv(out, static_cast<int>(s.scenario.vehicles.size()));
+  std::vector<engine::StepRecord> records;
+  records.reserve(s.scenario.timing.control_steps() + 1);
+  eng.Run([&](const engine::StepRecord& r) {
+    csv.Write(r);
+    records.push_back(r);
+  });
+  const engine::Summary sum = engine::Summarize(records, s.scenario.timing.control_period_s);
+  engine::WriteFileAtomically(out + "/summary.json",
+                              engine::SummaryJson(sum, engine::SummaryHeader(s, "in-process")));
+  csv.Commit();
+  std::cout << "sim " << s.scenario.name << " (" << core::ControllerName(s.scenario.controller.type)
+            << "): max |e| over the last 20% = " << sum.max_abs_e_tail_m
+            << " m, RMS e over the last 40% = " << sum.rms_e_steady_m
+            << " m, mean TV(tau) = " << sum.mean_tv_tau_per_s << " m/s^2/s -> " << out << "\n";
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? kBadInput : kOk;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  try {
+    if (cmd == "validate") return Validate(args);
+    if (cmd == "sim") return Sim(args);
+    throw BadUsage("unknown command '" + cmd + "'");
+  } catch (const BadUsage& e) {
+    std::cerr << "swarm: " << e.what() << "\n" << kUsage;
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "swarm: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "swarm: " << e.what() << "\n";
+    return kRuntime;
+  }
+}

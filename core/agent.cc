@@ -1,0 +1,48 @@
+#include "core/agent.h"
+
+namespace swarm::core {
+
+LeaderBroadcast MakeBroadcast(const LeaderState& s, FrameType frame) {
+  LeaderBroadcast b;
+  b.t_s = s.t_s;
+  b.k = s.k;
+  b.chi_rad = s.chi_rad;
+  b.gamma_rad = s.gamma_rad;
+  b.frame = Frame(frame, s);
+  return b;
+}
+
+Agent::Agent(Clearance clearance, double lambda, std::vector<NeighbourError> neighbour_weights,
+             std::vector<int> neighbour_indices, std::shared_ptr<const Controller> controller)
+    : clearance_(std::move(clearance)),
+      lambda_(lambda),
+      neighbours_(std::move(neighbour_weights)),
+      neighbour_indices_(std::move(neighbour_indices)),
+      controller_(std::move(controller)) {
+  SWARM_ASSERT(neighbours_.size() == neighbour_indices_.size());
+  SWARM_ASSERT(controller_ != nullptr);
+}
+
+TrackResult Agent::Track(const Measurement& own, const LeaderBroadcast& leader) const {
+  TrackResult r;
+  r.desired = DesiredState(leader.k, leader.frame, clearance_, leader.t_s);
+  r.error = TrackingError(own.p_m, own.v_mps, own.a_mps2, r.desired);
+  return r;
+}
+
+ControlResult Agent::Control(const ControllerState& state, const TrackResult& track,
+                             const std::vector<ErrorTriple>& neighbour_errors,
+                             const Measurement& own) const {
+  SWARM_ASSERT(neighbour_errors.size() == neighbours_.size());
+  std::vector<NeighbourError> nb = neighbours_;
+  for (size_t k = 0; k < nb.size(); ++k) nb[k].error = neighbour_errors[k];
+  ControlResult r;
+  r.coupled = CoupledError(lambda_, track.error, nb);
+  ControllerInput in{track.desired, track.error, r.coupled};
+  r.out = controller_->Step(state, in);
+  // Eq. (13) with the wind frame of the measured velocity, then Eq. (7).
+  r.inputs = InputsFromTau(WindToNed(own.chi_rad, own.gamma_rad), r.out.tau_mps2);
+  return r;
+}
+
+}  // namespace swarm::core

@@ -1,0 +1,60 @@
+// The decentralized agent of one vehicle, as pure functions of what it knows
+// (Section 3, last paragraph before Remark 1): the leader's broadcast, its own
+// measurement, and its neighbours' tracking errors. A step has two phases,
+// matching the data exchange: Track() makes the error triple to share with the
+// neighbours; Control() couples it with theirs and runs the controller.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/controller.h"
+#include "core/errors.h"
+#include "core/formation.h"
+#include "core/nldi.h"
+#include "core/plant.h"
+
+namespace swarm::core {
+
+// What the virtual leader publishes each control step.
+struct LeaderBroadcast {
+  double t_s = 0.0;
+  PointKinematics k;  // p0, p0', p0'' (jerk unused by agents)
+  double chi_rad = 0.0, gamma_rad = 0.0;
+  FrameKinematics frame;
+};
+
+LeaderBroadcast MakeBroadcast(const LeaderState& s, FrameType frame);
+
+struct TrackResult {
+  Desired desired;
+  ErrorTriple error;
+};
+
+struct ControlResult {
+  ErrorTriple coupled;
+  ControllerOutput out;
+  AircraftInputs inputs;  // NLDI of tau with the vehicle's own wind frame
+};
+
+class Agent {
+ public:
+  // neighbours: (index, a_ij) pairs, the order in which Control() expects errors.
+  Agent(Clearance clearance, double lambda, std::vector<NeighbourError> neighbour_weights,
+        std::vector<int> neighbour_indices, std::shared_ptr<const Controller> controller);
+
+  TrackResult Track(const Measurement& own, const LeaderBroadcast& leader) const;
+  ControlResult Control(const ControllerState& state, const TrackResult& track,
+                        const std::vector<ErrorTriple>& neighbour_errors, const Measurement& own) const;
+
+  const std::vector<int>& neighbour_indices() const { return neighbour_indices_; }
+
+ private:
+  Clearance clearance_;
+  double lambda_;
+  std::vector<NeighbourError> neighbours_;  // weights; errors filled per step
+  std::vector<int> neighbour_indices_;
+  std::shared_ptr<const Controller> controller_;
+};
+
+}  // namespace swarm::core

@@ -1,0 +1,58 @@
+#include "core/scenario.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace swarm::core {
+
+int Timing::substeps() const {
+  const double ratio = control_period_s / physics_step_s;
+  const long n = std::lround(ratio);
+  SWARM_ASSERT(n >= 1 && std::abs(ratio - n) < 1e-9 * ratio);
+  return static_cast<int>(n);
+}
+
+long Timing::control_steps() const { return std::lround(horizon_s / control_period_s); }
+
+std::unique_ptr<Controller> MakeController(const Scenario& s, int index) {
+  const ControllerSpec& c = s.controller;
+  const double zeta = s.vehicles.at(index).zeta;
+  switch (c.type) {
+    case ControllerType::kLpfSmc:
+      if (!c.has_lpf || !c.has_pd) throw std::invalid_argument("lpf_smc needs gains {kp kd} and lpf_smc {eta}");
+      return std::make_unique<LpfSmc>(c.kp, c.kd, c.eta_lpf, zeta, s.timing.control_period_s);
+    case ControllerType::kPd:
+      if (!c.has_pd) throw std::invalid_argument("pd needs gains {kp kd}");
+      return std::make_unique<Pd>(c.kp, c.kd);
+    case ControllerType::kSmc:
+      if (!c.has_smc) throw std::invalid_argument("smc needs smc {slope eta}");
+      return std::make_unique<Smc>(c.smc_slope, c.smc_eta);
+    case ControllerType::kSatSmc:
+      if (!c.has_sat) throw std::invalid_argument("sat_smc needs sat_smc {slope eta boundary_layer}");
+      return std::make_unique<SatSmc>(c.sat_slope, c.sat_eta, c.sat_boundary);
+  }
+  throw std::invalid_argument("unknown controller type");
+}
+
+std::vector<std::string> BoundWarnings(const Scenario& s) {
+  std::vector<std::string> out;
+  if (!s.has_bounds) return out;
+  const ReferenceFrameBounds r = ToReferenceFrame(s.bounds);
+  const ControllerSpec& c = s.controller;
+  if (c.type == ControllerType::kLpfSmc) {
+    for (const VehicleSpec& v : s.vehicles) {
+      const std::string w = EtaWarning("vehicle " + std::to_string(v.id) + " lpf_smc", c.eta_lpf,
+                                       RequiredEtaLpfSmc(r, v.zeta, s.epsilon),
+                                       "Eq. (57): Delta~ + zeta Delta + epsilon");
+      if (!w.empty()) out.push_back(w);
+    }
+  } else if (c.type == ControllerType::kSmc || c.type == ControllerType::kSatSmc) {
+    const double eta = c.type == ControllerType::kSmc ? c.smc_eta : c.sat_eta;
+    const std::string w = EtaWarning(ControllerName(c.type), eta, RequiredEtaSmc(r, s.epsilon),
+                                     "first-order surface: Delta + epsilon");
+    if (!w.empty()) out.push_back(w);
+  }
+  return out;
+}
+
+}  // namespace swarm::core

@@ -1,0 +1,13 @@
+# The in-process engine, scenario loading, and the run outputs (CSV, summary)
+# shared by `swarm sim` and the DDS monitor.
+add_library(swarm_engine STATIC
+  engine.cc
+  output.cc
+  record.cc
+  scenario_loader.cc
+  summary.cc
+)
+target_include_directories(swarm_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_engine PUBLIC swarm_core swarm_proto)
+target_compile_definitions(swarm_engine PUBLIC SWARM_VERSION="${PROJECT_VERSION}")
+swarm_warnings(swarm_engine)

@@ -1,0 +1,36 @@
+// The in-process engine: the leader, every agent and the plant of a scenario
+// in one process, with Section 4's timing (erratum 9): RK4 at the physics
+// step, controllers every control period, inputs held in between. The DDS
+// processes run the same core calls in the same order, so both give the same
+// numbers.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "core/agent.h"
+#include "core/plant.h"
+#include "core/scenario.h"
+#include "engine/record.h"
+
+namespace swarm::engine {
+
+// Builds agent i of a scenario exactly as the agent process does.
+core::Agent MakeAgent(const core::Scenario& s, int index);
+
+class Engine {
+ public:
+  explicit Engine(const core::Scenario& scenario);
+
+  // Runs to the horizon, calling sink once per control step (steps 0..K).
+  // Throws std::runtime_error naming the vehicle if a plant leaves its domain.
+  void Run(const std::function<void(const StepRecord&)>& sink);
+
+ private:
+  const core::Scenario& s_;
+  std::vector<core::Agent> agents_;
+  std::vector<core::PointMassPlant> plants_;
+};
+
+}  // namespace swarm::engine

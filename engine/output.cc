@@ -1,0 +1,130 @@
+#include "engine/output.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/bounds.h"
+
+namespace swarm::engine {
+
+void MakeDirectories(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& contents) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << contents;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot rename " + tmp + ": " + ec.message());
+}
+
+TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles)
+    : tmp_(dir + "/timeseries.csv.partial"), final_(dir + "/timeseries.csv") {
+  MakeDirectories(dir);
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error("cannot write " + tmp_);
+  WriteCsvHeader(out_, vehicles);
+}
+
+void TimeseriesWriter::Write(const StepRecord& r) { WriteCsvRow(out_, r); }
+
+void TimeseriesWriter::Commit() {
+  out_.close();
+  if (!out_) throw std::runtime_error("cannot write " + tmp_);
+  std::error_code ec;
+  std::filesystem::rename(tmp_, final_, ec);
+  if (ec) throw std::runtime_error("cannot rename " + tmp_ + ": " + ec.message());
+  done_ = true;
+}
+
+void TimeseriesWriter::Abort() {
+  if (done_) return;
+  out_.close();
+  std::error_code ec;
+  std::filesystem::remove(tmp_, ec);
+  done_ = true;
+}
+
+TimeseriesWriter::~TimeseriesWriter() { Abort(); }
+
+std::string SummaryHeader(const LoadedScenario& ls, const std::string& mode) {
+  const core::Scenario& s = ls.scenario;
+  std::ostringstream o;
+  o << "  \"software\": {\"name\": \"swarm\", \"version\": " << JsonString(SWARM_VERSION) << "},\n";
+  o << "  \"mode\": " << JsonString(mode) << ",\n";
+  o << "  \"scenario\": {\"name\": " << JsonString(s.name) << ", \"file\": " << JsonString(ls.path)
+    << ", \"fnv1a64\": " << JsonString(ls.hash) << ", \"vehicles\": " << s.vehicles.size()
+    << ", \"physics_step_s\": " << s.timing.physics_step_s << ", \"control_period_s\": "
+    << s.timing.control_period_s << ", \"horizon_s\": " << s.timing.horizon_s << "},\n";
+  const core::ControllerSpec& c = s.controller;
+  o << "  \"controller\": {\"type\": " << JsonString(core::ControllerName(c.type));
+  char b[256];
+  switch (c.type) {
+    case core::ControllerType::kLpfSmc:
+      std::snprintf(b, sizeof b, ", \"kp\": %.17g, \"kd\": %.17g, \"eta\": %.17g, \"zeta\": %.17g", c.kp, c.kd,
+                    c.eta_lpf, s.vehicles.front().zeta);
+      break;
+    case core::ControllerType::kPd:
+      std::snprintf(b, sizeof b, ", \"kp\": %.17g, \"kd\": %.17g", c.kp, c.kd);
+      break;
+    case core::ControllerType::kSmc:
+      std::snprintf(b, sizeof b, ", \"slope\": %.17g, \"eta\": %.17g", c.smc_slope, c.smc_eta);
+      break;
+    case core::ControllerType::kSatSmc:
+      std::snprintf(b, sizeof b, ", \"slope\": %.17g, \"eta\": %.17g, \"boundary_layer\": %.17g", c.sat_slope,
+                    c.sat_eta, c.sat_boundary);
+      break;
+  }
+  o << b << "}";
+  return o.str();
+}
+
+std::string DescribeScenario(const LoadedScenario& ls) {
+  const core::Scenario& s = ls.scenario;
+  std::ostringstream o;
+  o << "scenario " << s.name << " (" << ls.path << ", fnv1a64 " << ls.hash << ")\n";
+  o << "  timing: RK4 step " << s.timing.physics_step_s << " s, control period " << s.timing.control_period_s
+    << " s (" << s.timing.substeps() << " substeps), horizon " << s.timing.horizon_s << " s ("
+    << s.timing.control_steps() << " control steps)\n";
+  o << "  vehicles: " << s.vehicles.size() << "\n";
+  for (const core::VehicleSpec& v : s.vehicles) {
+    o << "    " << v.id << ": p0 = [" << v.p0_m.transpose() << "] m, v0 = [" << v.v0_mps.transpose()
+      << "] m/s, lambda = " << s.graph->lambda(v.id - 1) << ", zeta = " << v.zeta << ", neighbours {";
+    const auto& nb = s.graph->neighbours(v.id - 1);
+    for (size_t k = 0; k < nb.size(); ++k) o << (k ? ", " : "") << nb[k] + 1;
+    o << "}\n";
+  }
+  o << "  H = Lambda + L:\n" << s.graph->H() << "\n";
+  const core::ControllerSpec& c = s.controller;
+  o << "  controller: " << core::ControllerName(c.type);
+  if (c.has_pd) o << "; gains kp = " << c.kp << ", kd = " << c.kd;
+  if (c.has_lpf) o << "; lpf_smc eta = " << c.eta_lpf;
+  if (c.has_smc) o << "; smc slope = " << c.smc_slope << ", eta = " << c.smc_eta;
+  if (c.has_sat) o << "; sat_smc slope = " << c.sat_slope << ", eta = " << c.sat_eta << ", boundary " << c.sat_boundary;
+  o << "\n";
+  if (s.has_bounds) {
+    const core::ReferenceFrameBounds r = core::ToReferenceFrame(s.bounds);
+    o << "  bounds: |delta| = " << r.delta << ", Delta~ = |delta~| + Omega |delta| = " << r.delta_dot
+      << " (Eqs. 41, 44), epsilon = " << s.epsilon << "\n";
+    o << "    Eq. (57) eta >= Delta~ + zeta Delta + epsilon = "
+      << core::RequiredEtaLpfSmc(r, s.vehicles.front().zeta, s.epsilon) << " (zeta of vehicle 1); configured "
+      << c.eta_lpf << "\n";
+    o << "    first-order SMC eta >= Delta + epsilon = " << core::RequiredEtaSmc(r, s.epsilon);
+    if (c.has_smc) o << "; configured " << c.smc_eta;
+    o << "\n";
+  }
+  for (const std::string& w : core::BoundWarnings(s)) o << "  warning: " << w << "\n";
+  return o.str();
+}
+
+}  // namespace swarm::engine

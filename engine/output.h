@@ -1,0 +1,39 @@
+// Writing a run's folder: timeseries.csv and summary.json, each written to a
+// temporary name and renamed when complete, so a failed run leaves no
+// half-written result behind.
+#pragma once
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "engine/record.h"
+#include "engine/scenario_loader.h"
+#include "engine/summary.h"
+
+namespace swarm::engine {
+
+class TimeseriesWriter {
+ public:
+  TimeseriesWriter(const std::string& dir, int vehicles);  // throws std::runtime_error
+  void Write(const StepRecord& r);
+  void Commit();   // close and rename into place
+  void Abort();    // remove the partial file
+  ~TimeseriesWriter();
+
+ private:
+  std::string tmp_, final_;
+  std::ofstream out_;
+  bool done_ = false;
+};
+
+// The JSON members that describe the scenario and the software.
+std::string SummaryHeader(const LoadedScenario& s, const std::string& mode);
+
+void WriteFileAtomically(const std::string& path, const std::string& contents);
+void MakeDirectories(const std::string& dir);
+
+// Human-readable description for `swarm validate`.
+std::string DescribeScenario(const LoadedScenario& s);
+
+}  // namespace swarm::engine

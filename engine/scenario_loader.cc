@@ -1,0 +1,402 @@
+#include "engine/scenario_loader.h"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace swarm::engine {
+namespace {
+
+namespace pb = google::protobuf;
+using TextFormat = pb::TextFormat;
+
+class Collector : public pb::io::ErrorCollector {
+ public:
+  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+    if (first_.empty()) {
+      first_ = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+    }
+  }
+  void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string first_;
+};
+
+// Locates fields of a parsed message in the file, for error messages.
+class Where {
+ public:
+  Where(const std::string* file, const pb::Message* msg, const TextFormat::ParseInfoTree* tree,
+        std::string path, int line)
+      : file_(file), msg_(msg), tree_(tree), path_(std::move(path)), line_(line) {}
+
+  const pb::FieldDescriptor* Field(const char* name) const {
+    const pb::FieldDescriptor* f = msg_->GetDescriptor()->FindFieldByName(name);
+    SWARM_ASSERT(f != nullptr);
+    return f;
+  }
+  int LineOf(const char* name, int index = -1) const {
+    if (tree_ == nullptr) return line_;
+    const pb::FieldDescriptor* f = Field(name);
+    const int i = f->is_repeated() ? (index < 0 ? 0 : index) : -1;
+    const TextFormat::ParseLocation loc = tree_->GetLocation(f, i);
+    return loc.line >= 0 ? loc.line + 1 : line_;
+  }
+  Where Child(const char* name, const pb::Message& child, int index = -1) const {
+    const pb::FieldDescriptor* f = Field(name);
+    const TextFormat::ParseInfoTree* sub =
+        tree_ ? tree_->GetTreeForNested(f, f->is_repeated() ? index : -1) : nullptr;
+    std::string p = Join(name, index);
+    return Where(file_, &child, sub, p, LineOf(name, index));
+  }
+  [[noreturn]] void Fail(const char* name, int index, const std::string& expected) const {
+    throw ScenarioError(*file_ + ":" + std::to_string(LineOf(name, index)) + ": " + Join(name, index) +
+                        ": " + expected);
+  }
+  [[noreturn]] void FailHere(const std::string& expected) const {
+    throw ScenarioError(*file_ + ":" + std::to_string(line_) + ": " + (path_.empty() ? "scenario" : path_) +
+                        ": " + expected);
+  }
+
+ private:
+  std::string Join(const char* name, int index) const {
+    std::string s = path_.empty() ? name : path_ + "." + name;
+    if (index >= 0) s += "[" + std::to_string(index) + "]";
+    return s;
+  }
+  const std::string* file_;
+  const pb::Message* msg_;
+  const TextFormat::ParseInfoTree* tree_;
+  std::string path_;
+  int line_;
+};
+
+std::string Num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+core::Vec3 Vec(const Where& w, const char* name, const pb::RepeatedField<double>& f) {
+  if (f.size() != 3) w.Fail(name, -1, "expected 3 values [x, y, z], got " + std::to_string(f.size()));
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(f.Get(i))) w.Fail(name, i, "expected a finite number");
+  }
+  return core::Vec3(f.Get(0), f.Get(1), f.Get(2));
+}
+
+double Finite(const Where& w, const char* name, double v) {
+  if (!std::isfinite(v)) w.Fail(name, -1, "expected a finite number, got " + Num(v));
+  return v;
+}
+double Positive(const Where& w, const char* name, bool has, double v) {
+  if (!has) w.Fail(name, -1, "missing; expected a number > 0");
+  if (!(v > 0.0) || !std::isfinite(v)) w.Fail(name, -1, "expected a finite number > 0, got " + Num(v));
+  return v;
+}
+
+core::Signal ToSignal(const Where& w, const config::Signal& s) {
+  std::vector<core::Sinusoid> sins;
+  for (int i = 0; i < s.sin_size(); ++i) {
+    const Where ws = w.Child("sin", s.sin(i), i);
+    const auto& q = s.sin(i);
+    sins.push_back({Finite(ws, "amplitude", q.amplitude()), Finite(ws, "omega_radps", q.omega_radps()),
+                    Finite(ws, "phase_rad", q.phase_rad())});
+  }
+  return core::Signal(Finite(w, "offset", s.offset()), Finite(w, "rate", s.rate()), sins);
+}
+
+std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const config::Disturbance& d,
+                                                        uint64_t vehicle_id) {
+  using D = config::Disturbance;
+  switch (d.kind_case()) {
+    case D::kPaper: {
+      const double a = d.paper().amplitude_mps2(), om = d.paper().omega_radps();
+      return std::make_shared<core::SinusoidalDisturbance>(core::Vec3::Constant(a), core::Vec3::Constant(om),
+                                                           core::Vec3::Zero());
+    }
+    case D::kConstant:
+      return std::make_shared<core::ConstantDisturbance>(
+          Vec(w.Child("constant", d.constant()), "b_mps2", d.constant().b_mps2()));
+    case D::kSinusoidal: {
+      const Where ws = w.Child("sinusoidal", d.sinusoidal());
+      return std::make_shared<core::SinusoidalDisturbance>(
+          Vec(ws, "amplitude_mps2", d.sinusoidal().amplitude_mps2()),
+          Vec(ws, "omega_radps", d.sinusoidal().omega_radps()), Vec(ws, "phase_rad", d.sinusoidal().phase_rad()));
+    }
+    case D::kBoundedRandom: {
+      const Where wr = w.Child("bounded_random", d.bounded_random());
+      const auto& r = d.bounded_random();
+      const core::Vec3 bound = Vec(wr, "bound_mps2", r.bound_mps2());
+      if ((bound.array() < 0.0).any()) wr.Fail("bound_mps2", -1, "expected bounds >= 0");
+      // Each vehicle draws its own sequence from the scenario's seed.
+      return std::make_shared<core::BoundedRandomDisturbance>(
+          bound, Positive(wr, "knot_interval_s", r.has_knot_interval_s(), r.knot_interval_s()),
+          r.seed() * 1000003ull + vehicle_id);
+    }
+    case D::kNone:
+    case D::KIND_NOT_SET:
+      return std::make_shared<core::ConstantDisturbance>(core::Vec3::Zero());
+  }
+  return nullptr;
+}
+
+std::shared_ptr<const core::Leader> ToLeader(const Where& w, const config::Leader& l) {
+  using L = config::Leader;
+  std::shared_ptr<const core::Trajectory> traj;
+  switch (l.kind_case()) {
+    case L::kPaper: {
+      const auto& p = l.paper();
+      const Where wp = w.Child("paper", p);
+      if (!(std::abs(p.gamma_rad()) < 1.5)) wp.Fail("gamma_rad", -1, "expected |gamma| < 1.5 rad");
+      if (!(p.vx_mps() > 0.0)) wp.Fail("vx_mps", -1, "expected a speed > 0");
+      traj = std::make_shared<core::PaperTrajectory>(p.x0_m(), p.vx_mps(), p.y_amplitude_m(), p.y_omega_radps(),
+                                                     p.gamma_rad(), p.z0_m());
+      break;
+    }
+    case L::kStraight: {
+      const auto& s = l.straight();
+      const Where ws = w.Child("straight", s);
+      if (!(std::abs(s.gamma_rad()) < 1.5)) ws.Fail("gamma_rad", -1, "expected |gamma| < 1.5 rad");
+      traj = std::make_shared<core::StraightTrajectory>(Vec(ws, "start_m", s.start_m()),
+                                                        Positive(ws, "speed_mps", s.has_speed_mps(), s.speed_mps()),
+                                                        s.course_rad(), s.gamma_rad());
+      break;
+    }
+    case L::kHelix: {
+      const auto& h = l.helix();
+      const Where wh = w.Child("helix", h);
+      if (h.direction() != 1 && h.direction() != -1) wh.Fail("direction", -1, "expected +1 or -1");
+      traj = std::make_shared<core::HelixTrajectory>(
+          Vec(wh, "center_m", h.center_m()), Positive(wh, "radius_m", h.has_radius_m(), h.radius_m()),
+          Positive(wh, "horizontal_speed_mps", h.has_horizontal_speed_mps(), h.horizontal_speed_mps()),
+          h.gamma_rad(), h.direction(), h.phase_rad());
+      break;
+    }
+    case L::kWaypoints: {
+      const Where ww = w.Child("waypoints", l.waypoints());
+      std::vector<double> ts;
+      std::vector<core::Vec3> ps;
+      for (int i = 0; i < l.waypoints().waypoint_size(); ++i) {
+        const auto& p = l.waypoints().waypoint(i);
+        const Where wi = ww.Child("waypoint", p, i);
+        if (i > 0 && !(p.t_s() > ts.back())) wi.Fail("t_s", -1, "expected times increasing strictly");
+        ts.push_back(Finite(wi, "t_s", p.t_s()));
+        ps.push_back(Vec(wi, "position_m", p.position_m()));
+      }
+      if (ts.size() < 2) ww.FailHere("expected at least 2 waypoints");
+      traj = std::make_shared<core::WaypointTrajectory>(ts, ps);
+      break;
+    }
+    case L::KIND_NOT_SET:
+      w.FailHere("missing trajectory; expected one of paper, straight, helix, waypoints");
+  }
+  core::Signal roll;
+  if (l.has_roll_rad()) roll = ToSignal(w.Child("roll_rad", l.roll_rad()), l.roll_rad());
+  return std::make_shared<core::Leader>(traj, roll);
+}
+
+core::Scenario Convert(const config::Scenario& p, const Where& w) {
+  core::Scenario s;
+  s.name = p.name();
+  if (s.name.empty()) w.Fail("name", -1, "missing; expected a scenario name");
+
+  // Timing.
+  if (!p.has_timing()) w.Fail("timing", -1, "missing; expected timing { horizon_s: ... }");
+  const Where wt = w.Child("timing", p.timing());
+  s.timing.physics_step_s = Positive(wt, "physics_step_s", true, p.timing().physics_step_s());
+  s.timing.control_period_s = Positive(wt, "control_period_s", true, p.timing().control_period_s());
+  s.timing.horizon_s = Positive(wt, "horizon_s", p.timing().has_horizon_s(), p.timing().horizon_s());
+  const double ratio = s.timing.control_period_s / s.timing.physics_step_s;
+  if (ratio < 1.0 - 1e-12 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+    wt.Fail("control_period_s", -1, "expected a whole multiple of physics_step_s (" + Num(s.timing.physics_step_s) + ")");
+  }
+  const double steps = s.timing.horizon_s / s.timing.control_period_s;
+  if (std::abs(steps - std::round(steps)) > 1e-6) {
+    wt.Fail("horizon_s", -1, "expected a whole multiple of control_period_s (" + Num(s.timing.control_period_s) + ")");
+  }
+
+  // Controller (before vehicles: the default zeta comes from it).
+  if (!p.has_controller()) w.Fail("controller", -1, "missing; expected controller { type: LPF_SMC ... }");
+  const auto& c = p.controller();
+  const Where wc = w.Child("controller", c);
+  core::ControllerSpec& cs = s.controller;
+  switch (c.type()) {
+    case config::LPF_SMC: cs.type = core::ControllerType::kLpfSmc; break;
+    case config::SMC: cs.type = core::ControllerType::kSmc; break;
+    case config::PD: cs.type = core::ControllerType::kPd; break;
+    case config::SAT_SMC: cs.type = core::ControllerType::kSatSmc; break;
+    default: wc.Fail("type", -1, "missing; expected LPF_SMC, SMC, PD or SAT_SMC");
+  }
+  double default_zeta = 1.0;
+  if (c.has_gains()) {
+    const Where wg = wc.Child("gains", c.gains());
+    cs.kp = Positive(wg, "kp", c.gains().has_kp(), c.gains().kp());
+    cs.kd = Positive(wg, "kd", c.gains().has_kd(), c.gains().kd());
+    cs.has_pd = true;
+  }
+  if (c.has_lpf_smc()) {
+    const Where wl = wc.Child("lpf_smc", c.lpf_smc());
+    cs.eta_lpf = Positive(wl, "eta", c.lpf_smc().has_eta(), c.lpf_smc().eta());
+    default_zeta = Positive(wl, "zeta", c.lpf_smc().has_zeta(), c.lpf_smc().zeta());
+    cs.has_lpf = true;
+  }
+  if (c.has_smc()) {
+    const Where wm = wc.Child("smc", c.smc());
+    cs.smc_slope = Positive(wm, "slope", c.smc().has_slope(), c.smc().slope());
+    cs.smc_eta = Positive(wm, "eta", c.smc().has_eta(), c.smc().eta());
+    cs.has_smc = true;
+  }
+  if (c.has_sat_smc()) {
+    const Where wm = wc.Child("sat_smc", c.sat_smc());
+    cs.sat_slope = Positive(wm, "slope", c.sat_smc().has_slope(), c.sat_smc().slope());
+    cs.sat_eta = Positive(wm, "eta", c.sat_smc().has_eta(), c.sat_smc().eta());
+    cs.sat_boundary = Positive(wm, "boundary_layer", c.sat_smc().has_boundary_layer(), c.sat_smc().boundary_layer());
+    cs.has_sat = true;
+  }
+  const char* needs = nullptr;
+  if (cs.type == core::ControllerType::kLpfSmc && !(cs.has_pd && cs.has_lpf)) needs = "gains { kp kd } and lpf_smc { eta zeta }";
+  if (cs.type == core::ControllerType::kPd && !cs.has_pd) needs = "gains { kp kd }";
+  if (cs.type == core::ControllerType::kSmc && !cs.has_smc) needs = "smc { slope eta }";
+  if (cs.type == core::ControllerType::kSatSmc && !cs.has_sat) needs = "sat_smc { slope eta boundary_layer }";
+  if (needs) wc.Fail("type", -1, std::string("controller ") + core::ControllerName(cs.type) + " expects " + needs);
+
+  // Vehicles.
+  const int n = p.vehicle_size();
+  if (n == 0) w.Fail("vehicle", -1, "missing; expected at least one vehicle { id: 1 ... }");
+  std::vector<double> lambda;
+  for (int i = 0; i < n; ++i) {
+    const auto& v = p.vehicle(i);
+    const Where wv = w.Child("vehicle", v, i);
+    if (!v.has_id()) wv.FailHere("missing id; expected id: " + std::to_string(i + 1));
+    if (v.id() != static_cast<uint32_t>(i + 1)) {
+      wv.Fail("id", -1, "expected id " + std::to_string(i + 1) + " (ids run 1..n in file order), got " +
+                            std::to_string(v.id()));
+    }
+    core::VehicleSpec vs;
+    vs.id = i + 1;
+    vs.p0_m = Vec(wv, "position_m", v.position_m());
+    vs.v0_mps = Vec(wv, "velocity_mps", v.velocity_mps());
+    if (!(vs.v0_mps.head<2>().norm() > 0.0)) wv.Fail("velocity_mps", -1, "expected a non-zero horizontal speed (fixed wing)");
+    if (!v.has_clearance()) wv.Fail("clearance", -1, "missing; expected clearance { x {...} y {...} z {...} }");
+    const Where wcl = wv.Child("clearance", v.clearance());
+    const config::Signal* axes[3] = {&v.clearance().x(), &v.clearance().y(), &v.clearance().z()};
+    const char* names[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) vs.clearance.axis[a] = ToSignal(wcl.Child(names[a], *axes[a]), *axes[a]);
+    lambda.push_back(v.lambda());
+    if (!(v.lambda() > 0.0)) wv.Fail("lambda", -1, "expected lambda > 0, got " + Num(v.lambda()));
+    vs.zeta = v.has_zeta() ? Positive(wv, "zeta", true, v.zeta()) : default_zeta;
+    if (v.has_disturbance()) {
+      vs.disturbance = ToDisturbance(wv.Child("disturbance", v.disturbance()), v.disturbance(), vs.id);
+    } else {
+      vs.disturbance = ToDisturbance(w.Child("disturbance", p.disturbance()), p.disturbance(), vs.id);
+    }
+    s.vehicles.push_back(vs);
+  }
+
+  // Graph.
+  std::vector<core::Edge> edges;
+  for (int k = 0; k < p.edge_size(); ++k) {
+    const auto& e = p.edge(k);
+    const Where we = w.Child("edge", e, k);
+    for (const char* f : {"a", "b"}) {
+      const uint32_t id = std::string(f) == "a" ? e.a() : e.b();
+      if (id < 1 || id > static_cast<uint32_t>(n)) {
+        we.Fail(f, -1, "expected a vehicle id in 1.." + std::to_string(n) + ", got " + std::to_string(id));
+      }
+    }
+    if (!(e.weight() > 0.0)) we.Fail("weight", -1, "expected a weight > 0, got " + Num(e.weight()));
+    edges.push_back({static_cast<int>(e.a()) - 1, static_cast<int>(e.b()) - 1, e.weight()});
+  }
+  try {
+    s.graph = std::make_shared<core::Graph>(n, edges, lambda);
+  } catch (const std::invalid_argument& ex) {
+    w.Fail("edge", -1, ex.what());
+  }
+
+  // Leader and frame.
+  if (!p.has_leader()) w.Fail("leader", -1, "missing; expected leader { paper {} } or another trajectory");
+  s.leader = ToLeader(w.Child("leader", p.leader()), p.leader());
+  switch (p.frame()) {
+    case config::COURSE: s.frame = core::FrameType::kCourse; break;
+    case config::WIND: s.frame = core::FrameType::kWind; break;
+    case config::BODY: s.frame = core::FrameType::kBody; break;
+    default: w.Fail("frame", -1, "missing; expected COURSE, WIND or BODY");
+  }
+  try {
+    s.leader->Evaluate(0.0);
+    s.leader->Evaluate(s.timing.horizon_s);
+  } catch (const std::invalid_argument& ex) {
+    w.Fail("leader", -1, ex.what());
+  }
+
+  // Bounds.
+  if (p.has_bounds()) {
+    const Where wb = w.Child("bounds", p.bounds());
+    s.has_bounds = true;
+    s.bounds.delta = Vec(wb, "delta_mps2", p.bounds().delta_mps2());
+    s.bounds.delta_dot = Vec(wb, "delta_dot_mps3", p.bounds().delta_dot_mps3());
+    s.bounds.omega_radps = Finite(wb, "omega_radps", p.bounds().omega_radps());
+    s.epsilon = Positive(wb, "epsilon", p.bounds().has_epsilon(), p.bounds().epsilon());
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string Fnv1aHex(const std::string& bytes) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+LoadedScenario LoadScenarioText(const std::string& text, const std::string& name) {
+  LoadedScenario out;
+  out.path = name;
+  out.text = text;
+  out.hash = Fnv1aHex(text);
+  TextFormat::Parser parser;
+  Collector errors;
+  TextFormat::ParseInfoTree tree;
+  parser.RecordErrorsTo(&errors);
+  parser.WriteLocationsTo(&tree);
+  if (!parser.ParseFromString(text, &out.proto)) {
+    throw ScenarioError(name + ":" + (errors.first().empty() ? std::string("1: cannot parse") : errors.first()));
+  }
+  const Where root(&out.path, &out.proto, &tree, "", 1);
+  out.scenario = Convert(out.proto, root);
+  return out;
+}
+
+LoadedScenario LoadScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open the scenario file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return LoadScenarioText(ss.str(), path);
+}
+
+void OverrideController(LoadedScenario* s, core::ControllerType type) {
+  core::ControllerSpec& c = s->scenario.controller;
+  const bool ok = (type == core::ControllerType::kLpfSmc && c.has_lpf && c.has_pd) ||
+                  (type == core::ControllerType::kPd && c.has_pd) ||
+                  (type == core::ControllerType::kSmc && c.has_smc) ||
+                  (type == core::ControllerType::kSatSmc && c.has_sat);
+  if (!ok) {
+    throw ScenarioError(s->path + ": controller: --controller " + core::ControllerName(type) +
+                        " needs that controller's block in the scenario");
+  }
+  c.type = type;
+}
+
+}  // namespace swarm::engine

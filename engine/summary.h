@@ -1,0 +1,57 @@
+// Figures of a run, computed from its per-step records: errors in the
+// steady-state windows, convergence time, peak control, chattering metrics.
+// Used by `swarm sim`, the DDS monitor and the tests alike.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/chattering.h"
+#include "engine/record.h"
+
+namespace swarm::engine {
+
+struct SummaryOptions {
+  // Windows as fractions of the horizon: [0.6 H, H] is 60-100 s for H = 100 s.
+  double steady_from_fraction = 0.6;
+  double tail_from_fraction = 0.8;
+  double band_m = 0.1;
+  double ripple_window_s = 1.0;
+  double cutoff_hz = 1.0;
+};
+
+struct VehicleFigures {
+  int id = 0;
+  double max_abs_e_tail_m = 0.0;      // max |e_l| over the tail window
+  double rms_e_steady_m = 0.0;        // RMS of all e components, steady window
+  double settle_time_s = -1.0;        // every |e_l| <= band from then on; -1: never
+  double peak_abs_tau_mps2 = 0.0;     // whole run
+  core::ChatteringMetrics tau[3];     // steady window, per axis
+  core::ChatteringMetrics u[3];
+};
+
+struct Summary {
+  double horizon_s = 0.0, steady_from_s = 0.0, tail_from_s = 0.0, band_m = 0.0;
+  std::vector<VehicleFigures> vehicles;
+  // Fleet figures.
+  double max_abs_e_tail_m = 0.0;
+  double rms_e_steady_m = 0.0;
+  double settle_time_s = -1.0;
+  double peak_abs_tau_mps2 = 0.0;
+  double mean_tv_tau_per_s = 0.0;   // mean over vehicles and axes
+  double mean_tv_u_per_s = 0.0;
+  double mean_sign_changes_tau_per_s = 0.0;
+  double mean_ripple_tau = 0.0;
+  double mean_hf_fraction_tau = 0.0;
+};
+
+Summary Summarize(const std::vector<StepRecord>& records, double control_period_s,
+                  const SummaryOptions& options = SummaryOptions());
+
+// summary.json body; `header` is a JSON object's members (without braces)
+// describing the scenario, controller and software, put first.
+std::string SummaryJson(const Summary& s, const std::string& header);
+
+std::string JsonString(const std::string& s);
+
+}  // namespace swarm::engine

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency from Debian 12's packages.
+# Idempotent: prints nothing and installs nothing when all packages are present.
+set -euo pipefail
+pkgs=(cmake g++ make libeigen3-dev libprotobuf-dev protobuf-compiler libgtest-dev libgmock-dev
+      libbenchmark-dev libfastrtps-dev fastddsgen fastdds-tools gnuplot-nox
+      iproute2 nftables debootstrap procps)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "setup: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO=sudo
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
