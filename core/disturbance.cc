@@ -17,6 +17,7 @@ uint64_t SplitMix64(uint64_t x) {
 }  // namespace
 
 Vec3 SinusoidalDisturbance::Evaluate(double t_s) const {
+  if (common_) return a_ * std::cos(w_.x() * t_s + phi_.x());
   return Vec3(a_.x() * std::cos(w_.x() * t_s + phi_.x()), a_.y() * std::cos(w_.y() * t_s + phi_.y()),
               a_.z() * std::cos(w_.z() * t_s + phi_.z()));
 }

@@ -30,11 +30,15 @@ class ConstantDisturbance final : public Disturbance {
 class SinusoidalDisturbance final : public Disturbance {
  public:
   SinusoidalDisturbance(const Vec3& amplitude, const Vec3& omega_radps, const Vec3& phase_rad)
-      : a_(amplitude), w_(omega_radps), phi_(phase_rad) {}
+      : a_(amplitude),
+        w_(omega_radps),
+        phi_(phase_rad),
+        common_(w_.x() == w_.y() && w_.y() == w_.z() && phi_.x() == phi_.y() && phi_.y() == phi_.z()) {}
   Vec3 Evaluate(double t_s) const override;
 
  private:
   Vec3 a_, w_, phi_;
+  bool common_;  // one frequency and phase on all axes (Eq. 65): one cosine
 };
 
 // Bounded random: independent uniform values in [-bound_l, bound_l] at knots

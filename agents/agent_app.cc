@@ -1,0 +1,233 @@
+#include "agents/agent_app.h"
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "dds/topics.h"
+#include "engine/engine.h"
+#include "runtime/convert.h"
+
+namespace swarm::agents {
+
+using runtime::Clock;
+
+AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options)
+    : s_(scenario),
+      o_(options),
+      index_(static_cast<int>(options.id) - 1),
+      agent_([&]() {
+        if (options.id < 1 || options.id > scenario.scenario.vehicles.size()) {
+          throw std::invalid_argument("--id " + std::to_string(options.id) + ": the scenario has vehicles 1.." +
+                                      std::to_string(scenario.scenario.vehicles.size()));
+        }
+        return engine::MakeAgent(scenario.scenario, static_cast<int>(options.id) - 1);
+      }()),
+      last_step_(scenario.scenario.timing.control_steps()) {
+  for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
+  received_from_.assign(neighbour_ids_.size(), 0);
+  const uint32_t id = o_.id;
+  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_agent_" + std::to_string(id)));
+  status_ = std::make_unique<runtime::StatusBoard>(*participant_, id, runtime::Role::kAgent, [this] { cv_.notify_all(); });
+  error_pub_ = std::make_unique<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>>(*participant_, dds::ErrorTopic(id));
+  command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(*participant_, dds::CommandTopic(id));
+  telemetry_pub_ = std::make_unique<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>>(*participant_, dds::TelemetryTopic(id));
+  // Neighbour-restricted subscriptions: one reader per neighbour's topic, none other.
+  for (size_t slot = 0; slot < neighbour_ids_.size(); ++slot) {
+    error_subs_.push_back(std::make_unique<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>(
+        *participant_, dds::ErrorTopic(neighbour_ids_[slot]), [this, slot](const msg::TrackingError& m) { OnError(slot, m); }));
+  }
+  leader_sub_ = std::make_unique<dds::Reader<msg::LeaderState, msg::LeaderStatePubSubType>>(
+      *participant_, dds::LeaderTopic(), [this](const msg::LeaderState& m) { OnLeader(m); });
+  state_sub_ = std::make_unique<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>(
+      *participant_, dds::StateTopic(id), [this](const msg::VehicleState& m) { OnState(m); });
+}
+
+AgentApp::~AgentApp() {
+  // Readers first: no callback may run while the rest is destroyed.
+  state_sub_.reset();
+  leader_sub_.reset();
+  error_subs_.clear();
+}
+
+AgentApp::Pending& AgentApp::At(uint64_t step) {
+  Pending& p = pending_[step];
+  if (p.neighbours.size() != neighbour_ids_.size()) p.neighbours.resize(neighbour_ids_.size());
+  return p;
+}
+
+bool AgentApp::Acceptable(uint64_t step, bool finite) {
+  // Stale (a step already completed), too far ahead, or not finite: rejected and counted.
+  if (!finite || step < current_ || step > static_cast<uint64_t>(last_step_) || step > current_ + 2 || done_) {
+    ++rejected_;
+    return false;
+  }
+  return true;
+}
+
+void AgentApp::OnState(const msg::VehicleState& m) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (m.id() != o_.id || !Acceptable(m.step(), runtime::Finite(m))) {
+    if (m.id() != o_.id) ++rejected_;
+    return;
+  }
+  if (m.step() > current_) {
+    // Real-time mode: the plant moved on without this step; drop what is older.
+    pending_.erase(pending_.begin(), pending_.lower_bound(m.step()));
+    current_ = m.step();
+  }
+  At(m.step()).state = runtime::FromMsg(m);
+  Advance();
+}
+
+void AgentApp::OnLeader(const msg::LeaderState& m) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!Acceptable(m.step(), runtime::Finite(m))) return;
+  At(m.step()).leader = runtime::FromMsg(m);
+  Advance();
+}
+
+void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (m.id() != neighbour_ids_[slot]) {
+    ++rejected_;  // unknown id on this neighbour's topic
+    return;
+  }
+  if (!Acceptable(m.step(), runtime::Finite(m))) return;
+  ++received_from_[slot];
+  At(m.step()).neighbours[slot] = runtime::FromMsg(m);
+  Advance();
+}
+
+void AgentApp::Advance() {
+  while (!done_) {
+    auto it = pending_.find(current_);
+    if (it == pending_.end()) return;
+    Pending& p = it->second;
+    const uint64_t k = current_;
+    if (!p.track) {
+      if (!p.state || !p.leader) return;
+      p.track = agent_.Track(*p.state, *p.leader);
+      error_pub_->write(runtime::ToMsg(o_.id, k, p.leader->t_s, p.track->error));
+    }
+    std::vector<core::ErrorTriple> nb;
+    nb.reserve(p.neighbours.size());
+    for (const auto& e : p.neighbours) {
+      if (!e) return;
+      nb.push_back(*e);
+    }
+    const core::ControlResult c = agent_.Control(cstate_, *p.track, nb, *p.state);
+    const double t = p.leader->t_s;
+    msg::Command cmd = runtime::ToMsg(o_.id, k, t, c.inputs, c.out.tau_mps2);
+    if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k) {
+      cmd.load_factor(std::numeric_limits<double>::quiet_NaN());  // test hook: a corrupt command
+    }
+    command_pub_->write(cmd);
+    msg::Telemetry tm;
+    tm.id(o_.id);
+    tm.step(k);
+    tm.t_s(t);
+    tm.p_m(runtime::ToMsg(p.state->p_m));
+    tm.pd_m(runtime::ToMsg(p.track->desired.p_m));
+    tm.e_m(runtime::ToMsg(p.track->error.e));
+    tm.ec_m(runtime::ToMsg(c.coupled.e));
+    tm.s(runtime::ToMsg(c.out.s));
+    tm.tau_mps2(runtime::ToMsg(c.out.tau_mps2));
+    tm.tau_s_mps2(runtime::ToMsg(c.out.tau_s_mps2));
+    tm.tau_f_mps2(runtime::ToMsg(c.out.tau_f_mps2));
+    tm.u_mps2(runtime::ToMsg(c.out.u_mps2));
+    tm.rejected_samples(rejected_);
+    telemetry_pub_->write(tm);
+    cstate_ = c.out.next;
+    pending_.erase(it);
+    last_progress_ = Clock::now();
+    if (static_cast<long>(k) >= last_step_) {
+      done_ = true;
+      cv_.notify_all();
+      return;
+    }
+    current_ = k + 1;
+  }
+}
+
+std::string AgentApp::Missing() const {
+  std::ostringstream o;
+  o << "agent " << o_.id << " stalled at step " << current_ << ": waiting for";
+  const auto it = pending_.find(current_);
+  bool any = false;
+  if (it == pending_.end() || !it->second.state) o << " its state from the plant", any = true;
+  if (it == pending_.end() || !it->second.leader) o << (any ? "," : "") << " the leader", any = true;
+  for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
+    if (it == pending_.end() || !it->second.neighbours[k]) {
+      o << (any ? "," : "") << " the error of neighbour " << neighbour_ids_[k];
+      any = true;
+    }
+  }
+  return o.str();
+}
+
+int AgentApp::Run() {
+  const auto deadline = Clock::now() + runtime::Ms(o_.startup_timeout_s);
+  // Wait for every party this agent exchanges data with.
+  struct Need {
+    std::function<int()> matched;
+    int want;
+    std::string who;
+  };
+  std::vector<Need> needs{{[&] { return state_sub_->matched(); }, 1, "the plant (swarm/state/" + std::to_string(o_.id) + ")"},
+                          {[&] { return leader_sub_->matched(); }, 1, "the leader"},
+                          {[&] { return command_pub_->matched(); }, 1, "the plant (swarm/command)"},
+                          {[&] { return error_pub_->matched(); }, static_cast<int>(neighbour_ids_.size()),
+                           "the neighbours' readers of swarm/error/" + std::to_string(o_.id)}};
+  if (o_.with_monitor) needs.push_back({[&] { return telemetry_pub_->matched(); }, 1, "the monitor"});
+  for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
+    needs.push_back({[&, k] { return error_subs_[k]->matched(); }, 1, "agent " + std::to_string(neighbour_ids_[k])});
+  }
+  for (;;) {
+    std::string missing;
+    for (const Need& n : needs) {
+      if (n.matched() < n.want) missing += (missing.empty() ? "" : ", ") + n.who;
+    }
+    if (missing.empty()) break;
+    if (runtime::StopRequested()) return runtime::kExitRuntime;
+    if (Clock::now() > deadline) {
+      const std::string msg = "agent " + std::to_string(o_.id) + ": timed out after " +
+                              std::to_string(static_cast<int>(o_.startup_timeout_s)) + " s waiting for " + missing;
+      status_->Publish(runtime::RunState::kFailed, msg);
+      throw std::runtime_error(msg);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  status_->Publish(runtime::RunState::kReady);
+  std::unique_lock<std::mutex> lock(mu_);
+  last_progress_ = Clock::now();
+  bool started = false;
+  while (!done_) {
+    cv_.wait_for(lock, std::chrono::milliseconds(50));
+    if (done_) break;
+    if (runtime::StopRequested()) return runtime::kExitRuntime;
+    const std::string other = status_->OtherFailure();
+    if (!other.empty()) throw std::runtime_error("stopping: " + other);
+    started = started || current_ > 0 || !pending_.empty();
+    // Before step 0 the plant may still wait for slower processes: use the start-up timeout.
+    const double limit = started ? o_.step_timeout_s : o_.startup_timeout_s;
+    if (Clock::now() - last_progress_ > runtime::Ms(limit)) {
+      const std::string msg = Missing();
+      status_->Publish(runtime::RunState::kFailed, msg);
+      throw std::runtime_error(msg);
+    }
+  }
+  lock.unlock();
+  command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  status_->Publish(runtime::RunState::kDone);
+  std::cout << "agent " << o_.id << ": done, " << last_step_ + 1 << " steps; rejected samples " << rejected_
+            << "; error samples received from neighbours:";
+  for (size_t k = 0; k < neighbour_ids_.size(); ++k) std::cout << " " << neighbour_ids_[k] << "=" << received_from_[k];
+  std::cout << std::endl;
+  return runtime::kExitOk;
+}
+
+}  // namespace swarm::agents

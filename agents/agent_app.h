@@ -1,0 +1,71 @@
+// agent --id i: the controller of one UAV.
+//
+// Subscribes: swarm/state/<i> (own plant state), swarm/leader,
+//             swarm/error/<j> for each neighbour j in N_i only, swarm/status.
+// Publishes:  swarm/error/<i> (to its neighbours), swarm/command/<i> (plant),
+//             swarm/telemetry/<i> (monitor), swarm/status.
+//
+// Step k: own state k + leader k -> core::Agent::Track -> publish error k;
+// + every neighbour's error k -> core::Agent::Control -> command k, telemetry k.
+// The work runs inside the DDS listener that completes a step's inputs.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "core/agent.h"
+#include "runtime/process.h"
+
+namespace swarm::agents {
+
+class AgentApp {
+ public:
+  AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options);
+  ~AgentApp();
+  int Run();
+
+ private:
+  struct Pending {
+    std::optional<core::Measurement> state;
+    std::optional<core::LeaderBroadcast> leader;
+    std::vector<std::optional<core::ErrorTriple>> neighbours;
+    std::optional<core::TrackResult> track;
+  };
+  void OnState(const msg::VehicleState& m);
+  void OnLeader(const msg::LeaderState& m);
+  void OnError(size_t slot, const msg::TrackingError& m);
+  Pending& At(uint64_t step);
+  bool Acceptable(uint64_t step, bool finite);
+  void Advance();  // with mu_ held
+  std::string Missing() const;
+
+  const engine::LoadedScenario& s_;
+  runtime::Options o_;
+  int index_;
+  core::Agent agent_;
+  std::vector<uint32_t> neighbour_ids_;
+  long last_step_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  uint64_t current_ = 0;  // next step to complete
+  bool done_ = false;
+  std::string failure_;
+  core::ControllerState cstate_;
+  std::map<uint64_t, Pending> pending_;
+  uint64_t rejected_ = 0;
+  std::vector<uint64_t> received_from_;  // error samples per neighbour slot
+  runtime::Clock::time_point last_progress_;
+
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<runtime::StatusBoard> status_;
+  std::unique_ptr<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>> error_pub_;
+  std::unique_ptr<dds::Writer<msg::Command, msg::CommandPubSubType>> command_pub_;
+  std::unique_ptr<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>> telemetry_pub_;
+  std::unique_ptr<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>> state_sub_;
+  std::unique_ptr<dds::Reader<msg::LeaderState, msg::LeaderStatePubSubType>> leader_sub_;
+  std::vector<std::unique_ptr<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>> error_subs_;
+};
+
+}  // namespace swarm::agents

@@ -1,0 +1,301 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Fast DDS 2.9 XML profiles of the swarm. Checked against the 2.9.1
+  fastRTPS_profiles.xsd AND the 2.9.1 parser, which disagree in one place: the
+  XSD lists <userTransports> entries as <id>, the parser (getXMLTransports)
+  accepts only <transport_id>, so the entries below are <transport_id> and an
+  XSD validator flags exactly those lines.
+  Loaded by swarm::dds::Participant BEFORE any QoS is read: Fast DDS 2.9 only
+  applies XML after load_profiles() / load_XML_profiles_file(), and anything
+  edited in code before that is lost.
+
+  Participant profiles
+    swarm_loopback          default. One host only; nothing leaves 127.0.0.0/8.
+    swarm_discovery_server  several hosts, discovery through a Fast DDS discovery
+                            server (fastdds discovery -i 0 -l <ip> -p <port>).
+                            Its address comes from Participant::Config or from
+                            the env var SWARM_DDS_DISCOVERY_SERVER="<ip>[:<port>]"
+                            (port default 11811); the locator below is only a
+                            placeholder that the code replaces.
+    swarm_multicast         several hosts on one LAN, SIMPLE multicast discovery
+                            on ONE interface, whose IPv4 address comes from
+                            Participant::Config or the env var
+                            SWARM_DDS_INTERFACE; the code refuses to start
+                            without it.
+  The two multi-host profiles are refused by Participant unless chosen
+  explicitly (Config::profile or SWARM_DDS_PROFILE).
+
+  Endpoint profiles ("publisher" = DataWriter, "subscriber" = DataReader; 2.9
+  also parses <data_writer>/<data_reader> but its XSD only knows these names)
+    swarm_stream_writer / swarm_stream_reader  default; per-step streams: clock,
+                                               leader, state, error, command,
+                                               telemetry.
+    swarm_status_writer / swarm_status_reader  swarm/status, latched.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <!-- Shared memory: same-host data without the IP stack. Registered FIRST
+           in every userTransports list: Fast DDS gives each remote locator to
+           the first transport that accepts it, so same-host readers get SHM. -->
+      <transport_descriptor>
+        <transport_id>swarm_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <!-- UDPv4 bound to loopback only. maxInitialPeersRange 64: an initial
+           peer without a port expands to the metatraffic ports of participant
+           ids 0..63, so up to 64 participants per domain on one host find each
+           other without multicast (default 4). -->
+      <transport_descriptor>
+        <transport_id>swarm_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>64</maxInitialPeersRange>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+      <!-- UDPv4 on every interface, for the discovery-server client. -->
+      <transport_descriptor>
+        <transport_id>swarm_udp_any</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+      <!-- UDPv4 for multicast discovery. Its whitelist is EMPTY here on purpose:
+           Participant copies this descriptor and whitelists exactly the
+           interface given at run time (the XML cannot read env vars). -->
+      <transport_descriptor>
+        <transport_id>swarm_udp_multicast</transport_id>
+        <type>UDPv4</type>
+        <TTL>1</TTL>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="swarm_loopback" is_default_profile="true">
+      <rtps>
+        <name>swarm</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>swarm_shm</transport_id>
+          <transport_id>swarm_udp_loopback</transport_id>
+        </userTransports>
+        <!-- defaultUnicastLocatorList is left empty on purpose: the transports
+             then announce one SHM locator plus UDPv4 127.0.0.1 (the whitelist
+             leaves nothing else). A 2.9 XML locator cannot name SHM, so an
+             explicit list would switch SHM off for user data. -->
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SIMPLE</discoveryProtocol>
+            <!-- Faster start: 10 announcements 50 ms apart (default 5 x 100 ms). -->
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+          <!-- Unicast metatraffic on loopback; metatrafficMulticastLocatorList
+               is absent, and a non-empty unicast list stops Fast DDS from
+               adding the default 239.255.0.1 multicast locator. -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <!-- No port: expanded to maxInitialPeersRange ports (see above).
+               A non-empty list also replaces the default multicast peer. -->
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+          <avoid_builtin_multicast>true</avoid_builtin_multicast>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="swarm_discovery_server">
+      <rtps>
+        <name>swarm</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>swarm_shm</transport_id>
+          <transport_id>swarm_udp_any</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <!-- Prefix of server id 0 (fastdds discovery -i 0). Address and
+                   port are placeholders, replaced by Participant. -->
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator>
+                    <udpv4>
+                      <address>127.0.0.1</address>
+                      <port>11811</port>
+                    </udpv4>
+                  </locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <clientAnnouncementPeriod><nanosec>250000000</nanosec></clientAnnouncementPeriod>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="swarm_multicast">
+      <rtps>
+        <name>swarm</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>swarm_shm</transport_id>
+          <transport_id>swarm_udp_multicast</transport_id>
+        </userTransports>
+        <builtin>
+          <!-- Default locators: metatraffic multicast 239.255.0.1, unicast on
+               the whitelisted interface; initial peer = the multicast group.
+               After discovery, endpoints talk unicast (avoid_builtin_multicast). -->
+          <discovery_config>
+            <discoveryProtocol>SIMPLE</discoveryProtocol>
+          </discovery_config>
+          <avoid_builtin_multicast>true</avoid_builtin_multicast>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
+      Per-step streams. The control loop is lock-step: each instance gets one
+      sample per step and readers take it inside on_data_available.
+      * RELIABLE: a lost Command or State would stall or corrupt a step.
+      * KEEP_LAST 32 (not KEEP_ALL): the writer never blocks and never fails
+        because a reader is slow; with KEEP_ALL and the default resource
+        limits (max_samples_per_instance 400) write() fails at the 400th
+        unacknowledged sample. 32 steps absorb a scheduler hiccup of a busy
+        2-core host, after which the reader skips the oldest samples instead
+        of back-pressuring the plant. A lock-step loop needs 1-2.
+      * VOLATILE: a late joiner must not replay old steps.
+      * resource limits: max_instances 128 (default 10, which a reader of a
+        keyed topic with more than 10 vehicles would hit), max_samples =
+        max_instances x depth.
+      * heartbeat 10 ms, nack response 1 ms: a lost packet is repaired within
+        ~10 ms. Periodic heartbeats are only sent while something is
+        unacknowledged, so the short period costs nothing at steady state.
+      * SYNCHRONOUS publish mode: write() sends from the caller's thread, no
+        extra thread hop.
+      * data_sharing OFF: samples are < 1 KiB, so zero-copy buys nothing; every
+        sample goes through the transports above (the ones the loopback guard
+        checks), the same path as a multi-host run.
+    -->
+    <publisher profile_name="swarm_stream_writer" is_default_profile="true">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>128</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>VOLATILE</kind></durability>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><nanosec>10000000</nanosec></max_blocking_time>
+        </reliability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+    </publisher>
+
+    <subscriber profile_name="swarm_stream_reader" is_default_profile="true">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>128</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>VOLATILE</kind></durability>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <!-- Answer heartbeats after 1 ms (default 5 ms) and send the first
+             ACKNACK 5 ms after matching (default 70 ms). -->
+        <initialAcknackDelay><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><nanosec>1000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </subscriber>
+
+    <!--
+      swarm/status: a state, not an event stream.
+      * TRANSIENT_LOCAL + KEEP_LAST 1 per instance (instance = role, id): a
+        monitor or leader that starts late still gets every process's latest
+        status; an overwritten intermediate state (ready -> running) is fine.
+      * max_instances 256: 50+ agents plus leader, plant, monitor.
+      * Same reliability timing as the streams.
+    -->
+    <publisher profile_name="swarm_status_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><nanosec>10000000</nanosec></max_blocking_time>
+        </reliability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+    </publisher>
+
+    <subscriber profile_name="swarm_status_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><nanosec>1000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </subscriber>
+  </profiles>
+</dds>

@@ -1,0 +1,46 @@
+// Topic names of the swarm, all in one place (PX4 keeps its topics in msg/;
+// the types are in idl/swarm_topics.idl, the names here).
+//
+//   topic                     type                       publisher   subscribers
+//   swarm/clock               swarm::msg::Clock          plant       leader, agents, monitor
+//   swarm/leader              swarm::msg::LeaderState    leader      agents, monitor
+//   swarm/state/<id>          swarm::msg::VehicleState   plant       agents, monitor
+//   swarm/error/<id>          swarm::msg::TrackingError  agent <id>  neighbours, monitor
+//   swarm/command/<id>        swarm::msg::Command        agent <id>  plant
+//   swarm/telemetry/<id>      swarm::msg::Telemetry      agent <id>  monitor
+//   swarm/status              swarm::msg::Status         everyone    leader, monitor
+//
+// Per-vehicle topics carry the vehicle id in the name (so that a process
+// subscribes only to the vehicles it needs) and also as the @key field `id`.
+#ifndef SWARM_DDS_TOPICS_H_
+#define SWARM_DDS_TOPICS_H_
+
+#include <cstdint>
+#include <string>
+
+namespace swarm {
+namespace dds {
+
+inline constexpr const char* kClockTopic = "swarm/clock";
+inline constexpr const char* kLeaderTopic = "swarm/leader";
+inline constexpr const char* kStatusTopic = "swarm/status";
+
+inline constexpr const char* kStateTopicPrefix = "swarm/state/";
+inline constexpr const char* kErrorTopicPrefix = "swarm/error/";
+inline constexpr const char* kCommandTopicPrefix = "swarm/command/";
+inline constexpr const char* kTelemetryTopicPrefix = "swarm/telemetry/";
+
+inline std::string ClockTopic() { return kClockTopic; }
+inline std::string LeaderTopic() { return kLeaderTopic; }
+inline std::string StatusTopic() { return kStatusTopic; }
+inline std::string StateTopic(uint32_t id) { return kStateTopicPrefix + std::to_string(id); }
+inline std::string ErrorTopic(uint32_t id) { return kErrorTopicPrefix + std::to_string(id); }
+inline std::string CommandTopic(uint32_t id) { return kCommandTopicPrefix + std::to_string(id); }
+inline std::string TelemetryTopic(uint32_t id) {
+  return kTelemetryTopicPrefix + std::to_string(id);
+}
+
+}  // namespace dds
+}  // namespace swarm
+
+#endif  // SWARM_DDS_TOPICS_H_

@@ -1,0 +1,198 @@
+#include "plant/plant_app.h"
+
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "dds/topics.h"
+#include "runtime/convert.h"
+
+namespace swarm::plant {
+
+using runtime::Clock;
+
+PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Options& options)
+    : s_(scenario),
+      o_(options),
+      n_(scenario.scenario.vehicles.size()),
+      last_step_(scenario.scenario.timing.control_steps()) {
+  for (const core::VehicleSpec& v : s_.scenario.vehicles) {
+    plants_.emplace_back(v.disturbance);
+    x_.push_back(core::StateFromPositionVelocity(v.p0_m, v.v0_mps));
+    inputs_.push_back(core::PointMassPlant::TrimInputs(x_.back()));
+  }
+  have_.assign(n_, 0);
+  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
+  status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
+                                                   [this] { cv_.notify_all(); });
+  clock_pub_ = std::make_unique<dds::Writer<msg::Clock, msg::ClockPubSubType>>(*participant_, dds::ClockTopic());
+  for (size_t i = 0; i < n_; ++i) {
+    const uint32_t id = static_cast<uint32_t>(i + 1);
+    state_pubs_.push_back(
+        std::make_unique<dds::Writer<msg::VehicleState, msg::VehicleStatePubSubType>>(*participant_, dds::StateTopic(id)));
+  }
+  for (size_t i = 0; i < n_; ++i) {
+    const uint32_t id = static_cast<uint32_t>(i + 1);
+    command_subs_.push_back(std::make_unique<dds::Reader<msg::Command, msg::CommandPubSubType>>(
+        *participant_, dds::CommandTopic(id), [this, i](const msg::Command& m) { OnCommand(i, m); }));
+  }
+}
+
+PlantApp::~PlantApp() { command_subs_.clear(); }
+
+void PlantApp::PublishStep() {
+  const double t = step_ * s_.scenario.timing.control_period_s;
+  for (size_t i = 0; i < n_; ++i) {
+    const core::Measurement m = plants_[i].Measure(t, x_[i], inputs_[i]);
+    state_pubs_[i]->write(runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m));
+  }
+  msg::Clock c;
+  c.step(step_);
+  c.t_s(t);
+  c.final_step(static_cast<long>(step_) >= last_step_);
+  clock_pub_->write(c);
+}
+
+bool PlantApp::StepPhysics() {
+  const core::Timing& tm = s_.scenario.timing;
+  const double t = step_ * tm.control_period_s;
+  for (size_t i = 0; i < n_; ++i) {
+    if (!plants_[i].Advance(t, tm.physics_step_s, tm.substeps(), inputs_[i], &x_[i])) {
+      failure_ = "vehicle " + std::to_string(i + 1) +
+                 " left the point-mass model's domain (stall or vertical flight) near t = " + std::to_string(t) + " s";
+      return false;
+    }
+  }
+  return true;
+}
+
+void PlantApp::OnCommand(size_t i, const msg::Command& m) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (m.id() != i + 1) {
+    ++rejected_;  // unknown id on vehicle i's topic
+    return;
+  }
+  if (!running_ || finished_ || m.step() != step_) {
+    // Stale (an earlier step; in real time: late) or from the future: never used.
+    if (m.step() < step_) ++late_;
+    else ++rejected_;
+    return;
+  }
+  if (have_[i]) {
+    ++rejected_;  // duplicate
+    return;
+  }
+  have_[i] = 1;
+  ++have_count_;
+  if (!runtime::Finite(m) || !(m.load_factor() >= 0.0)) {
+    ++rejected_;  // NaN/Inf or a negative load factor: the previous inputs stay held
+  } else {
+    inputs_[i] = runtime::InputsFromMsg(m);
+  }
+  if (o_.realtime_factor > 0.0 || have_count_ < n_) return;
+  // Lockstep: the last command of this step has arrived.
+  last_progress_ = Clock::now();
+  if (static_cast<long>(step_) >= last_step_) {
+    finished_ = true;
+    cv_.notify_all();
+    return;
+  }
+  if (!StepPhysics()) {
+    cv_.notify_all();
+    return;
+  }
+  ++step_;
+  std::fill(have_.begin(), have_.end(), 0);
+  have_count_ = 0;
+  PublishStep();
+}
+
+std::string PlantApp::MissingCommands() const {
+  std::ostringstream o;
+  o << "plant: no command for step " << step_ << " within " << o_.step_timeout_s << " s from vehicle";
+  bool first = true;
+  for (size_t i = 0; i < n_; ++i) {
+    if (!have_[i]) {
+      o << (first ? " " : ", ") << i + 1;
+      first = false;
+    }
+  }
+  return o.str();
+}
+
+int PlantApp::Run() {
+  const auto deadline = Clock::now() + runtime::Ms(o_.startup_timeout_s);
+  std::vector<uint32_t> parties{runtime::kLeaderStatusId};
+  for (size_t i = 0; i < n_; ++i) parties.push_back(static_cast<uint32_t>(i + 1));
+  if (o_.with_monitor) parties.push_back(runtime::kMonitorStatusId);
+  for (;;) {
+    std::string missing;
+    for (uint32_t id : parties) {
+      if (!status_->Seen(id, runtime::RunState::kReady)) missing += (missing.empty() ? "" : ", ") + runtime::StatusName(id);
+    }
+    for (size_t i = 0; i < n_; ++i) {
+      if (command_subs_[i]->matched() < 1 || state_pubs_[i]->matched() < 1) {
+        missing += (missing.empty() ? "" : ", ") + std::string("vehicle ") + std::to_string(i + 1) + "'s agent (topics)";
+      }
+    }
+    if (missing.empty()) break;
+    const std::string other = status_->OtherFailure();
+    if (!other.empty()) throw std::runtime_error("stopping: " + other);
+    if (runtime::StopRequested()) return runtime::kExitRuntime;
+    if (Clock::now() > deadline) {
+      const std::string msg = "plant: timed out after " + std::to_string(static_cast<int>(o_.startup_timeout_s)) +
+                              " s waiting for " + missing;
+      status_->Publish(runtime::RunState::kFailed, msg);
+      throw std::runtime_error(msg);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  status_->Publish(runtime::RunState::kRunning);
+  const auto t0 = Clock::now();
+  std::unique_lock<std::mutex> lock(mu_);
+  running_ = true;
+  last_progress_ = Clock::now();
+  PublishStep();
+  const double period = s_.scenario.timing.control_period_s;
+  while (!finished_ && failure_.empty()) {
+    if (o_.realtime_factor > 0.0) {
+      // Real time: step k ends at t0 + (k + 1) T / F, whatever has arrived.
+      const auto until = t0 + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double>((step_ + 1) * period / o_.realtime_factor));
+      cv_.wait_until(lock, until, [&] { return !failure_.empty(); });
+      if (Clock::now() < until) continue;
+      missed_ += n_ - have_count_;
+      if (static_cast<long>(step_) >= last_step_) {
+        finished_ = true;
+        break;
+      }
+      if (!StepPhysics()) break;
+      ++step_;
+      std::fill(have_.begin(), have_.end(), 0);
+      have_count_ = 0;
+      PublishStep();
+    } else {
+      cv_.wait_for(lock, std::chrono::milliseconds(50));
+      if (finished_ || !failure_.empty()) break;
+      if (Clock::now() - last_progress_ > runtime::Ms(o_.step_timeout_s)) failure_ = MissingCommands();
+    }
+    if (runtime::StopRequested()) return runtime::kExitRuntime;
+    const std::string other = status_->OtherFailure();
+    if (!other.empty() && failure_.empty()) failure_ = "stopping: " + other;
+  }
+  const std::string failure = failure_;
+  const uint64_t rejected = rejected_, late = late_, missed = missed_;
+  lock.unlock();
+  if (!failure.empty()) {
+    status_->Publish(runtime::RunState::kFailed, failure);
+    throw std::runtime_error(failure);
+  }
+  status_->Publish(runtime::RunState::kDone);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::cout << "plant: done, " << last_step_ + 1 << " steps in " << wall << " s wall ("
+            << s_.scenario.timing.horizon_s / wall << "x real time); rejected commands " << rejected
+            << ", late commands " << late << ", missed commands " << missed << std::endl;
+  return runtime::kExitOk;
+}
+
+}  // namespace swarm::plant

@@ -1,0 +1,58 @@
+// plant: the shared physics server of every vehicle.
+//
+// Subscribes: swarm/command/<i> for every vehicle, swarm/status.
+// Publishes:  swarm/state/<i> for every vehicle, swarm/clock, swarm/status.
+//
+// Lockstep (default): state k and clock k are published; when every agent's
+// command k has arrived (inside the listener of the last one) each vehicle's
+// inputs are held and RK4 advances one control period; then step k+1.
+// Real-time (--realtime=F): the main thread advances at wall-clock pace; a
+// command that is not there in time is not waited for, the previous one is
+// held, and the miss is counted.
+#pragma once
+
+#include <vector>
+
+#include "core/plant.h"
+#include "runtime/process.h"
+
+namespace swarm::plant {
+
+class PlantApp {
+ public:
+  PlantApp(const engine::LoadedScenario& scenario, const runtime::Options& options);
+  ~PlantApp();
+  int Run();
+
+ private:
+  void OnCommand(size_t i, const msg::Command& m);
+  void PublishStep();         // state k and clock k, with mu_ held
+  bool StepPhysics();         // advance every vehicle by one period, with mu_ held
+  std::string MissingCommands() const;
+
+  const engine::LoadedScenario& s_;
+  runtime::Options o_;
+  size_t n_;
+  long last_step_;
+  std::vector<core::PointMassPlant> plants_;
+  std::vector<core::PlantState> x_;
+  std::vector<core::AircraftInputs> inputs_;
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  uint64_t step_ = 0;
+  bool running_ = false, finished_ = false;
+  std::string failure_;
+  std::vector<char> have_;     // command for step_ arrived
+  size_t have_count_ = 0;
+  uint64_t rejected_ = 0, late_ = 0, missed_ = 0;
+  runtime::Clock::time_point last_progress_;
+
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<runtime::StatusBoard> status_;
+  std::unique_ptr<dds::Writer<msg::Clock, msg::ClockPubSubType>> clock_pub_;
+  std::vector<std::unique_ptr<dds::Writer<msg::VehicleState, msg::VehicleStatePubSubType>>> state_pubs_;
+  std::vector<std::unique_ptr<dds::Reader<msg::Command, msg::CommandPubSubType>>> command_subs_;
+};
+
+}  // namespace swarm::plant

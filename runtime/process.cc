@@ -1,0 +1,171 @@
+#include "runtime/process.h"
+
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+
+#include "dds/topics.h"
+
+namespace swarm::runtime {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void OnSignal(int) { g_stop.store(true); }
+
+double ParseNumber(const std::string& opt, const std::string& v) {
+  try {
+    size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used != v.size()) throw std::invalid_argument("");
+    return d;
+  } catch (const std::exception&) {
+    throw BadUsage(opt + ": expected a number, got '" + v + "'");
+  }
+}
+
+}  // namespace
+
+std::string StatusName(uint32_t id) {
+  if (id == kLeaderStatusId) return "leader";
+  if (id == kPlantStatusId) return "plant";
+  if (id == kMonitorStatusId) return "monitor";
+  return "agent " + std::to_string(id);
+}
+
+Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants_id, bool wants_out) {
+  Options o;
+  if (const char* d = std::getenv("SWARM_DDS_DOMAIN")) o.domain = static_cast<uint32_t>(std::atoi(d));
+  bool has_id = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const std::string& name) -> std::string {
+      if (a.size() > name.size() && a.compare(0, name.size() + 1, name + "=") == 0) return a.substr(name.size() + 1);
+      if (i + 1 >= argc) throw BadUsage(name + " needs a value");
+      return argv[++i];
+    };
+    auto is = [&](const std::string& name) { return a == name || a.rfind(name + "=", 0) == 0; };
+    if (a == "--help" || a == "-h") {
+      std::cout << usage;
+      std::exit(kExitOk);
+    } else if (is("--scenario")) {
+      o.scenario = value("--scenario");
+    } else if (is("--domain")) {
+      const double d = ParseNumber("--domain", value("--domain"));
+      if (d < 0 || d > 232 || d != static_cast<uint32_t>(d)) throw BadUsage("--domain: expected 0..232");
+      o.domain = static_cast<uint32_t>(d);
+    } else if (is("--profile")) {
+      o.profile = value("--profile");
+    } else if (is("--startup-timeout")) {
+      o.startup_timeout_s = ParseNumber("--startup-timeout", value("--startup-timeout"));
+    } else if (is("--step-timeout")) {
+      o.step_timeout_s = ParseNumber("--step-timeout", value("--step-timeout"));
+    } else if (a == "--realtime") {
+      o.realtime_factor = 1.0;
+    } else if (is("--realtime")) {
+      o.realtime_factor = ParseNumber("--realtime", value("--realtime"));
+      if (!(o.realtime_factor > 0.0)) throw BadUsage("--realtime: expected a factor > 0");
+    } else if (wants_id && is("--id")) {
+      const double d = ParseNumber("--id", value("--id"));
+      if (d < 1 || d != static_cast<uint32_t>(d)) throw BadUsage("--id: expected a vehicle id >= 1");
+      o.id = static_cast<uint32_t>(d);
+      has_id = true;
+    } else if (wants_out && is("--out")) {
+      o.out = value("--out");
+    } else if (wants_id && is("--inject-nan-at")) {
+      o.inject_nan_step = static_cast<long>(ParseNumber("--inject-nan-at", value("--inject-nan-at")));
+    } else if (a == "--without-monitor") {
+      o.with_monitor = false;
+    } else if (a.rfind("--", 0) == 0) {
+      throw BadUsage("unknown option " + a);
+    } else if (o.scenario.empty()) {
+      o.scenario = a;
+    } else {
+      throw BadUsage("unexpected argument " + a);
+    }
+  }
+  if (o.scenario.empty()) throw BadUsage("missing the scenario file");
+  if (wants_id && !has_id) throw BadUsage("missing --id");
+  if (wants_out && o.out.empty()) throw BadUsage("missing --out DIR");
+  return o;
+}
+
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool StopRequested() { return g_stop.load(); }
+
+dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string& name) {
+  dds::ParticipantConfig c;
+  c.domain_id = o.domain;
+  c.profile = o.profile;
+  c.name = name;
+  return c;
+}
+
+StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, std::function<void()> notify)
+    : my_id_(my_id),
+      role_(role),
+      notify_(std::move(notify)),
+      status_pub_(p, dds::StatusTopic(), dds::kStatusWriterProfile),
+      status_sub_(
+          p, dds::StatusTopic(),
+          [this](const msg::Status& s) {
+            {
+              std::lock_guard<std::mutex> lock(mu_);
+              seen_[s.id()] = s;
+            }
+            if (notify_) notify_();
+          },
+          dds::kStatusReaderProfile) {}
+
+void StatusBoard::Publish(RunState state, const std::string& message) {
+  msg::Status s;
+  s.id(my_id_);
+  s.role(static_cast<uint32_t>(role_));
+  s.state(static_cast<uint32_t>(state));
+  s.message(message.substr(0, 255));
+  status_pub_.write(s);
+  if (state == RunState::kDone || state == RunState::kFailed) {
+    status_pub_.WaitForAcknowledgments(std::chrono::milliseconds(500));
+  }
+}
+
+bool StatusBoard::Seen(uint32_t id, RunState at_least) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = seen_.find(id);
+  return it != seen_.end() && it->second.state() >= static_cast<uint32_t>(at_least) &&
+         it->second.state() != static_cast<uint32_t>(RunState::kFailed);
+}
+
+std::string StatusBoard::OtherFailure() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (const auto& [id, s] : seen_) {
+    if (id != my_id_ && s.state() == static_cast<uint32_t>(RunState::kFailed)) {
+      return StatusName(id) + " failed: " + s.message().to_string();
+    }
+  }
+  return "";
+}
+
+int RunMain(const std::string& name, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const BadUsage& e) {
+    std::cerr << name << ": " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return kExitRuntime;
+  }
+}
+
+}  // namespace swarm::runtime

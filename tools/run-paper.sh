@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The README's main command: set-up, build, and the paper scenario (Section 4).
+# Usage: tools/run-paper.sh [OUT_DIR]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+"$root/tools/build.sh"
+out=${1:-$root/runs/paper-$(date +%Y%m%d-%H%M%S)}
+"$root/build/cli/swarm" sim "$root/scenarios/paper.pbtxt" --out "$out"
+cat "$out/summary.json"
