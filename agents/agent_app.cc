@@ -32,7 +32,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, id, runtime::Role::kAgent, [this] { cv_.notify_all(); });
   error_pub_ = std::make_unique<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>>(*participant_, dds::ErrorTopic(id));
   command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(*participant_, dds::CommandTopic(id));
-  telemetry_pub_ = std::make_unique<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>>(*participant_, dds::TelemetryTopic(id));
+  telemetry_pub_ = std::make_unique<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>>(*participant_, dds::TelemetryTopic(id), dds::kLogWriterProfile);
   // Neighbour-restricted subscriptions: one reader per neighbour's topic, none other.
   for (size_t slot = 0; slot < neighbour_ids_.size(); ++slot) {
     error_subs_.push_back(std::make_unique<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>(

@@ -1,3 +1,3 @@
-add_executable(swarm main.cc)
+add_executable(swarm main.cc launcher.cc)
 target_link_libraries(swarm PRIVATE swarm_engine)
 swarm_warnings(swarm)

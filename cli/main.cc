@@ -2,6 +2,8 @@
 //   swarm validate SCENARIO          check a scenario file and describe it
 //   swarm sim SCENARIO --out DIR     run it in one process (in-process engine)
 // Exit codes: 0 success, 2 bad input, 1 runtime failure.
+#include <unistd.h>
+
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -11,6 +13,7 @@
 #include "engine/output.h"
 #include "engine/scenario_loader.h"
 #include "engine/summary.h"
+#include "cli/launcher.h"
 
 namespace {
 
@@ -22,6 +25,9 @@ const char* kUsage =
     "usage: swarm <command> [options]\n"
     "commands:\n"
     "  validate SCENARIO                 check a scenario file and print what it describes\n"
+    "  run SCENARIO [--out DIR] [--realtime[=F]]\n"
+    "                                    run it as separate processes over DDS (leader, plant,\n"
+    "                                    one agent per vehicle, monitor)\n"
     "  sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc]\n"
     "                                    run the scenario in one process; writes DIR/timeseries.csv\n"
     "                                    and DIR/summary.json\n"
@@ -104,6 +110,14 @@ int Sim(const std::vector<std::string>& args) {
   return kOk;
 }
 
+std::string SelfExe(const char* argv0) {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return argv0;
+  buf[n] = 0;
+  return buf;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,6 +131,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "validate") return Validate(args);
     if (cmd == "sim") return Sim(args);
+    if (cmd == "run") return cli::RunCommand(args, SelfExe(argv[0]));
     throw BadUsage("unknown command '" + cmd + "'");
   } catch (const BadUsage& e) {
     std::cerr << "swarm: " << e.what() << "\n" << kUsage;

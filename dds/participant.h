@@ -46,6 +46,8 @@ inline constexpr const char* kMulticastProfile = "swarm_multicast";
 // Endpoint profiles of swarm_profiles.xml.
 inline constexpr const char* kStreamWriterProfile = "swarm_stream_writer";
 inline constexpr const char* kStreamReaderProfile = "swarm_stream_reader";
+inline constexpr const char* kLogWriterProfile = "swarm_log_writer";
+inline constexpr const char* kLogReaderProfile = "swarm_log_reader";
 inline constexpr const char* kStatusWriterProfile = "swarm_status_writer";
 inline constexpr const char* kStatusReaderProfile = "swarm_status_reader";
 

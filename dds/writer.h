@@ -62,19 +62,10 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   // Publishes `sample`. False, and failures() + 1, if the writer is closed,
-  // its participant is gone, the sample exceeds its IDL bounds (a string
-  // longer than string<N>), or Fast DDS returns anything but RETCODE_OK.
+  // its participant is gone, or Fast DDS returns anything but RETCODE_OK
+  // (e.g. RETCODE_TIMEOUT / OUT_OF_RESOURCES when a KEEP_ALL history is full).
   bool write(const T& sample) {
     if (writer_ == nullptr || alive_.expired()) {
-      ++failures_;
-      return false;
-    }
-    // Enforce the IDL bounds (string<N>), which fastddsgen 2.3 code does not:
-    // with PREALLOCATED_WITH_REALLOC memory Fast DDS would grow the payload
-    // and send an over-long string that other readers may reject. Exact when
-    // the string is the last member (Status); otherwise alignment padding
-    // may let up to 3 extra characters through.
-    if (T::getCdrSerializedSize(sample) > T::getMaxCdrSerializedSize()) {
       ++failures_;
       return false;
     }

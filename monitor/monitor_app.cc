@@ -26,7 +26,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   for (size_t i = 0; i < n_; ++i) {
     telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::Telemetry, msg::TelemetryPubSubType>>(
         *participant_, dds::TelemetryTopic(static_cast<uint32_t>(i + 1)),
-        [this, i](const msg::Telemetry& m) { OnTelemetry(i, m); }));
+        [this, i](const msg::Telemetry& m) { OnTelemetry(i, m); }, dds::kLogReaderProfile));
   }
 }
 

@@ -1,2 +1,6 @@
 include(GoogleTest)
 add_subdirectory(unit)
+if(SWARM_BUILD_DDS)
+  add_subdirectory(dds)
+  add_subdirectory(integration)
+endif()

@@ -133,6 +133,12 @@
             </discoveryServersList>
             <clientAnnouncementPeriod><nanosec>250000000</nanosec></clientAnnouncementPeriod>
           </discovery_config>
+          <!-- Unicast on every interface (no address = any); present so that
+               Fast DDS does not add its 239.255.0.1 multicast default: a
+               client needs no multicast. -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4/></locator>
+          </metatrafficUnicastLocatorList>
         </builtin>
       </rtps>
     </participant>
@@ -289,6 +295,59 @@
       </topic>
       <qos>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialAcknackDelay><nanosec>5000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><nanosec>1000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </subscriber>
+    <!--
+      swarm/telemetry/<id>: the run log. Lossless on purpose: KEEP_ALL with a
+      bounded history, so a slow monitor applies back-pressure (write() blocks
+      up to 5 s, then fails and is counted) instead of losing samples, as
+      KEEP_LAST would. 2000 samples per instance = 20 s of steps at 10 ms;
+      acknowledgements come every heartbeat (10 ms), so the history drains.
+    -->
+    <publisher profile_name="swarm_log_writer">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>8000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>VOLATILE</kind></durability>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>5</sec></max_blocking_time>
+        </reliability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+    </publisher>
+    <subscriber profile_name="swarm_log_reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>8000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>VOLATILE</kind></durability>
         <reliability><kind>RELIABLE</kind></reliability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>

@@ -1,0 +1,32 @@
+# Unit tests (GoogleTest, run by ctest). Core tests link swarm_core only, so
+# they cannot reach Protobuf or the engine; engine and loader tests link
+# swarm_engine. Each file is its own executable, listed explicitly (no GLOB).
+
+# swarm_unit_test(NAME LIBRARY source...)
+function(swarm_unit_test name library)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  swarm_warnings(${name})
+  # The paper reproduction runs three 100 s simulations: allow it time on a busy machine.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# Pure math (core).
+swarm_unit_test(leader_test swarm_core leader_test.cc)
+swarm_unit_test(formation_test swarm_core formation_test.cc)
+swarm_unit_test(graph_test swarm_core graph_test.cc)
+swarm_unit_test(errors_test swarm_core errors_test.cc)
+swarm_unit_test(nldi_test swarm_core nldi_test.cc)
+swarm_unit_test(controller_test swarm_core controller_test.cc)
+swarm_unit_test(bounds_test swarm_core bounds_test.cc)
+swarm_unit_test(rk4_test swarm_core rk4_test.cc)
+swarm_unit_test(disturbance_test swarm_core disturbance_test.cc)
+swarm_unit_test(chattering_test swarm_core chattering_test.cc)
+swarm_unit_test(core_purity_test swarm_core core_purity_test.cc)
+
+# Engine, scenario loader and CLI.
+swarm_unit_test(scenario_loader_test swarm_engine scenario_loader_test.cc)
+target_compile_definitions(scenario_loader_test PRIVATE SWARM_CLI_PATH="$<TARGET_FILE:swarm>")
+add_dependencies(scenario_loader_test swarm)
+swarm_unit_test(paper_reproduction_test swarm_engine paper_reproduction_test.cc)

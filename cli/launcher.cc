@@ -1,0 +1,279 @@
+#include "cli/launcher.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include "engine/output.h"
+#include "engine/scenario_loader.h"
+
+namespace swarm::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+volatile sig_atomic_t g_interrupted = 0;
+void OnSignal(int) { g_interrupted = 1; }
+
+struct Child {
+  std::string name;  // "agent 3"
+  std::string log;
+  pid_t pid = -1;
+  bool running = false;
+  int status = 0;
+};
+
+std::string FindBinary(const std::string& self_exe, const std::string& name, const std::string& subdir) {
+  std::vector<fs::path> dirs;
+  if (const char* d = std::getenv("SWARM_BIN_DIR")) dirs.emplace_back(d);
+  const fs::path here = fs::path(self_exe).parent_path();
+  dirs.push_back(here);
+  dirs.push_back(here.parent_path() / subdir);
+  for (const fs::path& d : dirs) {
+    const fs::path p = d / name;
+    if (::access(p.c_str(), X_OK) == 0) return p.string();
+  }
+  throw std::runtime_error("cannot find " + name + " (looked in $SWARM_BIN_DIR, " + here.string() + ", " +
+                           (here.parent_path() / subdir).string() + ")");
+}
+
+std::string LastLine(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int stdout_fd) {
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    // The child dies with the launcher, whatever kills it.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) _exit(127);
+    dup2(stdout_fd >= 0 ? stdout_fd : fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    signal(SIGINT, SIG_IGN);  // Ctrl-C reaches the launcher, which stops the children
+    std::vector<char*> cargv;
+    for (const std::string& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+    cargv.push_back(nullptr);
+    execv(cargv[0], cargv.data());
+    std::fprintf(stderr, "exec %s: %s\n", cargv[0], std::strerror(errno));
+    _exit(127);
+  }
+  return pid;
+}
+
+std::string Describe(const Child& c) {
+  if (WIFEXITED(c.status)) return c.name + " exited with code " + std::to_string(WEXITSTATUS(c.status));
+  if (WIFSIGNALED(c.status)) return c.name + " was killed by signal " + std::to_string(WTERMSIG(c.status));
+  return c.name + " stopped";
+}
+
+void StopAll(std::vector<Child>& children) {
+  for (Child& c : children) {
+    if (c.running) kill(c.pid, SIGTERM);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  for (;;) {
+    bool any = false;
+    for (Child& c : children) {
+      if (!c.running) continue;
+      if (waitpid(c.pid, &c.status, WNOHANG) == c.pid) {
+        c.running = false;
+      } else {
+        any = true;
+      }
+    }
+    if (!any) return;
+    if (std::chrono::steady_clock::now() > deadline) {
+      for (Child& c : children) {
+        if (c.running) {
+          kill(c.pid, SIGKILL);
+          waitpid(c.pid, &c.status, 0);
+          c.running = false;
+        }
+      }
+      return;
+    }
+    usleep(20000);
+  }
+}
+
+}  // namespace
+
+int RunCommand(const std::vector<std::string>& args, const std::string& self_exe) {
+  std::string scenario, out;
+  std::vector<std::string> pass;  // options every process gets
+  int domain = -1;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << "usage: swarm run SCENARIO [--out DIR] [--realtime[=FACTOR]] [--domain N]\n"
+                   "                 [--step-timeout S] [--startup-timeout S]\n"
+                   "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
+                   "$SWARM_DDS_PROFILE says otherwise): swarm_leader, swarm_plant, one swarm_agent per\n"
+                   "vehicle and swarm_monitor. DIR (default runs/<scenario>-<time>/) receives logs/ with\n"
+                   "each process's output and the monitor's timeseries.csv and summary.json, in the\n"
+                   "format of `swarm sim`. The domain id defaults to one derived from this process id.\n"
+                   "Exit: 0 success, 2 bad input, 1 a process failed (named), 130 interrupted.\n";
+      return 0;
+    }
+    auto value = [&](const std::string& name) -> std::string {
+      if (a.rfind(name + "=", 0) == 0) return a.substr(name.size() + 1);
+      if (i + 1 >= args.size()) throw std::invalid_argument(name + " needs a value");
+      return args[++i];
+    };
+    if (a == "--out" || a.rfind("--out=", 0) == 0) {
+      out = value("--out");
+    } else if (a == "--domain" || a.rfind("--domain=", 0) == 0) {
+      domain = std::stoi(value("--domain"));
+      if (domain < 0 || domain > 232) throw std::invalid_argument("--domain: expected 0..232");
+    } else if (a == "--realtime" || a.rfind("--realtime=", 0) == 0) {
+      pass.push_back(a);
+    } else if (a == "--step-timeout" || a == "--startup-timeout") {
+      pass.push_back(a);
+      pass.push_back(value(a));
+    } else if (a.rfind("--step-timeout=", 0) == 0 || a.rfind("--startup-timeout=", 0) == 0) {
+      pass.push_back(a);
+    } else if (a.rfind("--", 0) == 0) {
+      throw std::invalid_argument("unknown option " + a);
+    } else if (scenario.empty()) {
+      scenario = a;
+    } else {
+      throw std::invalid_argument("unexpected argument " + a);
+    }
+  }
+  if (scenario.empty()) throw std::invalid_argument("run needs a SCENARIO");
+  const engine::LoadedScenario s = engine::LoadScenarioFile(scenario);  // bad input: exit 2 before anything starts
+  if (out.empty()) {
+    char stamp[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+    out = "runs/" + s.scenario.name + "-" + stamp;
+  }
+  if (domain < 0) domain = 1 + static_cast<int>(getpid() % 200);
+  engine::MakeDirectories(out + "/logs");
+  const std::string abs_scenario = fs::absolute(scenario).string();
+  const std::vector<std::string> common = [&] {
+    std::vector<std::string> c{"--domain", std::to_string(domain)};
+    c.insert(c.end(), pass.begin(), pass.end());
+    c.push_back(abs_scenario);
+    return c;
+  }();
+
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  std::vector<Child> children;
+  int pipe_fd[2];
+  if (pipe(pipe_fd) != 0) throw std::runtime_error("pipe failed");
+  fcntl(pipe_fd[0], F_SETFD, FD_CLOEXEC);
+  fcntl(pipe_fd[1], F_SETFD, FD_CLOEXEC);
+  auto start = [&](const std::string& name, const std::string& log, std::vector<std::string> argv, int fd) {
+    argv.insert(argv.end(), common.begin(), common.end());
+    Child c{name, out + "/logs/" + log, -1, true, 0};
+    c.pid = Spawn(argv, c.log, fd);
+    children.push_back(c);
+  };
+  const size_t n = s.scenario.vehicles.size();
+  std::cout << "swarm run: " << s.scenario.name << ", " << n << " vehicles, domain " << domain << " -> " << out
+            << std::endl;
+  try {
+    start("monitor", "monitor.log", {FindBinary(self_exe, "swarm_monitor", "monitor"), "--out", out}, pipe_fd[1]);
+    start("plant", "plant.log", {FindBinary(self_exe, "swarm_plant", "plant")}, -1);
+    const std::string agent_bin = FindBinary(self_exe, "swarm_agent", "agents");
+    for (size_t i = 1; i <= n; ++i) {
+      start("agent " + std::to_string(i), "agent" + std::to_string(i) + ".log", {agent_bin, "--id", std::to_string(i)}, -1);
+    }
+    start("leader", "leader.log", {FindBinary(self_exe, "swarm_leader", "leader")}, -1);
+  } catch (...) {
+    StopAll(children);
+    throw;
+  }
+  close(pipe_fd[1]);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string pending;
+  std::string failure;
+  size_t alive = children.size();
+  bool pipe_open = true;
+  while (alive > 0 || pipe_open) {
+    if (g_interrupted) {
+      StopAll(children);
+      std::cerr << "swarm run: interrupted; stopped every process; logs in " << out << "/logs" << std::endl;
+      return 130;
+    }
+    if (pipe_open) {
+      pollfd p{pipe_fd[0], POLLIN, 0};
+      if (poll(&p, 1, 100) > 0) {
+        char buf[4096];
+        const ssize_t got = read(pipe_fd[0], buf, sizeof buf);
+        if (got <= 0) {
+          pipe_open = false;
+        } else {
+          pending.append(buf, static_cast<size_t>(got));
+          size_t nl;
+          while ((nl = pending.find('\n')) != std::string::npos) {
+            const std::string line = pending.substr(0, nl);
+            pending.erase(0, nl + 1);
+            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::cout << "[monitor] " << line;
+            if (line.rfind("t = ", 0) == 0) {
+              const double t = std::atof(line.c_str() + 4);
+              if (wall > 0) std::printf("  (wall %.1f s, %.1fx real time)", wall, t / wall);
+            }
+            std::cout << std::endl;
+            std::ofstream(out + "/logs/monitor.log", std::ios::app) << line << "\n";
+          }
+        }
+      }
+    } else {
+      usleep(50000);
+    }
+    for (Child& c : children) {
+      if (!c.running) continue;
+      if (waitpid(c.pid, &c.status, WNOHANG) == c.pid) {
+        c.running = false;
+        --alive;
+        if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) && failure.empty()) {
+          failure = Describe(c) + ": " + LastLine(c.log);
+        }
+      }
+    }
+    if (!failure.empty()) {
+      StopAll(children);
+      close(pipe_fd[0]);
+      std::cerr << "swarm run: " << failure << "\nswarm run: stopped every process; logs in " << out << "/logs"
+                << std::endl;
+      return 1;
+    }
+  }
+  close(pipe_fd[0]);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "swarm run: done in " << wall << " s wall; " << out << "/timeseries.csv, " << out << "/summary.json"
+            << std::endl;
+  return 0;
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,24 @@
+# DDS layer tests. Loopback profile only, private domain ids (see
+# dds_test_util.h); added by tests/CMakeLists.txt with add_subdirectory(dds).
+
+if(NOT TARGET swarm_dds)
+  return()
+endif()
+
+include(GoogleTest)
+
+add_executable(dds_test
+  dds_test_main.cc
+  dds_test_util.h
+  exchange_test.cc
+  participant_test.cc
+  topics_test.cc
+  writer_reader_test.cc)
+target_include_directories(dds_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+target_link_libraries(dds_test PRIVATE swarm_dds GTest::gtest Threads::Threads)
+swarm_warnings(dds_test)
+# One process per test case (gtest_discover_tests), so each gets its own
+# domain id; DISCOVERY_TIMEOUT because listing needs the Fast DDS libraries.
+gtest_discover_tests(dds_test
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES TIMEOUT 120 LABELS dds)

@@ -1,0 +1,230 @@
+// Participant: profile loading, the loopback guard, eth0 silence.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "dds/participant.h"
+#include "dds/reader.h"
+#include "dds/writer.h"
+#include "swarm_topicsPubSubTypes.h"
+#include "tests/dds/dds_test_util.h"
+
+namespace swarm {
+namespace dds {
+namespace test {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using std::chrono::milliseconds;
+using ClockWriter = Writer<msg::Clock, msg::ClockPubSubType>;
+using ClockReader = Reader<msg::Clock, msg::ClockPubSubType>;
+
+// Sets an environment variable for one scope.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) {
+      old_ = old;
+      had_ = true;
+    }
+    if (value != nullptr) {
+      setenv(name, value, 1);
+    } else {
+      unsetenv(name);
+    }
+  }
+  ~ScopedEnv() {
+    if (had_) {
+      setenv(name_.c_str(), old_.c_str(), 1);
+    } else {
+      unsetenv(name_.c_str());
+    }
+  }
+
+ private:
+  std::string name_;
+  std::string old_;
+  bool had_ = false;
+};
+
+// Writes an XML profiles file with one participant profile `name` whose
+// <rtps> body is `rtps`; returns its path.
+std::string WriteProfilesFile(const std::string& name, const std::string& rtps) {
+  const std::string path =
+      "/tmp/swarm_dds_test_" + std::to_string(getpid()) + "_" + name + ".xml";
+  std::ofstream out(path);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+         "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>\n"
+         "<transport_descriptors><transport_descriptor>\n"
+         "  <transport_id>" << name << "_udp</transport_id><type>UDPv4</type>\n"
+         "  <interfaceWhiteList><address>198.51.100.7</address></interfaceWhiteList>\n"
+         "</transport_descriptor></transport_descriptors>\n"
+         "<participant profile_name=\"" << name << "\"><rtps>" << rtps << "</rtps></participant>\n"
+         "</profiles></dds>\n";
+  return path;
+}
+
+bool AllLoopback(const eprosima::fastrtps::rtps::LocatorList_t& locators) {
+  for (const auto& locator : locators) {
+    const bool shm = locator.kind == LOCATOR_KIND_SHM;
+    const bool udp_lo = locator.kind == LOCATOR_KIND_UDPv4 &&
+                        eprosima::fastrtps::rtps::IPLocator::getIPv4(locator)[0] == 127;
+    if (!shm && !udp_lo) return false;
+  }
+  return true;
+}
+
+// GIVEN the default loopback profile
+// WHEN a participant with a writer and a reader is created
+// THEN its QoS is loopback-only and every locator its endpoints use is SHM
+//      or 127.0.0.0/8.
+TEST(ParticipantTest, LoopbackProfileUsesOnlyLoopbackLocators) {
+  Participant participant(LoopbackConfig("loopback_locators"));
+  EXPECT_EQ(participant.profile(), kLoopbackProfile);
+  EXPECT_TRUE(participant.loopback_only());
+  EXPECT_EQ(NonLoopbackReason(participant.get()->get_qos()), "");
+  EXPECT_FALSE(participant.get()->get_qos().transport().use_builtin_transports);
+
+  ClockWriter writer(participant, PrivateTopic("clock"));
+  ClockReader reader(participant, PrivateTopic("clock"), [](const msg::Clock&) {});
+  eprosima::fastrtps::rtps::LocatorList_t sending;
+  ASSERT_EQ(writer.get()->get_sending_locators(sending), ReturnCode_t::RETCODE_OK);
+  EXPECT_TRUE(AllLoopback(sending)) << sending;
+  eprosima::fastrtps::rtps::LocatorList_t listening;
+  ASSERT_EQ(reader.get()->get_listening_locators(listening), ReturnCode_t::RETCODE_OK);
+  EXPECT_FALSE(listening.empty());
+  EXPECT_TRUE(AllLoopback(listening)) << listening;
+}
+
+// GIVEN a profile that keeps Fast DDS's builtin transports (UDPv4 on every
+// interface plus multicast discovery)
+// WHEN a Participant is asked for it
+// THEN the guard throws before anything is created.
+TEST(ParticipantTest, GuardRefusesBuiltinTransports) {
+  ParticipantConfig config = LoopbackConfig("builtin");
+  config.profile = "test_builtin_transports";
+  config.profiles_file = WriteProfilesFile(config.profile, "<name>builtin</name>");
+  try {
+    Participant participant(config);
+    FAIL() << "the guard let a builtin-transports profile through";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("builtin transports"), std::string::npos) << e.what();
+  }
+  std::remove(config.profiles_file.c_str());
+}
+
+// A UDPv4 transport whitelisting a non-loopback address is refused too,
+// unless the profile is one of the two multi-host ones.
+TEST(ParticipantTest, GuardRefusesNonLoopbackWhitelist) {
+  ParticipantConfig config = LoopbackConfig("whitelist");
+  config.profile = "test_eth0_whitelist";
+  config.profiles_file = WriteProfilesFile(
+      config.profile,
+      "<useBuiltinTransports>false</useBuiltinTransports>"
+      "<userTransports><transport_id>test_eth0_whitelist_udp</transport_id></userTransports>");
+  EXPECT_THROW(Participant participant(config), std::runtime_error);
+  std::remove(config.profiles_file.c_str());
+}
+
+// Fast DDS turns a SIMPLE participant into a discovery-server client when
+// ROS_DISCOVERY_SERVER is set; the loopback profile must then refuse.
+TEST(ParticipantTest, GuardRefusesRosDiscoveryServerEnv) {
+  ScopedEnv env("ROS_DISCOVERY_SERVER", "192.0.2.1:11811");
+  EXPECT_THROW(Participant participant(LoopbackConfig("ros_ds")), std::runtime_error);
+}
+
+// The multi-host profiles are not loopback-only (so they need the explicit
+// choice) and refuse to start without their address; no participant is
+// created here, so nothing reaches eth0.
+TEST(ParticipantTest, MultiHostProfilesNeedTheirAddress) {
+  ScopedEnv no_interface(kEnvInterface, nullptr);
+  ScopedEnv no_server(kEnvDiscoveryServer, nullptr);
+  ParticipantConfig config = LoopbackConfig("multicast");
+  config.profile = kMulticastProfile;
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+  config.interface_ip = "not-an-ip";
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+
+  config = LoopbackConfig("discovery_server");
+  config.profile = kDiscoveryServerProfile;
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+  config.discovery_server = "127.0.0.1:70000";
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+
+  fdds::DomainParticipantQos qos;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  ASSERT_EQ(factory->get_participant_qos_from_profile(kMulticastProfile, qos),
+            ReturnCode_t::RETCODE_OK);
+  EXPECT_NE(NonLoopbackReason(qos), "");
+  ASSERT_EQ(factory->get_participant_qos_from_profile(kDiscoveryServerProfile, qos),
+            ReturnCode_t::RETCODE_OK);
+  EXPECT_NE(NonLoopbackReason(qos), "");
+  ASSERT_EQ(factory->get_participant_qos_from_profile(kLoopbackProfile, qos),
+            ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(NonLoopbackReason(qos), "");
+}
+
+TEST(ParticipantTest, BadConfigurationThrowsInvalidArgument) {
+  ParticipantConfig config = LoopbackConfig("bad");
+  config.profile = "no_such_profile";
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+  config = LoopbackConfig("bad");
+  config.profiles_file = "/nonexistent/swarm_profiles.xml";
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+  config = LoopbackConfig("bad");
+  config.domain_id = 233;
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+}
+
+TEST(ParticipantTest, ProfileFromEnvironment) {
+  ScopedEnv env(kEnvProfile, kLoopbackProfile);
+  ParticipantConfig config = LoopbackConfig("env");
+  config.profile.clear();
+  Participant participant(config);
+  EXPECT_EQ(participant.profile(), kLoopbackProfile);
+  EXPECT_TRUE(participant.loopback_only());
+}
+
+// GIVEN this host's eth0 counter
+// WHEN two loopback participants discover each other and exchange samples
+// THEN eth0 sent nothing meanwhile (skipped where there is no eth0).
+TEST(ParticipantTest, LoopbackProfileSendsNothingOnEth0) {
+  const auto before = Eth0TxPackets();
+  if (!before) GTEST_SKIP() << "no /sys/class/net/eth0/statistics/tx_packets";
+  {
+    Participant a(LoopbackConfig("eth0_a"));
+    Participant b(LoopbackConfig("eth0_b"));
+    ClockWriter writer(a, PrivateTopic("clock"));
+    int received = 0;
+    ClockReader reader(b, PrivateTopic("clock"), [&](const msg::Clock&) { ++received; });
+    ASSERT_TRUE(writer.WaitForMatched(1, milliseconds(10000)));
+    msg::Clock clock;
+    for (uint64_t step = 0; step < 100; ++step) {
+      clock.step(step);
+      ASSERT_TRUE(writer.write(clock));
+    }
+    EXPECT_TRUE(writer.WaitForAcknowledgments(milliseconds(5000)));
+    // Cover the initial discovery announcements (10 x 50 ms) and more.
+    std::this_thread::sleep_for(milliseconds(1000));
+  }
+  const auto after = Eth0TxPackets();
+  ASSERT_TRUE(after.has_value());
+  EXPECT_EQ(*after, *before) << "eth0 tx_packets moved during a loopback-only run";
+}
+
+}  // namespace
+}  // namespace test
+}  // namespace dds
+}  // namespace swarm

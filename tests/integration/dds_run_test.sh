@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# Integration test of the DDS system (issue: leader, plant, agents, monitor as
+# separate processes). Usage: dds_run_test.sh BUILD_DIR SOURCE_DIR
+# Checks, on the paper scenario:
+#   1. `swarm run` completes (exit 0) and writes timeseries.csv and summary.json;
+#   2. its timeseries.csv equals the in-process engine's within 1e-9 (every cell);
+#   3. each agent received error samples from exactly its graph neighbours;
+#   4. a bad scenario makes every process exit 2 with a FILE:LINE message and write nothing;
+#   5. killing agent 3 mid-run ends the run with an error naming it, leaving no process;
+#   6. eth0 sent no packet during the DDS runs (loopback-only profile).
+set -u
+build=$(cd "$1" && pwd)
+src=$(cd "$2" && pwd)
+swarm="$build/cli/swarm"
+tmp=$(mktemp -d /tmp/swarm-it.XXXXXX)
+fails=0
+passes=0
+launched=()
+cleanup() {
+  for p in "${launched[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+ok() { echo "PASS: $*"; passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+tx() { cat /sys/class/net/eth0/statistics/tx_packets 2>/dev/null || echo none; }
+
+scenario="$src/scenarios/paper.pbtxt"
+tx0=$(tx)
+
+# 1-2. Complete run, equal to the in-process engine.
+"$swarm" sim "$scenario" --out "$tmp/sim" >/dev/null || bad "swarm sim failed"
+if "$swarm" run "$scenario" --out "$tmp/dds" > "$tmp/run.log" 2>&1; then
+  ok "swarm run completed"
+else
+  bad "swarm run failed: $(tail -n 3 "$tmp/run.log")"
+fi
+if [ -f "$tmp/dds/timeseries.csv" ] && [ -f "$tmp/dds/summary.json" ]; then
+  ok "run folder has timeseries.csv and summary.json"
+else
+  bad "run folder lacks timeseries.csv or summary.json"
+fi
+if [ -f "$tmp/dds/timeseries.csv" ]; then
+  result=$(awk -F, 'NR==FNR { a[FNR] = $0; n = FNR; next }
+    { if (FNR > n) { print "extra row " FNR; exit }
+      split(a[FNR], x, ",")
+      if (FNR == 1) { if ($0 != a[1]) { print "headers differ"; exit } ; next }
+      for (i = 1; i <= NF; i++) { d = $i - x[i]; if (d < 0) d = -d; s = (x[i] < 0 ? -x[i] : x[i]); if (d > 1e-9 * (s > 1 ? s : 1)) { print "row " FNR " col " i ": " $i " vs " x[i]; exit } }
+      m = FNR }
+    END { if (m + 0 != n + 0 && m + 0 > 0) print "rows: " m " vs " n }' "$tmp/sim/timeseries.csv" "$tmp/dds/timeseries.csv")
+  rows=$(wc -l < "$tmp/dds/timeseries.csv")
+  if [ -z "$result" ] && [ "$rows" -eq 10002 ]; then
+    ok "DDS timeseries equals the in-process engine within 1e-9 ($rows lines)"
+  else
+    bad "DDS timeseries differs from the in-process engine: $result ($rows lines)"
+  fi
+fi
+
+# 3. Neighbour-restricted subscriptions (Fig. 3 graph).
+declare -A expect=([1]="2 3" [2]="1 3 4" [3]="1 2 5" [4]="2" [5]="3")
+for i in 1 2 3 4 5; do
+  line=$(grep "error samples received from neighbours:" "$tmp/dds/logs/agent$i.log" 2>/dev/null)
+  got=$(echo "${line#*neighbours:}" | tr ' ' '\n' | grep '=' | cut -d= -f1 | tr '\n' ' ' | sed 's/ $//')
+  counts=$(echo "${line#*neighbours:}" | tr ' ' '\n' | grep '=' | cut -d= -f2 | sort -u | tr '\n' ' ' | sed 's/ $//')
+  if [ "$got" = "${expect[$i]}" ] && [ "$counts" = "10001" ]; then
+    ok "agent $i received errors from exactly {${expect[$i]}}, 10001 each"
+  else
+    bad "agent $i received errors from {$got} (counts $counts), expected {${expect[$i]}}"
+  fi
+done
+
+# 4. A bad scenario: every process exits 2 with FILE:LINE: FIELD, writes nothing.
+sed 's/position_m: \[20, -30, -100\]/position_m: [20, -30]/' "$scenario" > "$tmp/bad.pbtxt"
+line=$(grep -n 'position_m: \[20, -30\]' "$tmp/bad.pbtxt" | cut -d: -f1)
+want="bad.pbtxt:$line: vehicle\[1\].position_m: expected 3 values"
+check_bad() {
+  local name=$1; shift
+  "$@" > "$tmp/out.txt" 2> "$tmp/err.txt"
+  local rc=$?
+  if [ $rc -eq 2 ] && grep -q "$want" "$tmp/err.txt"; then
+    ok "$name exits 2 on a bad scenario with the message"
+  else
+    bad "$name: exit $rc, stderr: $(head -c 300 "$tmp/err.txt")"
+  fi
+}
+check_bad swarm_leader "$build/leader/swarm_leader" --domain 231 "$tmp/bad.pbtxt"
+check_bad swarm_plant "$build/plant/swarm_plant" --domain 231 "$tmp/bad.pbtxt"
+check_bad swarm_agent "$build/agents/swarm_agent" --domain 231 --id 1 "$tmp/bad.pbtxt"
+check_bad swarm_monitor "$build/monitor/swarm_monitor" --domain 231 --out "$tmp/badmon" "$tmp/bad.pbtxt"
+check_bad "swarm run" "$swarm" run "$tmp/bad.pbtxt" --out "$tmp/badrun"
+check_bad "swarm sim" "$swarm" sim "$tmp/bad.pbtxt" --out "$tmp/badsim"
+for d in badmon badrun badsim; do
+  if [ -e "$tmp/$d" ]; then bad "$d was created for a bad scenario"; else ok "nothing written for a bad scenario ($d)"; fi
+done
+
+# 5. Kill agent 3 mid-run.
+"$swarm" run "$scenario" --out "$tmp/kill" --step-timeout 5 > "$tmp/kill.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+for _ in $(seq 1 600); do
+  grep -q "t =   10" "$tmp/kill.log" 2>/dev/null && break
+  sleep 0.1
+done
+children=$(pgrep -P "$launcher" | tr '\n' ' ')
+victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
+if [ -z "$victim" ]; then
+  bad "could not find agent 3 among the launcher's children ($children)"
+else
+  kill -KILL "$victim"
+  wait "$launcher"
+  rc=$?
+  if [ $rc -eq 1 ] && grep -q "agent 3" "$tmp/kill.log"; then
+    ok "killing agent 3 ends the run with exit 1 naming it: $(grep 'swarm run: agent 3' "$tmp/kill.log" | head -1)"
+  else
+    bad "after killing agent 3: exit $rc, log tail: $(tail -n 3 "$tmp/kill.log")"
+  fi
+  sleep 0.5
+  left=""
+  for p in $children; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
+  if [ -z "$left" ]; then ok "no process left behind"; else bad "processes left behind:$left"; fi
+  if [ ! -e "$tmp/kill/timeseries.csv" ]; then ok "no half-written timeseries.csv after the failure"; else bad "timeseries.csv written by a failed run"; fi
+fi
+
+# 6. Nothing left the machine.
+tx1=$(tx)
+if [ "$tx0" = "none" ]; then
+  echo "SKIP: no eth0 to watch"
+elif [ "$tx0" = "$tx1" ]; then
+  ok "eth0 tx_packets unchanged ($tx0)"
+else
+  bad "eth0 tx_packets moved from $tx0 to $tx1 during the DDS runs"
+fi
+
+echo "$passes passed, $fails failed"
+[ $fails -eq 0 ]

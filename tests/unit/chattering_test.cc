@@ -1,0 +1,129 @@
+// Chattering metrics on synthetic signals whose answers are known in closed
+// form: a constant, a ramp, sines below and above the cut-off, and a square
+// wave toggling every sample.
+#include "core/chattering.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <vector>
+
+namespace swarm::core {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDt = 0.01;  // the control period of Section 4
+
+// x[k] = f(k dt), k = 0..n-1.
+std::vector<double> Sample(const std::function<double(double)>& f, int n, double dt = kDt) {
+  std::vector<double> x(n);
+  for (int k = 0; k < n; ++k) x[k] = f(k * dt);
+  return x;
+}
+
+TEST(ChatteringTest, ConstantHasNoChattering) {
+  const std::vector<double> x(1000, 3.0);
+  const ChatteringMetrics m = ComputeChattering(x, kDt);
+  EXPECT_EQ(m.total_variation_per_s, 0.0);
+  EXPECT_EQ(m.sign_changes_per_s, 0.0);
+  EXPECT_NEAR(m.ripple_rms, 0.0, 1e-14);
+  // All the energy is DC, at or below any cut-off.
+  EXPECT_NEAR(m.high_frequency_fraction, 0.0, 1e-12);
+  EXPECT_EQ(HighFrequencyEnergyFraction(std::vector<double>(100, 0.0), kDt), 0.0);
+}
+
+TEST(ChatteringTest, RampHasTotalVariationEqualToItsSlope) {
+  // GIVEN x = 0.7 t - 2 over 10 s
+  const std::vector<double> x = Sample([](double t) { return 0.7 * t - 2.0; }, 1001);
+  // THEN TV per second is the slope and the increments never change sign
+  EXPECT_NEAR(TotalVariationPerSecond(x, kDt), 0.7, 1e-12);
+  EXPECT_EQ(IncrementSignChangesPerSecond(x, kDt), 0.0);
+  // AND the centred moving average of a line is the line: no ripple (the
+  // window shrinks symmetrically at the ends, so the edges stay exact too)
+  EXPECT_NEAR(RippleRms(x, kDt, 1.0), 0.0, 1e-12);
+}
+
+TEST(ChatteringTest, SineTotalVariationIsFourAmplitudeTimesFrequency) {
+  // GIVEN A sin(2 pi f t) over a whole number of periods (5 periods of 2 s)
+  const double a = 2.0, f = 0.5;
+  const std::vector<double> x = Sample([&](double t) { return a * std::sin(2 * kPi * f * t); }, 1001);
+  // THEN TV per second = 4 A f (each period rises and falls 2A twice). The
+  // samples hit the peaks exactly (t = 0.5 s + k), so only round-off remains.
+  EXPECT_NEAR(TotalVariationPerSecond(x, kDt), 4 * a * f, 1e-9);
+  // AND the increments change sign twice per period: 10 changes in 10 s
+  EXPECT_NEAR(IncrementSignChangesPerSecond(x, kDt), 2 * f, 1e-12);
+}
+
+TEST(ChatteringTest, RippleSeparatesSlowFromFastSines) {
+  // GIVEN a slow sine (0.05 Hz) and a 0.2 s window: the moving average follows
+  // it, leaving A (1 - sinc(pi f w)) / sqrt(2) ~ 1.2e-4 A
+  const std::vector<double> slow = Sample([](double t) { return std::sin(2 * kPi * 0.05 * t); }, 4001);
+  EXPECT_LT(RippleRms(slow, kDt, 0.2), 1e-3);
+  // AND a fast sine (5 Hz) with a 1 s window: 101 samples, i.e. 5 periods
+  // (sum 0) plus one sample in antiphase, so the average is -x / 101 and the
+  // ripple is (1 + 1/101) A / sqrt(2) = 0.714 A away from the ends; the
+  // shortened windows of the first and last 0.5 s lower it slightly (0.713).
+  const std::vector<double> fast = Sample([](double t) { return std::sin(2 * kPi * 5.0 * t); }, 4001);
+  const double ripple = RippleRms(fast, kDt, 1.0);
+  EXPECT_GT(ripple, 0.69);
+  EXPECT_LT(ripple, (1.0 + 1.0 / 101) / std::sqrt(2.0) + 1e-9);
+}
+
+TEST(ChatteringTest, HighFrequencyFractionBelowAndAboveCutoff) {
+  // N = 1000 samples at 10 ms: 0.1 Hz bins, so these sines sit on bins (no leakage).
+  const std::vector<double> slow = Sample([](double t) { return 3.0 * std::sin(2 * kPi * 0.2 * t); }, 1000);
+  const std::vector<double> fast = Sample([](double t) { return 3.0 * std::sin(2 * kPi * 10.0 * t); }, 1000);
+  EXPECT_NEAR(HighFrequencyEnergyFraction(slow, kDt, 1.0), 0.0, 1e-9);
+  EXPECT_NEAR(HighFrequencyEnergyFraction(fast, kDt, 1.0), 1.0, 1e-9);
+  // AND a mix splits by energy: amplitudes 3 and 1 give 1 / (9 + 1) above.
+  const std::vector<double> mix = Sample(
+      [](double t) { return 3.0 * std::sin(2 * kPi * 0.2 * t) + std::sin(2 * kPi * 10.0 * t); }, 1000);
+  EXPECT_NEAR(HighFrequencyEnergyFraction(mix, kDt, 1.0), 0.1, 1e-9);
+}
+
+TEST(ChatteringTest, SquareWaveTogglingEverySample) {
+  // GIVEN x = +A, -A, +A, ... (the worst chattering a 10 ms controller can do)
+  const double a = 0.77;
+  const int n = 1000;
+  std::vector<double> x(n);
+  for (int k = 0; k < n; ++k) x[k] = (k % 2 == 0) ? a : -a;
+  const ChatteringMetrics m = ComputeChattering(x, kDt);
+  // THEN every increment reverses: (n - 2) changes in (n - 1) dt ~ 1 / dt
+  EXPECT_NEAR(m.sign_changes_per_s, 1.0 / kDt, 0.2);
+  // AND each step moves 2A: TV per second = 2A / dt exactly
+  EXPECT_NEAR(m.total_variation_per_s, 2 * a / kDt, 1e-9);
+  // AND all the energy sits at the Nyquist frequency, 50 Hz >> 1 Hz
+  EXPECT_GT(m.high_frequency_fraction, 0.999);
+  // AND the ripple is nearly its amplitude: the 101-sample average is +-A/101
+  // (0.99 A left), less in the shortened windows at the ends (0.991 A overall)
+  EXPECT_GT(m.ripple_rms, 0.98 * a);
+  EXPECT_LT(m.ripple_rms, a);
+}
+
+TEST(ChatteringTest, HeldValuesDoNotCountAsSignChanges) {
+  // A staircase held for several samples: increments 0 are skipped.
+  const std::vector<double> x{0, 0, 1, 1, 1, 2, 2, 1, 1, 0};
+  // Increments +1, +1, -1, -1 (zeros skipped): one reversal in 9 dt.
+  EXPECT_NEAR(IncrementSignChangesPerSecond(x, kDt), 1.0 / (9 * kDt), 1e-12);
+}
+
+TEST(ChatteringTest, ShortSignalsGiveZero) {
+  EXPECT_EQ(TotalVariationPerSecond({}, kDt), 0.0);
+  EXPECT_EQ(TotalVariationPerSecond({1.0}, kDt), 0.0);
+  EXPECT_EQ(IncrementSignChangesPerSecond({1.0, 2.0}, kDt), 0.0);
+  EXPECT_EQ(RippleRms({}, kDt), 0.0);
+  EXPECT_EQ(HighFrequencyEnergyFraction({}, kDt), 0.0);
+}
+
+TEST(ChatteringTest, ComputeChatteringBundlesTheMetrics) {
+  const std::vector<double> x = Sample([](double t) { return std::sin(3 * t) + 0.1 * std::sin(90 * t); }, 700);
+  const ChatteringMetrics m = ComputeChattering(x, kDt, 0.5, 2.0);
+  EXPECT_EQ(m.total_variation_per_s, TotalVariationPerSecond(x, kDt));
+  EXPECT_EQ(m.sign_changes_per_s, IncrementSignChangesPerSecond(x, kDt));
+  EXPECT_EQ(m.ripple_rms, RippleRms(x, kDt, 0.5));
+  EXPECT_EQ(m.high_frequency_fraction, HighFrequencyEnergyFraction(x, kDt, 2.0));
+}
+
+}  // namespace
+}  // namespace swarm::core

@@ -1,0 +1,337 @@
+// Scenario loading (engine/scenario_loader.h, idl/scenario.proto): the shipped
+// scenarios load with the values of Section 4, and every broken scenario is
+// refused with "FILE:LINE: FIELD: what was expected". Also the exit codes of
+// `swarm validate` and `swarm sim` through the built binary.
+#include "engine/scenario_loader.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/scenario.h"
+
+namespace swarm::engine {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/scenarios/";
+
+// ---- Shipped scenarios -------------------------------------------------------
+
+TEST(ScenarioLoaderTest, ShippedScenariosLoad) {
+  for (const char* name : {"paper.pbtxt", "paper_smc.pbtxt", "paper_printed_gains.pbtxt"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NO_THROW(LoadScenarioFile(kScenarios + name));
+  }
+}
+
+TEST(ScenarioLoaderTest, PaperScenarioHasSection4Values) {
+  // GIVEN scenarios/paper.pbtxt
+  const LoadedScenario ls = LoadScenarioFile(kScenarios + "paper.pbtxt");
+  const core::Scenario& s = ls.scenario;
+  // THEN it has five vehicles with Eq. (63)-(64)'s initial conditions
+  ASSERT_EQ(s.vehicles.size(), 5u);
+  EXPECT_EQ(s.vehicles[0].p0_m, core::Vec3(60, 0, -100));
+  EXPECT_EQ(s.vehicles[4].p0_m, core::Vec3(20, 80, -100));
+  EXPECT_EQ(s.vehicles[1].v0_mps, core::Vec3(40, 10, 0));
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(s.vehicles[i].id, i + 1);
+  // AND the controller of Section 4 with erratum 1's gains
+  EXPECT_EQ(s.controller.type, core::ControllerType::kLpfSmc);
+  EXPECT_EQ(s.controller.kp, 0.0625);
+  EXPECT_EQ(s.controller.kd, 0.5);
+  EXPECT_EQ(s.controller.eta_lpf, 1.0);
+  for (const core::VehicleSpec& v : s.vehicles) EXPECT_EQ(v.zeta, 1.0);
+  // AND the baseline of erratum 10
+  EXPECT_EQ(s.controller.smc_slope, 0.25);
+  EXPECT_EQ(s.controller.smc_eta, 0.77);
+  // AND erratum 9's timing
+  EXPECT_EQ(s.timing.physics_step_s, 0.001);
+  EXPECT_EQ(s.timing.control_period_s, 0.01);
+  EXPECT_EQ(s.timing.horizon_s, 100.0);
+  EXPECT_EQ(s.timing.substeps(), 10);
+  EXPECT_EQ(s.timing.control_steps(), 10000);
+  // AND the graph of Eq. (60), the course frame, the leader of Eq. (61)
+  Eigen::MatrixXd l(5, 5);
+  l << 2, -1, -1, 0, 0, -1, 3, -1, -1, 0, -1, -1, 3, 0, -1, 0, -1, 0, 1, 0, 0, 0, -1, 0, 1;
+  EXPECT_EQ(s.graph->Laplacian(), l);
+  EXPECT_EQ(s.frame, core::FrameType::kCourse);
+  const core::LeaderState l0 = s.leader->Evaluate(0.0);
+  EXPECT_LT((l0.k.p_m - core::Vec3(80, 20, -100)).norm(), 1e-12);
+  // AND Eq. (65)'s disturbance on every vehicle
+  for (const core::VehicleSpec& v : s.vehicles) {
+    EXPECT_LT((v.disturbance->Evaluate(3.0) - core::Vec3::Constant(0.2 * std::cos(1.5))).norm(), 1e-15);
+  }
+  // AND eta = 1 satisfies Eq. (57) (0.9985), eta = 0.77 the baseline's bound (0.7664)
+  EXPECT_TRUE(s.has_bounds);
+  EXPECT_TRUE(core::BoundWarnings(s).empty());
+  // AND the hash is the FNV-1a of the bytes
+  EXPECT_EQ(ls.hash, Fnv1aHex(ls.text));
+  EXPECT_EQ(ls.hash.size(), 16u);
+}
+
+TEST(ScenarioLoaderTest, ComparisonScenarios) {
+  const core::Scenario smc = LoadScenarioFile(kScenarios + "paper_smc.pbtxt").scenario;
+  EXPECT_EQ(smc.controller.type, core::ControllerType::kSmc);
+  EXPECT_TRUE(core::BoundWarnings(smc).empty());
+  const core::Scenario printed = LoadScenarioFile(kScenarios + "paper_printed_gains.pbtxt").scenario;
+  EXPECT_EQ(printed.controller.kp, 0.5);  // erratum 1: the pair as printed
+  EXPECT_EQ(printed.controller.kd, 0.0625);
+}
+
+TEST(ScenarioLoaderTest, Fnv1aKnownVectors) {
+  EXPECT_EQ(Fnv1aHex(""), "cbf29ce484222325");
+  EXPECT_EQ(Fnv1aHex("a"), "af63dc4c8601ec8c");
+}
+
+// ---- Broken scenarios --------------------------------------------------------
+
+// A small valid scenario, one statement per line so that each error has an
+// unambiguous line. Line numbers are 1-based, as in the messages.
+const std::vector<std::string> kBase{
+    /* 1 */ "name: \"broken\"",
+    /* 2 */ "vehicle {",
+    /* 3 */ "  id: 1",
+    /* 4 */ "  position_m: [0, 0, -100]",
+    /* 5 */ "  velocity_mps: [45, 0, 0]",
+    /* 6 */ "  clearance { x { offset: 0 } y { offset: 0 } z { offset: 0 } }",
+    /* 7 */ "}",
+    /* 8 */ "vehicle {",
+    /* 9 */ "  id: 2",
+    /* 10 */ "  position_m: [-40, -40, -100]",
+    /* 11 */ "  velocity_mps: [45, 0, 0]",
+    /* 12 */ "  clearance { x { offset: -40 } y { offset: -40 } z { offset: 0 } }",
+    /* 13 */ "}",
+    /* 14 */ "vehicle {",
+    /* 15 */ "  id: 3",
+    /* 16 */ "  position_m: [-40, 40, -100]",
+    /* 17 */ "  velocity_mps: [45, 0, 0]",
+    /* 18 */ "  clearance { x { offset: -40 } y { offset: 40 } z { offset: 0 } }",
+    /* 19 */ "}",
+    /* 20 */ "edge { a: 1 b: 2 }",
+    /* 21 */ "edge { a: 1 b: 3 }",
+    /* 22 */ "leader { paper {} }",
+    /* 23 */ "frame: COURSE",
+    /* 24 */ "controller {",
+    /* 25 */ "  type: LPF_SMC",
+    /* 26 */ "  gains { kp: 0.0625 kd: 0.5 }",
+    /* 27 */ "  lpf_smc { eta: 1.0 zeta: 1.0 }",
+    /* 28 */ "  smc { slope: 0.25 eta: 0.77 }",
+    /* 29 */ "}",
+    /* 30 */ "timing {",
+    /* 31 */ "  physics_step_s: 0.001",
+    /* 32 */ "  control_period_s: 0.01",
+    /* 33 */ "  horizon_s: 1",
+    /* 34 */ "}",
+};
+
+std::string WithLine(int line, const std::string& replacement) {
+  std::string text;
+  for (size_t i = 0; i < kBase.size(); ++i) text += (static_cast<int>(i) + 1 == line ? replacement : kBase[i]) + "\n";
+  return text;
+}
+
+TEST(ScenarioLoaderTest, BaseOfTheBrokenCasesIsValid) {
+  // Guard: each broken case below differs from a valid file by one line.
+  const LoadedScenario s = LoadScenarioText(WithLine(0, ""), "broken.pbtxt");
+  EXPECT_EQ(s.scenario.vehicles.size(), 3u);
+}
+
+struct BrokenCase {
+  const char* what;
+  int line;                 // the line replaced
+  const char* replacement;  // its new text
+  int reported_line;        // the line the message must name
+  const char* field;        // the field the message must name (path as printed)
+  const char* problem;      // a word of the explanation
+};
+
+const BrokenCase kBroken[] = {
+    {"syntax error (missing colon)", 23, "frame COURSE", 23, "COURSE", "Expected \":\""},
+    {"unknown field", 11, "  speed_mps: 45", 11, "speed_mps", "no field named"},
+    {"unknown top-level field", 30, "timingg {", 30, "timingg", "no field named"},
+    {"missing vehicle id", 9, "", 8, "vehicle[1]", "missing id"},
+    {"vehicle ids out of order", 9, "  id: 3", 9, "vehicle[1].id", "expected id 2"},
+    {"position with 2 values", 10, "  position_m: [-40, -40]", 10, "vehicle[1].position_m", "3 values"},
+    {"edge naming vehicle 9", 21, "edge { a: 1 b: 9 }", 21, "edge[1].b", "got 9"},
+    // Connectivity is a property of the whole edge list: reported at its first edge.
+    {"disconnected graph", 21, "", 20, "edge", "disconnected"},
+    {"negative weight", 21, "edge { a: 1 b: 3 weight: -0.5 }", 21, "edge[1].weight", "-0.5"},
+    {"physics step 0", 31, "  physics_step_s: 0", 31, "timing.physics_step_s", "> 0"},
+    {"control period not a multiple of the physics step", 32, "  control_period_s: 0.0105", 32,
+     "timing.control_period_s", "whole multiple"},
+    {"horizon not a multiple of the control period", 33, "  horizon_s: 1.005", 33, "timing.horizon_s",
+     "whole multiple"},
+    {"missing lpf_smc block for LPF_SMC", 27, "", 25, "controller.type", "lpf_smc {"},
+    {"missing sat_smc block for SAT_SMC", 25, "  type: SAT_SMC", 25, "controller.type", "sat_smc {"},
+    {"missing gains for LPF_SMC", 26, "", 25, "controller.type", "gains {"},
+    // A missing top-level field has no line of its own: the scenario (line 1) is named.
+    {"missing leader", 22, "", 1, "leader", "missing"},
+    {"missing frame", 23, "", 1, "frame", "missing"},
+    {"zero lambda", 11, "  velocity_mps: [45, 0, 0] lambda: 0", 11, "vehicle[1].lambda", "lambda > 0"},
+    {"stationary vehicle", 17, "  velocity_mps: [0, 0, -5]", 17, "vehicle[2].velocity_mps", "horizontal speed"},
+    {"negative kp", 26, "  gains { kp: -0.0625 kd: 0.5 }", 26, "controller.gains.kp", "> 0"},
+};
+
+TEST(ScenarioLoaderTest, BrokenScenariosNameFileLineAndField) {
+  for (const BrokenCase& c : kBroken) {
+    SCOPED_TRACE(c.what);
+    // GIVEN the valid base with one line changed WHEN loaded
+    try {
+      LoadScenarioText(WithLine(c.line, c.replacement), "broken.pbtxt");
+      ADD_FAILURE() << "loaded without error";
+    } catch (const ScenarioError& e) {
+      // THEN the message starts with FILE:LINE: and names the field and the problem
+      const std::string msg = e.what();
+      const std::string where = "broken.pbtxt:" + std::to_string(c.reported_line) + ":";
+      EXPECT_EQ(msg.rfind(where, 0), 0u) << msg;
+      EXPECT_NE(msg.find(c.field), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.problem), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(ScenarioLoaderTest, GraphErrorsNameTheEdge) {
+  // Self loops and duplicates are found when the graph is built; the message
+  // names the edge by its vehicles. (Its line is that of the first edge, see
+  // the report: the per-edge line would be better.)
+  for (const auto& [replacement, problem] :
+       std::vector<std::pair<std::string, std::string>>{{"edge { a: 1 b: 1 }", "(1, 1) is a self loop"},
+                                                        {"edge { a: 2 b: 1 }", "(2, 1) is listed twice"}}) {
+    try {
+      LoadScenarioText(WithLine(21, replacement), "broken.pbtxt");
+      ADD_FAILURE() << replacement << " loaded";
+    } catch (const ScenarioError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("broken.pbtxt:", 0), 0u) << msg;
+      EXPECT_NE(msg.find("edge"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(problem), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(ScenarioLoaderTest, LowEtaGivesABoundWarning) {
+  // GIVEN eta below Eq. (57)'s 0.9985 for the paper's bounds
+  std::string text = WithLine(27, "  lpf_smc { eta: 0.9 zeta: 1.0 }");
+  text += "bounds { delta_mps2: [0.2, 0.2, 0.2] delta_dot_mps3: [0.1, 0.1, 0.1] omega_radps: 0.17 epsilon: 0.42 }\n";
+  const std::vector<std::string> w = core::BoundWarnings(LoadScenarioText(text, "low.pbtxt").scenario);
+  // THEN every vehicle is warned about, with the numbers
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_NE(w[0].find("0.9"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("0.998505"), std::string::npos) << w[0];
+}
+
+TEST(ScenarioLoaderTest, OverrideControllerNeedsItsBlock) {
+  LoadedScenario s = LoadScenarioText(WithLine(0, ""), "base.pbtxt");
+  OverrideController(&s, core::ControllerType::kSmc);
+  EXPECT_EQ(s.scenario.controller.type, core::ControllerType::kSmc);
+  OverrideController(&s, core::ControllerType::kPd);
+  EXPECT_EQ(s.scenario.controller.type, core::ControllerType::kPd);
+  try {
+    OverrideController(&s, core::ControllerType::kSatSmc);  // no sat_smc block
+    ADD_FAILURE() << "no exception";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("sat_smc"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("base.pbtxt"), std::string::npos) << e.what();
+  }
+}
+
+// ---- Files and the CLI -------------------------------------------------------
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("swarm_loader_test_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  std::string Write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+TEST(ScenarioLoaderTest, FileErrorsNameThePath) {
+  const TempDir dir;
+  const std::string path = dir.Write("ids.pbtxt", WithLine(9, "  id: 3"));
+  try {
+    LoadScenarioFile(path);
+    ADD_FAILURE() << "loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ":9: vehicle[1].id", 0), 0u) << e.what();
+  }
+  EXPECT_THROW(LoadScenarioFile((dir.path() / "absent.pbtxt").string()), ScenarioError);
+}
+
+// Runs the swarm binary; returns its exit code (output goes to a log file).
+int RunCli(const std::string& args, const TempDir& dir) {
+  const std::string log = (dir.path() / "cli.log").string();
+  const int status = std::system((std::string(SWARM_CLI_PATH) + " " + args + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(CliTest, ValidateExitCodes) {
+  const TempDir dir;
+  EXPECT_EQ(RunCli("validate " + kScenarios + "paper.pbtxt", dir), 0);
+  EXPECT_EQ(RunCli("validate " + dir.Write("bad.pbtxt", WithLine(10, "  position_m: [1, 2]")), dir), 2);
+  EXPECT_EQ(RunCli("validate " + (dir.path() / "absent.pbtxt").string(), dir), 2);
+  EXPECT_EQ(RunCli("validate", dir), 2);
+  EXPECT_EQ(RunCli("frobnicate", dir), 2);
+  EXPECT_EQ(RunCli("validate --help", dir), 0);
+}
+
+TEST(CliTest, SimRefusesBadInputWithoutWritingOutput) {
+  const TempDir dir;
+  const std::string bad = dir.Write("bad.pbtxt", WithLine(21, "edge { a: 1 b: 9 }"));
+  const fs::path out = dir.path() / "out";
+  // GIVEN a broken scenario, an unknown controller, or a controller without its block
+  EXPECT_EQ(RunCli("sim " + bad + " --out " + out.string(), dir), 2);
+  EXPECT_EQ(RunCli("sim " + kScenarios + "paper.pbtxt --out " + out.string() + " --controller bogus", dir), 2);
+  const std::string no_sat = dir.Write("nosat.pbtxt", WithLine(0, ""));
+  EXPECT_EQ(RunCli("sim " + no_sat + " --out " + out.string() + " --controller sat_smc", dir), 2);
+  EXPECT_EQ(RunCli("sim " + kScenarios + "paper.pbtxt", dir), 2);  // no --out
+  // THEN nothing was written
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliTest, SimWritesTheRunFolder) {
+  const TempDir dir;
+  const fs::path out = dir.path() / "run";
+  // GIVEN the small base scenario (1 s) WHEN simulated
+  ASSERT_EQ(RunCli("sim " + dir.Write("ok.pbtxt", WithLine(0, "")) + " --out " + out.string(), dir), 0);
+  // THEN the CSV (header + 101 rows) and the summary are there, with no partial files
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  ASSERT_TRUE(fs::exists(out / "timeseries.csv"));
+  std::ifstream csv(out / "timeseries.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 1 + 101);
+  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
+    EXPECT_NE(e.path().extension(), ".partial") << e.path();
+  }
+}
+
+TEST(CliTest, SimRunsThePaperScenario) {
+  const TempDir dir;
+  EXPECT_EQ(RunCli("sim " + kScenarios + "paper.pbtxt --out " + (dir.path() / "paper").string(), dir), 0);
+  EXPECT_TRUE(fs::exists(dir.path() / "paper" / "summary.json"));
+}
+
+}  // namespace
+}  // namespace swarm::engine
