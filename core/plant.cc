@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "core/formation.h"
-#include "core/rk4.h"
 
 namespace swarm::core {
 
@@ -23,7 +22,10 @@ PointMassPlant::PointMassPlant(std::shared_ptr<const Disturbance> disturbance)
 }
 
 PlantState PointMassPlant::Derivative(double t_s, const PlantState& x, const Vec3& gamma) const {
-  const Vec3 b = disturbance_->Evaluate(t_s);
+  return DerivativeWith(x, gamma, disturbance_->Evaluate(t_s));
+}
+
+PlantState PointMassPlant::DerivativeWith(const PlantState& x, const Vec3& gamma, const Vec3& b) {
   const double v = x[3], cc = std::cos(x[4]), sc = std::sin(x[4]);
   const double cg = std::cos(x[5]), sg = std::sin(x[5]);
   PlantState d;
@@ -41,12 +43,23 @@ bool PointMassPlant::InDomain(const PlantState& x) {
 
 bool PointMassPlant::Advance(double t_s, double h_s, int steps, const AircraftInputs& inputs,
                              PlantState* x) const {
+  // Classic RK4 (core/rk4.h) written out so that b(t) is evaluated once per
+  // distinct time: k2 and k3 share t + h/2, and k4's b(t + h) is the next
+  // step's k1 value. b is a pure function of time, so this only saves work.
   const Vec3 gamma = GammaFromInputs(inputs);
-  const auto f = [&](double t, const PlantState& s) { return Derivative(t, s, gamma); };
+  Vec3 b_start = disturbance_->Evaluate(t_s);
   for (int i = 0; i < steps; ++i) {
-    const PlantState next = Rk4Step(*x, t_s + i * h_s, h_s, f);
+    const double t = t_s + i * h_s;
+    const Vec3 b_mid = disturbance_->Evaluate(t + 0.5 * h_s);
+    const Vec3 b_end = disturbance_->Evaluate(t + h_s);
+    const PlantState k1 = DerivativeWith(*x, gamma, b_start);
+    const PlantState k2 = DerivativeWith(*x + (0.5 * h_s) * k1, gamma, b_mid);
+    const PlantState k3 = DerivativeWith(*x + (0.5 * h_s) * k2, gamma, b_mid);
+    const PlantState k4 = DerivativeWith(*x + h_s * k3, gamma, b_end);
+    const PlantState next = *x + (h_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     if (!InDomain(next)) return false;
     *x = next;
+    b_start = b_end;
   }
   return true;
 }

@@ -55,6 +55,7 @@ class PointMassPlant {
   static bool InDomain(const PlantState& x);
 
  private:
+  static PlantState DerivativeWith(const PlantState& x, const Vec3& gamma, const Vec3& b);
   std::shared_ptr<const Disturbance> disturbance_;
 };
 
