@@ -311,6 +311,14 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
       }
     }
     if (!(e.weight() > 0.0)) we.Fail("weight", -1, "expected a weight > 0, got " + Num(e.weight()));
+    if (e.a() == e.b()) we.FailHere("edge (" + std::to_string(e.a()) + ", " + std::to_string(e.b()) +
+                                  ") is a self loop; expected two different vehicles");
+    for (const core::Edge& seen : edges) {
+      if ((seen.a == static_cast<int>(e.a()) - 1 && seen.b == static_cast<int>(e.b()) - 1) ||
+          (seen.a == static_cast<int>(e.b()) - 1 && seen.b == static_cast<int>(e.a()) - 1)) {
+        we.FailHere("edge (" + std::to_string(e.a()) + ", " + std::to_string(e.b()) + ") is listed twice");
+      }
+    }
     edges.push_back({static_cast<int>(e.a()) - 1, static_cast<int>(e.b()) - 1, e.weight()});
   }
   try {

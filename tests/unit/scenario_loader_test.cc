@@ -200,9 +200,8 @@ TEST(ScenarioLoaderTest, BrokenScenariosNameFileLineAndField) {
 }
 
 TEST(ScenarioLoaderTest, GraphErrorsNameTheEdge) {
-  // Self loops and duplicates are found when the graph is built; the message
-  // names the edge by its vehicles. (Its line is that of the first edge, see
-  // the report: the per-edge line would be better.)
+  // Self loops and duplicates are reported at the offending edge's line and
+  // name the edge by its vehicles.
   for (const auto& [replacement, problem] :
        std::vector<std::pair<std::string, std::string>>{{"edge { a: 1 b: 1 }", "(1, 1) is a self loop"},
                                                         {"edge { a: 2 b: 1 }", "(2, 1) is listed twice"}}) {
@@ -211,7 +210,7 @@ TEST(ScenarioLoaderTest, GraphErrorsNameTheEdge) {
       ADD_FAILURE() << replacement << " loaded";
     } catch (const ScenarioError& e) {
       const std::string msg = e.what();
-      EXPECT_EQ(msg.rfind("broken.pbtxt:", 0), 0u) << msg;
+      EXPECT_EQ(msg.rfind("broken.pbtxt:21:", 0), 0u) << msg;
       EXPECT_NE(msg.find("edge"), std::string::npos) << msg;
       EXPECT_NE(msg.find(problem), std::string::npos) << msg;
     }
