@@ -168,55 +168,31 @@ std::string AgentApp::Missing() const {
 }
 
 int AgentApp::Run() {
-  const auto deadline = Clock::now() + runtime::Ms(o_.startup_timeout_s);
   // Wait for every party this agent exchanges data with.
-  struct Need {
-    std::function<int()> matched;
-    int want;
-    std::string who;
-  };
-  std::vector<Need> needs{{[&] { return state_sub_->matched(); }, 1, "the plant (swarm/state/" + std::to_string(o_.id) + ")"},
-                          {[&] { return leader_sub_->matched(); }, 1, "the leader"},
-                          {[&] { return command_pub_->matched(); }, 1, "the plant (swarm/command)"},
-                          {[&] { return error_pub_->matched(); }, static_cast<int>(neighbour_ids_.size()),
-                           "the neighbours' readers of swarm/error/" + std::to_string(o_.id)}};
-  if (o_.with_monitor) needs.push_back({[&] { return telemetry_pub_->matched(); }, 1, "the monitor"});
+  const std::string me = "agent " + std::to_string(o_.id);
+  std::vector<runtime::Party> parties{
+      runtime::MatchedAtLeast([&] { return state_sub_->matched(); }, 1, "the plant (swarm/state/" + std::to_string(o_.id) + ")"),
+      runtime::MatchedAtLeast([&] { return leader_sub_->matched(); }, 1, "the leader"),
+      runtime::MatchedAtLeast([&] { return command_pub_->matched(); }, 1, "the plant (swarm/command)"),
+      runtime::MatchedAtLeast([&] { return error_pub_->matched(); }, static_cast<int>(neighbour_ids_.size()),
+                              "the neighbours' readers of swarm/error/" + std::to_string(o_.id))};
+  if (o_.with_monitor) parties.push_back(runtime::MatchedAtLeast([&] { return telemetry_pub_->matched(); }, 1, "the monitor"));
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
-    needs.push_back({[&, k] { return error_subs_[k]->matched(); }, 1, "agent " + std::to_string(neighbour_ids_[k])});
+    parties.push_back(runtime::MatchedAtLeast([&, k] { return error_subs_[k]->matched(); }, 1,
+                                              "agent " + std::to_string(neighbour_ids_[k])));
   }
-  for (;;) {
-    std::string missing;
-    for (const Need& n : needs) {
-      if (n.matched() < n.want) missing += (missing.empty() ? "" : ", ") + n.who;
-    }
-    if (missing.empty()) break;
-    if (runtime::StopRequested()) return runtime::kExitRuntime;
-    if (Clock::now() > deadline) {
-      const std::string msg = "agent " + std::to_string(o_.id) + ": timed out after " +
-                              std::to_string(static_cast<int>(o_.startup_timeout_s)) + " s waiting for " + missing;
-      status_->Publish(runtime::RunState::kFailed, msg);
-      throw std::runtime_error(msg);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  if (!runtime::WaitForParties(parties, *status_, me, o_.startup_timeout_s)) return runtime::kExitRuntime;
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
   bool started = false;
-  while (!done_) {
-    cv_.wait_for(lock, std::chrono::milliseconds(50));
-    if (done_) break;
-    if (runtime::StopRequested()) return runtime::kExitRuntime;
-    const std::string other = status_->OtherFailure();
-    if (!other.empty()) throw std::runtime_error("stopping: " + other);
+  // Before step 0 the plant may still wait for slower processes: use the start-up timeout.
+  const auto limit = [&] {
     started = started || current_ > 0 || !pending_.empty();
-    // Before step 0 the plant may still wait for slower processes: use the start-up timeout.
-    const double limit = started ? o_.step_timeout_s : o_.startup_timeout_s;
-    if (Clock::now() - last_progress_ > runtime::Ms(limit)) {
-      const std::string msg = Missing();
-      status_->Publish(runtime::RunState::kFailed, msg);
-      throw std::runtime_error(msg);
-    }
+    return started ? o_.step_timeout_s : o_.startup_timeout_s;
+  };
+  if (!runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_, [&] { return Missing(); })) {
+    return runtime::kExitRuntime;
   }
   lock.unlock();
   command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));

@@ -5,6 +5,11 @@
 
 namespace swarm::engine {
 
+std::string LeftDomainMessage(int id, double t_s) {
+  return "vehicle " + std::to_string(id) + " left the point-mass model's domain (stall or vertical flight) near t = " +
+         std::to_string(t_s) + " s";
+}
+
 core::Agent MakeAgent(const core::Scenario& s, int index) {
   const core::Graph& g = *s.graph;
   std::vector<core::NeighbourError> weights;
@@ -61,9 +66,7 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
     if (k == steps) break;
     for (size_t i = 0; i < n; ++i) {
       if (!plants_[i].Advance(t, h, substeps, inputs[i], &x[i])) {
-        throw std::runtime_error("vehicle " + std::to_string(s_.vehicles[i].id) +
-                                 " left the point-mass model's domain (stall or vertical flight) near t = " +
-                                 std::to_string(t) + " s");
+        throw std::runtime_error(LeftDomainMessage(s_.vehicles[i].id, t));
       }
     }
   }

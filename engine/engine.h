@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/agent.h"
@@ -15,6 +16,9 @@
 #include "engine/record.h"
 
 namespace swarm::engine {
+
+// The runtime failure when vehicle `id`'s plant leaves its domain at t.
+std::string LeftDomainMessage(int id, double t_s);
 
 // Builds agent i of a scenario exactly as the agent process does.
 core::Agent MakeAgent(const core::Scenario& s, int index);

@@ -46,24 +46,11 @@ void LeaderApp::OnClock(const msg::Clock& c) {
 }
 
 int LeaderApp::Run() {
-  const auto deadline = Clock::now() + runtime::Ms(o_.startup_timeout_s);
   const int agents = static_cast<int>(s_.scenario.vehicles.size());
-  while (leader_pub_->matched() < agents || clock_sub_->matched() < 1) {
-    if (runtime::StopRequested()) return runtime::kExitRuntime;
-    if (Clock::now() > deadline) {
-      const std::string msg = "leader: timed out after " + std::to_string(static_cast<int>(o_.startup_timeout_s)) +
-                              " s waiting for " +
-                              (clock_sub_->matched() < 1 ? std::string("the plant") : std::string("")) +
-                              (leader_pub_->matched() < agents
-                                   ? std::string(clock_sub_->matched() < 1 ? " and " : "") +
-                                         std::to_string(agents - leader_pub_->matched()) + " of " +
-                                         std::to_string(agents) + " agents"
-                                   : std::string(""));
-      status_->Publish(runtime::RunState::kFailed, msg);
-      throw std::runtime_error(msg);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const std::vector<runtime::Party> parties{
+      runtime::MatchedAtLeast([&] { return clock_sub_->matched(); }, 1, "the plant"),
+      runtime::MatchedAtLeast([&] { return leader_pub_->matched(); }, agents, "the agents")};
+  if (!runtime::WaitForParties(parties, *status_, "leader", o_.startup_timeout_s)) return runtime::kExitRuntime;
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (published_ == 0) Publish(published_++);
@@ -72,19 +59,13 @@ int LeaderApp::Run() {
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   bool started = false;
-  while (!finished_) {
-    cv_.wait_for(lock, std::chrono::milliseconds(50));
-    if (finished_) break;
-    if (runtime::StopRequested()) return runtime::kExitRuntime;
-    const std::string other = status_->OtherFailure();
-    if (!other.empty()) throw std::runtime_error("stopping: " + other);
+  const auto limit = [&] {
     started = started || published_ > 1;
-    const double limit = started ? o_.step_timeout_s : o_.startup_timeout_s;
-    if (Clock::now() - last_progress_ > runtime::Ms(limit)) {
-      const std::string msg = "leader: no clock from the plant for " + std::to_string(limit) + " s";
-      status_->Publish(runtime::RunState::kFailed, msg);
-      throw std::runtime_error(msg);
-    }
+    return started ? o_.step_timeout_s : o_.startup_timeout_s;
+  };
+  const auto stalled = [&] { return "leader: no clock from the plant for " + std::to_string(limit()) + " s"; };
+  if (!runtime::Watch(lock, cv_, *status_, [&] { return finished_; }, limit, last_progress_, stalled)) {
+    return runtime::kExitRuntime;
   }
   lock.unlock();
   leader_pub_->WaitForAcknowledgments(std::chrono::seconds(2));

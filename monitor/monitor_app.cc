@@ -113,43 +113,27 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
 }
 
 int MonitorApp::Run() {
-  const auto deadline = Clock::now() + runtime::Ms(o_.startup_timeout_s);
-  for (;;) {
-    std::string missing;
-    for (size_t i = 0; i < n_; ++i) {
-      if (telemetry_subs_[i]->matched() < 1) missing += (missing.empty() ? "agent " : ", ") + std::to_string(i + 1);
-    }
-    if (missing.empty()) break;
-    if (runtime::StopRequested()) return runtime::kExitRuntime;
-    if (Clock::now() > deadline) {
-      const std::string msg = "monitor: timed out after " + std::to_string(static_cast<int>(o_.startup_timeout_s)) +
-                              " s waiting for " + missing;
-      status_->Publish(runtime::RunState::kFailed, msg);
-      throw std::runtime_error(msg);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::vector<runtime::Party> parties;
+  for (size_t i = 0; i < n_; ++i) {
+    parties.push_back(runtime::MatchedAtLeast([this, i] { return telemetry_subs_[i]->matched(); }, 1,
+                                              "agent " + std::to_string(i + 1)));
   }
+  if (!runtime::WaitForParties(parties, *status_, "monitor", o_.startup_timeout_s)) return runtime::kExitRuntime;
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
-  while (next_ <= static_cast<uint64_t>(last_step_)) {
-    cv_.wait_for(lock, std::chrono::milliseconds(50));
-    if (next_ > static_cast<uint64_t>(last_step_)) break;
-    if (runtime::StopRequested()) return runtime::kExitRuntime;
-    const std::string other = status_->OtherFailure();
-    if (!other.empty()) throw std::runtime_error("stopping: " + other);
-    const double limit = next_ > 0 ? o_.step_timeout_s : o_.startup_timeout_s;
-    if (Clock::now() - last_progress_ > runtime::Ms(limit)) {
-      std::ostringstream msg;
-      msg << "monitor: no complete telemetry for step " << next_ << " within " << limit << " s; missing vehicle";
-      const auto it = rows_.find(next_);
-      for (size_t i = 0; i < n_; ++i) {
-        if (it == rows_.end() || !it->second.have[i]) msg << " " << i + 1;
-      }
-      status_->Publish(runtime::RunState::kFailed, msg.str());
-      throw std::runtime_error(msg.str());
+  const auto limit = [&] { return next_ > 0 ? o_.step_timeout_s : o_.startup_timeout_s; };
+  const auto stalled = [&] {
+    std::ostringstream msg;
+    msg << "monitor: no complete telemetry for step " << next_ << " within " << limit() << " s; missing vehicle";
+    const auto it = rows_.find(next_);
+    for (size_t i = 0; i < n_; ++i) {
+      if (it == rows_.end() || !it->second.have[i]) msg << " " << i + 1;
     }
-  }
+    return msg.str();
+  };
+  const auto done = [&] { return next_ > static_cast<uint64_t>(last_step_); };
+  if (!runtime::Watch(lock, cv_, *status_, done, limit, last_progress_, stalled)) return runtime::kExitRuntime;
   const std::vector<engine::StepRecord> records = records_;
   lock.unlock();
   const engine::Summary sum = engine::Summarize(records, s_.scenario.timing.control_period_s);

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "dds/topics.h"
+#include "engine/engine.h"
 #include "runtime/convert.h"
 
 namespace swarm::plant {
@@ -58,8 +59,7 @@ bool PlantApp::StepPhysics() {
   const double t = step_ * tm.control_period_s;
   for (size_t i = 0; i < n_; ++i) {
     if (!plants_[i].Advance(t, tm.physics_step_s, tm.substeps(), inputs_[i], &x_[i])) {
-      failure_ = "vehicle " + std::to_string(i + 1) +
-                 " left the point-mass model's domain (stall or vertical flight) near t = " + std::to_string(t) + " s";
+      failure_ = engine::LeftDomainMessage(static_cast<int>(i + 1), t);
       return false;
     }
   }
@@ -97,14 +97,16 @@ void PlantApp::OnCommand(size_t i, const msg::Command& m) {
     cv_.notify_all();
     return;
   }
-  if (!StepPhysics()) {
-    cv_.notify_all();
-    return;
-  }
+  if (!NextStep()) cv_.notify_all();
+}
+
+bool PlantApp::NextStep() {
+  if (!StepPhysics()) return false;
   ++step_;
   std::fill(have_.begin(), have_.end(), 0);
   have_count_ = 0;
   PublishStep();
+  return true;
 }
 
 std::string PlantApp::MissingCommands() const {
@@ -121,32 +123,23 @@ std::string PlantApp::MissingCommands() const {
 }
 
 int PlantApp::Run() {
-  const auto deadline = Clock::now() + runtime::Ms(o_.startup_timeout_s);
-  std::vector<uint32_t> parties{runtime::kLeaderStatusId};
-  for (size_t i = 0; i < n_; ++i) parties.push_back(static_cast<uint32_t>(i + 1));
-  if (o_.with_monitor) parties.push_back(runtime::kMonitorStatusId);
-  for (;;) {
-    std::string missing;
-    for (uint32_t id : parties) {
-      if (!status_->Seen(id, runtime::RunState::kReady)) missing += (missing.empty() ? "" : ", ") + runtime::StatusName(id);
-    }
-    for (size_t i = 0; i < n_; ++i) {
-      if (command_subs_[i]->matched() < 1 || state_pubs_[i]->matched() < 1) {
-        missing += (missing.empty() ? "" : ", ") + std::string("vehicle ") + std::to_string(i + 1) + "'s agent (topics)";
-      }
-    }
-    if (missing.empty()) break;
-    const std::string other = status_->OtherFailure();
-    if (!other.empty()) throw std::runtime_error("stopping: " + other);
-    if (runtime::StopRequested()) return runtime::kExitRuntime;
-    if (Clock::now() > deadline) {
-      const std::string msg = "plant: timed out after " + std::to_string(static_cast<int>(o_.startup_timeout_s)) +
-                              " s waiting for " + missing;
-      status_->Publish(runtime::RunState::kFailed, msg);
-      throw std::runtime_error(msg);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::vector<runtime::Party> parties;
+  std::vector<uint32_t> ids{runtime::kLeaderStatusId};
+  for (size_t i = 0; i < n_; ++i) ids.push_back(static_cast<uint32_t>(i + 1));
+  if (o_.with_monitor) ids.push_back(runtime::kMonitorStatusId);
+  for (uint32_t id : ids) {
+    parties.push_back([this, id]() -> std::string {
+      return status_->Seen(id, runtime::RunState::kReady) ? "" : runtime::StatusName(id);
+    });
   }
+  for (size_t i = 0; i < n_; ++i) {
+    parties.push_back([this, i]() -> std::string {
+      return command_subs_[i]->matched() >= 1 && state_pubs_[i]->matched() >= 1
+                 ? ""
+                 : "vehicle " + std::to_string(i + 1) + "'s agent (topics)";
+    });
+  }
+  if (!runtime::WaitForParties(parties, *status_, "plant", o_.startup_timeout_s)) return runtime::kExitRuntime;
   status_->Publish(runtime::RunState::kRunning);
   const auto t0 = Clock::now();
   std::unique_lock<std::mutex> lock(mu_);
@@ -166,11 +159,7 @@ int PlantApp::Run() {
         finished_ = true;
         break;
       }
-      if (!StepPhysics()) break;
-      ++step_;
-      std::fill(have_.begin(), have_.end(), 0);
-      have_count_ = 0;
-      PublishStep();
+      if (!NextStep()) break;
     } else {
       cv_.wait_for(lock, std::chrono::milliseconds(50));
       if (finished_ || !failure_.empty()) break;
@@ -183,10 +172,7 @@ int PlantApp::Run() {
   const std::string failure = failure_;
   const uint64_t rejected = rejected_, late = late_, missed = missed_;
   lock.unlock();
-  if (!failure.empty()) {
-    status_->Publish(runtime::RunState::kFailed, failure);
-    throw std::runtime_error(failure);
-  }
+  if (!failure.empty()) runtime::Fail(*status_, failure);
   status_->Publish(runtime::RunState::kDone);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   std::cout << "plant: done, " << last_step_ + 1 << " steps in " << wall << " s wall ("

@@ -28,6 +28,7 @@ class PlantApp {
   void OnCommand(size_t i, const msg::Command& m);
   void PublishStep();         // state k and clock k, with mu_ held
   bool StepPhysics();         // advance every vehicle by one period, with mu_ held
+  bool NextStep();            // StepPhysics, then publish step k+1, with mu_ held
   std::string MissingCommands() const;
 
   const engine::LoadedScenario& s_;

@@ -168,4 +168,59 @@ int RunMain(const std::string& name, const std::function<int()>& body) {
   }
 }
 
+void Fail(StatusBoard& status, const std::string& message) {
+  status.Publish(RunState::kFailed, message);
+  throw std::runtime_error(message);
+}
+
+Party MatchedAtLeast(std::function<int()> matched, int want, std::string who) {
+  return [matched = std::move(matched), want, who = std::move(who)]() -> std::string {
+    const int got = matched();
+    if (got >= want) return "";
+    return want > 1 ? who + " (" + std::to_string(got) + " of " + std::to_string(want) + " matched)" : who;
+  };
+}
+
+bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
+                    double timeout_s) {
+  const auto deadline = Clock::now() + Ms(timeout_s);
+  for (;;) {
+    std::string missing;
+    for (const Party& p : parties) {
+      const std::string who = p();
+      if (!who.empty()) missing += (missing.empty() ? "" : ", ") + who;
+    }
+    if (missing.empty()) return true;
+    if (StopRequested()) return false;
+    const std::string other = status.OtherFailure();
+    if (!other.empty()) throw std::runtime_error("stopping: " + other);
+    if (Clock::now() > deadline) {
+      Fail(status, me + ": timed out after " + std::to_string(static_cast<int>(timeout_s)) + " s waiting for " + missing);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
+           const std::function<bool()>& done, const std::function<double()>& limit_s,
+           const Clock::time_point& last_progress, const std::function<std::string()>& stalled) {
+  while (!done()) {
+    cv.wait_for(lock, std::chrono::milliseconds(50));
+    if (done()) break;
+    if (StopRequested()) return false;
+    const std::string other = status.OtherFailure();
+    if (!other.empty()) throw std::runtime_error("stopping: " + other);
+    if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());
+  }
+  return true;
+}
+
+std::string CommonOptionsHelp() {
+  return "  --domain N            DDS domain id (default $SWARM_DDS_DOMAIN or 0)\n"
+         "  --profile NAME        DDS participant profile (default swarm_loopback)\n"
+         "  --startup-timeout S   wait at most S s for the other processes (default 60)\n"
+         "  --step-timeout S      fail if the run makes no progress for S s (default 10)\n"
+         "  --realtime[=F]        real-time mode: the plant paces at F x real time\n";
+}
+
 }  // namespace swarm::runtime

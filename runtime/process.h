@@ -13,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dds/participant.h"
@@ -81,6 +82,49 @@ class StatusBoard {
 
 // Runs body(), mapping exceptions to exit codes with a one-line message.
 int RunMain(const std::string& name, const std::function<int()>& body);
+
+// Publishes `failed` with the message, then throws it as std::runtime_error.
+[[noreturn]] void Fail(StatusBoard& status, const std::string& message);
+
+// A party a process waits for at start-up: returns "" when ready, otherwise
+// a description of who is missing.
+using Party = std::function<std::string()>;
+Party MatchedAtLeast(std::function<int()> matched, int want, std::string who);
+
+// Polls the parties every 10 ms until all are ready. Returns false on
+// SIGINT/SIGTERM; throws on another process's failure; after timeout_s
+// fails (Fail) with "<me>: timed out after N s waiting for <who>, ...".
+bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
+                    double timeout_s);
+
+// The run-time watchdog of a process whose work happens in DDS listeners.
+// With `lock` held on the mutex the listeners use (they notify `cv` on
+// progress and update `last_progress`), waits until done(). Returns false on
+// SIGINT/SIGTERM; throws on another process's failure; when nothing has
+// progressed for limit_s() seconds, fails with stalled().
+bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
+           const std::function<bool()>& done, const std::function<double()>& limit_s,
+           const std::chrono::steady_clock::time_point& last_progress, const std::function<std::string()>& stalled);
+
+// The options every process has, for its --help text.
+std::string CommonOptionsHelp();
+
+// main() of a DDS process: parse the options (usage = synopsis + about +
+// common options + extra), install the signal handlers, load the scenario,
+// build App(scenario, options) and run it, mapping errors to exit codes.
+template <class App>
+int ProcessMain(int argc, char** argv, const std::string& name, const std::string& synopsis,
+                const std::string& about, const std::string& extra, bool wants_id, bool wants_out) {
+  return RunMain(name, [&] {
+    const std::string usage = "usage: " + name + " " + synopsis + "\n" + about + CommonOptionsHelp() + extra +
+                              "Exit: 0 at the end of the scenario, 2 bad input, 1 runtime failure.\n";
+    const Options o = ParseOptions(argc, argv, usage, wants_id, wants_out);
+    InstallStopHandlers();
+    const engine::LoadedScenario s = engine::LoadScenarioFile(o.scenario);
+    App app(s, o);
+    return app.Run();
+  });
+}
 
 using Clock = std::chrono::steady_clock;
 inline std::chrono::milliseconds Ms(double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000.0)); }
