@@ -141,6 +141,7 @@ void AgentApp::Advance() {
     telemetry_pub_->write(tm);
     cstate_ = c.out.next;
     pending_.erase(it);
+    ++completed_;
     last_progress_ = Clock::now();
     if (static_cast<long>(k) >= last_step_) {
       done_ = true;
@@ -199,7 +200,8 @@ int AgentApp::Run() {
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
-  std::cout << "agent " << o_.id << ": done, " << last_step_ + 1 << " steps; rejected samples " << rejected_
+  std::cout << "agent " << o_.id << ": done, " << completed_ << " of " << last_step_ + 1
+            << " steps computed; rejected samples " << rejected_
             << "; error samples received from neighbours:";
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) std::cout << " " << neighbour_ids_[k] << "=" << received_from_[k];
   std::cout << std::endl;

@@ -55,6 +55,7 @@ class AgentApp {
   core::ControllerState cstate_;
   std::map<uint64_t, Pending> pending_;
   uint64_t rejected_ = 0;
+  uint64_t completed_ = 0;  // steps whose command was sent (real time may skip some)
   std::vector<uint64_t> received_from_;  // error samples per neighbour slot
   runtime::Clock::time_point last_progress_;
 

@@ -122,16 +122,18 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   std::string scenario, out;
   std::vector<std::string> pass;  // options every process gets
   int domain = -1;
+  long nan_vehicle = -1, nan_step = -1;  // test hook: --inject-nan-at ID:STEP
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
       std::cout << "usage: swarm run SCENARIO [--out DIR] [--realtime[=FACTOR]] [--domain N]\n"
-                   "                 [--step-timeout S] [--startup-timeout S]\n"
+                   "                 [--step-timeout S] [--startup-timeout S] [--inject-nan-at ID:STEP]\n"
                    "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
                    "$SWARM_DDS_PROFILE says otherwise): swarm_leader, swarm_plant, one swarm_agent per\n"
                    "vehicle and swarm_monitor. DIR (default runs/<scenario>-<time>/) receives logs/ with\n"
                    "each process's output and the monitor's timeseries.csv and summary.json, in the\n"
                    "format of `swarm sim`. The domain id defaults to one derived from this process id.\n"
+                   "--inject-nan-at ID:STEP is a test hook: agent ID sends a NaN command at STEP.\n"
                    "Exit: 0 success, 2 bad input, 1 a process failed (named), 130 interrupted.\n";
       return 0;
     }
@@ -152,6 +154,16 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       pass.push_back(value(a));
     } else if (a.rfind("--step-timeout=", 0) == 0 || a.rfind("--startup-timeout=", 0) == 0) {
       pass.push_back(a);
+    } else if (a == "--inject-nan-at" || a.rfind("--inject-nan-at=", 0) == 0) {
+      const std::string v = value("--inject-nan-at");
+      const size_t colon = v.find(':');
+      try {
+        if (colon == std::string::npos) throw std::invalid_argument("");
+        nan_vehicle = std::stol(v.substr(0, colon));
+        nan_step = std::stol(v.substr(colon + 1));
+      } catch (const std::exception&) {
+        throw std::invalid_argument("--inject-nan-at: expected VEHICLE:STEP, got " + v);
+      }
     } else if (a.rfind("--", 0) == 0) {
       throw std::invalid_argument("unknown option " + a);
     } else if (scenario.empty()) {
@@ -204,7 +216,12 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     start("plant", "plant.log", {FindBinary(self_exe, "swarm_plant", "plant")}, -1);
     const std::string agent_bin = FindBinary(self_exe, "swarm_agent", "agents");
     for (size_t i = 1; i <= n; ++i) {
-      start("agent " + std::to_string(i), "agent" + std::to_string(i) + ".log", {agent_bin, "--id", std::to_string(i)}, -1);
+      std::vector<std::string> argv{agent_bin, "--id", std::to_string(i)};
+      if (static_cast<long>(i) == nan_vehicle) {
+        argv.push_back("--inject-nan-at");
+        argv.push_back(std::to_string(nan_step));
+      }
+      start("agent " + std::to_string(i), "agent" + std::to_string(i) + ".log", argv, -1);
     }
     start("leader", "leader.log", {FindBinary(self_exe, "swarm_leader", "leader")}, -1);
   } catch (...) {

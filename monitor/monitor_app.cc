@@ -19,6 +19,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   rejected_.assign(n_, 0);
   received_.assign(n_, 0);
   agent_rejected_.assign(n_, 0);
+  latest_.assign(n_, -1);
   csv_ = std::make_unique<engine::TimeseriesWriter>(o_.out, static_cast<int>(n_));
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_monitor"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kMonitorStatusId, runtime::Role::kMonitor,
@@ -49,6 +50,7 @@ void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
     return;
   }
   ++received_[i];
+  latest_[i] = std::max(latest_[i], static_cast<long>(m.step()));
   agent_rejected_[i] = m.rejected_samples();
   row.have[i] = 1;
   ++row.count;
@@ -63,11 +65,16 @@ void MonitorApp::Flush() {
   for (;;) {
     auto it = rows_.begin();
     if (it == rows_.end()) return;
-    // Real-time mode can lose a vehicle's step: once a later step is complete, skip the gap.
-    const bool complete = it->second.count == n_;
-    const bool superseded = !complete && rows_.size() > 1 && std::next(it)->second.count == n_;
-    if (!complete && !superseded) return;
-    if (complete) {
+    // A row is final when complete, or when every vehicle it lacks has
+    // already sent a later step: agents handle steps in order, so it can no
+    // longer complete (real-time mode skips steps; lockstep never does).
+    bool final_row = true;
+    for (size_t i = 0; i < n_ && final_row; ++i) {
+      final_row = it->second.have[i] || (latest_[i] >= 0 && static_cast<uint64_t>(latest_[i]) > it->first);
+    }
+    if (!final_row) return;
+    incomplete_ += it->first - next_;  // steps of which nothing arrived at all
+    if (it->second.count == n_) {
       csv_->Write(it->second.rec);
       records_.push_back(it->second.rec);
       PrintStatus(it->second.rec);

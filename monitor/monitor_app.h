@@ -41,6 +41,7 @@ class MonitorApp {
   uint64_t next_ = 0;  // next step to log
   std::vector<engine::StepRecord> records_;
   std::vector<uint64_t> rejected_, received_, agent_rejected_;
+  std::vector<long> latest_;  // newest step received per vehicle, -1: none
   uint64_t incomplete_ = 0;
   double next_print_s_ = 0.0;
   runtime::Clock::time_point last_progress_;

@@ -7,7 +7,10 @@
 #   3. each agent received error samples from exactly its graph neighbours;
 #   4. a bad scenario makes every process exit 2 with a FILE:LINE message and write nothing;
 #   5. killing agent 3 mid-run ends the run with an error naming it, leaving no process;
-#   6. eth0 sent no packet during the DDS runs (loopback-only profile).
+#   6. a NaN command is rejected and counted by the plant and never flown;
+#   7. real-time mode is paced by the wall clock, and at a pace the agents
+#      cannot follow the run still completes, counting missed commands;
+#   8. eth0 sent no packet during the DDS runs (loopback-only profile).
 set -u
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -121,7 +124,44 @@ else
   if [ ! -e "$tmp/kill/timeseries.csv" ]; then ok "no half-written timeseries.csv after the failure"; else bad "timeseries.csv written by a failed run"; fi
 fi
 
-# 6. Nothing left the machine.
+# 6. A NaN command (test hook) is rejected and counted, and never reaches the plant.
+sed 's/horizon_s: 100/horizon_s: 3/' "$scenario" > "$tmp/short.pbtxt"
+if "$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --out "$tmp/nan" > "$tmp/nan.log" 2>&1; then
+  if grep -q "rejected commands 1," "$tmp/nan/logs/plant.log" && ! grep -qi nan "$tmp/nan/timeseries.csv"; then
+    ok "the NaN command of agent 2 was rejected and counted; every logged value stayed finite"
+  else
+    bad "NaN command: plant says '$(tail -n 1 "$tmp/nan/logs/plant.log")'"
+  fi
+else
+  bad "run with a NaN command failed: $(tail -n 2 "$tmp/nan.log")"
+fi
+
+# 7. Real-time mode.
+start_ms=$(( $(date +%s%N) / 1000000 ))
+if "$swarm" run "$tmp/short.pbtxt" --realtime=1 --out "$tmp/rt1" > "$tmp/rt1.log" 2>&1; then
+  wall_ms=$(( $(date +%s%N) / 1000000 - start_ms ))
+  # 3 s simulated at 1x cannot take less than 3 s of wall time (2.9 s allows for timer granularity).
+  if [ "$wall_ms" -ge 2900 ] && grep -q '"mode": "dds-realtime"' "$tmp/rt1/summary.json"; then
+    ok "real time at 1x took $wall_ms ms for 3 s simulated"
+  else
+    bad "real time at 1x took $wall_ms ms (expected >= 2900) or the summary lacks its mode"
+  fi
+else
+  bad "real-time run at 1x failed: $(tail -n 2 "$tmp/rt1.log")"
+fi
+if "$swarm" run "$tmp/short.pbtxt" --realtime=200 --out "$tmp/rt200" > "$tmp/rt200.log" 2>&1; then
+  missed=$(sed -n 's/.*missed commands \([0-9]*\).*/\1/p' "$tmp/rt200/logs/plant.log")
+  incomplete=$(sed -n 's/.*"incomplete_steps": \([0-9]*\).*/\1/p' "$tmp/rt200/summary.json")
+  if [ "${missed:-0}" -gt 0 ] && [ "${incomplete:-0}" -gt 0 ]; then
+    ok "real time at 200x completes and counts $missed missed commands, $incomplete incomplete steps"
+  else
+    bad "real time at 200x: missed '${missed}', incomplete '${incomplete}'"
+  fi
+else
+  bad "real-time run at 200x failed: $(tail -n 2 "$tmp/rt200.log")"
+fi
+
+# 8. Nothing left the machine.
 tx1=$(tx)
 if [ "$tx0" = "none" ]; then
   echo "SKIP: no eth0 to watch"
