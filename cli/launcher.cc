@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "engine/output.h"
@@ -32,6 +34,7 @@ struct Child {
   pid_t pid = -1;
   bool running = false;
   int status = 0;
+  long max_rss_kb = 0;  // peak resident set size, from wait4
 };
 
 std::string FindBinary(const std::string& self_exe, const std::string& name, const std::string& subdir) {
@@ -270,8 +273,10 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     }
     for (Child& c : children) {
       if (!c.running) continue;
-      if (waitpid(c.pid, &c.status, WNOHANG) == c.pid) {
+      struct rusage ru {};
+      if (wait4(c.pid, &c.status, WNOHANG, &ru) == c.pid) {
         c.running = false;
+        c.max_rss_kb = ru.ru_maxrss;
         --alive;
         if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) && failure.empty()) {
           failure = Describe(c) + ": " + LastLine(c.log);
@@ -288,6 +293,26 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   }
   close(pipe_fd[0]);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  {
+    // Peak memory of each process, also kept in logs/resources.txt.
+    std::ostringstream r;
+    long agents_max = 0, agents_sum = 0, agents = 0;
+    for (const Child& c : children) {
+      if (c.name.rfind("agent ", 0) == 0) {
+        agents_max = std::max(agents_max, c.max_rss_kb);
+        agents_sum += c.max_rss_kb;
+        ++agents;
+      } else {
+        r << "peak RSS " << c.name << ": " << c.max_rss_kb / 1024.0 << " MiB\n";
+      }
+    }
+    if (agents > 0) {
+      r << "peak RSS agents: max " << agents_max / 1024.0 << " MiB, mean " << agents_sum / 1024.0 / agents
+        << " MiB over " << agents << "\n";
+    }
+    std::ofstream(out + "/logs/resources.txt") << r.str();
+    std::cout << r.str();
+  }
   std::cout << "swarm run: done in " << wall << " s wall; " << out << "/timeseries.csv, " << out << "/summary.json"
             << std::endl;
   return 0;

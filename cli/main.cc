@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/engine.h"
+#include "engine/generate.h"
 #include "engine/output.h"
 #include "engine/scenario_loader.h"
 #include "engine/summary.h"
@@ -28,6 +29,8 @@ const char* kUsage =
     "  run SCENARIO [--out DIR] [--realtime[=F]]\n"
     "                                    run it as separate processes over DDS (leader, plant,\n"
     "                                    one agent per vehicle, monitor)\n"
+    "  generate [--vehicles N] [--graph ring|random] [--seed S] [--horizon S] [--out FILE]\n"
+    "                                    write a scenario with N vehicles (benchmarks, scaling)\n"
     "  sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc]\n"
     "                                    run the scenario in one process; writes DIR/timeseries.csv\n"
     "                                    and DIR/summary.json\n"
@@ -110,6 +113,54 @@ int Sim(const std::vector<std::string>& args) {
   return kOk;
 }
 
+int Generate(const std::vector<std::string>& args) {
+  if (HasHelp(args)) {
+    std::cout << "usage: swarm generate [--vehicles N] [--graph ring|random] [--seed S] [--horizon S] [--out FILE]\n"
+                 "Writes a scenario (Protobuf text format) with N vehicles (default 20) in a V behind the\n"
+                 "paper's leader, with the paper's disturbance, bounds, gains and timing, on a ring or a\n"
+                 "random connected graph (seeded), horizon S seconds (default 20). Default output: stdout.\n";
+    return kOk;
+  }
+  engine::GenerateOptions g;
+  std::string out;
+  auto number = [](const std::string& opt, const std::string& v) {
+    try {
+      size_t used = 0;
+      const double d = std::stod(v, &used);
+      if (used != v.size()) throw std::invalid_argument("");
+      return d;
+    } catch (const std::exception&) {
+      throw BadUsage(opt + ": expected a number, got '" + v + "'");
+    }
+  };
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (i + 1 >= args.size()) throw BadUsage("unknown or incomplete option " + a);
+    const std::string v = args[++i];
+    if (a == "--vehicles") {
+      g.vehicles = static_cast<int>(number(a, v));
+    } else if (a == "--graph") {
+      g.graph = v;
+    } else if (a == "--seed") {
+      g.seed = static_cast<uint64_t>(number(a, v));
+    } else if (a == "--horizon") {
+      g.horizon_s = number(a, v);
+    } else if (a == "--out") {
+      out = v;
+    } else {
+      throw BadUsage("unknown option " + a);
+    }
+  }
+  const std::string text = engine::GenerateScenario(g);
+  engine::LoadScenarioText(text, "generated");  // what we write must load
+  if (out.empty()) {
+    std::cout << text;
+  } else {
+    engine::WriteFileAtomically(out, text);
+  }
+  return kOk;
+}
+
 std::string SelfExe(const char* argv0) {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -131,6 +182,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "validate") return Validate(args);
     if (cmd == "sim") return Sim(args);
+    if (cmd == "generate") return Generate(args);
     if (cmd == "run") return cli::RunCommand(args, SelfExe(argv[0]));
     throw BadUsage("unknown command '" + cmd + "'");
   } catch (const BadUsage& e) {

@@ -2,6 +2,7 @@
 # shared by `swarm sim` and the DDS monitor.
 add_library(swarm_engine STATIC
   engine.cc
+  generate.cc
   output.cc
   record.cc
   scenario_loader.cc

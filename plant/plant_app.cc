@@ -1,5 +1,6 @@
 #include "plant/plant_app.h"
 
+#include <algorithm>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -47,6 +48,7 @@ void PlantApp::PublishStep() {
     const core::Measurement m = plants_[i].Measure(t, x_[i], inputs_[i]);
     state_pubs_[i]->write(runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m));
   }
+  step_started_ = Clock::now();
   msg::Clock c;
   c.step(step_);
   c.t_s(t);
@@ -92,6 +94,8 @@ void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   if (o_.realtime_factor > 0.0 || have_count_ < n_) return;
   // Lockstep: the last command of this step has arrived.
   last_progress_ = Clock::now();
+  step_us_.push_back(static_cast<float>(
+      std::chrono::duration<double, std::micro>(last_progress_ - step_started_).count()));
   if (static_cast<long>(step_) >= last_step_) {
     finished_ = true;
     cv_.notify_all();
@@ -171,6 +175,7 @@ int PlantApp::Run() {
   }
   const std::string failure = failure_;
   const uint64_t rejected = rejected_, late = late_, missed = missed_;
+  std::vector<float> step_us = step_us_;
   lock.unlock();
   if (!failure.empty()) runtime::Fail(*status_, failure);
   status_->Publish(runtime::RunState::kDone);
@@ -178,6 +183,13 @@ int PlantApp::Run() {
   std::cout << "plant: done, " << last_step_ + 1 << " steps in " << wall << " s wall ("
             << s_.scenario.timing.horizon_s / wall << "x real time); rejected commands " << rejected
             << ", late commands " << late << ", missed commands " << missed << std::endl;
+  if (!step_us.empty()) {
+    // Lockstep step time: from publishing step k to the last command of step k.
+    std::sort(step_us.begin(), step_us.end());
+    const auto at = [&](double q) { return step_us[static_cast<size_t>(q * (step_us.size() - 1))]; };
+    std::cout << "plant: step time median " << at(0.5) << " us, p99 " << at(0.99) << " us, max "
+              << step_us.back() << " us over " << step_us.size() << " steps" << std::endl;
+  }
   return runtime::kExitOk;
 }
 

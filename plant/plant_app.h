@@ -48,6 +48,8 @@ class PlantApp {
   size_t have_count_ = 0;
   uint64_t rejected_ = 0, late_ = 0, missed_ = 0;
   runtime::Clock::time_point last_progress_;
+  runtime::Clock::time_point step_started_;
+  std::vector<float> step_us_;  // lockstep: wall time of each step [us]
 
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
