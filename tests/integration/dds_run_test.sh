@@ -7,6 +7,7 @@
 #   3. each agent received error samples from exactly its graph neighbours;
 #   4. a bad scenario makes every process exit 2 with a FILE:LINE message and write nothing;
 #   5. killing agent 3 mid-run ends the run with an error naming it, leaving no process;
+#   5b. Ctrl-C (SIGINT) to `swarm run` stops every child;
 #   6. a NaN command is rejected and counted by the plant and never flown;
 #   7. real-time mode is paced by the wall clock, and at a pace the agents
 #      cannot follow the run still completes, counting missed commands;
@@ -122,6 +123,27 @@ else
   for p in $children; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
   if [ -z "$left" ]; then ok "no process left behind"; else bad "processes left behind:$left"; fi
   if [ ! -e "$tmp/kill/timeseries.csv" ]; then ok "no half-written timeseries.csv after the failure"; else bad "timeseries.csv written by a failed run"; fi
+fi
+
+# 5b. Ctrl-C (SIGINT) to the launcher stops every child.
+"$swarm" run "$scenario" --out "$tmp/int" > "$tmp/int.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+for _ in $(seq 1 600); do
+  grep -q "t =    5" "$tmp/int.log" 2>/dev/null && break
+  sleep 0.1
+done
+children=$(pgrep -P "$launcher" | tr '\n' ' ')
+kill -INT "$launcher"
+wait "$launcher"
+rc=$?
+sleep 0.5
+left=""
+for p in $children; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
+if [ $rc -eq 130 ] && [ -n "$children" ] && [ -z "$left" ]; then
+  ok "SIGINT to swarm run: exit 130, its $(echo $children | wc -w) children stopped"
+else
+  bad "SIGINT to swarm run: exit $rc, children '$children', left '$left'"
 fi
 
 # 6. A NaN command (test hook) is rejected and counted, and never reaches the plant.
