@@ -126,17 +126,20 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   std::vector<std::string> pass;  // options every process gets
   int domain = -1;
   long nan_vehicle = -1, nan_step = -1;  // test hook: --inject-nan-at ID:STEP
+  std::string follow;                    // --leader-follow TOPIC: non-virtual leader
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
       std::cout << "usage: swarm run SCENARIO [--out DIR] [--realtime[=FACTOR]] [--domain N]\n"
                    "                 [--step-timeout S] [--startup-timeout S] [--inject-nan-at ID:STEP]\n"
+                   "                 [--leader-follow TOPIC]\n"
                    "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
                    "$SWARM_DDS_PROFILE says otherwise): swarm_leader, swarm_plant, one swarm_agent per\n"
                    "vehicle and swarm_monitor. DIR (default runs/<scenario>-<time>/) receives logs/ with\n"
                    "each process's output and the monitor's timeseries.csv and summary.json, in the\n"
                    "format of `swarm sim`. The domain id defaults to one derived from this process id.\n"
                    "--inject-nan-at ID:STEP is a test hook: agent ID sends a NaN command at STEP.\n"
+                   "--leader-follow TOPIC makes the leader forward a real vehicle's VehicleState samples.\n"
                    "Exit: 0 success, 2 bad input, 1 a process failed (named), 130 interrupted.\n";
       return 0;
     }
@@ -157,6 +160,8 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       pass.push_back(value(a));
     } else if (a.rfind("--step-timeout=", 0) == 0 || a.rfind("--startup-timeout=", 0) == 0) {
       pass.push_back(a);
+    } else if (a == "--leader-follow" || a.rfind("--leader-follow=", 0) == 0) {
+      follow = value("--leader-follow");
     } else if (a == "--inject-nan-at" || a.rfind("--inject-nan-at=", 0) == 0) {
       const std::string v = value("--inject-nan-at");
       const size_t colon = v.find(':');
@@ -226,7 +231,12 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       }
       start("agent " + std::to_string(i), "agent" + std::to_string(i) + ".log", argv, -1);
     }
-    start("leader", "leader.log", {FindBinary(self_exe, "swarm_leader", "leader")}, -1);
+    std::vector<std::string> leader{FindBinary(self_exe, "swarm_leader", "leader")};
+    if (!follow.empty()) {
+      leader.push_back("--follow");
+      leader.push_back(follow);
+    }
+    start("leader", "leader.log", leader, -1);
   } catch (...) {
     StopAll(children);
     throw;

@@ -242,6 +242,15 @@ PointKinematics WaypointTrajectory::Evaluate(double t_s) const {
   return k;
 }
 
+LeaderState LeaderStateFromNavigation(double t_s, const Vec3& p_m, const Vec3& v_mps, const Vec3& a_mps2,
+                                      const Vec3& j_mps3) {
+  LeaderState s;
+  s.t_s = t_s;
+  s.k = PointKinematics{p_m, v_mps, a_mps2, j_mps3};
+  FlightAngles(s.k, &s);
+  return s;
+}
+
 // ---- Leader -----------------------------------------------------------------
 
 Leader::Leader(std::shared_ptr<const Trajectory> trajectory, Signal roll_rad)

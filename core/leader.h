@@ -107,6 +107,12 @@ class Leader {
   Signal roll_rad_;
 };
 
+// A non-virtual leader (Section 2.2, last sentence): the state of a real
+// vehicle from its navigation solution (p, v, a; the jerk where known, else
+// zero), with flight angles and rates from FlightAngles and roll 0.
+LeaderState LeaderStateFromNavigation(double t_s, const Vec3& p_m, const Vec3& v_mps, const Vec3& a_mps2,
+                                      const Vec3& j_mps3 = Vec3::Zero());
+
 // Flight angles chi, gamma and their first two derivatives from v, a, j (Eq. 4).
 void FlightAngles(const PointKinematics& k, LeaderState* out);
 

@@ -1,5 +1,6 @@
 #include "leader/leader_app.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <thread>
@@ -20,14 +21,45 @@ LeaderApp::LeaderApp(const engine::LoadedScenario& scenario, const runtime::Opti
   leader_pub_ = std::make_unique<dds::Writer<msg::LeaderState, msg::LeaderStatePubSubType>>(*participant_, dds::LeaderTopic());
   clock_sub_ = std::make_unique<dds::Reader<msg::Clock, msg::ClockPubSubType>>(
       *participant_, dds::ClockTopic(), [this](const msg::Clock& c) { OnClock(c); });
+  if (!o_.follow_topic.empty()) {
+    follow_sub_ = std::make_unique<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>(
+        *participant_, o_.follow_topic, [this](const msg::VehicleState& m) { OnReal(m); });
+  }
 }
 
-LeaderApp::~LeaderApp() { clock_sub_.reset(); }
+LeaderApp::~LeaderApp() {
+  follow_sub_.reset();
+  clock_sub_.reset();
+}
 
 void LeaderApp::Publish(uint64_t step) {
   const double t = step * s_.scenario.timing.control_period_s;
-  const core::LeaderBroadcast b = core::MakeBroadcast(s_.scenario.leader->Evaluate(t), s_.scenario.frame);
-  leader_pub_->write(runtime::ToMsg(step, b));
+  core::LeaderState state;
+  if (real_) {
+    const msg::VehicleState& m = *real_;
+    core::Vec3 jerk = core::Vec3::Zero();
+    if (real_prev_ && m.t_s() > real_prev_->t_s()) {
+      jerk = (runtime::FromMsg(m.a_mps2()) - runtime::FromMsg(real_prev_->a_mps2())) / (m.t_s() - real_prev_->t_s());
+    }
+    state = core::LeaderStateFromNavigation(t, runtime::FromMsg(m.p_m()), runtime::FromMsg(m.v_mps()),
+                                            runtime::FromMsg(m.a_mps2()), jerk);
+  } else {
+    state = s_.scenario.leader->Evaluate(t);
+  }
+  leader_pub_->write(runtime::ToMsg(step, core::MakeBroadcast(state, s_.scenario.frame)));
+}
+
+void LeaderApp::PublishDue() {
+  // Keep one step ahead of the plant's clock.
+  const double period = s_.scenario.timing.control_period_s;
+  while (clock_step_ >= 0 && published_ <= static_cast<uint64_t>(clock_step_) + 1 &&
+         published_ <= static_cast<uint64_t>(last_step_)) {
+    if (follow_sub_ && o_.realtime_factor <= 0.0 &&
+        !(real_ && real_->t_s() >= (static_cast<double>(published_) - 1.0) * period - 1e-9)) {
+      return;  // lockstep: wait for the real vehicle's sample of the previous step
+    }
+    Publish(published_++);
+  }
 }
 
 void LeaderApp::OnClock(const msg::Clock& c) {
@@ -37,12 +69,23 @@ void LeaderApp::OnClock(const msg::Clock& c) {
     return;
   }
   last_progress_ = Clock::now();
-  // Keep one step ahead of the plant's clock.
-  while (published_ <= c.step() + 1 && published_ <= static_cast<uint64_t>(last_step_)) Publish(published_++);
+  clock_step_ = std::max(clock_step_, static_cast<long>(c.step()));
+  PublishDue();
   if (c.final_step() || static_cast<long>(c.step()) >= last_step_) {
     finished_ = true;
     cv_.notify_all();
   }
+}
+
+void LeaderApp::OnReal(const msg::VehicleState& m) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!runtime::Finite(m) || (real_ && m.t_s() < real_->t_s())) {
+    ++rejected_;  // NaN/Inf or older than what we have
+    return;
+  }
+  real_prev_ = real_;
+  real_ = m;
+  PublishDue();
 }
 
 int LeaderApp::Run() {

@@ -7,7 +7,19 @@
 // Step 0 is published once every agent's reader has matched; on clock k it
 // publishes step k+1, one step ahead, so the leader is never on the
 // lockstep's critical path.
+//
+// Non-virtual leader (--follow TOPIC): the leader forwards a real vehicle's
+// navigation solution, a swarm::msg::VehicleState stream on TOPIC (p, v, a
+// in NED; a bridge from the vehicle's autopilot publishes it), instead of the
+// scenario's trajectory: step q carries the newest sample, its flight angles
+// and the formation frame computed from it (jerk by finite differences of
+// consecutive accelerations). In lockstep, step q >= 1 waits for a sample
+// with t_s >= (q-1) T, so runs stay deterministic; in real time the newest
+// sample is used. Until the first sample arrives, step 0 is the scenario's
+// leader at t = 0.
 #pragma once
+
+#include <optional>
 
 #include "core/leader.h"
 #include "runtime/process.h"
@@ -23,6 +35,8 @@ class LeaderApp {
  private:
   void Publish(uint64_t step);
   void OnClock(const msg::Clock& c);
+  void OnReal(const msg::VehicleState& m);
+  void PublishDue();  // with mu_ held
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;
@@ -32,11 +46,14 @@ class LeaderApp {
   uint64_t published_ = 0;  // next step to publish
   bool finished_ = false;
   uint64_t rejected_ = 0;
+  long clock_step_ = -1;  // newest clock step seen
+  std::optional<msg::VehicleState> real_, real_prev_;
   runtime::Clock::time_point last_progress_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
   std::unique_ptr<dds::Writer<msg::LeaderState, msg::LeaderStatePubSubType>> leader_pub_;
   std::unique_ptr<dds::Reader<msg::Clock, msg::ClockPubSubType>> clock_sub_;
+  std::unique_ptr<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>> follow_sub_;
 };
 
 }  // namespace swarm::leader

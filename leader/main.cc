@@ -6,5 +6,6 @@ int main(int argc, char** argv) {
       argc, argv, "swarm_leader", "[options] SCENARIO",
       "The virtual leader: publishes the scenario's leader trajectory and formation frame\n"
       "each control step, one step ahead of the plant's clock.\n",
-      "", /*wants_id=*/false, /*wants_out=*/false);
+      "  --follow TOPIC        non-virtual leader: forward the swarm::msg::VehicleState samples\n"
+      "                        of a real vehicle on TOPIC instead of the scenario's trajectory\n", /*wants_id=*/false, /*wants_out=*/false);
 }

@@ -74,6 +74,8 @@ Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants
       o.out = value("--out");
     } else if (wants_id && is("--inject-nan-at")) {
       o.inject_nan_step = static_cast<long>(ParseNumber("--inject-nan-at", value("--inject-nan-at")));
+    } else if (is("--follow")) {
+      o.follow_topic = value("--follow");
     } else if (a == "--without-monitor") {
       o.with_monitor = false;
     } else if (a.rfind("--", 0) == 0) {

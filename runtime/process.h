@@ -50,6 +50,7 @@ struct Options {
   std::string out;                 // monitor: run folder
   long inject_nan_step = -1;       // agent, for tests: send a NaN command at this step
   bool with_monitor = true;        // plant/agents wait for the monitor
+  std::string follow_topic;        // leader: forward a real vehicle's VehicleState topic
 };
 
 // Parses argv. Prints `usage` and exits 0 on --help; throws BadUsage otherwise.

@@ -8,6 +8,7 @@
 #   4. a bad scenario makes every process exit 2 with a FILE:LINE message and write nothing;
 #   5. killing agent 3 mid-run ends the run with an error naming it, leaving no process;
 #   5b. Ctrl-C (SIGINT) to `swarm run` stops every child;
+#   5c. the leader can forward a real vehicle's state (non-virtual leader);
 #   6. a NaN command is rejected and counted by the plant and never flown;
 #   7. real-time mode is paced by the wall clock, and at a pace the agents
 #      cannot follow the run still completes, counting missed commands;
@@ -30,6 +31,7 @@ bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
 tx() { cat /sys/class/net/eth0/statistics/tx_packets 2>/dev/null || echo none; }
 
 scenario="$src/scenarios/paper.pbtxt"
+sed 's/horizon_s: 100/horizon_s: 3/' "$scenario" > "$tmp/short.pbtxt"
 tx0=$(tx)
 
 # 1-2. Complete run, equal to the in-process engine.
@@ -146,8 +148,17 @@ else
   bad "SIGINT to swarm run: exit $rc, children '$children', left '$left'"
 fi
 
+# 5c. Non-virtual leader: the leader forwards a vehicle's state topic (here
+#     vehicle 1's own plant state, so the check is exact): with vehicle 1's
+#     clearance zero in x, p^d_1x at step k is p_1x at step k-1.
+if "$swarm" run "$tmp/short.pbtxt" --leader-follow swarm/state/1 --out "$tmp/follow" > "$tmp/follow.log" 2>&1; then
+  mism=$(awk -F, 'NR > 2 { if ($5 != prev) bad++ } NR > 1 { prev = $2 } END { print bad + 0 }' "$tmp/follow/timeseries.csv")
+  if [ "$mism" = 0 ]; then ok "the leader forwarded vehicle 1's state at every step"; else bad "leader --follow: $mism steps differ"; fi
+else
+  bad "run with --leader-follow failed: $(tail -n 2 "$tmp/follow.log")"
+fi
+
 # 6. A NaN command (test hook) is rejected and counted, and never reaches the plant.
-sed 's/horizon_s: 100/horizon_s: 3/' "$scenario" > "$tmp/short.pbtxt"
 if "$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --out "$tmp/nan" > "$tmp/nan.log" 2>&1; then
   if grep -q "rejected commands 1," "$tmp/nan/logs/plant.log" && ! grep -qi nan "$tmp/nan/timeseries.csv"; then
     ok "the NaN command of agent 2 was rejected and counted; every logged value stayed finite"

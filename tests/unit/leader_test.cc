@@ -314,3 +314,49 @@ TEST(FlightAnglesTest, RejectsZeroHorizontalSpeed) {
 
 }  // namespace
 }  // namespace swarm::core
+
+namespace swarm::core {
+namespace {
+
+TEST(NonVirtualLeaderTest, NavigationStateGivesTheTrajectorysAnglesAndRates) {
+  // GIVEN a helix flown by a "real" leader whose navigation solution is exact
+  const HelixTrajectory helix(Vec3(0, 0, -100), 300.0, 40.0, 0.05, -1, 0.3);
+  const Leader virtual_leader(std::make_shared<HelixTrajectory>(helix));
+  for (double t : {0.0, 3.7, 41.0}) {
+    const LeaderState want = virtual_leader.Evaluate(t);
+    const PointKinematics k = helix.Evaluate(t);
+    // WHEN the leader state is rebuilt from p, v, a, j alone
+    const LeaderState got = LeaderStateFromNavigation(t, k.p_m, k.v_mps, k.a_mps2, k.j_mps3);
+    // THEN angles and rates agree with the virtual leader's (same formulas, same inputs)
+    EXPECT_EQ(got.chi_rad, want.chi_rad);
+    EXPECT_EQ(got.gamma_rad, want.gamma_rad);
+    EXPECT_EQ(got.chi_dot_radps, want.chi_dot_radps);
+    EXPECT_EQ(got.chi_ddot_radps2, want.chi_ddot_radps2);
+    EXPECT_EQ(got.gamma_dot_radps, want.gamma_dot_radps);
+    EXPECT_EQ(got.roll_rad, 0.0);
+    // and the course rate is the helix's turn rate, -V_h / R (direction -1)
+    EXPECT_NEAR(got.chi_dot_radps, -40.0 / 300.0, 1e-12);
+  }
+}
+
+TEST(NonVirtualLeaderTest, WithoutJerkOnlyTheSecondDerivativesChange) {
+  // GIVEN the paper's leader, whose turn rate varies (non-zero jerk)
+  const PaperTrajectory paper(80, 45, 20, 0.1, 0.087266462599716474, -100);
+  const PointKinematics k = paper.Evaluate(10.0);
+  ASSERT_GT(k.j_mps3.norm(), 1e-3);
+  // WHEN a navigation solution without jerk is used
+  const LeaderState exact = LeaderStateFromNavigation(10.0, k.p_m, k.v_mps, k.a_mps2, k.j_mps3);
+  const LeaderState no_jerk = LeaderStateFromNavigation(10.0, k.p_m, k.v_mps, k.a_mps2);
+  // THEN angles and first derivatives are unchanged, and chi'' misses the
+  // jerk term vx jy / V_h^2 (about 3.7e-4 rad/s^2 here)
+  EXPECT_EQ(no_jerk.chi_rad, exact.chi_rad);
+  EXPECT_EQ(no_jerk.chi_dot_radps, exact.chi_dot_radps);
+  EXPECT_EQ(no_jerk.gamma_dot_radps, exact.gamma_dot_radps);
+  const double vh2 = k.v_mps.head<2>().squaredNorm();
+  EXPECT_NEAR(exact.chi_ddot_radps2 - no_jerk.chi_ddot_radps2,
+              (k.v_mps.x() * k.j_mps3.y() - k.v_mps.y() * k.j_mps3.x()) / vh2, 1e-12);
+  EXPECT_GT(std::abs(exact.chi_ddot_radps2 - no_jerk.chi_ddot_radps2), 1e-4);
+}
+
+}  // namespace
+}  // namespace swarm::core
