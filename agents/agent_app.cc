@@ -162,6 +162,7 @@ std::string AgentApp::Missing() const {
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
     if (it == pending_.end() || !it->second.neighbours[k]) {
       o << (any ? "," : "") << " the error of neighbour " << neighbour_ids_[k];
+      if (error_subs_[k]->matched() == 0) o << " (agent " << neighbour_ids_[k] << " is gone)";
       any = true;
     }
   }

@@ -116,13 +116,18 @@ bool PlantApp::NextStep() {
 std::string PlantApp::MissingCommands() const {
   std::ostringstream o;
   o << "plant: no command for step " << step_ << " within " << o_.step_timeout_s << " s from vehicle";
+  std::string lost;
   bool first = true;
   for (size_t i = 0; i < n_; ++i) {
     if (!have_[i]) {
       o << (first ? " " : ", ") << i + 1;
       first = false;
     }
+    // An agent whose command writer is gone (its process died) is the cause;
+    // the others may only be waiting for its error.
+    if (command_subs_[i]->matched() == 0) lost += (lost.empty() ? "" : ", ") + std::to_string(i + 1);
   }
+  if (!lost.empty()) o << "; the agent of vehicle " << lost << " is gone (its command writer disappeared)";
   return o.str();
 }
 

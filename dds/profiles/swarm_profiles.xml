@@ -84,6 +84,12 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
+            <!-- A process that dies without saying goodbye (SIGKILL, crash) is
+                 dropped after 2 s (default 20 s), so its peers' readers see the
+                 writer unmatch and can name it; liveliness is announced every
+                 0.5 s, which is cheap on one host. -->
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
             <!-- Faster start: 10 announcements 50 ms apart (default 5 x 100 ms). -->
             <initialAnnouncements>
               <count>10</count>

@@ -28,3 +28,9 @@ add_executable(runtime_convert_test convert_test.cc)
 target_link_libraries(runtime_convert_test PRIVATE swarm_runtime GTest::gtest_main)
 swarm_warnings(runtime_convert_test)
 gtest_discover_tests(runtime_convert_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds)
+
+# A helper the integration test runs beside a swarm: it publishes invalid samples.
+add_executable(rogue_publisher rogue_publisher.cc)
+target_include_directories(rogue_publisher PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+target_link_libraries(rogue_publisher PRIVATE swarm_dds)
+swarm_warnings(rogue_publisher)

@@ -4,9 +4,11 @@
 # Checks, on the paper scenario:
 #   1. `swarm run` completes (exit 0) and writes timeseries.csv and summary.json;
 #   2. its timeseries.csv equals the in-process engine's within 1e-9 (every cell);
+#   2b. invalid samples from a rogue participant are rejected, counted, never used;
 #   3. each agent received error samples from exactly its graph neighbours;
 #   4. a bad scenario makes every process exit 2 with a FILE:LINE message and write nothing;
 #   5. killing agent 3 mid-run ends the run with an error naming it, leaving no process;
+#   5a. the same without the launcher: the plant names vehicle 3 after --step-timeout;
 #   5b. Ctrl-C (SIGINT) to `swarm run` stops every child;
 #   5c. the leader can forward a real vehicle's state (non-virtual leader);
 #   6. a NaN command is rejected and counted by the plant and never flown;
@@ -60,6 +62,31 @@ if [ -f "$tmp/dds/timeseries.csv" ]; then
   else
     bad "DDS timeseries differs from the in-process engine: $result ($rows lines)"
   fi
+fi
+
+# 2b. Invalid samples from a rogue participant (unknown id, stale step, NaN)
+#     are rejected and counted, and the result is still exactly the engine's.
+domain=$(( 150 + $$ % 50 ))
+"$swarm" run "$scenario" --domain $domain --out "$tmp/rogue" > "$tmp/rogue.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+"$build/tests/dds/rogue_publisher" $domain 2 > "$tmp/rogue_pub.log" 2>&1
+rogue_rc=$?
+wait "$launcher"
+rc=$?
+if [ $rc -eq 0 ] && [ $rogue_rc -eq 0 ] && cmp -s "$tmp/sim/timeseries.csv" "$tmp/rogue/timeseries.csv"; then
+  ok "with a rogue publisher the run is still identical to the engine ($(cat "$tmp/rogue_pub.log"))"
+else
+  bad "rogue run: exit $rc, rogue exit $rogue_rc ($(cat "$tmp/rogue_pub.log")), results identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/rogue/timeseries.csv" && echo yes || echo no)"
+fi
+plant_rej=$(sed -n 's/.*rejected commands \([0-9]*\), late commands \([0-9]*\).*/\1 \2/p' "$tmp/rogue/logs/plant.log")
+a2=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent2.log")
+a3=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent3.log")
+read -r prej plate <<< "$plant_rej"
+if [ "${prej:-0}" -gt 0 ] && [ "${plate:-0}" -gt 0 ] && [ "${a2:-0}" -gt 0 ] && [ "${a3:-0}" -gt 0 ]; then
+  ok "counted: plant rejected $prej unknown-id and $plate stale commands; agents 2 and 3 rejected $a2 and $a3 NaN errors"
+else
+  bad "rejections not counted: plant '$plant_rej', agent 2 '$a2', agent 3 '$a3'"
 fi
 
 # 3. Neighbour-restricted subscriptions (Fig. 3 graph).
@@ -125,6 +152,35 @@ else
   for p in $children; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
   if [ -z "$left" ]; then ok "no process left behind"; else bad "processes left behind:$left"; fi
   if [ ! -e "$tmp/kill/timeseries.csv" ]; then ok "no half-written timeseries.csv after the failure"; else bad "timeseries.csv written by a failed run"; fi
+fi
+
+# 5a. Started by hand (no launcher): when agent 3 dies, the plant stops after
+#     --step-timeout with an error naming vehicle 3 and every other process follows.
+domain=$(( 100 + $$ % 50 ))
+mkdir -p "$tmp/hand"
+pids=()
+"$build/plant/swarm_plant" --domain $domain --step-timeout 3 "$scenario" > "$tmp/hand/plant.log" 2>&1 & pids+=($!)
+for i in 1 2 3 4 5; do
+  "$build/agents/swarm_agent" --domain $domain --id $i --step-timeout 3 "$scenario" > "$tmp/hand/agent$i.log" 2>&1 &
+  pids+=($!)
+done
+"$build/leader/swarm_leader" --domain $domain --step-timeout 3 "$scenario" > "$tmp/hand/leader.log" 2>&1 & pids+=($!)
+"$build/monitor/swarm_monitor" --domain $domain --step-timeout 3 --out "$tmp/hand/out" "$scenario" > "$tmp/hand/monitor.log" 2>&1 & pids+=($!)
+launched+=("${pids[@]}")
+for _ in $(seq 1 600); do
+  grep -q "t =   10" "$tmp/hand/monitor.log" 2>/dev/null && break
+  sleep 0.1
+done
+kill -KILL "${pids[3]}"  # agent 3
+codes=""
+for k in 0 1 2 4 5 6 7; do
+  wait "${pids[$k]}"
+  codes="$codes $?"
+done
+if grep -q "the agent of vehicle 3 is gone" "$tmp/hand/plant.log" && [ "$codes" = " 1 1 1 1 1 1 1" ]; then
+  ok "by hand: agent 3 killed -> $(tail -n 1 "$tmp/hand/plant.log"); all others exit 1"
+else
+  bad "by hand: exit codes$codes; plant: $(tail -n 1 "$tmp/hand/plant.log")"
 fi
 
 # 5b. Ctrl-C (SIGINT) to the launcher stops every child.

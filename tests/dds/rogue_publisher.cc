@@ -1,0 +1,72 @@
+// Test helper for tests/integration/dds_run_test.sh: joins a running swarm's
+// domain and publishes invalid samples that every process must reject and
+// count, never use: commands with an unknown id and stale commands on
+// swarm/command/2, and NaN tracking errors on swarm/error/1.
+// Usage: rogue_publisher DOMAIN SECONDS
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <thread>
+
+#include <atomic>
+
+#include "dds/participant.h"
+#include "dds/reader.h"
+#include "dds/topics.h"
+#include "dds/writer.h"
+#include "swarm_topicsPubSubTypes.h"
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: rogue_publisher DOMAIN SECONDS\n");
+    return 2;
+  }
+  namespace sd = swarm::dds;
+  namespace msg = swarm::msg;
+  sd::ParticipantConfig config;
+  config.domain_id = static_cast<uint32_t>(std::atoi(argv[1]));
+  config.name = "swarm_rogue";
+  sd::Participant participant(config);
+  sd::Writer<msg::Command, msg::CommandPubSubType> command_pub(participant, sd::CommandTopic(2));
+  sd::Writer<msg::TrackingError, msg::TrackingErrorPubSubType> error_pub(participant, sd::ErrorTopic(1));
+  // The plant reads swarm/command/2; agents 2 and 3 read swarm/error/1.
+  if (!command_pub.WaitForMatched(1, std::chrono::seconds(60)) || !error_pub.WaitForMatched(2, std::chrono::seconds(60))) {
+    std::fprintf(stderr, "rogue_publisher: the swarm's readers did not match\n");
+    return 1;
+  }
+  // Start once the run is past step 10, so that a "stale" step-0 command is
+  // really stale (at step 0 it would be a valid command).
+  std::atomic<unsigned long long> clock_step{0};
+  sd::Reader<msg::Clock, msg::ClockPubSubType> clock_sub(
+      participant, sd::ClockTopic(), [&](const msg::Clock& c) { clock_step = c.step(); });
+  for (int i = 0; i < 6000 && clock_step < 10; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (clock_step < 10) {
+    std::fprintf(stderr, "rogue_publisher: the run did not start\n");
+    return 1;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[2]));
+  long sent = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    msg::Command unknown;  // id 7 on vehicle 2's topic, finite, current-looking step
+    unknown.id(7);
+    unknown.step(100 + sent);
+    unknown.load_factor(1.0);
+    msg::Command stale;    // vehicle 2's id, but step 0: long past
+    stale.id(2);
+    stale.step(0);
+    stale.load_factor(3.0);
+    msg::TrackingError poisoned;  // vehicle 1's id, NaN error
+    poisoned.id(1);
+    poisoned.step(0);
+    poisoned.e_m().x(nan);
+    command_pub.write(unknown);
+    command_pub.write(stale);
+    error_pub.write(poisoned);
+    ++sent;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::printf("rogue_publisher: sent %ld of each invalid sample\n", sent);
+  return 0;
+}
