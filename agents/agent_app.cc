@@ -29,7 +29,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   received_from_.assign(neighbour_ids_.size(), 0);
   const uint32_t id = o_.id;
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_agent_" + std::to_string(id)));
-  status_ = std::make_unique<runtime::StatusBoard>(*participant_, id, runtime::Role::kAgent, [this] { cv_.notify_all(); });
+  status_ = std::make_unique<runtime::StatusBoard>(*participant_, id, runtime::Role::kAgent, [this](const msg::Status&) { cv_.notify_all(); });
   error_pub_ = std::make_unique<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>>(*participant_, dds::ErrorTopic(id));
   command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(*participant_, dds::CommandTopic(id));
   telemetry_pub_ = std::make_unique<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>>(*participant_, dds::TelemetryTopic(id), dds::kLogWriterProfile);

@@ -5,12 +5,17 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "engine/engine.h"
 #include "engine/generate.h"
+#include "engine/report.h"
+#include "engine/runlog.h"
 #include "engine/output.h"
 #include "engine/scenario_loader.h"
 #include "engine/summary.h"
@@ -31,9 +36,12 @@ const char* kUsage =
     "                                    one agent per vehicle, monitor)\n"
     "  generate [--vehicles N] [--graph ring|random] [--seed S] [--horizon S] [--out FILE]\n"
     "                                    write a scenario with N vehicles (benchmarks, scaling)\n"
-    "  sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc]\n"
+    "  sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc] [--report]\n"
     "                                    run the scenario in one process; writes DIR/timeseries.csv\n"
     "                                    and DIR/summary.json\n"
+    "  report RUN_DIR [--scenario FILE]  (re)write RUN_DIR/report.md and its figures\n"
+    "  compare --out DIR RUN_DIR...      overlay runs, side-by-side metrics and ratios\n"
+    "  log RUN_LOG [--csv]               print a run log (run.swlog), or its timeseries as CSV\n"
     "Run 'swarm <command> --help' for a command's options.\n"
     "Exit codes: 0 success, 2 bad input, 1 runtime failure.\n";
 
@@ -70,11 +78,14 @@ int Sim(const std::vector<std::string>& args) {
     return kOk;
   }
   std::string scenario, out, controller;
+  bool report = false;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--out" && i + 1 < args.size()) {
       out = args[++i];
     } else if (args[i] == "--controller" && i + 1 < args.size()) {
       controller = args[++i];
+    } else if (args[i] == "--report") {
+      report = true;
     } else if (args[i].rfind("--", 0) == 0) {
       throw BadUsage("unknown or incomplete option " + args[i]);
     } else if (scenario.empty()) {
@@ -102,10 +113,15 @@ int Sim(const std::vector<std::string>& args) {
     csv.Write(r);
     records.push_back(r);
   });
-  const engine::Summary sum = engine::Summarize(records, s.scenario.timing.control_period_s);
+  const engine::Summary sum =
+      engine::Summarize(records, s.scenario.timing.control_period_s, engine::GraphEdges(s.scenario));
   engine::WriteFileAtomically(out + "/summary.json",
                               engine::SummaryJson(sum, engine::SummaryHeader(s, "in-process")));
   csv.Commit();
+  if (report) {
+    engine::WriteReport(out, "Run " + s.scenario.name + " (" + core::ControllerName(s.scenario.controller.type) + ")",
+                        "In-process engine, scenario `" + s.path + "`.", sum, records);
+  }
   std::cout << "sim " << s.scenario.name << " (" << core::ControllerName(s.scenario.controller.type)
             << "): max |e| over the last 20% = " << sum.max_abs_e_tail_m
             << " m, RMS e over the last 40% = " << sum.rms_e_steady_m
@@ -161,6 +177,119 @@ int Generate(const std::vector<std::string>& args) {
   return kOk;
 }
 
+// What `report` and `compare` know of a run folder: its timeseries, the
+// controller and scenario named in its summary.json (for the graph's edges).
+engine::ComparedRun LoadRun(const std::string& dir, const std::string& scenario_override) {
+  engine::ComparedRun run;
+  run.dir = dir;
+  const std::vector<engine::StepRecord> records = engine::ReadTimeseriesCsv(dir + "/timeseries.csv");
+  if (records.size() < 2) throw std::runtime_error(dir + "/timeseries.csv: fewer than two rows");
+  run.vehicles = static_cast<int>(records.front().vehicles.size());
+  std::string summary_text;
+  {
+    std::ifstream in(dir + "/summary.json");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    summary_text = ss.str();
+  }
+  const auto field = [&](const std::string& key) -> std::string {
+    const size_t k = summary_text.find("\"" + key + "\": \"");
+    if (k == std::string::npos) return "";
+    const size_t start = k + key.size() + 5;
+    return summary_text.substr(start, summary_text.find('"', start) - start);
+  };
+  const std::string controller = field("type");
+  std::string scenario = scenario_override.empty() ? field("file") : scenario_override;
+  std::vector<std::pair<int, int>> edges;
+  if (!scenario.empty() && std::ifstream(scenario)) {
+    edges = engine::GraphEdges(engine::LoadScenarioFile(scenario).scenario);
+  }
+  run.summary = engine::Summarize(records, records[1].t_s - records[0].t_s, edges);
+  run.label = (controller.empty() ? std::string("run") : controller) + " (" +
+              std::filesystem::path(dir).filename().string() + ")";
+  return run;
+}
+
+int Report(const std::vector<std::string>& args) {
+  if (HasHelp(args) || args.empty()) {
+    std::cout << "usage: swarm report RUN_DIR [--scenario FILE]\n"
+                 "Writes RUN_DIR/report.md with PNG figures like the paper's (Figs. 4-7, sliding variable)\n"
+                 "and the metrics table, from RUN_DIR/timeseries.csv. The scenario (for the formation\n"
+                 "error over the graph's edges) defaults to the one named in RUN_DIR/summary.json.\n";
+    return args.empty() ? kBadInput : kOk;
+  }
+  std::string dir, scenario;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--scenario" && i + 1 < args.size()) {
+      scenario = args[++i];
+    } else if (dir.empty() && args[i].rfind("--", 0) != 0) {
+      dir = args[i];
+    } else {
+      throw BadUsage("unexpected argument " + args[i]);
+    }
+  }
+  const engine::ComparedRun run = LoadRun(dir, scenario);
+  engine::WriteReport(dir, "Run " + run.label, "Report of `" + dir + "`.", run.summary,
+                      engine::ReadTimeseriesCsv(dir + "/timeseries.csv"));
+  std::cout << "wrote " << dir << "/report.md\n";
+  return kOk;
+}
+
+int Compare(const std::vector<std::string>& args) {
+  if (HasHelp(args)) {
+    std::cout << "usage: swarm compare --out DIR RUN_DIR [RUN_DIR...]\n"
+                 "Writes DIR/compare.md: the runs' metrics side by side with ratios to the first run,\n"
+                 "and figures overlaying their errors and control outputs (UAV 1).\n";
+    return kOk;
+  }
+  std::string out;
+  std::vector<engine::ComparedRun> runs;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--out" && i + 1 < args.size()) {
+      out = args[++i];
+    } else if (args[i].rfind("--", 0) == 0) {
+      throw BadUsage("unknown option " + args[i]);
+    } else {
+      runs.push_back(LoadRun(args[i], ""));
+    }
+  }
+  if (out.empty() || runs.empty()) throw BadUsage("compare needs --out DIR and at least one RUN_DIR");
+  engine::WriteComparison(out, runs);
+  std::cout << "wrote " << out << "/compare.md\n";
+  return kOk;
+}
+
+int Log(const std::vector<std::string>& args) {
+  if (HasHelp(args) || args.empty()) {
+    std::cout << "usage: swarm log RUN_LOG [--csv]\n"
+                 "Prints a run log written by the monitor (run.swlog): its header, then one line per\n"
+                 "record in Protobuf text format. With --csv, prints the timeseries rebuilt from its\n"
+                 "telemetry records instead, in the format of timeseries.csv.\n";
+    return args.empty() ? kBadInput : kOk;
+  }
+  const bool csv = args.size() == 2 && args[1] == "--csv";
+  if (args.size() > 2 || (args.size() == 2 && !csv)) throw BadUsage("log takes RUN_LOG [--csv]");
+  runlog::Header header;
+  if (csv) {
+    const std::vector<engine::StepRecord> rec = engine::StepRecordsFromLog(args[0], &header);
+    engine::WriteCsvHeader(std::cout, static_cast<int>(header.vehicles()));
+    for (const engine::StepRecord& r : rec) engine::WriteCsvRow(std::cout, r);
+    return kOk;
+  }
+  bool first = true;
+  engine::ReadRunLog(args[0], &header, [&](const runlog::Record& r) {
+    if (first) {
+      runlog::Header h = header;
+      h.clear_schema();
+      h.clear_scenario_text();
+      std::cout << "header { " << h.ShortDebugString() << " }\n";
+      first = false;
+    }
+    std::cout << r.ShortDebugString() << "\n";
+  });
+  return kOk;
+}
+
 std::string SelfExe(const char* argv0) {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -183,6 +312,9 @@ int main(int argc, char** argv) {
     if (cmd == "validate") return Validate(args);
     if (cmd == "sim") return Sim(args);
     if (cmd == "generate") return Generate(args);
+    if (cmd == "report") return Report(args);
+    if (cmd == "compare") return Compare(args);
+    if (cmd == "log") return Log(args);
     if (cmd == "run") return cli::RunCommand(args, SelfExe(argv[0]));
     throw BadUsage("unknown command '" + cmd + "'");
   } catch (const BadUsage& e) {

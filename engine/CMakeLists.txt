@@ -5,6 +5,8 @@ add_library(swarm_engine STATIC
   generate.cc
   output.cc
   record.cc
+  report.cc
+  runlog.cc
   scenario_loader.cc
   summary.cc
 )

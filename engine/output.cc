@@ -89,6 +89,16 @@ std::string SummaryHeader(const LoadedScenario& ls, const std::string& mode) {
   return o.str();
 }
 
+std::vector<std::pair<int, int>> GraphEdges(const core::Scenario& s) {
+  std::vector<std::pair<int, int>> edges;
+  for (int i = 0; i < s.graph->size(); ++i) {
+    for (int j : s.graph->neighbours(i)) {
+      if (j > i) edges.emplace_back(i + 1, j + 1);
+    }
+  }
+  return edges;
+}
+
 std::string DescribeScenario(const LoadedScenario& ls) {
   const core::Scenario& s = ls.scenario;
   std::ostringstream o;

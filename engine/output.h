@@ -33,6 +33,9 @@ std::string SummaryHeader(const LoadedScenario& s, const std::string& mode);
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 void MakeDirectories(const std::string& dir);
 
+// The scenario graph's edges as (id_a, id_b), ids from 1, a < b.
+std::vector<std::pair<int, int>> GraphEdges(const core::Scenario& s);
+
 // Human-readable description for `swarm validate`.
 std::string DescribeScenario(const LoadedScenario& s);
 

@@ -7,7 +7,8 @@
 
 namespace swarm::engine {
 
-Summary Summarize(const std::vector<StepRecord>& rec, double period, const SummaryOptions& o) {
+Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::vector<std::pair<int, int>>& edges,
+                  const SummaryOptions& o) {
   Summary out;
   if (rec.empty()) return out;
   const size_t n = rec.front().vehicles.size();
@@ -75,6 +76,29 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const Summa
   out.mean_sign_changes_tau_per_s = sum_sc / m;
   out.mean_ripple_tau = sum_rip / m;
   out.mean_hf_fraction_tau = sum_hf / m;
+  double edge_sq = 0.0;
+  long edge_count = 0;
+  for (const auto& [a, b] : edges) {
+    EdgeFigures f;
+    f.a = a;
+    f.b = b;
+    double sq = 0.0;
+    long count = 0;
+    for (const StepRecord& r : rec) {
+      const core::Vec3 d = r.vehicles[a - 1].e - r.vehicles[b - 1].e;  // Eq. (27)
+      if (r.t_s >= out.tail_from_s - eps) f.max_abs_tail_m = std::max(f.max_abs_tail_m, d.cwiseAbs().maxCoeff());
+      if (r.t_s >= out.steady_from_s - eps) {
+        sq += d.squaredNorm();
+        count += 3;
+      }
+    }
+    f.rms_steady_m = count ? std::sqrt(sq / count) : 0.0;
+    edge_sq += sq;
+    edge_count += count;
+    out.max_formation_error_tail_m = std::max(out.max_formation_error_tail_m, f.max_abs_tail_m);
+    out.edges.push_back(f);
+  }
+  out.rms_formation_error_steady_m = edge_count ? std::sqrt(edge_sq / edge_count) : 0.0;
   return out;
 }
 
@@ -121,6 +145,14 @@ std::string SummaryJson(const Summary& s, const std::string& header) {
     << ", \"mean_sign_changes_tau_per_s\": " << Num(s.mean_sign_changes_tau_per_s)
     << ", \"mean_ripple_tau\": " << Num(s.mean_ripple_tau) << ", \"mean_hf_fraction_tau\": "
     << Num(s.mean_hf_fraction_tau) << "},\n";
+  o << "  \"formation\": {\"max_abs_tail_m\": " << Num(s.max_formation_error_tail_m)
+    << ", \"rms_steady_m\": " << Num(s.rms_formation_error_steady_m) << ", \"edges\": [";
+  for (size_t k = 0; k < s.edges.size(); ++k) {
+    o << (k ? ", " : "") << "{\"a\": " << s.edges[k].a << ", \"b\": " << s.edges[k].b
+      << ", \"max_abs_tail_m\": " << Num(s.edges[k].max_abs_tail_m) << ", \"rms_steady_m\": "
+      << Num(s.edges[k].rms_steady_m) << "}";
+  }
+  o << "]},\n";
   o << "  \"vehicles\": [\n";
   const char* axes[] = {"x", "y", "z"};
   for (size_t i = 0; i < s.vehicles.size(); ++i) {

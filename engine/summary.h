@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/chattering.h"
@@ -30,6 +31,13 @@ struct VehicleFigures {
   core::ChatteringMetrics u[3];
 };
 
+// Formation error of one graph edge: Delta e_ij = e_i - e_j (Eq. 27).
+struct EdgeFigures {
+  int a = 0, b = 0;                 // vehicle ids
+  double max_abs_tail_m = 0.0;      // max |Delta e_l| over the tail window
+  double rms_steady_m = 0.0;        // RMS of its components over the steady window
+};
+
 struct Summary {
   double horizon_s = 0.0, steady_from_s = 0.0, tail_from_s = 0.0, band_m = 0.0;
   std::vector<VehicleFigures> vehicles;
@@ -43,9 +51,15 @@ struct Summary {
   double mean_sign_changes_tau_per_s = 0.0;
   double mean_ripple_tau = 0.0;
   double mean_hf_fraction_tau = 0.0;
+  // Formation (relative position) error over the graph's edges.
+  std::vector<EdgeFigures> edges;
+  double max_formation_error_tail_m = 0.0;
+  double rms_formation_error_steady_m = 0.0;
 };
 
+// edges: the communication graph's edges as (id_a, id_b), ids from 1.
 Summary Summarize(const std::vector<StepRecord>& records, double control_period_s,
+                  const std::vector<std::pair<int, int>>& edges = {},
                   const SummaryOptions& options = SummaryOptions());
 
 // summary.json body; `header` is a JSON object's members (without braces)

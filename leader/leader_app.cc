@@ -17,7 +17,7 @@ LeaderApp::LeaderApp(const engine::LoadedScenario& scenario, const runtime::Opti
     : s_(scenario), o_(options), last_step_(scenario.scenario.timing.control_steps()) {
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_leader"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kLeaderStatusId, runtime::Role::kLeader,
-                                                   [this] { cv_.notify_all(); });
+                                                   [this](const msg::Status&) { cv_.notify_all(); });
   leader_pub_ = std::make_unique<dds::Writer<msg::LeaderState, msg::LeaderStatePubSubType>>(*participant_, dds::LeaderTopic());
   clock_sub_ = std::make_unique<dds::Reader<msg::Clock, msg::ClockPubSubType>>(
       *participant_, dds::ClockTopic(), [this](const msg::Clock& c) { OnClock(c); });

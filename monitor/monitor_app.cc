@@ -7,6 +7,7 @@
 
 #include "core/chattering.h"
 #include "dds/topics.h"
+#include "engine/report.h"
 #include "engine/summary.h"
 #include "runtime/convert.h"
 
@@ -20,23 +21,120 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   received_.assign(n_, 0);
   agent_rejected_.assign(n_, 0);
   latest_.assign(n_, -1);
+  missing_.assign(n_, 0);
+  plant_health_.assign(n_, {0, 0, 0});
+  states_.assign(n_, 0);
   csv_ = std::make_unique<engine::TimeseriesWriter>(o_.out, static_cast<int>(n_));
+  runlog::Header header;
+  header.set_software_version(SWARM_VERSION);
+  header.set_mode(o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep");
+  header.set_scenario_name(s_.scenario.name);
+  header.set_scenario_file(s_.path);
+  header.set_scenario_fnv1a64(s_.hash);
+  header.set_scenario_text(s_.text);
+  header.set_controller(core::ControllerName(s_.scenario.controller.type));
+  header.set_vehicles(static_cast<uint32_t>(n_));
+  header.set_control_period_s(s_.scenario.timing.control_period_s);
+  log_ = std::make_unique<engine::RunLogWriter>(o_.out + "/run.swlog", header);
+  started_ = Clock::now();
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_monitor"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kMonitorStatusId, runtime::Role::kMonitor,
-                                                   [this] { cv_.notify_all(); });
+                                                   [this](const msg::Status& st) { OnStatus(st); });
   for (size_t i = 0; i < n_; ++i) {
     telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::Telemetry, msg::TelemetryPubSubType>>(
         *participant_, dds::TelemetryTopic(static_cast<uint32_t>(i + 1)),
         [this, i](const msg::Telemetry& m) { OnTelemetry(i, m); }, dds::kLogReaderProfile));
+    state_subs_.push_back(std::make_unique<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>(
+        *participant_, dds::StateTopic(static_cast<uint32_t>(i + 1)),
+        [this, i](const msg::VehicleState& m) { OnState(i, m); }));
   }
 }
 
-MonitorApp::~MonitorApp() { telemetry_subs_.clear(); }
+MonitorApp::~MonitorApp() {
+  telemetry_subs_.clear();
+  state_subs_.clear();
+  status_.reset();
+}
+
+runlog::Record* MonitorApp::NewRecord(const char* rejected) {
+  record_.Clear();
+  record_.set_wall_s(std::chrono::duration<double>(Clock::now() - started_).count());
+  if (rejected != nullptr) record_.set_rejected(rejected);
+  return &record_;
+}
+
+void MonitorApp::LogTelemetry(const msg::Telemetry& m, const char* rejected) {
+  std::lock_guard<std::mutex> log_lock(log_mu_);
+  runlog::Telemetry* t = NewRecord(rejected)->mutable_telemetry();
+  t->set_id(m.id());
+  t->set_step(m.step());
+  t->set_t_s(m.t_s());
+  *t->mutable_p_m() = engine::ToLog(runtime::FromMsg(m.p_m()));
+  *t->mutable_pd_m() = engine::ToLog(runtime::FromMsg(m.pd_m()));
+  *t->mutable_e_m() = engine::ToLog(runtime::FromMsg(m.e_m()));
+  *t->mutable_ec_m() = engine::ToLog(runtime::FromMsg(m.ec_m()));
+  *t->mutable_s() = engine::ToLog(runtime::FromMsg(m.s()));
+  *t->mutable_tau_mps2() = engine::ToLog(runtime::FromMsg(m.tau_mps2()));
+  *t->mutable_tau_s_mps2() = engine::ToLog(runtime::FromMsg(m.tau_s_mps2()));
+  *t->mutable_tau_f_mps2() = engine::ToLog(runtime::FromMsg(m.tau_f_mps2()));
+  *t->mutable_u_mps2() = engine::ToLog(runtime::FromMsg(m.u_mps2()));
+  t->set_rejected_samples(m.rejected_samples());
+  log_->Write(&record_);
+}
+
+void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const char* why = m.id() != i + 1 ? "unknown id" : (!runtime::Finite(m) ? "not finite" : nullptr);
+  std::unique_lock<std::mutex> log_lock(log_mu_);
+  runlog::VehicleState* v = NewRecord(why)->mutable_state();
+  v->set_id(m.id());
+  v->set_step(m.step());
+  v->set_t_s(m.t_s());
+  *v->mutable_p_m() = engine::ToLog(runtime::FromMsg(m.p_m()));
+  *v->mutable_v_mps() = engine::ToLog(runtime::FromMsg(m.v_mps()));
+  *v->mutable_a_mps2() = engine::ToLog(runtime::FromMsg(m.a_mps2()));
+  v->set_speed_mps(m.speed_mps());
+  v->set_chi_rad(m.chi_rad());
+  v->set_gamma_rad(m.gamma_rad());
+  v->set_rejected_commands(m.rejected_commands());
+  v->set_late_commands(m.late_commands());
+  v->set_missed_commands(m.missed_commands());
+  log_->Write(&record_);
+  log_lock.unlock();
+  if (why != nullptr) {
+    ++rejected_[i];
+    return;
+  }
+  ++states_[i];
+  plant_health_[i] = {m.rejected_commands(), m.late_commands(), m.missed_commands()};
+}
+
+void MonitorApp::OnStatus(const msg::Status& st) {
+  {
+    // Only the log's mutex: this runs synchronously inside Publish() for the
+    // monitor's own status, which may be called with mu_ held.
+    std::lock_guard<std::mutex> lock(log_mu_);
+    runlog::Status* r = NewRecord(nullptr)->mutable_status();
+    r->set_id(st.id());
+    r->set_role(st.role());
+    r->set_state(st.state());
+    r->set_message(st.message().to_string());
+    log_->Write(&record_);
+  }
+  cv_.notify_all();
+}
 
 void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (m.id() != i + 1 || !runtime::Finite(m) || m.step() < next_ || m.step() > static_cast<uint64_t>(last_step_)) {
-    ++rejected_[i];  // unknown id, NaN/Inf, stale or beyond the horizon
+  const char* why = m.id() != i + 1                                ? "unknown id"
+                    : !runtime::Finite(m)                            ? "not finite"
+                    : m.step() < next_                               ? "stale"
+                    : m.step() > static_cast<uint64_t>(last_step_)   ? "beyond the horizon"
+                                                                     : nullptr;
+  if (why == nullptr && rows_.count(m.step()) && rows_[m.step()].have[i]) why = "duplicate";
+  LogTelemetry(m, why);
+  if (why != nullptr) {
+    ++rejected_[i];
     return;
   }
   Row& row = rows_[m.step()];
@@ -44,10 +142,6 @@ void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
     row.have.assign(n_, 0);
     row.rec.vehicles.resize(n_);
     row.rec.step = static_cast<long>(m.step());
-  }
-  if (row.have[i]) {
-    ++rejected_[i];
-    return;
   }
   ++received_[i];
   latest_[i] = std::max(latest_[i], static_cast<long>(m.step()));
@@ -74,6 +168,10 @@ void MonitorApp::Flush() {
     }
     if (!final_row) return;
     incomplete_ += it->first - next_;  // steps of which nothing arrived at all
+    for (size_t i = 0; i < n_; ++i) missing_[i] += it->first - next_;
+    if (it->second.count != n_) {
+      for (size_t i = 0; i < n_; ++i) missing_[i] += it->second.have[i] ? 0 : 1;
+    }
     if (it->second.count == n_) {
       csv_->Write(it->second.rec);
       records_.push_back(it->second.rec);
@@ -143,18 +241,56 @@ int MonitorApp::Run() {
   if (!runtime::Watch(lock, cv_, *status_, done, limit, last_progress_, stalled)) return runtime::kExitRuntime;
   const std::vector<engine::StepRecord> records = records_;
   lock.unlock();
-  const engine::Summary sum = engine::Summarize(records, s_.scenario.timing.control_period_s);
+  // The plant's counts come with each vehicle's state; wait briefly for the
+  // final states so the health figures are complete (lockstep sends them
+  // before the last commands can arrive).
+  for (int k = 0; k < 100; ++k) {
+    std::unique_lock<std::mutex> l(mu_);
+    bool all = true;
+    for (size_t i = 0; i < n_; ++i) all = all && states_[i] > 0;
+    if (all) break;
+    l.unlock();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::lock_guard<std::mutex> relock(mu_);
+  const engine::Summary sum =
+      engine::Summarize(records, s_.scenario.timing.control_period_s, engine::GraphEdges(s_.scenario));
   std::ostringstream health;
-  health << "  \"health\": {\"incomplete_steps\": " << incomplete_ << ", \"vehicles\": [";
+  uint64_t plant_rejected = 0, plant_late = 0, plant_missed = 0;
+  health << "  \"health\": {\"incomplete_steps\": " << incomplete_ << ", \"log_records\": " << log_->written()
+         << ", \"vehicles\": [";
   for (size_t i = 0; i < n_; ++i) {
+    const auto& [pr, pl, pm] = plant_health_[i];
+    plant_rejected += pr;
+    plant_late += pl;
+    plant_missed += pm;
     health << (i ? ", " : "") << "{\"id\": " << i + 1 << ", \"telemetry_received\": " << received_[i]
-           << ", \"telemetry_rejected\": " << rejected_[i] << ", \"agent_rejected\": " << agent_rejected_[i] << "}";
+           << ", \"telemetry_rejected\": " << rejected_[i] << ", \"steps_missing\": " << missing_[i]
+           << ", \"agent_rejected\": " << agent_rejected_[i] << ", \"plant_rejected_commands\": " << pr
+           << ", \"plant_late_commands\": " << pl << ", \"plant_missed_commands\": " << pm << "}";
   }
   health << "]}";
+  const std::string mode = o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep";
   engine::WriteFileAtomically(o_.out + "/summary.json",
-                              engine::SummaryJson(sum, engine::SummaryHeader(s_, o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep") +
-                                                           ",\n" + health.str()));
+                              engine::SummaryJson(sum, engine::SummaryHeader(s_, mode) + ",\n" + health.str()));
   csv_->Commit();
+  {
+    std::lock_guard<std::mutex> log_lock(log_mu_);
+    log_->Commit();
+  }
+  std::ostringstream description;
+  description << "Scenario `" << s_.scenario.name << "` (`" << s_.path << "`, FNV-1a " << s_.hash << "), controller `"
+              << core::ControllerName(s_.scenario.controller.type) << "`, " << n_ << " vehicles, " << mode
+              << " over DDS (one process per vehicle).\n\nHealth: " << incomplete_ << " incomplete steps; plant "
+              << plant_rejected << " rejected, " << plant_late << " late, " << plant_missed
+              << " missed commands; full counts in summary.json. Every sample the monitor saw is in run.swlog ("
+              << log_->written() << " records; `swarm log run.swlog`).";
+  try {
+    engine::WriteReport(o_.out, "Run " + s_.scenario.name + " (" + core::ControllerName(s_.scenario.controller.type) + ")",
+                        description.str(), sum, records);
+  } catch (const std::exception& e) {
+    std::cerr << "monitor: no report: " << e.what() << std::endl;  // the data files are complete
+  }
   status_->Publish(runtime::RunState::kDone);
   std::cout << "monitor: done; max |e| over the last 20% = " << sum.max_abs_e_tail_m
             << " m, RMS e over the last 40% = " << sum.rms_e_steady_m << " m, mean TV(tau) = " << sum.mean_tv_tau_per_s

@@ -2,15 +2,20 @@
 // signals) and chattering figures; writes the run's timeseries.csv and
 // summary.json in exactly the format of `swarm sim`.
 //
-// Subscribes: swarm/telemetry/<i> for every vehicle, swarm/status.
+// Subscribes: swarm/telemetry/<i> and swarm/state/<i> for every vehicle,
+//             swarm/status.
 // Publishes:  swarm/status.
+// Writes:     timeseries.csv, summary.json (with health counts), run.swlog
+//             (every sample seen, idl/runlog.proto), report.md and figures.
 #pragma once
 
 #include <map>
+#include <tuple>
 #include <vector>
 
 #include "engine/output.h"
 #include "engine/record.h"
+#include "engine/runlog.h"
 #include "runtime/process.h"
 
 namespace swarm::monitor {
@@ -28,6 +33,10 @@ class MonitorApp {
     size_t count = 0;
   };
   void OnTelemetry(size_t i, const msg::Telemetry& m);
+  void OnState(size_t i, const msg::VehicleState& m);
+  void OnStatus(const msg::Status& s);
+  runlog::Record* NewRecord(const char* rejected);  // with log_mu_ held
+  void LogTelemetry(const msg::Telemetry& m, const char* rejected);
   void Flush();  // complete rows in order, with mu_ held
   void PrintStatus(const engine::StepRecord& r);
 
@@ -42,6 +51,12 @@ class MonitorApp {
   std::vector<engine::StepRecord> records_;
   std::vector<uint64_t> rejected_, received_, agent_rejected_;
   std::vector<long> latest_;  // newest step received per vehicle, -1: none
+  std::vector<uint64_t> missing_, states_;  // steps without this vehicle's telemetry; states received
+  std::vector<std::tuple<uint64_t, uint64_t, uint64_t>> plant_health_;  // rejected, late, missed commands
+  std::unique_ptr<engine::RunLogWriter> log_;
+  std::mutex log_mu_;  // guards log_ and record_; taken after mu_, never before
+  runlog::Record record_;
+  runtime::Clock::time_point started_;
   uint64_t incomplete_ = 0;
   double next_print_s_ = 0.0;
   runtime::Clock::time_point last_progress_;
@@ -49,6 +64,7 @@ class MonitorApp {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
   std::vector<std::unique_ptr<dds::Reader<msg::Telemetry, msg::TelemetryPubSubType>>> telemetry_subs_;
+  std::vector<std::unique_ptr<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>> state_subs_;
 };
 
 }  // namespace swarm::monitor

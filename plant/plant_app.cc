@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 #include <thread>
 
@@ -24,9 +25,12 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
     inputs_.push_back(core::PointMassPlant::TrimInputs(x_.back()));
   }
   have_.assign(n_, 0);
+  rejected_.assign(n_, 0);
+  late_.assign(n_, 0);
+  missed_.assign(n_, 0);
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
-                                                   [this] { cv_.notify_all(); });
+                                                   [this](const msg::Status&) { cv_.notify_all(); });
   clock_pub_ = std::make_unique<dds::Writer<msg::Clock, msg::ClockPubSubType>>(*participant_, dds::ClockTopic());
   for (size_t i = 0; i < n_; ++i) {
     const uint32_t id = static_cast<uint32_t>(i + 1);
@@ -46,7 +50,11 @@ void PlantApp::PublishStep() {
   const double t = step_ * s_.scenario.timing.control_period_s;
   for (size_t i = 0; i < n_; ++i) {
     const core::Measurement m = plants_[i].Measure(t, x_[i], inputs_[i]);
-    state_pubs_[i]->write(runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m));
+    msg::VehicleState s = runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m);
+    s.rejected_commands(rejected_[i]);
+    s.late_commands(late_[i]);
+    s.missed_commands(missed_[i]);
+    state_pubs_[i]->write(s);
   }
   step_started_ = Clock::now();
   msg::Clock c;
@@ -71,23 +79,23 @@ bool PlantApp::StepPhysics() {
 void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   std::lock_guard<std::mutex> lock(mu_);
   if (m.id() != i + 1) {
-    ++rejected_;  // unknown id on vehicle i's topic
+    ++rejected_[i];  // unknown id on vehicle i's topic
     return;
   }
   if (!running_ || finished_ || m.step() != step_) {
     // Stale (an earlier step; in real time: late) or from the future: never used.
-    if (m.step() < step_) ++late_;
-    else ++rejected_;
+    if (m.step() < step_) ++late_[i];
+    else ++rejected_[i];
     return;
   }
   if (have_[i]) {
-    ++rejected_;  // duplicate
+    ++rejected_[i];  // duplicate
     return;
   }
   have_[i] = 1;
   ++have_count_;
   if (!runtime::Finite(m) || !(m.load_factor() >= 0.0)) {
-    ++rejected_;  // NaN/Inf or a negative load factor: the previous inputs stay held
+    ++rejected_[i];  // NaN/Inf or a negative load factor: the previous inputs stay held
   } else {
     inputs_[i] = runtime::InputsFromMsg(m);
   }
@@ -163,7 +171,7 @@ int PlantApp::Run() {
                                   std::chrono::duration<double>((step_ + 1) * period / o_.realtime_factor));
       cv_.wait_until(lock, until, [&] { return !failure_.empty(); });
       if (Clock::now() < until) continue;
-      missed_ += n_ - have_count_;
+      for (size_t i = 0; i < n_; ++i) missed_[i] += have_[i] ? 0 : 1;
       if (static_cast<long>(step_) >= last_step_) {
         finished_ = true;
         break;
@@ -179,7 +187,8 @@ int PlantApp::Run() {
     if (!other.empty() && failure_.empty()) failure_ = "stopping: " + other;
   }
   const std::string failure = failure_;
-  const uint64_t rejected = rejected_, late = late_, missed = missed_;
+  const auto total = [](const std::vector<uint64_t>& v) { return std::accumulate(v.begin(), v.end(), uint64_t{0}); };
+  const uint64_t rejected = total(rejected_), late = total(late_), missed = total(missed_);
   std::vector<float> step_us = step_us_;
   lock.unlock();
   if (!failure.empty()) runtime::Fail(*status_, failure);

@@ -46,7 +46,7 @@ class PlantApp {
   std::string failure_;
   std::vector<char> have_;     // command for step_ arrived
   size_t have_count_ = 0;
-  uint64_t rejected_ = 0, late_ = 0, missed_ = 0;
+  std::vector<uint64_t> rejected_, late_, missed_;  // per vehicle, published with its state
   runtime::Clock::time_point last_progress_;
   runtime::Clock::time_point step_started_;
   std::vector<float> step_us_;  // lockstep: wall time of each step [us]

@@ -110,7 +110,8 @@ dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string
   return c;
 }
 
-StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, std::function<void()> notify)
+StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role,
+                         std::function<void(const msg::Status&)> notify)
     : my_id_(my_id),
       role_(role),
       notify_(std::move(notify)),
@@ -122,7 +123,7 @@ StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, std::fu
               std::lock_guard<std::mutex> lock(mu_);
               seen_[s.id()] = s;
             }
-            if (notify_) notify_();
+            if (notify_) notify_(s);
           },
           dds::kStatusReaderProfile) {}
 

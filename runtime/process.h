@@ -65,7 +65,8 @@ dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string
 // Publishes this process's status and follows everyone else's.
 class StatusBoard {
  public:
-  StatusBoard(dds::Participant& p, uint32_t my_id, Role role, std::function<void()> notify = {});
+  // notify(status) runs on every status sample received (on a DDS thread).
+  StatusBoard(dds::Participant& p, uint32_t my_id, Role role, std::function<void(const msg::Status&)> notify = {});
   void Publish(RunState state, const std::string& message = "");
   bool Seen(uint32_t id, RunState at_least) const;
   // A failure reported by another process, or "".
@@ -76,7 +77,7 @@ class StatusBoard {
   Role role_;
   mutable std::mutex mu_;
   std::map<uint32_t, msg::Status> seen_;
-  std::function<void()> notify_;
+  std::function<void(const msg::Status&)> notify_;
   dds::Writer<msg::Status, msg::StatusPubSubType> status_pub_;
   dds::Reader<msg::Status, msg::StatusPubSubType> status_sub_;
 };

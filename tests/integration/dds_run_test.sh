@@ -4,6 +4,9 @@
 # Checks, on the paper scenario:
 #   1. `swarm run` completes (exit 0) and writes timeseries.csv and summary.json;
 #   2. its timeseries.csv equals the in-process engine's within 1e-9 (every cell);
+#   2a. the monitor writes report.md, PNG figures, run.swlog (reading back to the
+#       same samples) and a summary showing the LPF-SMC's chattering >= 50x below
+#       the unfiltered SMC's with |e| < 0.15 m over 80-100 s; swarm compare works;
 #   2b. invalid samples from a rogue participant are rejected, counted, never used;
 #   3. each agent received error samples from exactly its graph neighbours;
 #   4. a bad scenario makes every process exit 2 with a FILE:LINE message and write nothing;
@@ -62,6 +65,41 @@ if [ -f "$tmp/dds/timeseries.csv" ]; then
   else
     bad "DDS timeseries differs from the in-process engine: $result ($rows lines)"
   fi
+fi
+
+# 2a. The monitor's outputs (issue: monitor report): report, figures, log.
+for f in report.md run.swlog summary.json timeseries.csv fig4_trajectory_3d.png fig4_trajectory_top.png \
+         fig5_errors.png fig6_coupled_errors.png fig7_control.png fig7_control_steady.png sliding.png; do
+  [ -s "$tmp/dds/$f" ] || bad "run folder lacks $f"
+done
+pngs_ok=1
+for f in "$tmp"/dds/*.png; do
+  size=$(stat -c %s "$f")
+  magic=$(head -c 8 "$f" | od -An -tx1 | tr -d ' \n')
+  # A PNG signature, and more than 20 kB: an empty 1100x800 plot is about 10 kB.
+  if [ "$magic" != "89504e470d0a1a0a" ] || [ "$size" -lt 20000 ]; then pngs_ok=0; bad "$f: not a PNG of non-trivial size ($magic, $size bytes)"; fi
+done
+[ $pngs_ok = 1 ] && ok "figures are PNG images of non-trivial size ($(ls "$tmp"/dds/*.png | wc -l) files)"
+if "$swarm" log "$tmp/dds/run.swlog" --csv > "$tmp/fromlog.csv" && cmp -s "$tmp/fromlog.csv" "$tmp/dds/timeseries.csv"; then
+  ok "run.swlog reads back to exactly the samples of timeseries.csv ($("$swarm" log "$tmp/dds/run.swlog" | wc -l) records)"
+else
+  bad "run.swlog does not read back to timeseries.csv"
+fi
+json() { sed -n "s/.*\"$2\": \([-0-9.e+]*\).*/\1/p" "$1" | head -n 1; }
+"$swarm" run "$src/scenarios/paper_smc.pbtxt" --out "$tmp/dds_smc" > "$tmp/smc.log" 2>&1 || bad "SMC run failed: $(tail -n 2 "$tmp/smc.log")"
+tv_lpf=$(json "$tmp/dds/summary.json" mean_tv_tau_per_s)
+tv_smc=$(json "$tmp/dds_smc/summary.json" mean_tv_tau_per_s)
+emax=$(json "$tmp/dds/summary.json" max_abs_e_tail_m)
+if awk -v a="$tv_lpf" -v b="$tv_smc" -v e="$emax" 'BEGIN { exit !(b >= 50 * a && e < 0.15) }'; then
+  ok "DDS summaries: TV(tau) SMC $tv_smc >= 50 x LPF-SMC $tv_lpf; LPF-SMC max |e| over 80-100 s = $emax m < 0.15"
+else
+  bad "DDS summaries: TV(tau) LPF-SMC $tv_lpf, SMC $tv_smc, max |e| $emax"
+fi
+if "$swarm" compare --out "$tmp/cmp" "$tmp/dds" "$tmp/dds_smc" > /dev/null && grep -q "TV(tau)" "$tmp/cmp/compare.md" &&
+   [ -s "$tmp/cmp/compare_control.png" ]; then
+  ok "swarm compare wrote compare.md with the metrics table and overlays"
+else
+  bad "swarm compare failed"
 fi
 
 # 2b. Invalid samples from a rogue participant (unknown id, stale step, NaN)
@@ -216,8 +254,10 @@ fi
 
 # 6. A NaN command (test hook) is rejected and counted, and never reaches the plant.
 if "$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --out "$tmp/nan" > "$tmp/nan.log" 2>&1; then
-  if grep -q "rejected commands 1," "$tmp/nan/logs/plant.log" && ! grep -qi nan "$tmp/nan/timeseries.csv"; then
-    ok "the NaN command of agent 2 was rejected and counted; every logged value stayed finite"
+  nan_health=$(grep -o '"id": 2, [^}]*' "$tmp/nan/summary.json" | grep -o '"plant_rejected_commands": [0-9]*')
+  if grep -q "rejected commands 1," "$tmp/nan/logs/plant.log" && ! grep -qi nan "$tmp/nan/timeseries.csv" &&
+     [ "$nan_health" = '"plant_rejected_commands": 1' ]; then
+    ok "the NaN command of agent 2 was rejected and counted (summary.json: $nan_health); every logged value stayed finite"
   else
     bad "NaN command: plant says '$(tail -n 1 "$tmp/nan/logs/plant.log")'"
   fi

@@ -1,0 +1,293 @@
+#include "engine/report.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/output.h"
+
+namespace swarm::engine {
+namespace {
+
+// gnuplot column of (vehicle i from 1, signal s, axis a) in timeseries.csv.
+const char* kColumnFunction = "c(i, s, a) = 2 + (i - 1) * 27 + s * 3 + a\n";
+enum Signal { kP = 0, kPd = 1, kE = 2, kEc = 3, kS = 4, kTau = 5, kTauS = 6, kTauF = 7, kU = 8 };
+
+std::string Num(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+// Three stacked panels (x, y, z) of one signal for every vehicle.
+std::string AxisPanels(const std::string& png, const std::string& title, int signal, const std::string& ylabel,
+                       int n, const std::string& file, const std::string& column = "c") {
+  std::ostringstream g;
+  g << "set output '" << png << "'\n"
+    << "set multiplot layout 3,1 title '" << title << "'\n";
+  const char* axes[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    g << "set ylabel '" << ylabel << " " << axes[a] << "'\n"
+      << (a == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n")
+      << "plot for [i=1:" << n << "] '" << file << "' using 1:(column(" << column << "(i," << signal << "," << a
+      << "))) with lines lw 1.2 title (" << a << " == 0 ? sprintf('UAV %d', i) : '')\n";
+  }
+  g << "unset multiplot\n";
+  return g.str();
+}
+
+}  // namespace
+
+std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("t,", 0) != 0) throw std::runtime_error(path + ":1: expected the header t,p1_x,...");
+  const size_t cols = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+  if ((cols - 1) % 27 != 0 || cols < 28) {
+    throw std::runtime_error(path + ":1: expected 1 + 27 n columns, got " + std::to_string(cols));
+  }
+  const size_t n = (cols - 1) / 27;
+  std::vector<StepRecord> out;
+  std::vector<double> v(cols);
+  for (long lineno = 2; std::getline(in, line); ++lineno) {
+    const char* p = line.c_str();
+    for (size_t k = 0; k < cols; ++k) {
+      char* end = nullptr;
+      v[k] = std::strtod(p, &end);
+      if (end == p || (k + 1 < cols && *end != ',') || (k + 1 == cols && *end != '\0')) {
+        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": column " + std::to_string(k + 1) +
+                                 ": expected a number");
+      }
+      p = end + 1;
+    }
+    StepRecord r;
+    r.step = static_cast<long>(out.size());
+    r.t_s = v[0];
+    r.vehicles.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      core::Vec3* sig[] = {&r.vehicles[i].p, &r.vehicles[i].pd, &r.vehicles[i].e, &r.vehicles[i].ec, &r.vehicles[i].s,
+                           &r.vehicles[i].tau, &r.vehicles[i].tau_s, &r.vehicles[i].tau_f, &r.vehicles[i].u};
+      for (int s = 0; s < 9; ++s) {
+        const size_t c = 1 + i * 27 + s * 3;
+        *sig[s] = core::Vec3(v[c], v[c + 1], v[c + 2]);
+      }
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+void RunGnuplot(const std::string& dir, const std::string& script) {
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error("gnuplot " + dir + "/" + script + " failed (exit " +
+                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                             "; is gnuplot installed? tools/setup.sh installs gnuplot-nox)");
+  }
+}
+
+void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
+                 const Summary& s, const std::vector<StepRecord>& records) {
+  if (records.empty()) throw std::invalid_argument("report: no records");
+  const int n = static_cast<int>(records.front().vehicles.size());
+  const std::string file = "plot_full.csv", steady = "plot_steady.csv";
+  {
+    // gnuplot parses every column of a file for each curve: give it small files.
+    std::ostringstream full, window;
+    WriteCsvHeader(full, n);
+    window << "t";
+    for (int i = 1; i <= n; ++i) window << ",e" << i << "_x,e" << i << "_y,e" << i << "_z,tau" << i << "_x,tau" << i
+                                        << "_y,tau" << i << "_z";
+    window << "\n";
+    const size_t stride = std::max<size_t>(1, records.size() / 1000);
+    char num[32];
+    for (size_t k = 0; k < records.size(); ++k) {
+      if (k % stride == 0 || k + 1 == records.size()) WriteCsvRow(full, records[k]);
+      if (records[k].t_s < s.steady_from_s - 1e-9) continue;
+      // The steady window at full rate, only e and tau: t, then e_i, tau_i per vehicle.
+      std::snprintf(num, sizeof num, "%.17g", records[k].t_s);
+      window << num;
+      for (const VehicleSample& v : records[k].vehicles) {
+        for (const core::Vec3* x : {&v.e, &v.tau}) {
+          for (int a = 0; a < 3; ++a) {
+            std::snprintf(num, sizeof num, ",%.9g", (*x)[a]);
+            window << num;
+          }
+        }
+      }
+      window << "\n";
+    }
+    WriteFileAtomically(dir + "/" + file, full.str());
+    WriteFileAtomically(dir + "/" + steady, window.str());
+  }
+  const double horizon = s.horizon_s;
+  std::ostringstream g;
+  g << "# Figures of the run, from plot_full.csv and plot_steady.csv (columns: docs/output-format.md).\n"
+    << "set datafile separator ','\n"
+    << "set key outside right top\n"
+    << "set grid\n"
+    << kColumnFunction
+    << "set terminal pngcairo size 1100,800 font ',10'\n";
+  // Fig. 4: desired (black) and achieved trajectories, markers every tenth of the run.
+  g << "stats '" << file << "' using 1 nooutput\n"
+    << "m = int(STATS_records / 10)\n"
+    << "set output 'fig4_trajectory_3d.png'\n"
+    << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
+    << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
+    << "set view 60, 30\n"
+    << "splot for [i=1:" << n << "] '" << file
+    << "' using (column(c(i,1,0))):(column(c(i,1,1))):(-column(c(i,1,2))) with lines lc black notitle, \\\n"
+    << "      for [i=1:" << n << "] '" << file
+    << "' using (column(c(i,0,0))):(column(c(i,0,1))):(-column(c(i,0,2))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
+    << "      for [i=1:" << n << "] '" << file
+    << "' every m using (column(c(i,1,0))):(column(c(i,1,1))):(-column(c(i,1,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+    << "      for [i=1:" << n << "] '" << file
+    << "' every m using (column(c(i,0,0))):(column(c(i,0,1))):(-column(c(i,0,2))) with points pt 3 ps 1.5 lc i notitle\n"
+    << "set output 'fig4_trajectory_top.png'\n"
+    << "set title 'Fig. 4 (top view): desired (black, squares) and achieved (colour, *)'\n"
+    << "set xlabel 'north [m]'\nset ylabel 'east [m]'\n"
+    << "plot for [i=1:" << n << "] '" << file << "' using (column(c(i,1,0))):(column(c(i,1,1))) with lines lc black notitle, \\\n"
+    << "     for [i=1:" << n << "] '" << file << "' using (column(c(i,0,0))):(column(c(i,0,1))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
+    << "     for [i=1:" << n << "] '" << file << "' every m using (column(c(i,1,0))):(column(c(i,1,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+    << "     for [i=1:" << n << "] '" << file << "' every m using (column(c(i,0,0))):(column(c(i,0,1))) with points pt 3 ps 1.5 lc i notitle\n"
+    << "unset title\n";
+  g << AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", kE, "e [m]", n, file)
+    << AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", kEc, "e^c [m]", n, file)
+    << AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", kTau, "tau [m/s^2]", n, file)
+    << AxisPanels("sliding.png", "Sliding variable s", kS, "s", n, file)
+    << "cs(i, s, a) = 2 + (i - 1) * 6 + s * 3 + a\n"
+    << AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", n, steady, "cs")
+    << AxisPanels("fig7_control_steady.png", "Controller output in the steady window (every control step)", 1,
+                  "tau [m/s^2]", n, steady, "cs");
+  WriteFileAtomically(dir + "/report.gp", g.str());
+  RunGnuplot(dir, "report.gp");
+
+  std::ostringstream md;
+  md << "# " << title << "\n\n" << description << "\n\n";
+  md << "## Figures\n\n"
+     << "![Fig. 4, 3D](fig4_trajectory_3d.png)\n\n![Fig. 4, top view](fig4_trajectory_top.png)\n\n"
+     << "![Fig. 5](fig5_errors.png)\n\n![Fig. 5, steady window](fig5_errors_steady.png)\n\n"
+     << "![Fig. 6](fig6_coupled_errors.png)\n\n![Fig. 7](fig7_control.png)\n\n"
+     << "![Fig. 7, steady window](fig7_control_steady.png)\n\n![Sliding variable](sliding.png)\n\n";
+  md << "## Metrics\n\nSteady window " << Num(s.steady_from_s) << "-" << Num(horizon) << " s, tail window "
+     << Num(s.tail_from_s) << "-" << Num(horizon) << " s, band " << Num(s.band_m) << " m.\n\n";
+  md << "| | max \\|e\\| tail [m] | RMS e steady [m] | settles at [s] | peak \\|tau\\| [m/s^2] | TV(tau) [m/s^2/s] | sign changes/s | ripple RMS | HF fraction |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  md << "| fleet | " << Num(s.max_abs_e_tail_m) << " | " << Num(s.rms_e_steady_m) << " | "
+     << (s.settle_time_s < 0 ? "never" : Num(s.settle_time_s)) << " | " << Num(s.peak_abs_tau_mps2) << " | "
+     << Num(s.mean_tv_tau_per_s) << " | " << Num(s.mean_sign_changes_tau_per_s) << " | " << Num(s.mean_ripple_tau)
+     << " | " << Num(s.mean_hf_fraction_tau) << " |\n";
+  for (const VehicleFigures& v : s.vehicles) {
+    double tv = 0, sc = 0, rip = 0, hf = 0;
+    for (int a = 0; a < 3; ++a) {
+      tv += v.tau[a].total_variation_per_s / 3;
+      sc += v.tau[a].sign_changes_per_s / 3;
+      rip += v.tau[a].ripple_rms / 3;
+      hf += v.tau[a].high_frequency_fraction / 3;
+    }
+    md << "| UAV " << v.id << " | " << Num(v.max_abs_e_tail_m) << " | " << Num(v.rms_e_steady_m) << " | "
+       << (v.settle_time_s < 0 ? "never" : Num(v.settle_time_s)) << " | " << Num(v.peak_abs_tau_mps2) << " | "
+       << Num(tv) << " | " << Num(sc) << " | " << Num(rip) << " | " << Num(hf) << " |\n";
+  }
+  if (!s.edges.empty()) {
+    md << "\nFormation error Delta e_ij = e_i - e_j over the graph's edges (Eq. 27): max "
+       << Num(s.max_formation_error_tail_m) << " m over the tail, RMS " << Num(s.rms_formation_error_steady_m)
+       << " m over the steady window.\n\n| edge | max \\|Delta e\\| tail [m] | RMS steady [m] |\n|---|---|---|\n";
+    for (const EdgeFigures& e : s.edges) {
+      md << "| " << e.a << "-" << e.b << " | " << Num(e.max_abs_tail_m) << " | " << Num(e.rms_steady_m) << " |\n";
+    }
+  }
+  md << "\nChattering metrics of tau are means over the three axes (per vehicle) or over vehicles and axes (fleet); "
+        "definitions in docs/output-format.md.\n";
+  WriteFileAtomically(dir + "/report.md", md.str());
+}
+
+void WriteComparison(const std::string& out, const std::vector<ComparedRun>& runs) {
+  if (runs.empty()) throw std::invalid_argument("compare: no runs");
+  MakeDirectories(out);
+  std::ostringstream g;
+  g << "# Overlay of runs, drawn from their timeseries.csv.\n"
+    << "set datafile separator ','\nset grid\nset key outside right top\n" << kColumnFunction
+    << "set terminal pngcairo size 1100,800 font ',10'\n";
+  const auto files = [&](int signal, int axis, const std::string& what) {
+    std::ostringstream p;
+    p << "plot ";
+    for (size_t k = 0; k < runs.size(); ++k) {
+      const std::string csv = std::filesystem::absolute(runs[k].dir + "/timeseries.csv").string();
+      p << (k ? ", \\\n     " : "") << "'" << csv << "' using 1:(column(c(1," << signal << "," << axis
+        << "))) with lines lw 1.2 title '" << runs[k].label << "'";
+    }
+    (void)what;
+    return p.str() + "\n";
+  };
+  g << "set output 'compare_error.png'\nset multiplot layout 3,1 title 'UAV 1 position error e'\n";
+  for (int a = 0; a < 3; ++a) g << "set ylabel 'e " << "xyz"[a] << " [m]'\n" << files(kE, a, "e");
+  g << "unset multiplot\n"
+    << "set output 'compare_control.png'\nset multiplot layout 3,1 title 'UAV 1 controller output tau'\n";
+  for (int a = 0; a < 3; ++a) g << "set ylabel 'tau " << "xyz"[a] << " [m/s^2]'\n" << files(kTau, a, "tau");
+  g << "unset multiplot\n"
+    << "set output 'compare_control_steady.png'\nset xrange [" << runs.front().summary.steady_from_s << ":"
+    << runs.front().summary.horizon_s << "]\nset multiplot layout 3,1 title 'UAV 1 tau in the steady window'\n";
+  for (int a = 0; a < 3; ++a) g << "set ylabel 'tau " << "xyz"[a] << " [m/s^2]'\n" << files(kTau, a, "tau");
+  g << "unset multiplot\n";
+  WriteFileAtomically(out + "/compare.gp", g.str());
+  RunGnuplot(out, "compare.gp");
+
+  std::ostringstream md;
+  md << "# Comparison of " << runs.size() << " runs\n\nRatios are to the first run ("
+     << runs.front().label << ").\n\n| metric |";
+  for (const ComparedRun& r : runs) md << " " << r.label << " |";
+  md << "\n|---|";
+  for (size_t k = 0; k < runs.size(); ++k) md << "---|";
+  md << "\n";
+  struct Row {
+    const char* name;
+    double (*get)(const Summary&);
+  };
+  const Row rows[] = {
+      {"max \\|e\\| tail [m]", [](const Summary& s) { return s.max_abs_e_tail_m; }},
+      {"RMS e steady [m]", [](const Summary& s) { return s.rms_e_steady_m; }},
+      {"settles at [s]", [](const Summary& s) { return s.settle_time_s; }},
+      {"peak \\|tau\\| [m/s^2]", [](const Summary& s) { return s.peak_abs_tau_mps2; }},
+      {"TV(tau) [m/s^2/s]", [](const Summary& s) { return s.mean_tv_tau_per_s; }},
+      {"TV(u) [m/s^2/s]", [](const Summary& s) { return s.mean_tv_u_per_s; }},
+      {"sign changes of tau/s", [](const Summary& s) { return s.mean_sign_changes_tau_per_s; }},
+      {"ripple RMS of tau", [](const Summary& s) { return s.mean_ripple_tau; }},
+      {"HF fraction of tau", [](const Summary& s) { return s.mean_hf_fraction_tau; }},
+      {"formation error RMS [m]", [](const Summary& s) { return s.rms_formation_error_steady_m; }},
+  };
+  for (const Row& row : rows) {
+    md << "| " << row.name << " |";
+    const double base = row.get(runs.front().summary);
+    for (const ComparedRun& r : runs) {
+      const double v = row.get(r.summary);
+      md << " " << (v < 0 && std::string(row.name).rfind("settles", 0) == 0 ? "never" : Num(v));
+      if (&r != &runs.front() && base != 0.0 && v >= 0) md << " (" << Num(v / base, 3) << "x)";
+      md << " |";
+    }
+    md << "\n";
+  }
+  md << "\n![UAV 1 error](compare_error.png)\n\n![UAV 1 control](compare_control.png)\n\n"
+        "![UAV 1 control, steady window](compare_control_steady.png)\n";
+  WriteFileAtomically(out + "/compare.md", md.str());
+}
+
+}  // namespace swarm::engine

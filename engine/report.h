@@ -1,0 +1,42 @@
+// Reports of runs: report.md with PNG figures like the paper's (Figs. 4-7 and
+// the sliding variable), drawn by gnuplot from timeseries.csv, and comparisons
+// of several runs (`swarm compare`).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/record.h"
+#include "engine/summary.h"
+
+namespace swarm::engine {
+
+// Reads a timeseries.csv written by WriteCsvRow. Throws std::runtime_error
+// naming the file and line on malformed input.
+std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path);
+
+// Writes DIR/report.md, DIR/report.gp and DIR/fig*.png from the run's
+// records. The figures are drawn from DIR/plot_full.csv (the whole run, at
+// most about 1000 rows, timeseries.csv format) and DIR/plot_steady.csv (the
+// steady window at full rate, to show chattering: t, then e and tau of each
+// vehicle). `description`
+// is a Markdown paragraph under the title. Throws std::runtime_error if
+// gnuplot fails.
+void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
+                 const Summary& summary, const std::vector<StepRecord>& records);
+
+struct ComparedRun {
+  std::string label;  // e.g. "lpf_smc (runs/paper-...)"
+  std::string dir;    // holds timeseries.csv
+  Summary summary;
+  int vehicles = 0;
+};
+
+// Writes OUT/compare.md, OUT/compare.gp and OUT/compare_*.png: overlays of the
+// runs and a side-by-side metrics table with ratios to the first run.
+void WriteComparison(const std::string& out_dir, const std::vector<ComparedRun>& runs);
+
+// Runs gnuplot on `script` in `dir`; throws std::runtime_error if it fails.
+void RunGnuplot(const std::string& dir, const std::string& script);
+
+}  // namespace swarm::engine

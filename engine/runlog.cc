@@ -1,0 +1,121 @@
+#include "engine/runlog.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/descriptor.pb.h>
+#include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <google/protobuf/util/delimited_message_util.h>
+
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace swarm::engine {
+namespace {
+
+namespace pb = google::protobuf;
+
+void AddWithDependencies(const pb::FileDescriptor* file, std::set<std::string>* seen, pb::FileDescriptorSet* set) {
+  if (!seen->insert(file->name()).second) return;
+  for (int i = 0; i < file->dependency_count(); ++i) AddWithDependencies(file->dependency(i), seen, set);
+  file->CopyTo(set->add_file());
+}
+
+}  // namespace
+
+runlog::Vec3 ToLog(const core::Vec3& v) {
+  runlog::Vec3 m;
+  m.set_x(v.x());
+  m.set_y(v.y());
+  m.set_z(v.z());
+  return m;
+}
+
+core::Vec3 FromLog(const runlog::Vec3& v) { return core::Vec3(v.x(), v.y(), v.z()); }
+
+RunLogWriter::RunLogWriter(const std::string& path, runlog::Header header)
+    : path_(path), tmp_(path + ".partial") {
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error("cannot write " + tmp_);
+  header.set_format("swarm-runlog");
+  header.set_format_version(1);
+  std::set<std::string> seen;
+  AddWithDependencies(runlog::Header::descriptor()->file(), &seen, header.mutable_schema());
+  out_.write(kRunLogMagic, 8);
+  if (!pb::util::SerializeDelimitedToOstream(header, &out_)) throw std::runtime_error("cannot write " + tmp_);
+}
+
+RunLogWriter::~RunLogWriter() { Abort(); }
+
+void RunLogWriter::Write(runlog::Record* r) {
+  r->set_seq(seq_++);
+  pb::util::SerializeDelimitedToOstream(*r, &out_);
+}
+
+void RunLogWriter::Commit() {
+  out_.close();
+  if (!out_) throw std::runtime_error("cannot write " + tmp_);
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) throw std::runtime_error("cannot rename " + tmp_ + ": " + ec.message());
+  done_ = true;
+}
+
+void RunLogWriter::Abort() {
+  if (done_) return;
+  out_.close();
+  std::error_code ec;
+  std::filesystem::remove(tmp_, ec);
+  done_ = true;
+}
+
+void ReadRunLog(const std::string& path, runlog::Header* header,
+                const std::function<void(const runlog::Record&)>& each) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open the run log");
+  char magic[8];
+  if (!in.read(magic, 8) || std::memcmp(magic, kRunLogMagic, 8) != 0) {
+    throw std::runtime_error(path + ": not a swarm run log (expected the bytes SWARMLOG at the start)");
+  }
+  pb::io::IstreamInputStream stream(&in);
+  bool eof = false;
+  if (!pb::util::ParseDelimitedFromZeroCopyStream(header, &stream, &eof) || header->format() != "swarm-runlog") {
+    throw std::runtime_error(path + ": cannot read the run log's header");
+  }
+  runlog::Record r;
+  for (uint64_t k = 0;; ++k) {
+    r.Clear();
+    if (!pb::util::ParseDelimitedFromZeroCopyStream(&r, &stream, &eof)) {
+      if (eof) return;
+      throw std::runtime_error(path + ": record " + std::to_string(k) + " cannot be read (truncated or corrupt)");
+    }
+    each(r);
+  }
+}
+
+std::vector<StepRecord> StepRecordsFromLog(const std::string& path, runlog::Header* header) {
+  std::map<uint64_t, std::pair<StepRecord, size_t>> steps;
+  uint32_t n = 0;
+  ReadRunLog(path, header, [&](const runlog::Record& r) {
+    if (n == 0) n = header->vehicles();
+    if (!r.has_telemetry() || r.has_rejected()) return;
+    const runlog::Telemetry& t = r.telemetry();
+    if (t.id() < 1 || t.id() > n) return;
+    auto& [rec, count] = steps[t.step()];
+    if (rec.vehicles.empty()) rec.vehicles.resize(n);
+    rec.step = static_cast<long>(t.step());
+    rec.t_s = t.t_s();
+    rec.vehicles[t.id() - 1] = {FromLog(t.p_m()),      FromLog(t.pd_m()),       FromLog(t.e_m()),
+                                FromLog(t.ec_m()),     FromLog(t.s()),          FromLog(t.tau_mps2()),
+                                FromLog(t.tau_s_mps2()), FromLog(t.tau_f_mps2()), FromLog(t.u_mps2())};
+    ++count;
+  });
+  std::vector<StepRecord> out;
+  for (auto& [step, rc] : steps) {
+    if (rc.second == n) out.push_back(std::move(rc.first));
+  }
+  return out;
+}
+
+}  // namespace swarm::engine

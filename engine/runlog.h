@@ -1,0 +1,45 @@
+// Run logs: a self-describing binary file of every sample the monitor saw
+// (idl/runlog.proto), written to FILE.partial and renamed when complete.
+#pragma once
+
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "engine/record.h"
+#include "runlog.pb.h"
+
+namespace swarm::engine {
+
+inline constexpr char kRunLogMagic[] = "SWARMLOG";  // 8 bytes at the start of the file
+
+class RunLogWriter {
+ public:
+  // Writes the magic and the header (with the schema filled in). Throws std::runtime_error.
+  RunLogWriter(const std::string& path, runlog::Header header);
+  ~RunLogWriter();
+  void Write(runlog::Record* record);  // assigns record->seq
+  void Commit();
+  void Abort();
+  uint64_t written() const { return seq_; }
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+  uint64_t seq_ = 0;
+  bool done_ = false;
+};
+
+// Reads a run log: the header, then each record in order. Throws
+// std::runtime_error naming the file and the record that cannot be read.
+void ReadRunLog(const std::string& path, runlog::Header* header,
+                const std::function<void(const runlog::Record&)>& each);
+
+// The telemetry records of a log as complete per-step records, in step order
+// (what the monitor wrote to timeseries.csv).
+std::vector<StepRecord> StepRecordsFromLog(const std::string& path, runlog::Header* header);
+
+runlog::Vec3 ToLog(const core::Vec3& v);
+core::Vec3 FromLog(const runlog::Vec3& v);
+
+}  // namespace swarm::engine

@@ -1,0 +1,133 @@
+// engine/runlog and the CSV reader: what is written reads back the same, and
+// damaged files are refused with a message naming the file.
+#include "engine/runlog.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/report.h"
+
+namespace swarm::engine {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("swarm_runlog_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+runlog::Record Telemetry(uint32_t id, uint64_t step) {
+  runlog::Record r;
+  runlog::Telemetry* t = r.mutable_telemetry();
+  t->set_id(id);
+  t->set_step(step);
+  t->set_t_s(0.01 * step);
+  const core::Vec3 v(id + 1.0 / 3, step - 2.0 / 7, -1e-17 * id);
+  for (runlog::Vec3* f : {t->mutable_p_m(), t->mutable_pd_m(), t->mutable_e_m(), t->mutable_ec_m(), t->mutable_s(),
+                          t->mutable_tau_mps2(), t->mutable_tau_s_mps2(), t->mutable_tau_f_mps2(), t->mutable_u_mps2()}) {
+    *f = ToLog(v);
+  }
+  return r;
+}
+
+TEST(RunLogTest, RecordsReadBackInOrderWithTheHeaderAndSchema) {
+  const std::string path = TempPath("a.swlog");
+  runlog::Header h;
+  h.set_scenario_name("unit");
+  h.set_vehicles(2);
+  {
+    RunLogWriter w(path, h);
+    for (uint64_t k = 0; k < 3; ++k) {
+      for (uint32_t id = 1; id <= 2; ++id) {
+        runlog::Record r = Telemetry(id, k);
+        w.Write(&r);
+      }
+    }
+    runlog::Record rejected = Telemetry(1, 0);
+    rejected.set_rejected("duplicate");
+    w.Write(&rejected);
+    EXPECT_FALSE(std::filesystem::exists(path));  // only the .partial until Commit
+    w.Commit();
+  }
+  runlog::Header back;
+  std::vector<runlog::Record> records;
+  ReadRunLog(path, &back, [&](const runlog::Record& r) { records.push_back(r); });
+  EXPECT_EQ(back.format(), "swarm-runlog");
+  EXPECT_EQ(back.scenario_name(), "unit");
+  EXPECT_GT(back.schema().file_size(), 0);  // self-describing
+  ASSERT_EQ(records.size(), 7u);
+  for (size_t k = 0; k < records.size(); ++k) EXPECT_EQ(records[k].seq(), k);
+  EXPECT_EQ(records[3].telemetry().id(), 2u);
+  EXPECT_EQ(records[3].telemetry().step(), 1u);
+  EXPECT_EQ(records[3].telemetry().p_m().x(), 2 + 1.0 / 3);  // bit-exact
+  // The CSV rebuilt from the log has the 3 complete steps; the rejected record is left out.
+  const std::vector<StepRecord> steps = StepRecordsFromLog(path, &back);
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[2].vehicles[1].tau.y(), 2 - 2.0 / 7);
+  std::filesystem::remove(path);
+}
+
+TEST(RunLogTest, AbortLeavesNothingAndDamagedFilesAreRefused) {
+  const std::string path = TempPath("b.swlog");
+  {
+    RunLogWriter w(path, runlog::Header());
+    runlog::Record r = Telemetry(1, 0);
+    w.Write(&r);
+  }  // destroyed without Commit
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  {
+    RunLogWriter w(path, runlog::Header());
+    for (int k = 0; k < 10; ++k) {
+      runlog::Record r = Telemetry(1, k);
+      w.Write(&r);
+    }
+    w.Commit();
+  }
+  // Truncate in the middle of a record.
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 7);
+  runlog::Header h;
+  try {
+    ReadRunLog(path, &h, [](const runlog::Record&) {});
+    ADD_FAILURE() << "a truncated log was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("record 9"), std::string::npos) << e.what();
+  }
+  std::ofstream(path, std::ios::trunc) << "not a log";
+  EXPECT_THROW(ReadRunLog(path, &h, [](const runlog::Record&) {}), std::runtime_error);
+  std::filesystem::remove(path);
+}
+
+TEST(TimeseriesCsvTest, RoundTripAndMalformedLines) {
+  StepRecord r;
+  r.t_s = 0.01;
+  r.vehicles.resize(2);
+  r.vehicles[0].e = core::Vec3(1.0 / 3, -2.0 / 3, 1e-300);
+  r.vehicles[1].u = core::Vec3(-1, 0, 1);
+  std::ostringstream csv;
+  WriteCsvHeader(csv, 2);
+  WriteCsvRow(csv, r);
+  const std::string path = TempPath("t.csv");
+  std::ofstream(path) << csv.str();
+  const std::vector<StepRecord> back = ReadTimeseriesCsv(path);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].vehicles[0].e, r.vehicles[0].e);  // %.17g round-trips exactly
+  EXPECT_EQ(back[0].vehicles[1].u, r.vehicles[1].u);
+  std::ofstream(path, std::ios::app) << "0.02,1,2\n";
+  try {
+    ReadTimeseriesCsv(path);
+    ADD_FAILURE() << "a short row was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":3:"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace swarm::engine
