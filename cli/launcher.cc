@@ -127,12 +127,13 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   int domain = -1;
   long nan_vehicle = -1, nan_step = -1;  // test hook: --inject-nan-at ID:STEP
   std::string follow;                    // --leader-follow TOPIC: non-virtual leader
+  std::vector<std::string> monitor_args;  // summary windows, for the monitor only
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
       std::cout << "usage: swarm run SCENARIO [--out DIR] [--realtime[=FACTOR]] [--domain N]\n"
                    "                 [--step-timeout S] [--startup-timeout S] [--inject-nan-at ID:STEP]\n"
-                   "                 [--leader-follow TOPIC]\n"
+                   "                 [--leader-follow TOPIC] [--steady-from S] [--tail-from S] [--band M]\n"
                    "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
                    "$SWARM_DDS_PROFILE says otherwise): swarm_leader, swarm_plant, one swarm_agent per\n"
                    "vehicle and swarm_monitor. DIR (default runs/<scenario>-<time>/) receives logs/ with\n"
@@ -160,6 +161,9 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       pass.push_back(value(a));
     } else if (a.rfind("--step-timeout=", 0) == 0 || a.rfind("--startup-timeout=", 0) == 0) {
       pass.push_back(a);
+    } else if (a == "--steady-from" || a == "--tail-from" || a == "--band") {
+      monitor_args.push_back(a);
+      monitor_args.push_back(value(a));
     } else if (a == "--leader-follow" || a.rfind("--leader-follow=", 0) == 0) {
       follow = value("--leader-follow");
     } else if (a == "--inject-nan-at" || a.rfind("--inject-nan-at=", 0) == 0) {
@@ -220,7 +224,9 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   std::cout << "swarm run: " << s.scenario.name << ", " << n << " vehicles, domain " << domain << " -> " << out
             << std::endl;
   try {
-    start("monitor", "monitor.log", {FindBinary(self_exe, "swarm_monitor", "monitor"), "--out", out}, pipe_fd[1]);
+    std::vector<std::string> monitor{FindBinary(self_exe, "swarm_monitor", "monitor"), "--out", out};
+    monitor.insert(monitor.end(), monitor_args.begin(), monitor_args.end());
+    start("monitor", "monitor.log", monitor, pipe_fd[1]);
     start("plant", "plant.log", {FindBinary(self_exe, "swarm_plant", "plant")}, -1);
     const std::string agent_bin = FindBinary(self_exe, "swarm_agent", "agents");
     for (size_t i = 1; i <= n; ++i) {

@@ -71,14 +71,18 @@ int Validate(const std::vector<std::string>& args) {
 
 int Sim(const std::vector<std::string>& args) {
   if (HasHelp(args)) {
-    std::cout << "usage: swarm sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc]\n"
+    std::cout << "usage: swarm sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc] [--report]\n"
+                 "                 [--steady-from S] [--tail-from S] [--band M]\n"
                  "Runs SCENARIO in one process: RK4 at the physics step, controllers every control\n"
                  "period with zero-order hold. Writes DIR/timeseries.csv (docs/output-format.md)\n"
-                 "and DIR/summary.json.\n";
+                 "and DIR/summary.json (--report: also report.md and figures). Summary windows:\n"
+                 "steady state from S (default 0.6 x horizon), tail for max |e| from S (0.8 x horizon),\n"
+                 "convergence band M metres (0.1).\n";
     return kOk;
   }
   std::string scenario, out, controller;
   bool report = false;
+  engine::SummaryOptions summary_options;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--out" && i + 1 < args.size()) {
       out = args[++i];
@@ -86,6 +90,7 @@ int Sim(const std::vector<std::string>& args) {
       controller = args[++i];
     } else if (args[i] == "--report") {
       report = true;
+    } else if (engine::ParseSummaryOption(args, &i, &summary_options)) {
     } else if (args[i].rfind("--", 0) == 0) {
       throw BadUsage("unknown or incomplete option " + args[i]);
     } else if (scenario.empty()) {
@@ -114,7 +119,7 @@ int Sim(const std::vector<std::string>& args) {
     records.push_back(r);
   });
   const engine::Summary sum =
-      engine::Summarize(records, s.scenario.timing.control_period_s, engine::GraphEdges(s.scenario));
+      engine::Summarize(records, s.scenario.timing.control_period_s, engine::GraphEdges(s.scenario), summary_options);
   engine::WriteFileAtomically(out + "/summary.json",
                               engine::SummaryJson(sum, engine::SummaryHeader(s, "in-process")));
   csv.Commit();

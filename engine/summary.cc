@@ -4,8 +4,32 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 namespace swarm::engine {
+
+bool ParseSummaryOption(const std::vector<std::string>& args, size_t* i, SummaryOptions* o) {
+  const std::string& a = args[*i];
+  double* target = a == "--steady-from" ? &o->steady_from_s
+                   : a == "--tail-from" ? &o->tail_from_s
+                   : a == "--band"      ? &o->band_m
+                                        : nullptr;
+  if (target == nullptr) return false;
+  if (*i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+  const std::string& v = args[++*i];
+  size_t used = 0;
+  double d = 0.0;
+  try {
+    d = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || !(d >= 0.0) || (a == "--band" && !(d > 0.0))) {
+    throw std::invalid_argument(a + ": expected a number " + (a == "--band" ? "> 0" : ">= 0") + ", got '" + v + "'");
+  }
+  *target = d;
+  return true;
+}
 
 Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::vector<std::pair<int, int>>& edges,
                   const SummaryOptions& o) {
@@ -14,8 +38,8 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
   const size_t n = rec.front().vehicles.size();
   const double horizon = rec.back().t_s;
   out.horizon_s = horizon;
-  out.steady_from_s = o.steady_from_fraction * horizon;
-  out.tail_from_s = o.tail_from_fraction * horizon;
+  out.steady_from_s = o.steady_from_s >= 0.0 ? o.steady_from_s : o.steady_from_fraction * horizon;
+  out.tail_from_s = o.tail_from_s >= 0.0 ? o.tail_from_s : o.tail_from_fraction * horizon;
   out.band_m = o.band_m;
   const double eps = 1e-9;
   double sum_sq_all = 0.0;

@@ -16,6 +16,8 @@ struct SummaryOptions {
   // Windows as fractions of the horizon: [0.6 H, H] is 60-100 s for H = 100 s.
   double steady_from_fraction = 0.6;
   double tail_from_fraction = 0.8;
+  double steady_from_s = -1.0;  // >= 0: overrides the fraction (seconds)
+  double tail_from_s = -1.0;    // >= 0: overrides the fraction (seconds)
   double band_m = 0.1;
   double ripple_window_s = 1.0;
   double cutoff_hz = 1.0;
@@ -32,6 +34,10 @@ struct VehicleFigures {
 };
 
 // Formation error of one graph edge: Delta e_ij = e_i - e_j (Eq. 27).
+// Reads --steady-from S, --tail-from S, --band M from args[i] (advancing i);
+// false if args[i] is none of them. Throws std::invalid_argument on a bad value.
+bool ParseSummaryOption(const std::vector<std::string>& args, size_t* i, SummaryOptions* o);
+
 struct EdgeFigures {
   int a = 0, b = 0;                 // vehicle ids
   double max_abs_tail_m = 0.0;      // max |Delta e_l| over the tail window

@@ -194,25 +194,36 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
     worst_e = std::max(worst_e, v.e.cwiseAbs().maxCoeff());
     worst_ec = std::max(worst_ec, v.ec.cwiseAbs().maxCoeff());
   }
-  // Running chattering figure: mean total variation of tau over the last second.
+  // Running chattering figures: mean total variation of tau and u over the last second.
   const size_t window = static_cast<size_t>(1.0 / s_.scenario.timing.control_period_s) + 1;
-  double tv = 0.0;
+  double tv = 0.0, tv_u = 0.0;
   if (records_.size() >= 2) {
     const size_t from = records_.size() > window ? records_.size() - window : 0;
+    std::vector<double> x, y;
     for (size_t i = 0; i < n_; ++i) {
       for (int a = 0; a < 3; ++a) {
-        std::vector<double> x;
-        for (size_t k = from; k < records_.size(); ++k) x.push_back(records_[k].vehicles[i].tau[a]);
+        x.clear();
+        y.clear();
+        for (size_t k = from; k < records_.size(); ++k) {
+          x.push_back(records_[k].vehicles[i].tau[a]);
+          y.push_back(records_[k].vehicles[i].u[a]);
+        }
         tv += core::TotalVariationPerSecond(x, s_.scenario.timing.control_period_s);
+        tv_u += core::TotalVariationPerSecond(y, s_.scenario.timing.control_period_s);
       }
     }
     tv /= 3.0 * n_;
+    tv_u /= 3.0 * n_;
   }
   uint64_t rejected = 0;
-  for (size_t i = 0; i < n_; ++i) rejected += rejected_[i] + agent_rejected_[i];
+  for (size_t i = 0; i < n_; ++i) {
+    rejected += rejected_[i] + agent_rejected_[i] + std::get<0>(plant_health_[i]);
+  }
   char line[256];
-  std::snprintf(line, sizeof line, "t = %7.2f s  worst |e| = %8.4f m  worst |e^c| = %8.4f m  TV(tau) 1 s = %8.4f  rejected %llu  incomplete %llu",
-                r.t_s, worst_e, worst_ec, tv, static_cast<unsigned long long>(rejected),
+  std::snprintf(line, sizeof line,
+                "t = %7.2f s  worst |e| = %8.4f m  worst |e^c| = %8.4f m  TV(tau) 1 s = %8.4f  TV(u) 1 s = %8.3f  "
+                "rejected %llu  incomplete %llu",
+                r.t_s, worst_e, worst_ec, tv, tv_u, static_cast<unsigned long long>(rejected),
                 static_cast<unsigned long long>(incomplete_));
   std::cout << line << std::endl;
 }
@@ -254,7 +265,7 @@ int MonitorApp::Run() {
   }
   std::lock_guard<std::mutex> relock(mu_);
   const engine::Summary sum =
-      engine::Summarize(records, s_.scenario.timing.control_period_s, engine::GraphEdges(s_.scenario));
+      engine::Summarize(records, s_.scenario.timing.control_period_s, engine::GraphEdges(s_.scenario), o_.summary);
   std::ostringstream health;
   uint64_t plant_rejected = 0, plant_late = 0, plant_missed = 0;
   health << "  \"health\": {\"incomplete_steps\": " << incomplete_ << ", \"log_records\": " << log_->written()

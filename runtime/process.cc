@@ -37,8 +37,20 @@ Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants
   Options o;
   if (const char* d = std::getenv("SWARM_DDS_DOMAIN")) o.domain = static_cast<uint32_t>(std::atoi(d));
   bool has_id = false;
+  const std::vector<std::string> all(argv, argv + argc);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (wants_out) {
+      size_t k = static_cast<size_t>(i);
+      try {
+        if (engine::ParseSummaryOption(all, &k, &o.summary)) {
+          i = static_cast<int>(k);
+          continue;
+        }
+      } catch (const std::invalid_argument& e) {
+        throw BadUsage(e.what());
+      }
+    }
     auto value = [&](const std::string& name) -> std::string {
       if (a.size() > name.size() && a.compare(0, name.size() + 1, name + "=") == 0) return a.substr(name.size() + 1);
       if (i + 1 >= argc) throw BadUsage(name + " needs a value");

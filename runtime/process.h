@@ -20,6 +20,7 @@
 #include "dds/reader.h"
 #include "dds/writer.h"
 #include "engine/scenario_loader.h"
+#include "engine/summary.h"
 #include "swarm_topicsPubSubTypes.h"
 
 namespace swarm::runtime {
@@ -51,6 +52,7 @@ struct Options {
   long inject_nan_step = -1;       // agent, for tests: send a NaN command at this step
   bool with_monitor = true;        // plant/agents wait for the monitor
   std::string follow_topic;        // leader: forward a real vehicle's VehicleState topic
+  engine::SummaryOptions summary;  // monitor: --steady-from, --tail-from, --band
 };
 
 // Parses argv. Prints `usage` and exits 0 on --help; throws BadUsage otherwise.

@@ -7,5 +7,5 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/build.sh"
 out=${1:-$root/runs/paper-$(date +%Y%m%d-%H%M%S)}
 "$root/build/cli/swarm" run "$root/scenarios/paper.pbtxt" --out "$out"
-echo "--- $out/summary.json"
-cat "$out/summary.json"
+echo "--- $out/report.md (figures beside it), metrics:"
+sed -n '/^## Metrics/,$p' "$out/report.md"
