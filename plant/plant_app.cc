@@ -192,6 +192,10 @@ int PlantApp::Run() {
   std::vector<float> step_us = step_us_;
   lock.unlock();
   if (!failure.empty()) runtime::Fail(*status_, failure);
+  // Stay until the last states and clock are acknowledged: a lost sample can
+  // only be repaired while its writer exists (matters on lossy links).
+  for (auto& w : state_pubs_) w->WaitForAcknowledgments(std::chrono::seconds(2));
+  clock_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   std::cout << "plant: done, " << last_step_ + 1 << " steps in " << wall << " s wall ("

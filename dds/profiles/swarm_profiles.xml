@@ -123,6 +123,10 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>CLIENT</discoveryProtocol>
+            <!-- A host that drops off the network is noticed after 3 s
+                 (default 20 s), so the processes waiting for it can name it. -->
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
             <discoveryServersList>
               <!-- Prefix of server id 0 (fastdds discovery -i 0). Address and
                    port are placeholders, replaced by Participant. -->
@@ -163,6 +167,9 @@
                After discovery, endpoints talk unicast (avoid_builtin_multicast). -->
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
+            <!-- As for the discovery-server client: a lost host is noticed after 3 s. -->
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
           <avoid_builtin_multicast>true</avoid_builtin_multicast>
         </builtin>
@@ -183,8 +190,12 @@
       * resource limits: max_instances 128 (default 10, which a reader of a
         keyed topic with more than 10 vehicles would hit), max_samples =
         max_instances x depth.
-      * heartbeat 10 ms, nack response 1 ms: a lost packet is repaired within
-        ~10 ms. Periodic heartbeats are only sent while something is
+      * heartbeat 2 ms, NACK and heartbeat responses without delay: a lost
+        packet is repaired within a few ms. Measured with 20% random loss on
+        one host's link (tests/integration/multihost_test.sh): 20 s of the
+        paper scenario took 61 s with a 10 ms heartbeat and 1 ms delays, 14 s
+        with these settings (2 s without loss); on loopback the speed is the
+        same either way. Periodic heartbeats are only sent while something is
         unacknowledged, so the short period costs nothing at steady state.
       * SYNCHRONOUS publish mode: write() sends from the caller's thread, no
         extra thread hop.
@@ -216,8 +227,8 @@
       </qos>
       <times>
         <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
-        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><nanosec>1000000</nanosec></nackResponseDelay>
+        <heartbeatPeriod><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
       </times>
     </publisher>
@@ -241,10 +252,10 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <!-- Answer heartbeats after 1 ms (default 5 ms) and send the first
+        <!-- Answer heartbeats at once (default 5 ms) and send the first
              ACKNACK 5 ms after matching (default 70 ms). -->
         <initialAcknackDelay><nanosec>5000000</nanosec></initialAcknackDelay>
-        <heartbeatResponseDelay><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </subscriber>
 
@@ -280,8 +291,8 @@
       </qos>
       <times>
         <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
-        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><nanosec>1000000</nanosec></nackResponseDelay>
+        <heartbeatPeriod><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
       </times>
     </publisher>
@@ -306,7 +317,7 @@
       </qos>
       <times>
         <initialAcknackDelay><nanosec>5000000</nanosec></initialAcknackDelay>
-        <heartbeatResponseDelay><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </subscriber>
     <!--
@@ -314,7 +325,7 @@
       bounded history, so a slow monitor applies back-pressure (write() blocks
       up to 5 s, then fails and is counted) instead of losing samples, as
       KEEP_LAST would. 2000 samples per instance = 20 s of steps at 10 ms;
-      acknowledgements come every heartbeat (10 ms), so the history drains.
+      acknowledgements come every heartbeat (2 ms), so the history drains.
     -->
     <publisher profile_name="swarm_log_writer">
       <topic>
@@ -337,8 +348,8 @@
       </qos>
       <times>
         <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
-        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><nanosec>1000000</nanosec></nackResponseDelay>
+        <heartbeatPeriod><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
       </times>
     </publisher>
@@ -359,7 +370,7 @@
       </qos>
       <times>
         <initialAcknackDelay><nanosec>5000000</nanosec></initialAcknackDelay>
-        <heartbeatResponseDelay><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </subscriber>
   </profiles>

@@ -2,3 +2,8 @@
 add_test(NAME dds_integration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_run_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds_integration PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
+
+# Processes spread over network namespaces made by the test (needs root, ip, nft; skips otherwise).
+add_test(NAME multihost_integration
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(multihost_integration PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS integration)

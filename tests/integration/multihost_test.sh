@@ -1,0 +1,184 @@
+#!/usr/bin/env bash
+# Multi-host test: the paper scenario with its processes spread over three
+# "hosts", network namespaces made here (veth pairs into a bridge inside a
+# fourth, switch namespace, 10.77.<n>.0/24, no route out), each with its own
+# /dev/shm so DDS must cross the network:
+#   host 1: plant, leader, monitor (and the discovery server); host 2: agents 1-2;
+#   host 3: agents 3-5.
+# Checks, each against the in-process engine:
+#   1. multicast discovery on the hosts' interface: identical result;
+#   2. Fast DDS discovery server (fastdds-tools): identical result;
+#   3. 20% random packet loss on host 3's link (nftables, numgen): lockstep
+#      still identical, and how much slower;
+#   4. the same loss in real-time mode: completes, late/missed commands reported;
+#   5. host 3's link cut mid-run: the run ends with an error naming vehicles 3-5,
+#      and no process is left.
+# Needs root, iproute2 (ip netns) and nftables; says SKIP otherwise.
+# Usage: multihost_test.sh BUILD_DIR SOURCE_DIR
+set -u
+build=$(cd "$1" && pwd)
+src=$(cd "$2" && pwd)
+if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null || ! command -v nft >/dev/null || ! command -v unshare >/dev/null; then
+  echo "SKIP: multi-host test needs root, ip, nft and unshare"
+  echo "0 passed, 0 failed, 1 skipped"
+  exit 0
+fi
+tag="sw$$"
+net="10.77.$(( $$ % 200 + 20 ))"
+tmp=$(mktemp -d /tmp/swarm-mh.XXXXXX)
+fails=0
+passes=0
+pids=()
+ok() { echo "PASS: $*"; passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+cleanup() {
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+  for h in h1 h2 h3 sw; do ip netns del "$tag-$h" 2>/dev/null; done
+  for k in 1 2 3; do umount "$tmp/shm-h$k" 2>/dev/null; done
+  [ -n "${KEEP_TMP:-}" ] || rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+# The hosts.
+ip netns add "$tag-sw" || { bad "cannot create network namespaces"; echo "0 passed, 1 failed"; exit 1; }
+ip -n "$tag-sw" link add br0 type bridge
+ip -n "$tag-sw" link set br0 up
+for k in 1 2 3; do
+  h="$tag-h$k"
+  ip netns add "$h"
+  ip link add "$tag-v$k" type veth peer name "$tag-p$k"
+  ip link set "$tag-v$k" netns "$h"
+  ip link set "$tag-p$k" netns "$tag-sw"
+  ip -n "$h" link set "$tag-v$k" name eth0
+  ip -n "$h" addr add "$net.$k/24" dev eth0
+  ip -n "$h" link set eth0 up
+  ip -n "$h" link set lo up
+  ip -n "$h" route add 224.0.0.0/4 dev eth0   # multicast discovery stays on the bridge
+  ip -n "$tag-sw" link set "$tag-p$k" master br0
+  ip -n "$tag-sw" link set "$tag-p$k" up
+done
+# Each host has its own /dev/shm (a tmpfs shared by that host's processes), so
+# Fast DDS's shared-memory transport works within a host and not across hosts.
+for k in 1 2 3; do
+  mkdir -p "$tmp/shm-h$k"
+  mount -t tmpfs "swarm-shm-h$k" "$tmp/shm-h$k"
+done
+# on HOST ENV... CMD...: run CMD on host HOST.
+on() {
+  local host=$1; shift
+  ip netns exec "$tag-$host" unshare --mount sh -c 'mount --bind "$0" /dev/shm && exec env "$@"' "$tmp/shm-$host" "$@"
+}
+
+scenario="$src/scenarios/paper.pbtxt"
+sed 's/horizon_s: 100/horizon_s: 20/' "$scenario" > "$tmp/p20.pbtxt"
+"$build/cli/swarm" sim "$scenario" --out "$tmp/sim" >/dev/null
+"$build/cli/swarm" sim "$tmp/p20.pbtxt" --out "$tmp/sim20" >/dev/null
+
+# run NAME SCENARIO PROFILE [extra options...]: start every process on its host, wait.
+run() {
+  local name=$1 scen=$2 profile=$3; shift 3
+  local out="$tmp/$name" envs=()
+  mkdir -p "$out/logs"
+  local common=(--domain 7 --step-timeout 8 --startup-timeout 60 "$@" "$scen")
+  envs_for() {
+    echo "SWARM_DDS_PROFILE=$profile SWARM_DDS_INTERFACE=$net.$1 SWARM_DDS_DISCOVERY_SERVER=$net.1:11811"
+  }
+  local started=()
+  if [ "$profile" = swarm_discovery_server ]; then
+    on h1 fast-discovery-server -i 0 -l "$net.1" -p 11811 > "$out/logs/server.log" 2>&1 &
+    server=$!
+    pids+=("$server")
+    sleep 0.5
+  fi
+  on h1 $(envs_for 1) "$build/monitor/swarm_monitor" --out "$out" "${common[@]}" > "$out/logs/monitor.log" 2>&1 & started+=($!)
+  on h1 $(envs_for 1) "$build/plant/swarm_plant" "${common[@]}" > "$out/logs/plant.log" 2>&1 & started+=($!)
+  on h1 $(envs_for 1) "$build/leader/swarm_leader" "${common[@]}" > "$out/logs/leader.log" 2>&1 & started+=($!)
+  for i in 1 2 3 4 5; do
+    local host=h2
+    [ $i -ge 3 ] && host=h3
+    on $host $(envs_for ${host#h}) "$build/agents/swarm_agent" --id $i "${common[@]}" > "$out/logs/agent$i.log" 2>&1 &
+    started+=($!)
+  done
+  pids+=("${started[@]}")
+  if [ -n "${CUT_AFTER:-}" ]; then
+    for _ in $(seq 1 600); do grep -q "t =   $CUT_AFTER" "$out/logs/monitor.log" 2>/dev/null && break; sleep 0.1; done
+    ip -n "$tag-h3" link set eth0 down
+  fi
+  codes=""
+  for p in "${started[@]}"; do
+    wait "$p"
+    codes="$codes $?"
+  done
+  if [ "$profile" = swarm_discovery_server ]; then kill -TERM "$server" 2>/dev/null; wait "$server" 2>/dev/null; fi
+  echo "$codes"
+}
+
+same_as() {  # same_as RUN REFERENCE
+  cmp -s "$tmp/$1/timeseries.csv" "$tmp/$2/timeseries.csv"
+}
+wall() { sed -n 's/.* steps in \([0-9.]*\) s wall.*/\1/p' "$tmp/$1/logs/plant.log"; }
+
+# ONLY=name runs a single case (debugging).
+want() { [ -z "${ONLY:-}" ] || [ "$ONLY" = "$1" ]; }
+
+# 1. Multicast discovery.
+if want multicast; then
+  codes=$(run multicast "$scenario" swarm_multicast)
+  if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as multicast sim; then
+    ok "multicast discovery across 3 hosts: identical to the in-process engine ($(wall multicast) s wall)"
+  else
+    bad "multicast: exit codes$codes; identical: $(same_as multicast sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/multicast/logs/plant.log")"
+  fi
+fi
+
+# 2. Discovery server.
+if want server; then
+  codes=$(run server "$scenario" swarm_discovery_server)
+  if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as server sim; then
+    ok "discovery server across 3 hosts: identical to the in-process engine ($(wall server) s wall)"
+  else
+    bad "discovery server: exit codes$codes; identical: $(same_as server sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/server/logs/plant.log")"
+  fi
+fi
+
+# 3-4. 20% random packet loss on host 3's link, both directions.
+if want loss; then
+  codes=$(run clean20 "$tmp/p20.pbtxt" swarm_multicast)   # reference wall time, no loss
+  ip netns exec "$tag-h3" nft -f - <<NFT
+table inet swarm_loss {
+  chain in { type filter hook input priority 0; policy accept; iifname "eth0" numgen random mod 100 < 20 counter drop; }
+  chain out { type filter hook output priority 0; policy accept; oifname "eth0" numgen random mod 100 < 20 counter drop; }
+}
+NFT
+  codes_loss=$(run loss "$tmp/p20.pbtxt" swarm_multicast)
+  drops=$(ip netns exec "$tag-h3" nft list table inet swarm_loss | grep -o 'packets [0-9]*' | awk '{ s += $2 } END { print s + 0 }')
+  if [ "$codes_loss" = " 0 0 0 0 0 0 0 0" ] && same_as loss sim20 && [ "$drops" -gt 0 ]; then
+    ok "20% packet loss on host 3, lockstep: identical to the engine, $(wall loss) s wall for 20 s simulated (no loss: $(wall clean20) s; $drops packets dropped)"
+  else
+    bad "20% loss lockstep: exit codes$codes_loss; identical: $(same_as loss sim20 && echo yes || echo no); $(tail -n 1 "$tmp/loss/logs/plant.log")"
+  fi
+  codes=$(run loss_rt "$tmp/p20.pbtxt" swarm_multicast --realtime=1)
+  late=$(sed -n 's/.*late commands \([0-9]*\), missed commands \([0-9]*\).*/\1 late, \2 missed/p' "$tmp/loss_rt/logs/plant.log")
+  if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && [ -n "$late" ] && grep -q '"mode": "dds-realtime"' "$tmp/loss_rt/summary.json"; then
+    ok "20% packet loss on host 3, real time: completed, plant reports $late commands"
+  else
+    bad "20% loss real time: exit codes$codes; plant: $(tail -n 1 "$tmp/loss_rt/logs/plant.log")"
+  fi
+  ip netns exec "$tag-h3" nft delete table inet swarm_loss
+fi
+
+# 5. Cut host 3's link at t = 5 s.
+if want cut; then
+  codes=$(CUT_AFTER=5 run cut "$scenario" swarm_multicast)
+  reason=$(grep -h "gone\|failed\|no command" "$tmp/cut/logs/plant.log" | tail -n 1)
+  left=""
+  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
+  if echo "$codes" | grep -qv ' 0 0 0 0 0 0 0 0' && echo "$reason" | grep -q "vehicle 3, 4, 5 is gone" && [ -z "$left" ]; then
+    ok "link of host 3 cut: every process stopped (exit codes$codes); plant: $reason"
+  else
+    bad "link cut: exit codes$codes; plant: $reason; left:$left"
+  fi
+fi
+
+echo "$passes passed, $fails failed"
+[ $fails -eq 0 ]
