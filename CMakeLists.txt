@@ -14,7 +14,6 @@ option(SWARM_BUILD_DDS "Build the DDS processes (needs Fast DDS and fastddsgen)"
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)
-find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 find_package(benchmark QUIET)
 
@@ -45,5 +44,6 @@ if(SWARM_BUILD_DDS)
 endif()
 add_subdirectory(bench)
 if(SWARM_BUILD_TESTS)
+  find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

@@ -7,3 +7,8 @@ set_tests_properties(dds_integration PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABE
 add_test(NAME multihost_integration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(multihost_integration PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS integration)
+
+# docker compose: builds the images and runs the paper scenario in containers (skips without Docker).
+add_test(NAME compose_integration
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(compose_integration PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE LABELS integration)
