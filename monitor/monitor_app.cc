@@ -1,5 +1,6 @@
 #include "monitor/monitor_app.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -36,6 +37,8 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   header.set_vehicles(static_cast<uint32_t>(n_));
   header.set_control_period_s(s_.scenario.timing.control_period_s);
   log_ = std::make_unique<engine::RunLogWriter>(o_.out + "/run.swlog", header);
+  rolling_ << "t,tau_tv_per_s,tau_sign_changes_per_s,tau_ripple_rms,tau_hf_fraction,"
+              "u_tv_per_s,u_sign_changes_per_s,u_ripple_rms,u_hf_fraction\n";
   started_ = Clock::now();
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_monitor"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kMonitorStatusId, runtime::Role::kMonitor,
@@ -176,6 +179,7 @@ void MonitorApp::Flush() {
       csv_->Write(it->second.rec);
       records_.push_back(it->second.rec);
       PrintStatus(it->second.rec);
+      WriteRolling(it->second.rec);
     } else {
       ++incomplete_;
     }
@@ -184,6 +188,45 @@ void MonitorApp::Flush() {
     last_progress_ = Clock::now();
     cv_.notify_all();
   }
+}
+
+void MonitorApp::WriteRolling(const engine::StepRecord& r) {
+  // Every simulated second: the four chattering metrics of tau and u over the
+  // last second, averaged over vehicles and axes (chattering_rolling.csv).
+  const double period = s_.scenario.timing.control_period_s;
+  const long per_second = std::lround(1.0 / period);
+  if (per_second <= 0 || r.step == 0 || r.step % per_second != 0 || records_.size() < 2) return;
+  const size_t window = static_cast<size_t>(per_second) + 1;
+  const size_t from = records_.size() > window ? records_.size() - window : 0;
+  core::ChatteringMetrics tau{}, u{};
+  std::vector<double> x, y;
+  for (size_t i = 0; i < n_; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      x.clear();
+      y.clear();
+      for (size_t k = from; k < records_.size(); ++k) {
+        x.push_back(records_[k].vehicles[i].tau[a]);
+        y.push_back(records_[k].vehicles[i].u[a]);
+      }
+      const core::ChatteringMetrics mt = core::ComputeChattering(x, period, 0.2);
+      const core::ChatteringMetrics mu = core::ComputeChattering(y, period, 0.2);
+      tau.total_variation_per_s += mt.total_variation_per_s;
+      tau.sign_changes_per_s += mt.sign_changes_per_s;
+      tau.ripple_rms += mt.ripple_rms;
+      tau.high_frequency_fraction += mt.high_frequency_fraction;
+      u.total_variation_per_s += mu.total_variation_per_s;
+      u.sign_changes_per_s += mu.sign_changes_per_s;
+      u.ripple_rms += mu.ripple_rms;
+      u.high_frequency_fraction += mu.high_frequency_fraction;
+    }
+  }
+  const double m = 3.0 * n_;
+  char line[512];
+  std::snprintf(line, sizeof line, "%.17g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.t_s,
+                tau.total_variation_per_s / m, tau.sign_changes_per_s / m, tau.ripple_rms / m,
+                tau.high_frequency_fraction / m, u.total_variation_per_s / m, u.sign_changes_per_s / m,
+                u.ripple_rms / m, u.high_frequency_fraction / m);
+  rolling_ << line;
 }
 
 void MonitorApp::PrintStatus(const engine::StepRecord& r) {
@@ -285,6 +328,7 @@ int MonitorApp::Run() {
   engine::WriteFileAtomically(o_.out + "/summary.json",
                               engine::SummaryJson(sum, engine::SummaryHeader(s_, mode) + ",\n" + health.str()));
   csv_->Commit();
+  engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());
   {
     std::lock_guard<std::mutex> log_lock(log_mu_);
     log_->Commit();

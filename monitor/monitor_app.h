@@ -6,10 +6,12 @@
 //             swarm/status.
 // Publishes:  swarm/status.
 // Writes:     timeseries.csv, summary.json (with health counts), run.swlog
-//             (every sample seen, idl/runlog.proto), report.md and figures.
+//             (every sample seen, idl/runlog.proto), chattering_rolling.csv
+//             (metrics over the last second, every second), report.md and figures.
 #pragma once
 
 #include <map>
+#include <sstream>
 #include <tuple>
 #include <vector>
 
@@ -39,6 +41,7 @@ class MonitorApp {
   void LogTelemetry(const msg::Telemetry& m, const char* rejected);
   void Flush();  // complete rows in order, with mu_ held
   void PrintStatus(const engine::StepRecord& r);
+  void WriteRolling(const engine::StepRecord& r);  // chattering over the last second
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;
@@ -57,6 +60,7 @@ class MonitorApp {
   std::mutex log_mu_;  // guards log_ and record_; taken after mu_, never before
   runlog::Record record_;
   runtime::Clock::time_point started_;
+  std::ostringstream rolling_;  // chattering_rolling.csv, written at the end
   uint64_t incomplete_ = 0;
   double next_print_s_ = 0.0;
   runtime::Clock::time_point last_progress_;

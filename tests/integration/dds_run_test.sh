@@ -80,6 +80,8 @@ for f in "$tmp"/dds/*.png; do
   if [ "$magic" != "89504e470d0a1a0a" ] || [ "$size" -lt 20000 ]; then pngs_ok=0; bad "$f: not a PNG of non-trivial size ($magic, $size bytes)"; fi
 done
 [ $pngs_ok = 1 ] && ok "figures are PNG images of non-trivial size ($(ls "$tmp"/dds/*.png | wc -l) files)"
+rolling=$(($(wc -l < "$tmp/dds/chattering_rolling.csv") - 1))
+if [ "$rolling" -eq 100 ]; then ok "chattering_rolling.csv has one row per simulated second (100)"; else bad "chattering_rolling.csv has $rolling rows, expected 100"; fi
 if "$swarm" log "$tmp/dds/run.swlog" --csv > "$tmp/fromlog.csv" && cmp -s "$tmp/fromlog.csv" "$tmp/dds/timeseries.csv"; then
   ok "run.swlog reads back to exactly the samples of timeseries.csv ($("$swarm" log "$tmp/dds/run.swlog" | wc -l) records)"
 else
