@@ -59,7 +59,11 @@ AgentApp::Pending& AgentApp::At(uint64_t step) {
 
 bool AgentApp::Acceptable(uint64_t step, bool finite) {
   // Stale (a step already completed), too far ahead, or not finite: rejected and counted.
-  if (!finite || step < current_ || step > static_cast<uint64_t>(last_step_) || step > current_ + 2 || done_) {
+  // In lockstep nothing can be more than 2 steps ahead (the leader runs one ahead of the
+  // plant); in real time this agent may lag behind the plant, so any step up to the
+  // horizon is kept (older ones are dropped when a newer state arrives).
+  const uint64_t ahead = o_.realtime_factor > 0.0 ? static_cast<uint64_t>(last_step_) : 2;
+  if (!finite || step < current_ || step > static_cast<uint64_t>(last_step_) || step > current_ + ahead || done_) {
     ++rejected_;
     return false;
   }

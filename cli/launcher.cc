@@ -19,6 +19,7 @@
 
 #include "engine/output.h"
 #include "engine/scenario_loader.h"
+#include "engine/summary.h"
 
 namespace swarm::cli {
 namespace {
@@ -152,8 +153,9 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     if (a == "--out" || a.rfind("--out=", 0) == 0) {
       out = value("--out");
     } else if (a == "--domain" || a.rfind("--domain=", 0) == 0) {
-      domain = std::stoi(value("--domain"));
-      if (domain < 0 || domain > 232) throw std::invalid_argument("--domain: expected 0..232");
+      const double d = engine::ParseNumberOption("--domain", value("--domain"));
+      if (d < 0 || d > 232 || d != static_cast<int>(d)) throw std::invalid_argument("--domain: expected 0..232");
+      domain = static_cast<int>(d);
     } else if (a == "--realtime" || a.rfind("--realtime=", 0) == 0) {
       pass.push_back(a);
     } else if (a == "--step-timeout" || a == "--startup-timeout") {
@@ -171,8 +173,8 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       const size_t colon = v.find(':');
       try {
         if (colon == std::string::npos) throw std::invalid_argument("");
-        nan_vehicle = std::stol(v.substr(0, colon));
-        nan_step = std::stol(v.substr(colon + 1));
+        nan_vehicle = static_cast<long>(engine::ParseNumberOption("--inject-nan-at", v.substr(0, colon)));
+        nan_step = static_cast<long>(engine::ParseNumberOption("--inject-nan-at", v.substr(colon + 1)));
       } catch (const std::exception&) {
         throw std::invalid_argument("--inject-nan-at: expected VEHICLE:STEP, got " + v);
       }

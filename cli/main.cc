@@ -146,12 +146,9 @@ int Generate(const std::vector<std::string>& args) {
   std::string out;
   auto number = [](const std::string& opt, const std::string& v) {
     try {
-      size_t used = 0;
-      const double d = std::stod(v, &used);
-      if (used != v.size()) throw std::invalid_argument("");
-      return d;
-    } catch (const std::exception&) {
-      throw BadUsage(opt + ": expected a number, got '" + v + "'");
+      return engine::ParseNumberOption(opt, v);
+    } catch (const std::invalid_argument& e) {
+      throw BadUsage(e.what());
     }
   };
   for (size_t i = 0; i < args.size(); ++i) {

@@ -8,6 +8,20 @@
 
 namespace swarm::engine {
 
+double ParseNumberOption(const std::string& option, const std::string& value) {
+  size_t used = 0;
+  double d = 0.0;
+  try {
+    d = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != value.size()) {
+    throw std::invalid_argument(option + ": expected a number, got '" + value + "'");
+  }
+  return d;
+}
+
 bool ParseSummaryOption(const std::vector<std::string>& args, size_t* i, SummaryOptions* o) {
   const std::string& a = args[*i];
   double* target = a == "--steady-from" ? &o->steady_from_s
@@ -17,14 +31,8 @@ bool ParseSummaryOption(const std::vector<std::string>& args, size_t* i, Summary
   if (target == nullptr) return false;
   if (*i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
   const std::string& v = args[++*i];
-  size_t used = 0;
-  double d = 0.0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || !(d >= 0.0) || (a == "--band" && !(d > 0.0))) {
+  const double d = ParseNumberOption(a, v);
+  if (!(d >= 0.0) || (a == "--band" && !(d > 0.0))) {
     throw std::invalid_argument(a + ": expected a number " + (a == "--band" ? "> 0" : ">= 0") + ", got '" + v + "'");
   }
   *target = d;

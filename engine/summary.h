@@ -34,6 +34,10 @@ struct VehicleFigures {
 };
 
 // Formation error of one graph edge: Delta e_ij = e_i - e_j (Eq. 27).
+// The number in `value` of command-line option `option`; throws
+// std::invalid_argument "OPTION: expected a number, got 'VALUE'" otherwise.
+double ParseNumberOption(const std::string& option, const std::string& value);
+
 // Reads --steady-from S, --tail-from S, --band M from args[i] (advancing i);
 // false if args[i] is none of them. Throws std::invalid_argument on a bad value.
 bool ParseSummaryOption(const std::vector<std::string>& args, size_t* i, SummaryOptions* o);

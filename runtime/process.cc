@@ -15,12 +15,9 @@ void OnSignal(int) { g_stop.store(true); }
 
 double ParseNumber(const std::string& opt, const std::string& v) {
   try {
-    size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used != v.size()) throw std::invalid_argument("");
-    return d;
-  } catch (const std::exception&) {
-    throw BadUsage(opt + ": expected a number, got '" + v + "'");
+    return engine::ParseNumberOption(opt, v);
+  } catch (const std::invalid_argument& e) {
+    throw BadUsage(e.what());
   }
 }
 
