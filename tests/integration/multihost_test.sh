@@ -66,7 +66,8 @@ done
 # on HOST ENV... CMD...: run CMD on host HOST.
 on() {
   local host=$1; shift
-  ip netns exec "$tag-$host" unshare --mount sh -c 'mount --bind "$0" /dev/shm && exec env "$@"' "$tmp/shm-$host" "$@"
+  # exec all the way down, so that the PID of `on ... &` is the program's own PID.
+  exec ip netns exec "$tag-$host" unshare --mount sh -c 'mount --bind "$0" /dev/shm && exec env "$@"' "$tmp/shm-$host" "$@"
 }
 
 scenario="$src/scenarios/paper.pbtxt"
@@ -180,5 +181,10 @@ if want cut; then
   fi
 fi
 
+for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+sleep 0.5
+left=""
+for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
+[ -z "$left" ] && ok "no process of the test left" || bad "processes left:$left"
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]
