@@ -1,5 +1,6 @@
 #include "agents/agent_app.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -192,9 +193,11 @@ int AgentApp::Run() {
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
   bool started = false;
-  // Before step 0 the plant may still wait for slower processes: use the start-up timeout.
+  // Until the plant's first state arrives it may still wait for slower
+  // processes (the leader's step 0 can come much earlier): use the start-up timeout.
   const auto limit = [&] {
-    started = started || current_ > 0 || !pending_.empty();
+    started = started || current_ > 0 ||
+              std::any_of(pending_.begin(), pending_.end(), [](const auto& p) { return p.second.state; });
     return started ? o_.step_timeout_s : o_.startup_timeout_s;
   };
   if (!runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_, [&] { return Missing(); })) {

@@ -90,9 +90,19 @@ void LeaderApp::OnReal(const msg::VehicleState& m) {
 
 int LeaderApp::Run() {
   const int agents = static_cast<int>(s_.scenario.vehicles.size());
-  const std::vector<runtime::Party> parties{
+  std::vector<runtime::Party> parties{
       runtime::MatchedAtLeast([&] { return clock_sub_->matched(); }, 1, "the plant"),
       runtime::MatchedAtLeast([&] { return leader_pub_->matched(); }, agents, "the agents")};
+  // Step 0 goes out before the plant starts, so wait until every agent says it
+  // is ready: only then has its reader matched this writer too. A reader that
+  // has not yet discovered the writer drops the sample, and on a lossy link
+  // that discovery can come well after the writer's side is matched.
+  for (int i = 1; i <= agents; ++i) {
+    const auto id = static_cast<uint32_t>(i);
+    parties.push_back([this, id]() -> std::string {
+      return status_->Seen(id, runtime::RunState::kReady) ? "" : runtime::StatusName(id);
+    });
+  }
   if (!runtime::WaitForParties(parties, *status_, "leader", o_.startup_timeout_s)) return runtime::kExitRuntime;
   {
     std::lock_guard<std::mutex> lock(mu_);

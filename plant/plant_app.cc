@@ -139,6 +139,26 @@ std::string PlantApp::MissingCommands() const {
   return o.str();
 }
 
+std::string PlantApp::LostAgents() {
+  std::string lost;
+  for (size_t i = 0; i < n_; ++i) {
+    // An agent that said it is done may leave (real time: before the last step).
+    const auto id = static_cast<uint32_t>(i + 1);
+    if (command_subs_[i]->matched() == 0 && !status_->Seen(id, runtime::RunState::kDone)) lost += (lost.empty() ? "" : ", ") + std::to_string(i + 1);
+  }
+  if (lost.empty()) {
+    lost_since_.reset();
+    return "";
+  }
+  // One fault (a host cut off, say) takes several agents, whose leases end a
+  // few milliseconds apart: wait a moment so the message names all of them.
+  const auto now = Clock::now();
+  if (!lost_since_) lost_since_ = now;
+  if (now - *lost_since_ < std::chrono::milliseconds(kLostGraceMs)) return "";
+  return "plant: at step " + std::to_string(step_) + " the agent of vehicle " + lost +
+         " is gone (its command writer disappeared)";
+}
+
 int PlantApp::Run() {
   std::vector<runtime::Party> parties;
   std::vector<uint32_t> ids{runtime::kLeaderStatusId};
@@ -183,6 +203,7 @@ int PlantApp::Run() {
       if (Clock::now() - last_progress_ > runtime::Ms(o_.step_timeout_s)) failure_ = MissingCommands();
     }
     if (runtime::StopRequested()) return runtime::kExitRuntime;
+    if (failure_.empty()) failure_ = LostAgents();
     const std::string other = status_->OtherFailure();
     if (!other.empty() && failure_.empty()) failure_ = "stopping: " + other;
   }

@@ -11,6 +11,7 @@
 // held, and the miss is counted.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/plant.h"
@@ -30,6 +31,8 @@ class PlantApp {
   bool StepPhysics();         // advance every vehicle by one period, with mu_ held
   bool NextStep();            // StepPhysics, then publish step k+1, with mu_ held
   std::string MissingCommands() const;
+  // Empty, or the failure to report once an agent has been gone a moment.
+  std::string LostAgents();
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;
@@ -48,6 +51,9 @@ class PlantApp {
   size_t have_count_ = 0;
   std::vector<uint64_t> rejected_, late_, missed_;  // per vehicle, published with its state
   runtime::Clock::time_point last_progress_;
+  // When an agent's command writer was first seen gone (see LostAgents).
+  std::optional<runtime::Clock::time_point> lost_since_;
+  static constexpr int kLostGraceMs = 500;
   runtime::Clock::time_point step_started_;
   std::vector<float> step_us_;  // lockstep: wall time of each step [us]
 
