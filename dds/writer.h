@@ -45,7 +45,10 @@ class Writer {
     if (publisher_ == nullptr) throw std::runtime_error("DDS: participant has no publisher");
     fdds::Topic* topic = participant.GetTopic<PubSubType>(topic_name);
     fdds::DataWriterQos qos;
-    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    // Across hosts a profile may have a "_lan" variant (faster loss repair).
+    const bool lan = !participant.loopback_only() &&
+                     publisher_->get_datawriter_qos_from_profile(profile + "_lan", qos) == ReturnCode_t::RETCODE_OK;
+    if (!lan && publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
       throw std::invalid_argument("No DDS data writer profile '" + profile + "' in '" +
                                   participant.profiles_file() + "'");
     }

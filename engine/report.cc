@@ -1,10 +1,12 @@
 #include "engine/report.h"
 
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -88,9 +90,12 @@ std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path) {
 }
 
 void RunGnuplot(const std::string& dir, const std::string& script) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    // gnuplot dies with us: a monitor stopped mid-report leaves no orphan.
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(125);
     if (chdir(dir.c_str()) != 0) _exit(126);
     execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
     _exit(127);

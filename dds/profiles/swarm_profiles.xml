@@ -190,13 +190,17 @@
       * resource limits: max_instances 128 (default 10, which a reader of a
         keyed topic with more than 10 vehicles would hit), max_samples =
         max_instances x depth.
-      * heartbeat 2 ms, NACK and heartbeat responses without delay: a lost
-        packet is repaired within a few ms. Measured with 20% random loss on
-        one host's link (tests/integration/multihost_test.sh): 20 s of the
-        paper scenario took 61 s with a 10 ms heartbeat and 1 ms delays, 14 s
-        with these settings (2 s without loss); on loopback the speed is the
-        same either way. Periodic heartbeats are only sent while something is
-        unacknowledged, so the short period costs nothing at steady state.
+      * heartbeat 100 ms on one host; NACK and heartbeat responses without
+        delay. Shared memory does not lose samples, so the heartbeat only
+        paces acknowledgements, and each one costs every matched reader a
+        wake-up and an ACKNACK: with 50 vehicles a 2 ms heartbeat made the
+        run 5x slower (0.19x against 1.04x real time, docs/benchmarks.md).
+      * swarm_stream_writer_lan (chosen by Writer when the participant is not
+        loopback-only): the same with a 2 ms heartbeat, so that a lost packet
+        is repaired within a few ms. Measured with 20% random loss on one
+        host's link (tests/integration/multihost_test.sh): 20 s of the paper
+        scenario took 61 s with a 10 ms heartbeat and 1 ms delays, 14 s with
+        2 ms and no delays (2 s without loss).
       * SYNCHRONOUS publish mode: write() sends from the caller's thread, no
         extra thread hop.
       * data_sharing OFF: samples are < 1 KiB, so zero-copy buys nothing; every
@@ -204,6 +208,36 @@
         checks), the same path as a multi-host run.
     -->
     <publisher profile_name="swarm_stream_writer" is_default_profile="true">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>128</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>VOLATILE</kind></durability>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><nanosec>10000000</nanosec></max_blocking_time>
+        </reliability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+    </publisher>
+    <!-- swarm_stream_writer for several hosts: 2 ms heartbeat (see swarm_stream_writer). -->
+    <publisher profile_name="swarm_stream_writer_lan">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -325,9 +359,36 @@
       bounded history, so a slow monitor applies back-pressure (write() blocks
       up to 5 s, then fails and is counted) instead of losing samples, as
       KEEP_LAST would. 2000 samples per instance = 20 s of steps at 10 ms;
-      acknowledgements come every heartbeat (2 ms), so the history drains.
+      acknowledgements come every heartbeat (100 ms; 2 ms across hosts), so the history drains.
     -->
     <publisher profile_name="swarm_log_writer">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>8000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>VOLATILE</kind></durability>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>5</sec></max_blocking_time>
+        </reliability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
+      </times>
+    </publisher>
+    <!-- swarm_log_writer for several hosts: 2 ms heartbeat (see swarm_stream_writer). -->
+    <publisher profile_name="swarm_log_writer_lan">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>

@@ -50,6 +50,25 @@ TEST(WriterTest, WriteAfterCloseReturnsFalse) {
   EXPECT_FALSE(writer.WaitForAcknowledgments(milliseconds(10)));
 }
 
+// One host: the 100 ms heartbeat (shared memory loses nothing; each heartbeat
+// costs every reader a wake-up). Across hosts Writer picks the "_lan" variant,
+// whose 2 ms heartbeat repairs a lost packet quickly.
+TEST(WriterTest, LoopbackWritersUseTheSlowHeartbeatAndLanVariantsTheFastOne) {
+  Participant participant(LoopbackConfig("heartbeat"));
+  ASSERT_TRUE(participant.loopback_only());
+  ClockWriter stream(participant, PrivateTopic("clock"));
+  StateWriter log(participant, PrivateTopic("log"), kLogWriterProfile);
+  for (auto* w : {stream.get(), log.get()}) {
+    EXPECT_EQ(w->get_qos().reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 100000000u));
+  }
+  for (const std::string profile : {kStreamWriterProfile, kLogWriterProfile}) {
+    eprosima::fastdds::dds::DataWriterQos qos;
+    ASSERT_EQ(participant.publisher()->get_datawriter_qos_from_profile(profile + "_lan", qos), ReturnCode_t::RETCODE_OK)
+        << profile;
+    EXPECT_EQ(qos.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 2000000u)) << profile;
+  }
+}
+
 // fastddsgen 2.3 maps string<256> to fixed_string<256>: the setter
 // truncates, so an over-long status message is sent cut, never refused.
 TEST(WriterTest, BoundedStringIsTruncatedNotRefused) {
