@@ -167,7 +167,7 @@ std::string AgentApp::Missing() const {
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
     if (it == pending_.end() || !it->second.neighbours[k]) {
       o << (any ? "," : "") << " the error of neighbour " << neighbour_ids_[k];
-      if (error_subs_[k]->matched() == 0) o << " (agent " << neighbour_ids_[k] << " is gone)";
+      if (error_subs_[k]->gone()) o << " (agent " << neighbour_ids_[k] << " is gone)";
       any = true;
     }
   }
@@ -200,7 +200,13 @@ int AgentApp::Run() {
               std::any_of(pending_.begin(), pending_.end(), [](const auto& p) { return p.second.state; });
     return started ? o_.step_timeout_s : o_.startup_timeout_s;
   };
-  if (!runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_, [&] { return Missing(); })) {
+  // While it waits, this agent is still alive for those who wait for it.
+  const auto alive = [&] {
+    command_pub_->AssertLiveliness();
+    error_pub_->AssertLiveliness();
+  };
+  if (!runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_, [&] { return Missing(); },
+                      alive)) {
     return runtime::kExitRuntime;
   }
   lock.unlock();

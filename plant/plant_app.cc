@@ -133,9 +133,9 @@ std::string PlantApp::MissingCommands() const {
     }
     // An agent whose command writer is gone (its process died) is the cause;
     // the others may only be waiting for its error.
-    if (command_subs_[i]->matched() == 0) lost += (lost.empty() ? "" : ", ") + std::to_string(i + 1);
+    if (command_subs_[i]->gone()) lost += (lost.empty() ? "" : ", ") + std::to_string(i + 1);
   }
-  if (!lost.empty()) o << "; the agent of vehicle " << lost << " is gone (its command writer disappeared)";
+  if (!lost.empty()) o << "; the agent of vehicle " << lost << " is gone (its command writer left or stopped being alive)";
   return o.str();
 }
 
@@ -144,7 +144,7 @@ std::string PlantApp::LostAgents() {
   for (size_t i = 0; i < n_; ++i) {
     // An agent that said it is done may leave (real time: before the last step).
     const auto id = static_cast<uint32_t>(i + 1);
-    if (command_subs_[i]->matched() == 0 && !status_->Seen(id, runtime::RunState::kDone)) lost += (lost.empty() ? "" : ", ") + std::to_string(i + 1);
+    if (command_subs_[i]->gone() && !status_->Seen(id, runtime::RunState::kDone)) lost += (lost.empty() ? "" : ", ") + std::to_string(i + 1);
   }
   if (lost.empty()) {
     lost_since_.reset();
@@ -156,7 +156,7 @@ std::string PlantApp::LostAgents() {
   if (!lost_since_) lost_since_ = now;
   if (now - *lost_since_ < std::chrono::milliseconds(kLostGraceMs)) return "";
   return "plant: at step " + std::to_string(step_) + " the agent of vehicle " + lost +
-         " is gone (its command writer disappeared)";
+         " is gone (its command writer left or stopped being alive)";
 }
 
 int PlantApp::Run() {

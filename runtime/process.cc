@@ -215,13 +215,19 @@ bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
 
 bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
            const std::function<bool()>& done, const std::function<double()>& limit_s,
-           const Clock::time_point& last_progress, const std::function<std::string()>& stalled) {
+           const Clock::time_point& last_progress, const std::function<std::string()>& stalled,
+           const std::function<void()>& tick) {
   while (!done()) {
     cv.wait_for(lock, std::chrono::milliseconds(50));
     if (done()) break;
+    if (tick) tick();
     if (StopRequested()) return false;
     const std::string other = status.OtherFailure();
-    if (!other.empty()) throw std::runtime_error("stopping: " + other);
+    if (!other.empty()) {
+      // Where this process stood, for the post-mortem: it may be the cause.
+      std::cerr << "(at the stop: " << stalled() << ")" << std::endl;
+      throw std::runtime_error("stopping: " + other);
+    }
     if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());
   }
   return true;

@@ -108,7 +108,8 @@ bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
 // progressed for limit_s() seconds, fails with stalled().
 bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
            const std::function<bool()>& done, const std::function<double()>& limit_s,
-           const std::chrono::steady_clock::time_point& last_progress, const std::function<std::string()>& stalled);
+           const std::chrono::steady_clock::time_point& last_progress, const std::function<std::string()>& stalled,
+           const std::function<void()>& tick = {});
 
 // The options every process has, for its --help text.
 std::string CommonOptionsHelp();

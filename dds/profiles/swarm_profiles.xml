@@ -84,12 +84,17 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
-            <!-- A process that dies without saying goodbye (SIGKILL, crash) is
-                 dropped after 2 s (default 20 s), so its peers' readers see the
-                 writer unmatch and can name it; liveliness is announced every
-                 0.5 s, which is cheap on one host. -->
-            <leaseDuration><sec>2</sec></leaseDuration>
-            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
+            <!-- Participant lease 1 h: on one host a participant is dropped
+                 only when it says goodbye. Fast DDS 2.9.1 asserts (and aborts
+                 the process) when a participant's goodbye and the lease timer
+                 of that participant meet (PDP.cpp:1140,
+                 check_remote_participant_liveliness): with 50 agents leaving
+                 together and a 2 s lease this killed an agent in 4 runs of 5.
+                 A process that dies without a goodbye (SIGKILL, crash) is
+                 named through the writers' liveliness instead (3 s, see
+                 swarm_stream_writer), which has no such race. -->
+            <leaseDuration><sec>3600</sec></leaseDuration>
+            <leaseAnnouncement><sec>2</sec></leaseAnnouncement>
             <!-- Faster start: 10 announcements 50 ms apart (default 5 x 100 ms). -->
             <initialAnnouncements>
               <count>10</count>
@@ -201,6 +206,14 @@
         host's link (tests/integration/multihost_test.sh): 20 s of the paper
         scenario took 61 s with a 10 ms heartbeat and 1 ms delays, 14 s with
         2 ms and no delays (2 s without loss).
+      * liveliness MANUAL_BY_TOPIC, 3 s: every write asserts it, and a
+        process that may wait longer (an agent) asserts its writers from its
+        main loop (Writer::AssertLiveliness). A writer whose process died
+        without a goodbye is reported not alive to its readers after 3 s
+        (Reader::gone()), so the processes waiting for it name it. Not
+        AUTOMATIC: in Fast DDS 2.9 any alive AUTOMATIC writer keeps every
+        AUTOMATIC writer a reader tracks alive (fixed upstream in 2.10+,
+        eProsima/Fast-DDS#4373), so a dead one is never reported.
       * SYNCHRONOUS publish mode: write() sends from the caller's thread, no
         extra thread hop.
       * data_sharing OFF: samples are < 1 KiB, so zero-copy buys nothing; every
@@ -221,6 +234,10 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+        </liveliness>
         <durability><kind>VOLATILE</kind></durability>
         <reliability>
           <kind>RELIABLE</kind>
@@ -251,6 +268,10 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+        </liveliness>
         <durability><kind>VOLATILE</kind></durability>
         <reliability>
           <kind>RELIABLE</kind>
@@ -281,6 +302,10 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+        </liveliness>
         <durability><kind>VOLATILE</kind></durability>
         <reliability><kind>RELIABLE</kind></reliability>
         <data_sharing><kind>OFF</kind></data_sharing>

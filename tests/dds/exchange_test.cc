@@ -43,13 +43,16 @@ msg::VehicleState MakeState(uint32_t id, uint64_t step) {
   return state;
 }
 
-// Publishes kSteps rounds of one sample per instance, lock-step as the plant
-// does: every round is acknowledged before the next. Returns "" or an error.
+// Publishes kSteps rounds of one sample per instance. Every 16 rounds (half
+// the KEEP_LAST depth of 32, so nothing unacknowledged is ever overwritten)
+// waits until all is acknowledged; acknowledgements come with the periodic
+// heartbeat (100 ms on loopback). Returns "" or an error.
 std::string PublishRounds(StateWriter& writer, uint32_t ids, uint32_t steps) {
   for (uint64_t step = 0; step < steps; ++step) {
     for (uint32_t id = 0; id < ids; ++id) {
       if (!writer.write(MakeState(id, step))) return "write failed at step " + std::to_string(step);
     }
+    if ((step + 1) % 16 != 0 && step + 1 != steps) continue;
     if (!writer.WaitForAcknowledgments(milliseconds(5000))) {
       return "no acknowledgment at step " + std::to_string(step);
     }

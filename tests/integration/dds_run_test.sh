@@ -194,18 +194,19 @@ else
   if [ ! -e "$tmp/kill/timeseries.csv" ]; then ok "no half-written timeseries.csv after the failure"; else bad "timeseries.csv written by a failed run"; fi
 fi
 
-# 5a. Started by hand (no launcher): when agent 3 dies, the plant stops after
-#     --step-timeout with an error naming vehicle 3 and every other process follows.
+# 5a. Started by hand (no launcher): when agent 3 dies, its command writer stops
+#     being alive (3 s liveliness lease) and the plant stops, naming vehicle 3;
+#     every other process follows. The step timeout (6 s) is longer than the lease.
 domain=$(( 100 + $$ % 50 ))
 mkdir -p "$tmp/hand"
 pids=()
-"$build/plant/swarm_plant" --domain $domain --step-timeout 3 "$scenario" > "$tmp/hand/plant.log" 2>&1 & pids+=($!)
+"$build/plant/swarm_plant" --domain $domain --step-timeout 6 "$scenario" > "$tmp/hand/plant.log" 2>&1 & pids+=($!)
 for i in 1 2 3 4 5; do
-  "$build/agents/swarm_agent" --domain $domain --id $i --step-timeout 3 "$scenario" > "$tmp/hand/agent$i.log" 2>&1 &
+  "$build/agents/swarm_agent" --domain $domain --id $i --step-timeout 6 "$scenario" > "$tmp/hand/agent$i.log" 2>&1 &
   pids+=($!)
 done
-"$build/leader/swarm_leader" --domain $domain --step-timeout 3 "$scenario" > "$tmp/hand/leader.log" 2>&1 & pids+=($!)
-"$build/monitor/swarm_monitor" --domain $domain --step-timeout 3 --out "$tmp/hand/out" "$scenario" > "$tmp/hand/monitor.log" 2>&1 & pids+=($!)
+"$build/leader/swarm_leader" --domain $domain --step-timeout 6 "$scenario" > "$tmp/hand/leader.log" 2>&1 & pids+=($!)
+"$build/monitor/swarm_monitor" --domain $domain --step-timeout 6 --out "$tmp/hand/out" "$scenario" > "$tmp/hand/monitor.log" 2>&1 & pids+=($!)
 launched+=("${pids[@]}")
 for _ in $(seq 1 600); do
   grep -q "t =   10" "$tmp/hand/monitor.log" 2>/dev/null && break
