@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -28,6 +29,8 @@ namespace fs = std::filesystem;
 
 volatile sig_atomic_t g_interrupted = 0;
 void OnSignal(int) { g_interrupted = 1; }
+
+constexpr int kShutdownGraceS = 20;
 
 struct Child {
   std::string name;  // "agent 3"
@@ -256,6 +259,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   std::string failure;
   size_t alive = children.size();
   bool pipe_open = true;
+  std::optional<std::chrono::steady_clock::time_point> run_over;  // plant and monitor done
   while (alive > 0 || pipe_open) {
     if (g_interrupted) {
       StopAll(children);
@@ -298,6 +302,27 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
         --alive;
         if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) && failure.empty()) {
           failure = Describe(c) + ": " + LastLine(c.log);
+        }
+      }
+    }
+    // Once the plant and the monitor have finished, the run is over: a process
+    // still there after kShutdownGraceS is stuck in its shutdown (seen once in
+    // Fast DDS's participant teardown with 50 agents) and is a failure.
+    bool over = true;
+    for (const Child& c : children) {
+      if ((c.name == "plant" || c.name == "monitor") && (c.running || !WIFEXITED(c.status) || WEXITSTATUS(c.status) != 0)) {
+        over = false;
+      }
+    }
+    if (over && failure.empty()) {
+      const auto now = std::chrono::steady_clock::now();
+      if (!run_over) run_over = now;
+      if (now - *run_over > std::chrono::seconds(kShutdownGraceS)) {
+        for (const Child& c : children) {
+          if (c.running && failure.empty()) {
+            failure = c.name + " did not exit within " + std::to_string(kShutdownGraceS) +
+                      " s after the run ended (stuck in its shutdown): " + LastLine(c.log);
+          }
         }
       }
     }

@@ -293,6 +293,26 @@ else
   bad "real-time run at 200x failed: $(tail -n 2 "$tmp/rt200.log")"
 fi
 
+# 7b. A process stuck in its shutdown after the run (seen once in Fast DDS's
+#     teardown): agent 2 is wrapped to hang after it finishes; the launcher
+#     gives up 20 s after plant and monitor are done, names it, kills it.
+mkdir -p "$tmp/stuckbin"
+for b in plant/swarm_plant leader/swarm_leader monitor/swarm_monitor; do ln -s "$build/$b" "$tmp/stuckbin/"; done
+cat > "$tmp/stuckbin/swarm_agent" <<EOS
+#!/bin/sh
+"$build/agents/swarm_agent" "\$@"
+case " \$* " in *" --id 2 "*) exec sleep 300 ;; esac
+EOS
+chmod +x "$tmp/stuckbin/swarm_agent"
+start=$(date +%s)
+if SWARM_BIN_DIR="$tmp/stuckbin" "$swarm" run "$tmp/short.pbtxt" --out "$tmp/stuck" > "$tmp/stuck.log" 2>&1; then
+  bad "a process stuck in its shutdown: the run still exited 0"
+elif grep -q "agent 2 did not exit within 20 s after the run ended" "$tmp/stuck.log" && ! pgrep -f "sleep 300" >/dev/null; then
+  ok "a process stuck after the run is named and killed after $(( $(date +%s) - start )) s"
+else
+  bad "a process stuck in its shutdown: $(tail -n 2 "$tmp/stuck.log")"
+fi
+
 # 8. Nothing left the machine.
 tx1=$(tx)
 if [ "$tx0" = "none" ]; then
