@@ -114,7 +114,7 @@ void AgentApp::Advance() {
     if (!p.track) {
       if (!p.state || !p.leader) return;
       p.track = agent_.Track(*p.state, *p.leader);
-      error_pub_->write(runtime::ToMsg(o_.id, k, p.leader->t_s, p.track->error));
+      error_pub_->WriteReliably(runtime::ToMsg(o_.id, k, p.leader->t_s, p.track->error));
     }
     std::vector<core::ErrorTriple> nb;
     nb.reserve(p.neighbours.size());
@@ -128,7 +128,7 @@ void AgentApp::Advance() {
     if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k) {
       cmd.load_factor(std::numeric_limits<double>::quiet_NaN());  // test hook: a corrupt command
     }
-    command_pub_->write(cmd);
+    command_pub_->WriteReliably(cmd);
     msg::Telemetry tm;
     tm.id(o_.id);
     tm.step(k);

@@ -232,7 +232,13 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     std::vector<std::string> monitor{FindBinary(self_exe, "swarm_monitor", "monitor"), "--out", out};
     monitor.insert(monitor.end(), monitor_args.begin(), monitor_args.end());
     start("monitor", "monitor.log", monitor, pipe_fd[1]);
-    start("plant", "plant.log", {FindBinary(self_exe, "swarm_plant", "plant")}, -1);
+    // The plant is told the followed topic too: it waits for that extra reader.
+    std::vector<std::string> plant{FindBinary(self_exe, "swarm_plant", "plant")};
+    if (!follow.empty()) {
+      plant.push_back("--follow");
+      plant.push_back(follow);
+    }
+    start("plant", "plant.log", plant, -1);
     const std::string agent_bin = FindBinary(self_exe, "swarm_agent", "agents");
     for (size_t i = 1; i <= n; ++i) {
       std::vector<std::string> argv{agent_bin, "--id", std::to_string(i)};

@@ -19,6 +19,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include <fastdds/dds/common/InstanceHandle.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -93,6 +94,21 @@ class Writer {
     writer_ = nullptr;
   }
 
+  // write() until it succeeds, for at most `patience`: a lock-step sample
+  // that is not sent is never repaired, and the step stalls. A write fails
+  // when Fast DDS runs out of room within the profile's max_blocking_time
+  // (e.g. shared-memory buffers still held by a slow reader). Failed tries
+  // count in failures(); retries() counts the tries after the first.
+  bool WriteReliably(const T& sample, std::chrono::milliseconds patience = std::chrono::seconds(5)) {
+    const auto until = std::chrono::steady_clock::now() + patience;
+    for (;;) {
+      if (write(sample)) return true;
+      if (writer_ == nullptr || alive_.expired() || std::chrono::steady_clock::now() >= until) return false;
+      ++retries_;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+
   // Waits until every sample written so far is acknowledged by every
   // matched reliable reader. False on timeout or if closed.
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout) {
@@ -124,6 +140,7 @@ class Writer {
   int matched() const { return listener_.matched.load(); }
   uint64_t written() const { return written_.load(); }
   uint64_t failures() const { return failures_.load(); }
+  uint64_t retries() const { return retries_.load(); }
   const std::string& topic_name() const { return topic_name_; }
   eprosima::fastdds::dds::DataWriter* get() const { return writer_; }
 
@@ -150,6 +167,7 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::atomic<uint64_t> written_{0};
   std::atomic<uint64_t> failures_{0};
+  std::atomic<uint64_t> retries_{0};
   std::chrono::steady_clock::time_point last_assert_{};
 };
 

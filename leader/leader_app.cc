@@ -46,7 +46,7 @@ void LeaderApp::Publish(uint64_t step) {
   } else {
     state = s_.scenario.leader->Evaluate(t);
   }
-  leader_pub_->write(runtime::ToMsg(step, core::MakeBroadcast(state, s_.scenario.frame)));
+  leader_pub_->WriteReliably(runtime::ToMsg(step, core::MakeBroadcast(state, s_.scenario.frame)));
 }
 
 void LeaderApp::PublishDue() {

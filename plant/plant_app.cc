@@ -54,14 +54,14 @@ void PlantApp::PublishStep() {
     s.rejected_commands(rejected_[i]);
     s.late_commands(late_[i]);
     s.missed_commands(missed_[i]);
-    state_pubs_[i]->write(s);
+    state_pubs_[i]->WriteReliably(s);
   }
   step_started_ = Clock::now();
   msg::Clock c;
   c.step(step_);
   c.t_s(t);
   c.final_step(static_cast<long>(step_) >= last_step_);
-  clock_pub_->write(c);
+  clock_pub_->WriteReliably(c);
 }
 
 bool PlantApp::StepPhysics() {
@@ -169,13 +169,21 @@ int PlantApp::Run() {
       return status_->Seen(id, runtime::RunState::kReady) ? "" : runtime::StatusName(id);
     });
   }
+  // Every reader of a state topic must be matched on this side too before
+  // step 0 is written: a VOLATILE writer never sends an earlier sample to a
+  // reader it matches later. Counting "at least one" let the monitor's reader
+  // stand for the agent's, and with 50 vehicles an agent now and then never
+  // got its first state. Readers: the agent, the monitor, a following leader.
   for (size_t i = 0; i < n_; ++i) {
-    parties.push_back([this, i]() -> std::string {
-      return command_subs_[i]->matched() >= 1 && state_pubs_[i]->matched() >= 1
+    const int readers = 1 + (o_.with_monitor ? 1 : 0) +
+                        (o_.follow_topic == dds::StateTopic(static_cast<uint32_t>(i + 1)) ? 1 : 0);
+    parties.push_back([this, i, readers]() -> std::string {
+      return command_subs_[i]->matched() >= 1 && state_pubs_[i]->matched() >= readers
                  ? ""
                  : "vehicle " + std::to_string(i + 1) + "'s agent (topics)";
     });
   }
+  parties.push_back(runtime::MatchedAtLeast([this] { return clock_pub_->matched(); }, 1, "the leader (swarm/clock)"));
   if (!runtime::WaitForParties(parties, *status_, "plant", o_.startup_timeout_s)) return runtime::kExitRuntime;
   status_->Publish(runtime::RunState::kRunning);
   const auto t0 = Clock::now();
@@ -212,6 +220,9 @@ int PlantApp::Run() {
   const uint64_t rejected = total(rejected_), late = total(late_), missed = total(missed_);
   std::vector<float> step_us = step_us_;
   lock.unlock();
+  uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures();
+  for (const auto& w : state_pubs_) retries += w->retries(), failed_writes += w->failures();
+  std::cerr << "plant: write retries " << retries << ", failed writes " << failed_writes << std::endl;
   if (!failure.empty()) runtime::Fail(*status_, failure);
   // Stay until the last states and clock are acknowledged: a lost sample can
   // only be repaired while its writer exists (matters on lossy links).
