@@ -97,12 +97,7 @@ int LeaderApp::Run() {
   // is ready: only then has its reader matched this writer too. A reader that
   // has not yet discovered the writer drops the sample, and on a lossy link
   // that discovery can come well after the writer's side is matched.
-  for (int i = 1; i <= agents; ++i) {
-    const auto id = static_cast<uint32_t>(i);
-    parties.push_back([this, id]() -> std::string {
-      return status_->Seen(id, runtime::RunState::kReady) ? "" : runtime::StatusName(id);
-    });
-  }
+  for (int i = 1; i <= agents; ++i) parties.push_back(runtime::ReadyParty(*status_, static_cast<uint32_t>(i)));
   if (!runtime::WaitForParties(parties, *status_, "leader", o_.startup_timeout_s)) return runtime::kExitRuntime;
   {
     std::lock_guard<std::mutex> lock(mu_);

@@ -124,28 +124,37 @@ bool PlantApp::NextStep() {
 std::string PlantApp::MissingCommands() const {
   std::ostringstream o;
   o << "plant: no command for step " << step_ << " within " << o_.step_timeout_s << " s from vehicle";
-  std::string lost;
   bool first = true;
   for (size_t i = 0; i < n_; ++i) {
     if (!have_[i]) {
       o << (first ? " " : ", ") << i + 1;
       first = false;
     }
-    // An agent whose command writer is gone (its process died) is the cause;
-    // the others may only be waiting for its error.
-    if (command_subs_[i]->gone()) lost += (lost.empty() ? "" : ", ") + std::to_string(i + 1);
   }
-  if (!lost.empty()) o << "; the agent of vehicle " << lost << " is gone (its command writer left or stopped being alive)";
+  // An agent whose command writer is gone (its process died) is the cause;
+  // the others may only be waiting for its error.
+  const std::string lost = GoneAgents(/*except_done=*/false);
+  if (!lost.empty()) o << "; " << GoneMessage(lost);
   return o.str();
 }
 
-std::string PlantApp::LostAgents() {
+std::string PlantApp::GoneAgents(bool except_done) const {
   std::string lost;
   for (size_t i = 0; i < n_; ++i) {
-    // An agent that said it is done may leave (real time: before the last step).
     const auto id = static_cast<uint32_t>(i + 1);
-    if (command_subs_[i]->gone() && !status_->Seen(id, runtime::RunState::kDone)) lost += (lost.empty() ? "" : ", ") + std::to_string(i + 1);
+    if (!command_subs_[i]->gone() || (except_done && status_->Seen(id, runtime::RunState::kDone))) continue;
+    lost += (lost.empty() ? "" : ", ") + std::to_string(id);
   }
+  return lost;
+}
+
+std::string PlantApp::GoneMessage(const std::string& vehicles) {
+  return "the agent of vehicle " + vehicles + " is gone (its command writer left or stopped being alive)";
+}
+
+std::string PlantApp::LostAgents() {
+  // An agent that said it is done may leave (real time: before the last step).
+  const std::string lost = GoneAgents(/*except_done=*/true);
   if (lost.empty()) {
     lost_since_.reset();
     return "";
@@ -155,8 +164,7 @@ std::string PlantApp::LostAgents() {
   const auto now = Clock::now();
   if (!lost_since_) lost_since_ = now;
   if (now - *lost_since_ < std::chrono::milliseconds(kLostGraceMs)) return "";
-  return "plant: at step " + std::to_string(step_) + " the agent of vehicle " + lost +
-         " is gone (its command writer left or stopped being alive)";
+  return "plant: at step " + std::to_string(step_) + " " + GoneMessage(lost);
 }
 
 int PlantApp::Run() {
@@ -164,11 +172,7 @@ int PlantApp::Run() {
   std::vector<uint32_t> ids{runtime::kLeaderStatusId};
   for (size_t i = 0; i < n_; ++i) ids.push_back(static_cast<uint32_t>(i + 1));
   if (o_.with_monitor) ids.push_back(runtime::kMonitorStatusId);
-  for (uint32_t id : ids) {
-    parties.push_back([this, id]() -> std::string {
-      return status_->Seen(id, runtime::RunState::kReady) ? "" : runtime::StatusName(id);
-    });
-  }
+  for (uint32_t id : ids) parties.push_back(runtime::ReadyParty(*status_, id));
   // Every reader of a state topic must be matched on this side too before
   // step 0 is written: a VOLATILE writer never sends an earlier sample to a
   // reader it matches later. Counting "at least one" let the monitor's reader

@@ -33,6 +33,10 @@ class PlantApp {
   std::string MissingCommands() const;
   // Empty, or the failure to report once an agent has been gone a moment.
   std::string LostAgents();
+  // "2, 5": the vehicles whose command writer is gone (optionally not
+  // counting agents that said they are done).
+  std::string GoneAgents(bool except_done) const;
+  static std::string GoneMessage(const std::string& vehicles);
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;

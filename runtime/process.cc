@@ -193,6 +193,10 @@ Party MatchedAtLeast(std::function<int()> matched, int want, std::string who) {
   };
 }
 
+Party ReadyParty(const StatusBoard& status, uint32_t id) {
+  return [&status, id]() -> std::string { return status.Seen(id, RunState::kReady) ? "" : StatusName(id); };
+}
+
 bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
                     double timeout_s) {
   const auto deadline = Clock::now() + Ms(timeout_s);

@@ -94,6 +94,8 @@ int RunMain(const std::string& name, const std::function<int()>& body);
 // a description of who is missing.
 using Party = std::function<std::string()>;
 Party MatchedAtLeast(std::function<int()> matched, int want, std::string who);
+// A party that is there once status instance `id` has said it is ready.
+Party ReadyParty(const StatusBoard& status, uint32_t id);
 
 // Polls the parties every 10 ms until all are ready. Returns false on
 // SIGINT/SIGTERM; throws on another process's failure; after timeout_s

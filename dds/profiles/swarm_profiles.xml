@@ -89,7 +89,7 @@
                  the process) when a participant's goodbye and the lease timer
                  of that participant meet (PDP.cpp:1140,
                  check_remote_participant_liveliness): with 50 agents leaving
-                 together and a 2 s lease this killed an agent in 4 runs of 5.
+                 together and a 2 s lease this killed an agent in 6 runs of 7.
                  A process that dies without a goodbye (SIGKILL, crash) is
                  named through the writers' liveliness instead (3 s, see
                  swarm_stream_writer), which has no such race. -->
