@@ -28,6 +28,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
       last_step_(scenario.scenario.timing.control_steps()) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
+  heard_from_.assign(neighbour_ids_.size(), Clock::now());
   const uint32_t id = o_.id;
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_agent_" + std::to_string(id)));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, id, runtime::Role::kAgent, [this](const msg::Status&) { cv_.notify_all(); });
@@ -99,6 +100,7 @@ void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
     ++rejected_;  // unknown id on this neighbour's topic
     return;
   }
+  heard_from_[slot] = Clock::now();
   if (!Acceptable(m.step(), runtime::Finite(m))) return;
   ++received_from_[slot];
   At(m.step()).neighbours[slot] = runtime::FromMsg(m);
@@ -167,7 +169,9 @@ std::string AgentApp::Missing() const {
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
     if (it == pending_.end() || !it->second.neighbours[k]) {
       o << (any ? "," : "") << " the error of neighbour " << neighbour_ids_[k];
-      if (error_subs_[k]->gone()) o << " (agent " << neighbour_ids_[k] << " is gone)";
+      if (error_subs_[k]->gone() || runtime::Silent(*status_, neighbour_ids_[k], heard_from_[k], Clock::now())) {
+        o << " (agent " << neighbour_ids_[k] << " is gone)";
+      }
       any = true;
     }
   }
@@ -200,10 +204,10 @@ int AgentApp::Run() {
               std::any_of(pending_.begin(), pending_.end(), [](const auto& p) { return p.second.state; });
     return started ? o_.step_timeout_s : o_.startup_timeout_s;
   };
-  // While it waits, this agent is still alive for those who wait for it.
+  // While it waits, this agent tells those who wait for it that it is alive
+  // (its commands and errors say so while it runs).
   const auto alive = [&] {
-    command_pub_->AssertLiveliness();
-    error_pub_->AssertLiveliness();
+    if (Clock::now() - last_progress_ >= runtime::kBeatPeriod) status_->Beat();
   };
   if (!runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_, [&] { return Missing(); },
                       alive)) {

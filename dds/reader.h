@@ -58,8 +58,7 @@ class Reader {
       throw std::invalid_argument("No DDS data reader profile '" + profile + "' in '" +
                                   participant.profiles_file() + "'");
     }
-    const fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
-                                  << fdds::StatusMask::liveliness_changed();
+    const fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
     reader_ = subscriber_->create_datareader(topic, qos, &listener_, mask);
     if (reader_ == nullptr) {
       throw std::runtime_error("DDS: create_datareader(" + topic_name + ", " + profile +
@@ -87,12 +86,10 @@ class Reader {
   }
 
   int matched() const { return listener_.matched.load(); }
-  // Matched writers whose liveliness lapsed (profiles with a liveliness
-  // lease only): their process died or its host is cut off.
-  int not_alive() const { return listener_.not_alive.load(); }
-  // No writer, or one that is no longer alive: the process that writes this
-  // topic is gone.
-  bool gone() const { return matched() == 0 || not_alive() > 0; }
+  // No writer matched: the process that writes this topic left (or its
+  // participant lease ended). A process that died without a goodbye on one
+  // host stays matched; see runtime::StatusBoard::SilentFor.
+  bool gone() const { return matched() == 0; }
   // Valid samples handed to the callback.
   uint64_t received() const { return listener_.received.load(); }
   // take() errors other than NO_DATA, plus exceptions thrown by the callback.
@@ -135,18 +132,12 @@ class Reader {
       matched_cv.notify_all();
     }
 
-    void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                               const eprosima::fastdds::dds::LivelinessChangedStatus& info) override {
-      not_alive = info.not_alive_count;
-    }
-
     Callback callback;
     std::mutex take_mutex;
     T sample;  // reused by take_next_sample, guarded by take_mutex
     std::mutex matched_mutex;
     std::condition_variable matched_cv;
     std::atomic<int> matched{0};
-    std::atomic<int> not_alive{0};
     std::atomic<uint64_t> received{0};
     std::atomic<uint64_t> errors{0};
   };

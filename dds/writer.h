@@ -120,17 +120,6 @@ class Writer {
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 
-  // Tells the readers this writer is alive (MANUAL_BY_TOPIC liveliness; a
-  // write does it too). At most once a second, so it can be called from any
-  // loop; a no-op for a writer without a liveliness lease.
-  void AssertLiveliness() {
-    if (writer_ == nullptr || alive_.expired()) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_assert_ < std::chrono::seconds(1)) return;
-    last_assert_ = now;
-    (void)writer_->assert_liveliness();
-  }
-
   // Waits until at least `n` readers are matched. False on timeout.
   bool WaitForMatched(int n, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(listener_.mutex);
@@ -168,7 +157,6 @@ class Writer {
   std::atomic<uint64_t> written_{0};
   std::atomic<uint64_t> failures_{0};
   std::atomic<uint64_t> retries_{0};
-  std::chrono::steady_clock::time_point last_assert_{};
 };
 
 }  // namespace dds

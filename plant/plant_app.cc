@@ -28,6 +28,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   rejected_.assign(n_, 0);
   late_.assign(n_, 0);
   missed_.assign(n_, 0);
+  heard_from_.assign(n_, Clock::now());
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
                                                    [this](const msg::Status&) { cv_.notify_all(); });
@@ -78,6 +79,7 @@ bool PlantApp::StepPhysics() {
 
 void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   std::lock_guard<std::mutex> lock(mu_);
+  heard_from_[i] = Clock::now();  // even a rejected sample says its writer lives
   if (m.id() != i + 1) {
     ++rejected_[i];  // unknown id on vehicle i's topic
     return;
@@ -133,35 +135,38 @@ std::string PlantApp::MissingCommands() const {
   }
   // An agent whose command writer is gone (its process died) is the cause;
   // the others may only be waiting for its error.
-  const std::string lost = GoneAgents(/*except_done=*/false);
+  const std::string lost = GoneAgents(/*except_done=*/false, Clock::now());
   if (!lost.empty()) o << "; " << GoneMessage(lost);
   return o.str();
 }
 
-std::string PlantApp::GoneAgents(bool except_done) const {
+std::string PlantApp::GoneAgents(bool except_done, Clock::time_point now) const {
   std::string lost;
   for (size_t i = 0; i < n_; ++i) {
     const auto id = static_cast<uint32_t>(i + 1);
-    if (!command_subs_[i]->gone() || (except_done && status_->Seen(id, runtime::RunState::kDone))) continue;
+    const bool gone = command_subs_[i]->gone() || runtime::Silent(*status_, id, heard_from_[i], now);
+    if (!gone || (except_done && status_->Seen(id, runtime::RunState::kDone))) continue;
     lost += (lost.empty() ? "" : ", ") + std::to_string(id);
   }
   return lost;
 }
 
 std::string PlantApp::GoneMessage(const std::string& vehicles) {
-  return "the agent of vehicle " + vehicles + " is gone (its command writer left or stopped being alive)";
+  return "the agent of vehicle " + vehicles + " is gone (its command writer left, or nothing from it for " +
+         std::to_string(runtime::kSilentLimit.count()) + " s)";
 }
 
 std::string PlantApp::LostAgents() {
   // An agent that said it is done may leave (real time: before the last step).
-  const std::string lost = GoneAgents(/*except_done=*/true);
+  const auto now = Clock::now();
+  const std::string lost = GoneAgents(/*except_done=*/true, now);
   if (lost.empty()) {
     lost_since_.reset();
     return "";
   }
-  // One fault (a host cut off, say) takes several agents, whose leases end a
-  // few milliseconds apart: wait a moment so the message names all of them.
-  const auto now = Clock::now();
+  // One fault (a host cut off, say) takes several agents, whose last beats
+  // may lie up to a beat period apart: wait that long (and a little more) so
+  // that the message names all of them.
   if (!lost_since_) lost_since_ = now;
   if (now - *lost_since_ < std::chrono::milliseconds(kLostGraceMs)) return "";
   return "plant: at step " + std::to_string(step_) + " " + GoneMessage(lost);
@@ -194,6 +199,7 @@ int PlantApp::Run() {
   std::unique_lock<std::mutex> lock(mu_);
   running_ = true;
   last_progress_ = Clock::now();
+  std::fill(heard_from_.begin(), heard_from_.end(), last_progress_);
   PublishStep();
   const double period = s_.scenario.timing.control_period_s;
   while (!finished_ && failure_.empty()) {

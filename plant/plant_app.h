@@ -33,9 +33,10 @@ class PlantApp {
   std::string MissingCommands() const;
   // Empty, or the failure to report once an agent has been gone a moment.
   std::string LostAgents();
-  // "2, 5": the vehicles whose command writer is gone (optionally not
-  // counting agents that said they are done).
-  std::string GoneAgents(bool except_done) const;
+  // "2, 5": the vehicles whose agent is gone: its command writer left, or it
+  // has been silent (runtime::Silent) at `now`; optionally not counting
+  // agents that said they are done.
+  std::string GoneAgents(bool except_done, runtime::Clock::time_point now) const;
   static std::string GoneMessage(const std::string& vehicles);
 
   const engine::LoadedScenario& s_;
@@ -55,9 +56,10 @@ class PlantApp {
   size_t have_count_ = 0;
   std::vector<uint64_t> rejected_, late_, missed_;  // per vehicle, published with its state
   runtime::Clock::time_point last_progress_;
-  // When an agent's command writer was first seen gone (see LostAgents).
+  std::vector<runtime::Clock::time_point> heard_from_;  // last command sample per vehicle
+  // When an agent was first seen gone (see LostAgents).
   std::optional<runtime::Clock::time_point> lost_since_;
-  static constexpr int kLostGraceMs = 500;
+  static constexpr int kLostGraceMs = 1200;
   runtime::Clock::time_point step_started_;
   std::vector<float> step_us_;  // lockstep: wall time of each step [us]
 

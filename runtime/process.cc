@@ -1,5 +1,6 @@
 #include "runtime/process.h"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -131,21 +132,54 @@ StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role,
             {
               std::lock_guard<std::mutex> lock(mu_);
               seen_[s.id()] = s;
+              heard_[s.id()] = Clock::now();
             }
             if (notify_) notify_(s);
           },
           dds::kStatusReaderProfile) {}
 
 void StatusBoard::Publish(RunState state, const std::string& message) {
+  {
+    std::lock_guard<std::mutex> lock(beat_mu_);
+    last_state_ = state;
+    last_message_ = message;
+    published_ = true;
+    last_write_ = Clock::now();
+  }
+  Write(state, message);
+  if (state == RunState::kDone || state == RunState::kFailed) {
+    status_pub_.WaitForAcknowledgments(std::chrono::milliseconds(500));
+  }
+}
+
+void StatusBoard::Beat() {
+  RunState state;
+  std::string message;
+  {
+    std::lock_guard<std::mutex> lock(beat_mu_);
+    const auto now = Clock::now();
+    if (!published_ || now - last_write_ < kBeatPeriod) return;
+    last_write_ = now;
+    state = last_state_;
+    message = last_message_;
+  }
+  Write(state, message);
+}
+
+std::optional<Clock::time_point> StatusBoard::LastHeard(uint32_t id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = heard_.find(id);
+  if (it == heard_.end()) return std::nullopt;
+  return it->second;
+}
+
+void StatusBoard::Write(RunState state, const std::string& message) {
   msg::Status s;
   s.id(my_id_);
   s.role(static_cast<uint32_t>(role_));
   s.state(static_cast<uint32_t>(state));
   s.message(message.substr(0, 255));
   status_pub_.write(s);
-  if (state == RunState::kDone || state == RunState::kFailed) {
-    status_pub_.WaitForAcknowledgments(std::chrono::milliseconds(500));
-  }
 }
 
 bool StatusBoard::Seen(uint32_t id, RunState at_least) const {
@@ -163,6 +197,12 @@ std::string StatusBoard::OtherFailure() const {
     }
   }
   return "";
+}
+
+bool Silent(const StatusBoard& status, uint32_t id, Clock::time_point last_sample, Clock::time_point now) {
+  const std::optional<Clock::time_point> heard = status.LastHeard(id);
+  const Clock::time_point last = heard ? std::max(last_sample, *heard) : last_sample;
+  return now - last > kSilentLimit;
 }
 
 int RunMain(const std::string& name, const std::function<int()>& body) {

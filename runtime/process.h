@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -64,25 +65,51 @@ bool StopRequested();
 
 dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string& name);
 
+using Clock = std::chrono::steady_clock;
+
+// A process that waits sends a heartbeat this often (StatusBoard::Beat), and
+// one that is silent for kSilentLimit (no sample of its own, no heartbeat)
+// counts as gone: it died without a goodbye, or its host is cut off. The
+// limit is three beats, so one late or lost beat never names a live process.
+inline constexpr std::chrono::seconds kBeatPeriod{1};
+inline constexpr std::chrono::seconds kSilentLimit{3};
+
 // Publishes this process's status and follows everyone else's.
 class StatusBoard {
  public:
   // notify(status) runs on every status sample received (on a DDS thread).
   StatusBoard(dds::Participant& p, uint32_t my_id, Role role, std::function<void(const msg::Status&)> notify = {});
   void Publish(RunState state, const std::string& message = "");
+  // Sends the last published status again (a heartbeat), at most once per
+  // kBeatPeriod; cheap to call from any loop.
+  void Beat();
   bool Seen(uint32_t id, RunState at_least) const;
+  // When a status sample of `id` last arrived, if ever.
+  std::optional<Clock::time_point> LastHeard(uint32_t id) const;
   // A failure reported by another process, or "".
   std::string OtherFailure() const;
 
  private:
+  void Write(RunState state, const std::string& message);
+
   uint32_t my_id_;
   Role role_;
   mutable std::mutex mu_;
   std::map<uint32_t, msg::Status> seen_;
+  std::map<uint32_t, Clock::time_point> heard_;
+  std::mutex beat_mu_;
+  RunState last_state_ = RunState::kReady;
+  std::string last_message_;
+  bool published_ = false;
+  Clock::time_point last_write_{};
   std::function<void(const msg::Status&)> notify_;
   dds::Writer<msg::Status, msg::StatusPubSubType> status_pub_;
   dds::Reader<msg::Status, msg::StatusPubSubType> status_sub_;
 };
+
+// True when process `id` has been silent for more than kSilentLimit at `now`:
+// no sample of its own since `last_sample` and no status (heartbeat) either.
+bool Silent(const StatusBoard& status, uint32_t id, Clock::time_point last_sample, Clock::time_point now);
 
 // Runs body(), mapping exceptions to exit codes with a one-line message.
 int RunMain(const std::string& name, const std::function<int()>& body);
@@ -133,7 +160,6 @@ int ProcessMain(int argc, char** argv, const std::string& name, const std::strin
   });
 }
 
-using Clock = std::chrono::steady_clock;
 inline std::chrono::milliseconds Ms(double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000.0)); }
 
 }  // namespace swarm::runtime

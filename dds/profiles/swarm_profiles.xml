@@ -91,8 +91,8 @@
                  check_remote_participant_liveliness): with 50 agents leaving
                  together and a 2 s lease this killed an agent in 6 runs of 7.
                  A process that dies without a goodbye (SIGKILL, crash) is
-                 named through the writers' liveliness instead (3 s, see
-                 swarm_stream_writer), which has no such race. -->
+                 named by its silence instead (3 s without a sample or a
+                 status heartbeat, see swarm_stream_writer). -->
             <leaseDuration><sec>3600</sec></leaseDuration>
             <leaseAnnouncement><sec>2</sec></leaseAnnouncement>
             <!-- Faster start: 10 announcements 50 ms apart (default 5 x 100 ms). -->
@@ -206,14 +206,15 @@
         host's link (tests/integration/multihost_test.sh): 20 s of the paper
         scenario took 61 s with a 10 ms heartbeat and 1 ms delays, 14 s with
         2 ms and no delays (2 s without loss).
-      * liveliness MANUAL_BY_TOPIC, 3 s: every write asserts it, and a
-        process that may wait longer (an agent) asserts its writers from its
-        main loop (Writer::AssertLiveliness). A writer whose process died
-        without a goodbye is reported not alive to its readers after 3 s
-        (Reader::gone()), so the processes waiting for it name it. Not
-        AUTOMATIC: in Fast DDS 2.9 any alive AUTOMATIC writer keeps every
-        AUTOMATIC writer a reader tracks alive (fixed upstream in 2.10+,
-        eProsima/Fast-DDS#4373), so a dead one is never reported.
+      * liveliness left at its default (AUTOMATIC, infinite). A process
+        that dies without a goodbye is named by silence instead: an agent
+        that waits sends a status heartbeat every second, and whoever waits
+        for it counts a vehicle silent for 3 s as gone (runtime::StatusBoard,
+        docs/dds.md). Writer liveliness could not do it in 2.9: AUTOMATIC
+        writers keep each other alive (fixed upstream in 2.10+,
+        eProsima/Fast-DDS#4373), and a MANUAL_BY_TOPIC assert_liveliness()
+        with nothing unacknowledged did not always reach a remote reader, so
+        a live, waiting agent was once named gone.
       * SYNCHRONOUS publish mode: write() sends from the caller's thread, no
         extra thread hop.
       * data_sharing OFF: samples are < 1 KiB, so zero-copy buys nothing; every
@@ -234,10 +235,6 @@
         </resourceLimitsQos>
       </topic>
       <qos>
-        <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>3</sec></lease_duration>
-        </liveliness>
         <durability><kind>VOLATILE</kind></durability>
         <reliability>
           <kind>RELIABLE</kind>
@@ -268,10 +265,6 @@
         </resourceLimitsQos>
       </topic>
       <qos>
-        <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>3</sec></lease_duration>
-        </liveliness>
         <durability><kind>VOLATILE</kind></durability>
         <reliability>
           <kind>RELIABLE</kind>
@@ -302,10 +295,6 @@
         </resourceLimitsQos>
       </topic>
       <qos>
-        <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>3</sec></lease_duration>
-        </liveliness>
         <durability><kind>VOLATILE</kind></durability>
         <reliability><kind>RELIABLE</kind></reliability>
         <data_sharing><kind>OFF</kind></data_sharing>

@@ -194,9 +194,10 @@ else
   if [ ! -e "$tmp/kill/timeseries.csv" ]; then ok "no half-written timeseries.csv after the failure"; else bad "timeseries.csv written by a failed run"; fi
 fi
 
-# 5a. Started by hand (no launcher): when agent 3 dies, its command writer stops
-#     being alive (3 s liveliness lease) and the plant stops, naming vehicle 3;
-#     every other process follows. The step timeout (6 s) is longer than the lease.
+# 5a. Started by hand (no launcher): when agent 3 dies, nothing comes from it
+#     (its neighbours, waiting, send status heartbeats) and after 3 s of silence
+#     the plant stops, naming vehicle 3 alone; every other process follows. The
+#     step timeout (6 s) is longer than the 3 s + 1.2 s it takes.
 domain=$(( 100 + $$ % 50 ))
 mkdir -p "$tmp/hand"
 pids=()
