@@ -14,36 +14,36 @@ namespace swarm::agents {
 
 using runtime::Clock;
 
-AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options)
+AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
+                   dds::Participant& participant)
     : s_(scenario),
       o_(options),
-      index_(static_cast<int>(options.id) - 1),
+      id_(id),
+      index_(static_cast<int>(id) - 1),
       agent_([&]() {
-        if (options.id < 1 || options.id > scenario.scenario.vehicles.size()) {
-          throw std::invalid_argument("--id " + std::to_string(options.id) + ": the scenario has vehicles 1.." +
+        if (id < 1 || id > scenario.scenario.vehicles.size()) {
+          throw std::invalid_argument("--id " + std::to_string(id) + ": the scenario has vehicles 1.." +
                                       std::to_string(scenario.scenario.vehicles.size()));
         }
-        return engine::MakeAgent(scenario.scenario, static_cast<int>(options.id) - 1);
+        return engine::MakeAgent(scenario.scenario, static_cast<int>(id) - 1);
       }()),
       last_step_(scenario.scenario.timing.control_steps()) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
   heard_from_.assign(neighbour_ids_.size(), Clock::now());
-  const uint32_t id = o_.id;
-  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_agent_" + std::to_string(id)));
-  status_ = std::make_unique<runtime::StatusBoard>(*participant_, id, runtime::Role::kAgent, [this](const msg::Status&) { cv_.notify_all(); });
-  error_pub_ = std::make_unique<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>>(*participant_, dds::ErrorTopic(id));
-  command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(*participant_, dds::CommandTopic(id));
-  telemetry_pub_ = std::make_unique<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>>(*participant_, dds::TelemetryTopic(id), dds::kLogWriterProfile);
+  status_ = std::make_unique<runtime::StatusBoard>(participant, id, runtime::Role::kAgent, [this](const msg::Status&) { cv_.notify_all(); });
+  error_pub_ = std::make_unique<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>>(participant, dds::ErrorTopic(id));
+  command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(participant, dds::CommandTopic(id));
+  telemetry_pub_ = std::make_unique<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>>(participant, dds::TelemetryTopic(id), dds::kLogWriterProfile);
   // Neighbour-restricted subscriptions: one reader per neighbour's topic, none other.
   for (size_t slot = 0; slot < neighbour_ids_.size(); ++slot) {
     error_subs_.push_back(std::make_unique<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>(
-        *participant_, dds::ErrorTopic(neighbour_ids_[slot]), [this, slot](const msg::TrackingError& m) { OnError(slot, m); }));
+        participant, dds::ErrorTopic(neighbour_ids_[slot]), [this, slot](const msg::TrackingError& m) { OnError(slot, m); }));
   }
   leader_sub_ = std::make_unique<dds::Reader<msg::LeaderState, msg::LeaderStatePubSubType>>(
-      *participant_, dds::LeaderTopic(), [this](const msg::LeaderState& m) { OnLeader(m); });
+      participant, dds::LeaderTopic(), [this](const msg::LeaderState& m) { OnLeader(m); });
   state_sub_ = std::make_unique<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>(
-      *participant_, dds::StateTopic(id), [this](const msg::VehicleState& m) { OnState(m); });
+      participant, dds::StateTopic(id), [this](const msg::VehicleState& m) { OnState(m); });
 }
 
 AgentApp::~AgentApp() {
@@ -74,8 +74,8 @@ bool AgentApp::Acceptable(uint64_t step, bool finite) {
 
 void AgentApp::OnState(const msg::VehicleState& m) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (m.id() != o_.id || !Acceptable(m.step(), runtime::Finite(m))) {
-    if (m.id() != o_.id) ++rejected_;
+  if (m.id() != id_ || !Acceptable(m.step(), runtime::Finite(m))) {
+    if (m.id() != id_) ++rejected_;
     return;
   }
   if (m.step() > current_) {
@@ -116,7 +116,7 @@ void AgentApp::Advance() {
     if (!p.track) {
       if (!p.state || !p.leader) return;
       p.track = agent_.Track(*p.state, *p.leader);
-      error_pub_->WriteReliably(runtime::ToMsg(o_.id, k, p.leader->t_s, p.track->error));
+      error_pub_->WriteReliably(runtime::ToMsg(id_, k, p.leader->t_s, p.track->error));
     }
     std::vector<core::ErrorTriple> nb;
     nb.reserve(p.neighbours.size());
@@ -126,13 +126,14 @@ void AgentApp::Advance() {
     }
     const core::ControlResult c = agent_.Control(cstate_, *p.track, nb, *p.state);
     const double t = p.leader->t_s;
-    msg::Command cmd = runtime::ToMsg(o_.id, k, t, c.inputs, c.out.tau_mps2);
-    if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k) {
+    msg::Command cmd = runtime::ToMsg(id_, k, t, c.inputs, c.out.tau_mps2);
+    if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k &&
+        (o_.inject_nan_id == 0 || o_.inject_nan_id == id_)) {
       cmd.load_factor(std::numeric_limits<double>::quiet_NaN());  // test hook: a corrupt command
     }
     command_pub_->WriteReliably(cmd);
     msg::Telemetry tm;
-    tm.id(o_.id);
+    tm.id(id_);
     tm.step(k);
     tm.t_s(t);
     tm.p_m(runtime::ToMsg(p.state->p_m));
@@ -161,7 +162,7 @@ void AgentApp::Advance() {
 
 std::string AgentApp::Missing() const {
   std::ostringstream o;
-  o << "agent " << o_.id << " stalled at step " << current_ << ": waiting for";
+  o << "agent " << id_ << " stalled at step " << current_ << ": waiting for";
   const auto it = pending_.find(current_);
   bool any = false;
   if (it == pending_.end() || !it->second.state) o << " its state from the plant", any = true;
@@ -180,13 +181,13 @@ std::string AgentApp::Missing() const {
 
 int AgentApp::Run() {
   // Wait for every party this agent exchanges data with.
-  const std::string me = "agent " + std::to_string(o_.id);
+  const std::string me = "agent " + std::to_string(id_);
   std::vector<runtime::Party> parties{
-      runtime::MatchedAtLeast([&] { return state_sub_->matched(); }, 1, "the plant (swarm/state/" + std::to_string(o_.id) + ")"),
+      runtime::MatchedAtLeast([&] { return state_sub_->matched(); }, 1, "the plant (swarm/state/" + std::to_string(id_) + ")"),
       runtime::MatchedAtLeast([&] { return leader_sub_->matched(); }, 1, "the leader"),
       runtime::MatchedAtLeast([&] { return command_pub_->matched(); }, 1, "the plant (swarm/command)"),
       runtime::MatchedAtLeast([&] { return error_pub_->matched(); }, static_cast<int>(neighbour_ids_.size()),
-                              "the neighbours' readers of swarm/error/" + std::to_string(o_.id))};
+                              "the neighbours' readers of swarm/error/" + std::to_string(id_))};
   if (o_.with_monitor) parties.push_back(runtime::MatchedAtLeast([&] { return telemetry_pub_->matched(); }, 1, "the monitor"));
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
     parties.push_back(runtime::MatchedAtLeast([&, k] { return error_subs_[k]->matched(); }, 1,
@@ -218,7 +219,7 @@ int AgentApp::Run() {
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
-  std::cout << "agent " << o_.id << ": done, " << completed_ << " of " << last_step_ + 1
+  std::cout << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1
             << " steps computed; rejected samples " << rejected_
             << "; error samples received from neighbours:";
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) std::cout << " " << neighbour_ids_[k] << "=" << received_from_[k];

@@ -1,4 +1,5 @@
-// agent --id i: the controller of one UAV.
+// agent --id i: the controller of one UAV. A process may run several
+// (--id 1-5): one AgentApp each, on one shared participant (agents/main.cc).
 //
 // Subscribes: swarm/state/<i> (own plant state), swarm/leader,
 //             swarm/error/<j> for each neighbour j in N_i only, swarm/status.
@@ -21,7 +22,10 @@ namespace swarm::agents {
 
 class AgentApp {
  public:
-  AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options);
+  // The controller of vehicle `id` on `participant`, which must outlive it.
+  // Throws std::invalid_argument for an id the scenario does not have.
+  AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
+           dds::Participant& participant);
   ~AgentApp();
   int Run();
 
@@ -42,6 +46,7 @@ class AgentApp {
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;
+  uint32_t id_;
   int index_;
   core::Agent agent_;
   std::vector<uint32_t> neighbour_ids_;
@@ -60,7 +65,6 @@ class AgentApp {
   std::vector<runtime::Clock::time_point> heard_from_;  // last error sample per neighbour slot
   runtime::Clock::time_point last_progress_;
 
-  std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
   std::unique_ptr<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>> error_pub_;
   std::unique_ptr<dds::Writer<msg::Command, msg::CommandPubSubType>> command_pub_;

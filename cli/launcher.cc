@@ -130,6 +130,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   std::vector<std::string> pass;  // options every process gets
   int domain = -1;
   long nan_vehicle = -1, nan_step = -1;  // test hook: --inject-nan-at ID:STEP
+  long per_process = 1;                  // --agents-per-process K
   std::string follow;                    // --leader-follow TOPIC: non-virtual leader
   std::vector<std::string> monitor_args;  // summary windows, for the monitor only
   for (size_t i = 0; i < args.size(); ++i) {
@@ -137,7 +138,8 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     if (a == "--help" || a == "-h") {
       std::cout << "usage: swarm run SCENARIO [--out DIR] [--realtime[=FACTOR]] [--domain N]\n"
                    "                 [--step-timeout S] [--startup-timeout S] [--inject-nan-at ID:STEP]\n"
-                   "                 [--leader-follow TOPIC] [--steady-from S] [--tail-from S] [--band M]\n"
+                   "                 [--leader-follow TOPIC] [--agents-per-process K]\n"
+                   "                 [--steady-from S] [--tail-from S] [--band M]\n"
                    "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
                    "$SWARM_DDS_PROFILE says otherwise): swarm_leader, swarm_plant, one swarm_agent per\n"
                    "vehicle and swarm_monitor. DIR (default runs/<scenario>-<time>/) receives logs/ with\n"
@@ -145,6 +147,8 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
                    "format of `swarm sim`. The domain id defaults to one derived from this process id.\n"
                    "--inject-nan-at ID:STEP is a test hook: agent ID sends a NaN command at STEP.\n"
                    "--leader-follow TOPIC makes the leader forward a real vehicle's VehicleState samples.\n"
+                   "--agents-per-process K runs the controllers K to a process (swarm_agent --id 1-K, ...;\n"
+                   "same topics and results, fewer processes: faster on few cores; default 1).\n"
                    "Exit: 0 success, 2 bad input, 1 a process failed (named), 130 interrupted.\n";
       return 0;
     }
@@ -171,6 +175,10 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       monitor_args.push_back(value(a));
     } else if (a == "--leader-follow" || a.rfind("--leader-follow=", 0) == 0) {
       follow = value("--leader-follow");
+    } else if (a == "--agents-per-process" || a.rfind("--agents-per-process=", 0) == 0) {
+      const double k = engine::ParseNumberOption("--agents-per-process", value("--agents-per-process"));
+      if (k < 1 || k != static_cast<long>(k)) throw std::invalid_argument("--agents-per-process: expected K >= 1");
+      per_process = static_cast<long>(k);
     } else if (a == "--inject-nan-at" || a.rfind("--inject-nan-at=", 0) == 0) {
       const std::string v = value("--inject-nan-at");
       const size_t colon = v.find(':');
@@ -240,13 +248,17 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     }
     start("plant", "plant.log", plant, -1);
     const std::string agent_bin = FindBinary(self_exe, "swarm_agent", "agents");
-    for (size_t i = 1; i <= n; ++i) {
-      std::vector<std::string> argv{agent_bin, "--id", std::to_string(i)};
-      if (static_cast<long>(i) == nan_vehicle) {
+    const size_t k = static_cast<size_t>(per_process);
+    for (size_t first = 1; first <= n; first += k) {
+      const size_t last = std::min(n, first + k - 1);
+      const std::string ids = first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
+      std::vector<std::string> argv{agent_bin, "--id", ids};
+      if (nan_vehicle >= static_cast<long>(first) && nan_vehicle <= static_cast<long>(last)) {
         argv.push_back("--inject-nan-at");
-        argv.push_back(std::to_string(nan_step));
+        argv.push_back(std::to_string(nan_vehicle) + ":" + std::to_string(nan_step));
       }
-      start("agent " + std::to_string(i), "agent" + std::to_string(i) + ".log", argv, -1);
+      // "agent 3" / "agents 1-5": how a failure names it; agent3.log / agents1-5.log.
+      start((first == last ? "agent " : "agents ") + ids, (first == last ? "agent" : "agents") + ids + ".log", argv, -1);
     }
     std::vector<std::string> leader{FindBinary(self_exe, "swarm_leader", "leader")};
     if (!follow.empty()) {
@@ -347,7 +359,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     std::ostringstream r;
     long agents_max = 0, agents_sum = 0, agents = 0;
     for (const Child& c : children) {
-      if (c.name.rfind("agent ", 0) == 0) {
+      if (c.name.rfind("agent", 0) == 0) {
         agents_max = std::max(agents_max, c.max_rss_kb);
         agents_sum += c.max_rss_kb;
         ++agents;

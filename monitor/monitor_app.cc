@@ -176,7 +176,9 @@ void MonitorApp::Flush() {
       for (size_t i = 0; i < n_; ++i) missing_[i] += it->second.have[i] ? 0 : 1;
     }
     if (it->second.count == n_) {
-      csv_->Write(it->second.rec);
+      // timeseries.csv is written at the end (Run): formatting 17-digit
+      // numbers costs more than a step's DDS traffic and would compete with
+      // the lockstep for the CPU; the file only appears on success anyway.
       records_.push_back(it->second.rec);
       PrintStatus(it->second.rec);
       WriteRolling(it->second.rec);
@@ -327,6 +329,7 @@ int MonitorApp::Run() {
   const std::string mode = o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep";
   engine::WriteFileAtomically(o_.out + "/summary.json",
                               engine::SummaryJson(sum, engine::SummaryHeader(s_, mode) + ",\n" + health.str()));
+  for (const engine::StepRecord& r : records) csv_->Write(r);
   csv_->Commit();
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());
   {
@@ -336,7 +339,7 @@ int MonitorApp::Run() {
   std::ostringstream description;
   description << "Scenario `" << s_.scenario.name << "` (`" << s_.path << "`, FNV-1a " << s_.hash << "), controller `"
               << core::ControllerName(s_.scenario.controller.type) << "`, " << n_ << " vehicles, " << mode
-              << " over DDS (one process per vehicle).\n\nHealth: " << incomplete_ << " incomplete steps; plant "
+              << " over DDS (leader, plant, agents and monitor as separate processes).\n\nHealth: " << incomplete_ << " incomplete steps; plant "
               << plant_rejected << " rejected, " << plant_late << " late, " << plant_missed
               << " missed commands; full counts in summary.json. Every sample the monitor saw is in run.swlog ("
               << log_->written() << " records; `swarm log run.swlog`).";

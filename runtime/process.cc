@@ -31,6 +31,31 @@ std::string StatusName(uint32_t id) {
   return "agent " + std::to_string(id);
 }
 
+std::vector<uint32_t> ParseIdList(const std::string& opt, const std::string& v) {
+  const auto number = [&](const std::string& t) -> uint32_t {
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || t.size() > 9 || std::stoul(t) < 1) {
+      throw BadUsage(opt + ": expected vehicle ids >= 1 such as 3, 1-5 or 1,4,7-9, got '" + v + "'");
+    }
+    return static_cast<uint32_t>(std::stoul(t));
+  };
+  std::vector<uint32_t> ids;
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = v.find(',', start);
+    const std::string item = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const size_t dash = item.find('-');
+    const uint32_t from = number(item.substr(0, dash));
+    const uint32_t to = dash == std::string::npos ? from : number(item.substr(dash + 1));
+    if (to < from || (!ids.empty() && from <= ids.back())) {
+      throw BadUsage(opt + ": ids must ascend without repeats, got '" + v + "'");
+    }
+    for (uint32_t i = from; i <= to; ++i) ids.push_back(i);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return ids;
+}
+
 Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants_id, bool wants_out) {
   Options o;
   if (const char* d = std::getenv("SWARM_DDS_DOMAIN")) o.domain = static_cast<uint32_t>(std::atoi(d));
@@ -76,14 +101,23 @@ Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants
       o.realtime_factor = ParseNumber("--realtime", value("--realtime"));
       if (!(o.realtime_factor > 0.0)) throw BadUsage("--realtime: expected a factor > 0");
     } else if (wants_id && is("--id")) {
-      const double d = ParseNumber("--id", value("--id"));
-      if (d < 1 || d != static_cast<uint32_t>(d)) throw BadUsage("--id: expected a vehicle id >= 1");
-      o.id = static_cast<uint32_t>(d);
+      o.ids = ParseIdList("--id", value("--id"));
+      o.id = o.ids.front();
       has_id = true;
     } else if (wants_out && is("--out")) {
       o.out = value("--out");
     } else if (wants_id && is("--inject-nan-at")) {
-      o.inject_nan_step = static_cast<long>(ParseNumber("--inject-nan-at", value("--inject-nan-at")));
+      // STEP (every agent of this process) or ID:STEP.
+      const std::string v = value("--inject-nan-at");
+      const size_t colon = v.find(':');
+      if (colon != std::string::npos) {
+        const std::vector<uint32_t> one = ParseIdList("--inject-nan-at", v.substr(0, colon));
+        if (one.size() != 1) throw BadUsage("--inject-nan-at: expected [ID:]STEP, got " + v);
+        o.inject_nan_id = one.front();
+      }
+      const double k = ParseNumber("--inject-nan-at", v.substr(colon == std::string::npos ? 0 : colon + 1));
+      if (k < 0 || k != static_cast<long>(k)) throw BadUsage("--inject-nan-at: expected a step >= 0, got " + v);
+      o.inject_nan_step = static_cast<long>(k);
     } else if (is("--follow")) {
       o.follow_topic = value("--follow");
     } else if (a == "--without-monitor") {

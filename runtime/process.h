@@ -48,13 +48,18 @@ struct Options {
   double startup_timeout_s = 60.0; // waiting for the other processes
   double step_timeout_s = 10.0;    // lockstep: no progress for this long is a failure
   double realtime_factor = 0.0;    // 0: lockstep; F > 0: paced at F x real time
-  uint32_t id = 0;                 // agent: vehicle id
+  uint32_t id = 0;                 // agent: vehicle id (the first of ids)
+  std::vector<uint32_t> ids;       // agent: every vehicle id of --id LIST ("3", "1-5", "1,4,7-9")
   std::string out;                 // monitor: run folder
   long inject_nan_step = -1;       // agent, for tests: send a NaN command at this step
+  uint32_t inject_nan_id = 0;      // ...from this vehicle only (0: every agent of the process)
   bool with_monitor = true;        // plant/agents wait for the monitor
   std::string follow_topic;        // leader: forward a real vehicle's VehicleState topic
   engine::SummaryOptions summary;  // monitor: --steady-from, --tail-from, --band
 };
+
+// "3", "1-5", "1,4,7-9": ascending order, no repeats; throws BadUsage.
+std::vector<uint32_t> ParseIdList(const std::string& opt, const std::string& v);
 
 // Parses argv. Prints `usage` and exits 0 on --help; throws BadUsage otherwise.
 Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants_id, bool wants_out);

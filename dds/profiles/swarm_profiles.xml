@@ -449,4 +449,13 @@
       </times>
     </subscriber>
   </profiles>
+  <!-- Intra-process delivery OFF: samples between entities of one process (the
+       controllers of one swarm_agent with several ids) go through the transports like any
+       others. With it ON (the 2.9 default) a write() runs the other reader's
+       listener in the writer's thread, inside the writer's listener: two
+       receive threads (shared memory and UDP, as in a multi-host run) could
+       then take two controllers' locks in opposite orders and deadlock. -->
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
 </dds>

@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -106,6 +108,33 @@ TEST(ParticipantTest, LoopbackProfileUsesOnlyLoopbackLocators) {
   ASSERT_EQ(reader.get()->get_listening_locators(listening), ReturnCode_t::RETCODE_OK);
   EXPECT_FALSE(listening.empty());
   EXPECT_TRUE(AllLoopback(listening)) << listening;
+}
+
+// Intra-process delivery is off (swarm_profiles.xml): a sample written in one
+// process reaches a reader of that process through the transport, on a
+// receive thread, never by running the reader's listener inside write().
+// swarm_agent with several controllers relies on it (no lock-order cycles).
+TEST(ParticipantTest, SameProcessSamplesArriveOnAReceiveThreadNotInsideWrite) {
+  Participant participant(LoopbackConfig("intraprocess"));
+  std::mutex mu;
+  std::condition_variable cv;
+  std::thread::id callback_thread;
+  bool got = false;
+  ClockReader reader(participant, PrivateTopic("clock"), [&](const msg::Clock&) {
+    std::lock_guard<std::mutex> lock(mu);
+    callback_thread = std::this_thread::get_id();
+    got = true;
+    cv.notify_all();
+  });
+  ClockWriter writer(participant, PrivateTopic("clock"));
+  ASSERT_TRUE(writer.WaitForMatched(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(reader.WaitForMatched(1, std::chrono::seconds(10)));
+  msg::Clock clock;
+  clock.step(1);
+  ASSERT_TRUE(writer.write(clock));
+  std::unique_lock<std::mutex> lock(mu);
+  ASSERT_TRUE(cv.wait_for(lock, std::chrono::seconds(10), [&] { return got; }));
+  EXPECT_NE(callback_thread, std::this_thread::get_id());
 }
 
 // GIVEN a profile that keeps Fast DDS's builtin transports (UDPv4 on every

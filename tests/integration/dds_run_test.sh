@@ -9,6 +9,7 @@
 #       the unfiltered SMC's with |e| < 0.15 m over 80-100 s; swarm compare works;
 #   2b. invalid samples from a rogue participant are rejected, counted, never used;
 #   3. each agent received error samples from exactly its graph neighbours;
+#   3a. the same, and the same result, with several controllers per process;
 #   4. a bad scenario makes every process exit 2 with a FILE:LINE message and write nothing;
 #   5. killing agent 3 mid-run ends the run with an error naming it, leaving no process;
 #   5a. the same without the launcher: the plant names vehicle 3 after --step-timeout;
@@ -51,14 +52,18 @@ if [ -f "$tmp/dds/timeseries.csv" ] && [ -f "$tmp/dds/summary.json" ]; then
 else
   bad "run folder lacks timeseries.csv or summary.json"
 fi
-if [ -f "$tmp/dds/timeseries.csv" ]; then
-  result=$(awk -F, 'NR==FNR { a[FNR] = $0; n = FNR; next }
+# "" when CSV $2 equals CSV $1 within 1e-9 (relative above 1) in every cell, else the first difference.
+differs() {
+  awk -F, 'NR==FNR { a[FNR] = $0; n = FNR; next }
     { if (FNR > n) { print "extra row " FNR; exit }
       split(a[FNR], x, ",")
       if (FNR == 1) { if ($0 != a[1]) { print "headers differ"; exit } ; next }
       for (i = 1; i <= NF; i++) { d = $i - x[i]; if (d < 0) d = -d; s = (x[i] < 0 ? -x[i] : x[i]); if (d > 1e-9 * (s > 1 ? s : 1)) { print "row " FNR " col " i ": " $i " vs " x[i]; exit } }
       m = FNR }
-    END { if (m + 0 != n + 0 && m + 0 > 0) print "rows: " m " vs " n }' "$tmp/sim/timeseries.csv" "$tmp/dds/timeseries.csv")
+    END { if (m + 0 != n + 0) print "rows: " m + 0 " vs " n }' "$1" "$2"
+}
+if [ -f "$tmp/dds/timeseries.csv" ]; then
+  result=$(differs "$tmp/sim/timeseries.csv" "$tmp/dds/timeseries.csv")
   rows=$(wc -l < "$tmp/dds/timeseries.csv")
   if [ -z "$result" ] && [ "$rows" -eq 10002 ]; then
     ok "DDS timeseries equals the in-process engine within 1e-9 ($rows lines)"
@@ -141,6 +146,25 @@ for i in 1 2 3 4 5; do
     bad "agent $i received errors from {$got} (counts $counts), expected {${expect[$i]}}"
   fi
 done
+
+# 3a. Several controllers per process (--agents-per-process 3: agents 1-3 and
+#     4-5): the same result within 1e-9, each still hearing only its neighbours.
+if "$swarm" run "$scenario" --agents-per-process 3 --out "$tmp/grouped" > "$tmp/grouped.log" 2>&1 &&
+   [ -s "$tmp/grouped/logs/agents1-3.log" ] && [ -s "$tmp/grouped/logs/agents4-5.log" ] &&
+   [ ! -e "$tmp/grouped/logs/agent1.log" ]; then
+  result=$(differs "$tmp/sim/timeseries.csv" "$tmp/grouped/timeseries.csv")
+  if [ -z "$result" ]; then ok "2 agent processes (1-3, 4-5): timeseries equals the engine within 1e-9"; else bad "grouped run differs: $result"; fi
+  wrong=""
+  for i in 1 2 3 4 5; do
+    line=$(grep -h "^agent $i: done.*error samples received from neighbours:" "$tmp"/grouped/logs/agents*.log)
+    got=$(echo "${line#*neighbours:}" | tr ' ' '\n' | grep '=' | cut -d= -f1 | tr '\n' ' ' | sed 's/ $//')
+    counts=$(echo "${line#*neighbours:}" | tr ' ' '\n' | grep '=' | cut -d= -f2 | sort -u | tr '\n' ' ' | sed 's/ $//')
+    [ "$got" = "${expect[$i]}" ] && [ "$counts" = "10001" ] || wrong="$wrong agent $i: {$got} ($counts);"
+  done
+  if [ -z "$wrong" ]; then ok "grouped: each agent received errors from exactly its neighbours, 10001 each"; else bad "grouped:$wrong"; fi
+else
+  bad "grouped run failed or its logs are not agents1-3.log, agents4-5.log: $(tail -n 3 "$tmp/grouped.log")"
+fi
 
 # 4. A bad scenario: every process exits 2 with FILE:LINE: FIELD, writes nothing.
 sed 's/position_m: \[20, -30, -100\]/position_m: [20, -30]/' "$scenario" > "$tmp/bad.pbtxt"
