@@ -30,7 +30,9 @@ std::string Num(double v, int digits = 4) {
   return b;
 }
 
-// Three stacked panels (x, y, z) of one signal for every vehicle.
+// Three stacked panels (x, y, z) of one signal for every vehicle. `file` is
+// a gnuplot expression of i naming vehicle i's data file, `column` the
+// column function of that file's layout (vehicle 1 of it).
 std::string AxisPanels(const std::string& png, const std::string& title, int signal, const std::string& ylabel,
                        int n, const std::string& file, const std::string& column = "c") {
   std::ostringstream g;
@@ -40,7 +42,7 @@ std::string AxisPanels(const std::string& png, const std::string& title, int sig
   for (int a = 0; a < 3; ++a) {
     g << "set ylabel '" << ylabel << " " << axes[a] << "'\n"
       << (a == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n")
-      << "plot for [i=1:" << n << "] '" << file << "' using 1:(column(" << column << "(i," << signal << "," << a
+      << "plot for [i=1:" << n << "] " << file << " using 1:(column(" << column << "(1," << signal << "," << a
       << "))) with lines lw 1.2 title (" << a << " == 0 ? sprintf('UAV %d', i) : '')\n";
   }
   g << "unset multiplot\n";
@@ -113,66 +115,81 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
                  const Summary& s, const std::vector<StepRecord>& records) {
   if (records.empty()) throw std::invalid_argument("report: no records");
   const int n = static_cast<int>(records.front().vehicles.size());
-  const std::string file = "plot_full.csv", steady = "plot_steady.csv";
-  {
-    // gnuplot parses every column of a file for each curve: give it small files.
+  // gnuplot parses every column of a file for each curve it draws, so one
+  // wide file made a 50-vehicle report take minutes: each vehicle gets its own
+  // small files, plot/full_<i>.csv (the whole run at about 1000 rows, the 27
+  // signals of timeseries.csv) and plot/steady_<i>.csv (the steady window at
+  // every control step: t, e, tau), at 9 significant digits.
+  MakeDirectories(dir + "/plot");
+  const size_t stride = std::max<size_t>(1, records.size() / 1000);
+  char num[32];
+  for (int i = 0; i < n; ++i) {
     std::ostringstream full, window;
-    WriteCsvHeader(full, n);
-    window << "t";
-    for (int i = 1; i <= n; ++i) window << ",e" << i << "_x,e" << i << "_y,e" << i << "_z,tau" << i << "_x,tau" << i
-                                        << "_y,tau" << i << "_z";
-    window << "\n";
-    const size_t stride = std::max<size_t>(1, records.size() / 1000);
-    char num[32];
+    full << "t";
+    for (const std::string& name : SignalNames()) full << "," << name << "_x," << name << "_y," << name << "_z";
+    full << "\n";
+    window << "t,e_x,e_y,e_z,tau_x,tau_y,tau_z\n";
     for (size_t k = 0; k < records.size(); ++k) {
-      if (k % stride == 0 || k + 1 == records.size()) WriteCsvRow(full, records[k]);
-      if (records[k].t_s < s.steady_from_s - 1e-9) continue;
-      // The steady window at full rate, only e and tau: t, then e_i, tau_i per vehicle.
+      const VehicleSample& v = records[k].vehicles[static_cast<size_t>(i)];
       std::snprintf(num, sizeof num, "%.17g", records[k].t_s);
-      window << num;
-      for (const VehicleSample& v : records[k].vehicles) {
-        for (const core::Vec3* x : {&v.e, &v.tau}) {
+      if (k % stride == 0 || k + 1 == records.size()) {
+        full << num;
+        for (size_t signal = 0; signal < SignalNames().size(); ++signal) {
           for (int a = 0; a < 3; ++a) {
-            std::snprintf(num, sizeof num, ",%.9g", (*x)[a]);
-            window << num;
+            char cell[24];
+            std::snprintf(cell, sizeof cell, ",%.9g", SignalOf(v, signal)[a]);
+            full << cell;
           }
+        }
+        full << "\n";
+      }
+      if (records[k].t_s < s.steady_from_s - 1e-9) continue;
+      window << num;
+      for (const core::Vec3* x : {&v.e, &v.tau}) {
+        for (int a = 0; a < 3; ++a) {
+          char cell[24];
+          std::snprintf(cell, sizeof cell, ",%.9g", (*x)[a]);
+          window << cell;
         }
       }
       window << "\n";
     }
-    WriteFileAtomically(dir + "/" + file, full.str());
-    WriteFileAtomically(dir + "/" + steady, window.str());
+    WriteFileAtomically(dir + "/plot/full_" + std::to_string(i + 1) + ".csv", full.str());
+    WriteFileAtomically(dir + "/plot/steady_" + std::to_string(i + 1) + ".csv", window.str());
   }
+  const std::string file = "full(i)", steady = "steady(i)";
   const double horizon = s.horizon_s;
   std::ostringstream g;
-  g << "# Figures of the run, from plot_full.csv and plot_steady.csv (columns: docs/output-format.md).\n"
+  g << "# Figures of the run, from plot/full_<i>.csv and plot/steady_<i>.csv (columns: docs/output-format.md).\n"
     << "set datafile separator ','\n"
     << "set key outside right top\n"
     << "set grid\n"
     << kColumnFunction
+    << "full(i) = sprintf('plot/full_%d.csv', i)\n"
+    << "steady(i) = sprintf('plot/steady_%d.csv', i)\n"
     << "set terminal pngcairo size 1100,800 font ',10'\n";
   // Fig. 4: desired (black) and achieved trajectories, markers every tenth of the run.
-  g << "stats '" << file << "' using 1 nooutput\n"
+  g << "stats full(1) using 1 nooutput\n"
     << "m = int(STATS_records / 10)\n"
     << "set output 'fig4_trajectory_3d.png'\n"
     << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
     << "set view 60, 30\n"
-    << "splot for [i=1:" << n << "] '" << file
-    << "' using (column(c(i,1,0))):(column(c(i,1,1))):(-column(c(i,1,2))) with lines lc black notitle, \\\n"
-    << "      for [i=1:" << n << "] '" << file
-    << "' using (column(c(i,0,0))):(column(c(i,0,1))):(-column(c(i,0,2))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
-    << "      for [i=1:" << n << "] '" << file
-    << "' every m using (column(c(i,1,0))):(column(c(i,1,1))):(-column(c(i,1,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-    << "      for [i=1:" << n << "] '" << file
-    << "' every m using (column(c(i,0,0))):(column(c(i,0,1))):(-column(c(i,0,2))) with points pt 3 ps 1.5 lc i notitle\n"
+    << "splot for [i=1:" << n << "] full(i)"
+    << " using (column(c(1,1,0))):(column(c(1,1,1))):(-column(c(1,1,2))) with lines lc black notitle, \\\n"
+    << "      for [i=1:" << n << "] full(i)"
+    << " using (column(c(1,0,0))):(column(c(1,0,1))):(-column(c(1,0,2))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
+    << "      for [i=1:" << n << "] full(i)"
+    << " every m using (column(c(1,1,0))):(column(c(1,1,1))):(-column(c(1,1,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+    << "      for [i=1:" << n << "] full(i)"
+    << " every m using (column(c(1,0,0))):(column(c(1,0,1))):(-column(c(1,0,2))) with points pt 3 ps 1.5 lc i notitle\n"
     << "set output 'fig4_trajectory_top.png'\n"
     << "set title 'Fig. 4 (top view): desired (black, squares) and achieved (colour, *)'\n"
     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\n"
-    << "plot for [i=1:" << n << "] '" << file << "' using (column(c(i,1,0))):(column(c(i,1,1))) with lines lc black notitle, \\\n"
-    << "     for [i=1:" << n << "] '" << file << "' using (column(c(i,0,0))):(column(c(i,0,1))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
-    << "     for [i=1:" << n << "] '" << file << "' every m using (column(c(i,1,0))):(column(c(i,1,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-    << "     for [i=1:" << n << "] '" << file << "' every m using (column(c(i,0,0))):(column(c(i,0,1))) with points pt 3 ps 1.5 lc i notitle\n"
+    << "plot for [i=1:" << n << "] full(i) using (column(c(1,1,0))):(column(c(1,1,1))) with lines lc black notitle, \\\n"
+    << "     for [i=1:" << n << "] full(i) using (column(c(1,0,0))):(column(c(1,0,1))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
+    << "     for [i=1:" << n << "] full(i) every m using (column(c(1,1,0))):(column(c(1,1,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+    << "     for [i=1:" << n << "] full(i) every m using (column(c(1,0,0))):(column(c(1,0,1))) with points pt 3 ps 1.5 lc i notitle\n"
     << "unset title\n";
   g << AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", kE, "e [m]", n, file)
     << AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", kEc, "e^c [m]", n, file)

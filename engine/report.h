@@ -16,10 +16,11 @@ namespace swarm::engine {
 std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path);
 
 // Writes DIR/report.md, DIR/report.gp and DIR/fig*.png from the run's
-// records. The figures are drawn from DIR/plot_full.csv (the whole run, at
-// most about 1000 rows, timeseries.csv format) and DIR/plot_steady.csv (the
-// steady window at full rate, to show chattering: t, then e and tau of each
-// vehicle). `description`
+// records. The figures are drawn from one pair of small files per vehicle
+// (gnuplot reads a file once per curve): DIR/plot/full_<i>.csv (the whole
+// run at about 1000 rows: t and the 27 signals of vehicle i, named as in
+// timeseries.csv without the vehicle number) and DIR/plot/steady_<i>.csv (the
+// steady window at full rate, to show chattering: t, e, tau). `description`
 // is a Markdown paragraph under the title. Throws std::runtime_error if
 // gnuplot fails.
 void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
