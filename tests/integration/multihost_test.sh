@@ -8,6 +8,7 @@
 # Checks, each against the in-process engine:
 #   1. multicast discovery on the hosts' interface: identical result;
 #   2. Fast DDS discovery server (fastdds-tools): identical result;
+#   2a. the same with agents 3-5 as one process on host 3 (swarm_agent --id 3-5);
 #   3. 20% random packet loss on host 3's link (nftables, numgen): lockstep
 #      still identical, and how much slower;
 #   4. the same loss in real-time mode: completes, late/missed commands reported;
@@ -94,9 +95,12 @@ run() {
   on h1 $(envs_for 1) "$build/monitor/swarm_monitor" --out "$out" "${common[@]}" > "$out/logs/monitor.log" 2>&1 & started+=($!)
   on h1 $(envs_for 1) "$build/plant/swarm_plant" "${common[@]}" > "$out/logs/plant.log" 2>&1 & started+=($!)
   on h1 $(envs_for 1) "$build/leader/swarm_leader" "${common[@]}" > "$out/logs/leader.log" 2>&1 & started+=($!)
-  for i in 1 2 3 4 5; do
+  # GROUPED=1: agents 3-5 as one process on host 3.
+  local ids="1 2 3 4 5"
+  [ -n "${GROUPED:-}" ] && ids="1 2 3-5"
+  for i in $ids; do
     local host=h2
-    [ $i -ge 3 ] && host=h3
+    [ "${i%-*}" -ge 3 ] && host=h3
     on $host $(envs_for ${host#h}) "$build/agents/swarm_agent" --id $i "${common[@]}" > "$out/logs/agent$i.log" 2>&1 &
     started+=($!)
   done
@@ -139,6 +143,16 @@ if want server; then
     ok "discovery server across 3 hosts: identical to the in-process engine ($(wall server) s wall)"
   else
     bad "discovery server: exit codes$codes; identical: $(same_as server sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/server/logs/plant.log")"
+  fi
+fi
+
+# 2a. Several controllers in one process on a host: the same result.
+if want grouped; then
+  codes=$(GROUPED=1 run grouped "$scenario" swarm_discovery_server)
+  if [ "$codes" = " 0 0 0 0 0 0" ] && same_as grouped sim; then
+    ok "agents 3-5 as one process on host 3: identical to the in-process engine ($(wall grouped) s wall)"
+  else
+    bad "grouped: exit codes$codes; identical: $(same_as grouped sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/grouped/logs/plant.log")"
   fi
 fi
 
