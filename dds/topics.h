@@ -4,7 +4,8 @@
 //   topic                     type                       publisher   subscribers
 //   swarm/clock               swarm::msg::Clock          plant       leader, agents, monitor
 //   swarm/leader              swarm::msg::LeaderState    leader      agents, monitor
-//   swarm/state/<id>          swarm::msg::VehicleState   plant       agents, monitor
+//   swarm/state/<id>          swarm::msg::VehicleState   plant       agent <id> (a following leader)
+//   swarm/fleet               swarm::msg::FleetState     plant       monitor
 //   swarm/error/<id>          swarm::msg::TrackingError  agent <id>  neighbours, monitor
 //   swarm/command/<id>        swarm::msg::Command        agent <id>  plant
 //   swarm/telemetry/<id>      swarm::msg::Telemetry      agent <id>  monitor
@@ -24,6 +25,7 @@ namespace dds {
 inline constexpr const char* kClockTopic = "swarm/clock";
 inline constexpr const char* kLeaderTopic = "swarm/leader";
 inline constexpr const char* kStatusTopic = "swarm/status";
+inline constexpr const char* kFleetTopic = "swarm/fleet";
 
 inline constexpr const char* kStateTopicPrefix = "swarm/state/";
 inline constexpr const char* kErrorTopicPrefix = "swarm/error/";
@@ -33,6 +35,7 @@ inline constexpr const char* kTelemetryTopicPrefix = "swarm/telemetry/";
 inline std::string ClockTopic() { return kClockTopic; }
 inline std::string LeaderTopic() { return kLeaderTopic; }
 inline std::string StatusTopic() { return kStatusTopic; }
+inline std::string FleetTopic() { return kFleetTopic; }
 inline std::string StateTopic(uint32_t id) { return kStateTopicPrefix + std::to_string(id); }
 inline std::string ErrorTopic(uint32_t id) { return kErrorTopicPrefix + std::to_string(id); }
 inline std::string CommandTopic(uint32_t id) { return kCommandTopicPrefix + std::to_string(id); }

@@ -47,15 +47,14 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
     telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::Telemetry, msg::TelemetryPubSubType>>(
         *participant_, dds::TelemetryTopic(static_cast<uint32_t>(i + 1)),
         [this, i](const msg::Telemetry& m) { OnTelemetry(i, m); }, dds::kLogReaderProfile));
-    state_subs_.push_back(std::make_unique<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>(
-        *participant_, dds::StateTopic(static_cast<uint32_t>(i + 1)),
-        [this, i](const msg::VehicleState& m) { OnState(i, m); }));
   }
+  fleet_sub_ = std::make_unique<dds::Reader<msg::FleetState, msg::FleetStatePubSubType>>(
+      *participant_, dds::FleetTopic(), [this](const msg::FleetState& m) { OnFleet(m); }, dds::kLogReaderProfile);
 }
 
 MonitorApp::~MonitorApp() {
   telemetry_subs_.clear();
-  state_subs_.clear();
+  fleet_sub_.reset();
   status_.reset();
 }
 
@@ -83,6 +82,16 @@ void MonitorApp::LogTelemetry(const msg::Telemetry& m, const char* rejected) {
   *t->mutable_u_mps2() = engine::ToLog(runtime::FromMsg(m.u_mps2()));
   t->set_rejected_samples(m.rejected_samples());
   log_->Write(&record_);
+}
+
+void MonitorApp::OnFleet(const msg::FleetState& m) {
+  if (m.vehicles().size() != n_) {
+    // Not this scenario's fleet: nothing in it can be attributed; counted.
+    std::lock_guard<std::mutex> lock(mu_);
+    ++rejected_fleet_;
+    return;
+  }
+  for (size_t i = 0; i < n_; ++i) OnState(i, m.vehicles()[i]);
 }
 
 void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
@@ -279,6 +288,7 @@ int MonitorApp::Run() {
     parties.push_back(runtime::MatchedAtLeast([this, i] { return telemetry_subs_[i]->matched(); }, 1,
                                               "agent " + std::to_string(i + 1)));
   }
+  parties.push_back(runtime::MatchedAtLeast([this] { return fleet_sub_->matched(); }, 1, "the plant (swarm/fleet)"));
   if (!runtime::WaitForParties(parties, *status_, "monitor", o_.startup_timeout_s)) return runtime::kExitRuntime;
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
@@ -314,6 +324,7 @@ int MonitorApp::Run() {
   std::ostringstream health;
   uint64_t plant_rejected = 0, plant_late = 0, plant_missed = 0;
   health << "  \"health\": {\"incomplete_steps\": " << incomplete_ << ", \"log_records\": " << log_->written()
+         << ", \"fleet_rejected\": " << rejected_fleet_
          << ", \"vehicles\": [";
   for (size_t i = 0; i < n_; ++i) {
     const auto& [pr, pl, pm] = plant_health_[i];

@@ -33,6 +33,11 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
                                                    [this](const msg::Status&) { cv_.notify_all(); });
   clock_pub_ = std::make_unique<dds::Writer<msg::Clock, msg::ClockPubSubType>>(*participant_, dds::ClockTopic());
+  // Lossless like the telemetry: the monitor logs every state (back-pressure
+  // instead of loss if it falls behind).
+  fleet_pub_ = std::make_unique<dds::Writer<msg::FleetState, msg::FleetStatePubSubType>>(
+      *participant_, dds::FleetTopic(), dds::kLogWriterProfile);
+  fleet_.vehicles().resize(n_);
   for (size_t i = 0; i < n_; ++i) {
     const uint32_t id = static_cast<uint32_t>(i + 1);
     state_pubs_.push_back(
@@ -49,15 +54,19 @@ PlantApp::~PlantApp() { command_subs_.clear(); }
 
 void PlantApp::PublishStep() {
   const double t = step_ * s_.scenario.timing.control_period_s;
+  fleet_.step(step_);
+  fleet_.t_s(t);
   for (size_t i = 0; i < n_; ++i) {
     const core::Measurement m = plants_[i].Measure(t, x_[i], inputs_[i]);
-    msg::VehicleState s = runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m);
+    msg::VehicleState& s = fleet_.vehicles()[i];
+    s = runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m);
     s.rejected_commands(rejected_[i]);
     s.late_commands(late_[i]);
     s.missed_commands(missed_[i]);
     state_pubs_[i]->WriteReliably(s);
   }
   step_started_ = Clock::now();
+  if (o_.with_monitor) fleet_pub_->write(fleet_);
   msg::Clock c;
   c.step(step_);
   c.t_s(t);
@@ -180,12 +189,15 @@ int PlantApp::Run() {
   for (uint32_t id : ids) parties.push_back(runtime::ReadyParty(*status_, id));
   // Every reader of a state topic must be matched on this side too before
   // step 0 is written: a VOLATILE writer never sends an earlier sample to a
-  // reader it matches later. Counting "at least one" let the monitor's reader
-  // stand for the agent's, and with 50 vehicles an agent now and then never
-  // got its first state. Readers: the agent, the monitor, a following leader.
+  // reader it matches later. Counting "at least one" once let the monitor's
+  // reader stand for the agent's, and with 50 vehicles an agent now and then
+  // never got its first state. Readers: the agent and a following leader (the
+  // monitor reads swarm/fleet).
+  if (o_.with_monitor) {
+    parties.push_back(runtime::MatchedAtLeast([this] { return fleet_pub_->matched(); }, 1, "the monitor (swarm/fleet)"));
+  }
   for (size_t i = 0; i < n_; ++i) {
-    const int readers = 1 + (o_.with_monitor ? 1 : 0) +
-                        (o_.follow_topic == dds::StateTopic(static_cast<uint32_t>(i + 1)) ? 1 : 0);
+    const int readers = 1 + (o_.follow_topic == dds::StateTopic(static_cast<uint32_t>(i + 1)) ? 1 : 0);
     parties.push_back([this, i, readers]() -> std::string {
       return command_subs_[i]->matched() >= 1 && state_pubs_[i]->matched() >= readers
                  ? ""
@@ -230,7 +242,7 @@ int PlantApp::Run() {
   const uint64_t rejected = total(rejected_), late = total(late_), missed = total(missed_);
   std::vector<float> step_us = step_us_;
   lock.unlock();
-  uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures();
+  uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();
   for (const auto& w : state_pubs_) retries += w->retries(), failed_writes += w->failures();
   std::cerr << "plant: write retries " << retries << ", failed writes " << failed_writes << std::endl;
   if (!failure.empty()) runtime::Fail(*status_, failure);
@@ -238,6 +250,7 @@ int PlantApp::Run() {
   // only be repaired while its writer exists (matters on lossy links).
   for (auto& w : state_pubs_) w->WaitForAcknowledgments(std::chrono::seconds(2));
   clock_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  fleet_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   std::cout << "plant: done, " << last_step_ + 1 << " steps in " << wall << " s wall ("

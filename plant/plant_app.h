@@ -1,7 +1,8 @@
 // plant: the shared physics server of every vehicle.
 //
 // Subscribes: swarm/command/<i> for every vehicle, swarm/status.
-// Publishes:  swarm/state/<i> for every vehicle, swarm/clock, swarm/status.
+// Publishes:  swarm/state/<i> for every vehicle (its agent), swarm/fleet (all
+//             of them in one sample, for the monitor), swarm/clock, swarm/status.
 //
 // Lockstep (default): state k and clock k are published; when every agent's
 // command k has arrived (inside the listener of the last one) each vehicle's
@@ -66,6 +67,8 @@ class PlantApp {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
   std::unique_ptr<dds::Writer<msg::Clock, msg::ClockPubSubType>> clock_pub_;
+  std::unique_ptr<dds::Writer<msg::FleetState, msg::FleetStatePubSubType>> fleet_pub_;
+  msg::FleetState fleet_;  // reused by PublishStep
   std::vector<std::unique_ptr<dds::Writer<msg::VehicleState, msg::VehicleStatePubSubType>>> state_pubs_;
   std::vector<std::unique_ptr<dds::Reader<msg::Command, msg::CommandPubSubType>>> command_subs_;
 };
