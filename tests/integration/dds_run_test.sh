@@ -326,16 +326,17 @@ for b in plant/swarm_plant leader/swarm_leader monitor/swarm_monitor; do ln -s "
 cat > "$tmp/stuckbin/swarm_agent" <<EOS
 #!/bin/sh
 "$build/agents/swarm_agent" "\$@"
-case " \$* " in *" --id 2 "*) exec sleep 300 ;; esac
+case " \$* " in *" --id 2 "*) echo \$\$ > "$tmp/stuck.pid"; exec sleep 300 ;; esac
 EOS
 chmod +x "$tmp/stuckbin/swarm_agent"
 start=$(date +%s)
 if SWARM_BIN_DIR="$tmp/stuckbin" "$swarm" run "$tmp/short.pbtxt" --out "$tmp/stuck" > "$tmp/stuck.log" 2>&1; then
   bad "a process stuck in its shutdown: the run still exited 0"
-elif grep -q "agent 2 did not exit within 20 s after the run ended" "$tmp/stuck.log" && ! pgrep -f "sleep 300" >/dev/null; then
+elif grep -q "agent 2 did not exit within 20 s after the run ended" "$tmp/stuck.log" && [ -s "$tmp/stuck.pid" ] &&
+     ! kill -0 "$(cat "$tmp/stuck.pid")" 2>/dev/null; then
   ok "a process stuck after the run is named and killed after $(( $(date +%s) - start )) s"
 else
-  bad "a process stuck in its shutdown: $(tail -n 2 "$tmp/stuck.log")"
+  bad "a process stuck in its shutdown: $(tail -n 2 "$tmp/stuck.log"); the hung process $(cat "$tmp/stuck.pid" 2>/dev/null) $(kill -0 "$(cat "$tmp/stuck.pid" 2>/dev/null)" 2>/dev/null && echo "is still there" || echo "is gone")"
 fi
 
 # 8. Nothing left the machine.
