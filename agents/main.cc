@@ -1,12 +1,13 @@
 // swarm_agent: the controller process of one UAV, or of several (--id 1-5),
 // each an AgentApp (see agent_app.h for its topics) on one shared participant.
 #include <algorithm>
-#include <iostream>
 #include <thread>
 
 #include "agents/agent_app.h"
 
 namespace {
+
+namespace runtime = swarm::runtime;
 
 std::string ParticipantName(const std::vector<uint32_t>& ids) {
   std::string name = "swarm_agent_" + std::to_string(ids.front());
@@ -14,37 +15,32 @@ std::string ParticipantName(const std::vector<uint32_t>& ids) {
   return name;
 }
 
+int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o) {
+  swarm::dds::Participant participant(runtime::MakeParticipantConfig(o, ParticipantName(o.ids)));
+  std::vector<std::unique_ptr<swarm::agents::AgentApp>> apps;
+  for (uint32_t id : o.ids) apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant));
+  if (apps.size() == 1) return apps.front()->Run();
+  // One thread per controller: each waits for its own parties and steps in
+  // its own listeners; the process fails if any of them does.
+  std::vector<int> codes(apps.size(), runtime::kExitRuntime);
+  std::vector<std::thread> threads;
+  for (size_t k = 0; k < apps.size(); ++k) {
+    threads.emplace_back([&, k] { codes[k] = runtime::RunMain("swarm_agent", [&] { return apps[k]->Run(); }); });
+  }
+  for (std::thread& t : threads) t.join();
+  return *std::max_element(codes.begin(), codes.end());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  namespace runtime = swarm::runtime;
-  const std::string name = "swarm_agent";
-  return runtime::RunMain(name, [&] {
-    const std::string usage =
-        "usage: " + name + " --id LIST [options] SCENARIO\n"
-        "The controller of vehicle I: reads its own state, the leader and its graph neighbours'\n"
-        "errors over DDS and publishes its command, its error and its telemetry.\n"
-        "--id takes one vehicle (3) or several (1-5, 1,4,7-9): one controller each, with the same\n"
-        "topics as separate processes would use, in one process and one DDS participant.\n" +
-        runtime::CommonOptionsHelp() +
-        "  --without-monitor     do not wait for a monitor\n"
-        "  --inject-nan-at [ID:]K test hook: send a NaN command at step K (from vehicle ID only)\n"
-        "Exit: 0 at the end of the scenario, 2 bad input, 1 runtime failure.\n";
-    const runtime::Options o = runtime::ParseOptions(argc, argv, usage, /*wants_id=*/true, /*wants_out=*/false);
-    runtime::InstallStopHandlers();
-    const swarm::engine::LoadedScenario s = swarm::engine::LoadScenarioFile(o.scenario);
-    swarm::dds::Participant participant(runtime::MakeParticipantConfig(o, ParticipantName(o.ids)));
-    std::vector<std::unique_ptr<swarm::agents::AgentApp>> apps;
-    for (uint32_t id : o.ids) apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant));
-    if (apps.size() == 1) return apps.front()->Run();
-    // One thread per controller: each waits for its own parties and steps in
-    // its own listeners; the process fails if any of them does.
-    std::vector<int> codes(apps.size(), runtime::kExitRuntime);
-    std::vector<std::thread> threads;
-    for (size_t k = 0; k < apps.size(); ++k) {
-      threads.emplace_back([&, k] { codes[k] = runtime::RunMain(name, [&] { return apps[k]->Run(); }); });
-    }
-    for (std::thread& t : threads) t.join();
-    return *std::max_element(codes.begin(), codes.end());
-  });
+  return runtime::ProcessMain(
+      argc, argv, "swarm_agent", "--id LIST [options] SCENARIO",
+      "The controller of vehicle I: reads its own state, the leader and its graph neighbours'\n"
+      "errors over DDS and publishes its command, its error and its telemetry.\n"
+      "--id takes one vehicle (3) or several (1-5, 1,4,7-9): one controller each, with the same\n"
+      "topics as separate processes would use, in one process and one DDS participant.\n",
+      "  --without-monitor     do not wait for a monitor\n"
+      "  --inject-nan-at [ID:]K test hook: send a NaN command at step K (from vehicle ID only)\n",
+      /*wants_id=*/true, /*wants_out=*/false, RunAgents);
 }

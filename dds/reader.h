@@ -88,7 +88,7 @@ class Reader {
   int matched() const { return listener_.matched.load(); }
   // No writer matched: the process that writes this topic left (or its
   // participant lease ended). A process that died without a goodbye on one
-  // host stays matched; see runtime::StatusBoard::SilentFor.
+  // host stays matched; see runtime::Silent.
   bool gone() const { return matched() == 0; }
   // Valid samples handed to the callback.
   uint64_t received() const { return listener_.received.load(); }

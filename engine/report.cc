@@ -122,6 +122,13 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   // every control step: t, e, tau), at 9 significant digits.
   MakeDirectories(dir + "/plot");
   const size_t stride = std::max<size_t>(1, records.size() / 1000);
+  const auto cells = [](std::ostringstream& out, const core::Vec3& x) {
+    char cell[24];
+    for (int a = 0; a < 3; ++a) {
+      std::snprintf(cell, sizeof cell, ",%.9g", x[a]);
+      out << cell;
+    }
+  };
   char num[32];
   for (int i = 0; i < n; ++i) {
     std::ostringstream full, window;
@@ -134,24 +141,13 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
       std::snprintf(num, sizeof num, "%.17g", records[k].t_s);
       if (k % stride == 0 || k + 1 == records.size()) {
         full << num;
-        for (size_t signal = 0; signal < SignalNames().size(); ++signal) {
-          for (int a = 0; a < 3; ++a) {
-            char cell[24];
-            std::snprintf(cell, sizeof cell, ",%.9g", SignalOf(v, signal)[a]);
-            full << cell;
-          }
-        }
+        for (size_t signal = 0; signal < SignalNames().size(); ++signal) cells(full, SignalOf(v, signal));
         full << "\n";
       }
       if (records[k].t_s < s.steady_from_s - 1e-9) continue;
       window << num;
-      for (const core::Vec3* x : {&v.e, &v.tau}) {
-        for (int a = 0; a < 3; ++a) {
-          char cell[24];
-          std::snprintf(cell, sizeof cell, ",%.9g", (*x)[a]);
-          window << cell;
-        }
-      }
+      cells(window, v.e);
+      cells(window, v.tau);
       window << "\n";
     }
     WriteFileAtomically(dir + "/plot/full_" + std::to_string(i + 1) + ".csv", full.str());

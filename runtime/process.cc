@@ -102,7 +102,6 @@ Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants
       if (!(o.realtime_factor > 0.0)) throw BadUsage("--realtime: expected a factor > 0");
     } else if (wants_id && is("--id")) {
       o.ids = ParseIdList("--id", value("--id"));
-      o.id = o.ids.front();
       has_id = true;
     } else if (wants_out && is("--out")) {
       o.out = value("--out");
@@ -165,8 +164,7 @@ StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role,
           [this](const msg::Status& s) {
             {
               std::lock_guard<std::mutex> lock(mu_);
-              seen_[s.id()] = s;
-              heard_[s.id()] = Clock::now();
+              seen_[s.id()] = {s, Clock::now()};
             }
             if (notify_) notify_(s);
           },
@@ -202,9 +200,9 @@ void StatusBoard::Beat() {
 
 std::optional<Clock::time_point> StatusBoard::LastHeard(uint32_t id) const {
   std::lock_guard<std::mutex> lock(mu_);
-  const auto it = heard_.find(id);
-  if (it == heard_.end()) return std::nullopt;
-  return it->second;
+  const auto it = seen_.find(id);
+  if (it == seen_.end()) return std::nullopt;
+  return it->second.at;
 }
 
 void StatusBoard::Write(RunState state, const std::string& message) {
@@ -219,15 +217,15 @@ void StatusBoard::Write(RunState state, const std::string& message) {
 bool StatusBoard::Seen(uint32_t id, RunState at_least) const {
   std::lock_guard<std::mutex> lock(mu_);
   const auto it = seen_.find(id);
-  return it != seen_.end() && it->second.state() >= static_cast<uint32_t>(at_least) &&
-         it->second.state() != static_cast<uint32_t>(RunState::kFailed);
+  return it != seen_.end() && it->second.status.state() >= static_cast<uint32_t>(at_least) &&
+         it->second.status.state() != static_cast<uint32_t>(RunState::kFailed);
 }
 
 std::string StatusBoard::OtherFailure() const {
   std::lock_guard<std::mutex> lock(mu_);
-  for (const auto& [id, s] : seen_) {
-    if (id != my_id_ && s.state() == static_cast<uint32_t>(RunState::kFailed)) {
-      return StatusName(id) + " failed: " + s.message().to_string();
+  for (const auto& [id, heard] : seen_) {
+    if (id != my_id_ && heard.status.state() == static_cast<uint32_t>(RunState::kFailed)) {
+      return StatusName(id) + " failed: " + heard.status.message().to_string();
     }
   }
   return "";
@@ -309,6 +307,19 @@ bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, Stat
     if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());
   }
   return true;
+}
+
+int ProcessMain(int argc, char** argv, const std::string& name, const std::string& synopsis, const std::string& about,
+                const std::string& extra, bool wants_id, bool wants_out,
+                const std::function<int(const engine::LoadedScenario&, const Options&)>& body) {
+  return RunMain(name, [&] {
+    const std::string usage = "usage: " + name + " " + synopsis + "\n" + about + CommonOptionsHelp() + extra +
+                              "Exit: 0 at the end of the scenario, 2 bad input, 1 runtime failure.\n";
+    const Options o = ParseOptions(argc, argv, usage, wants_id, wants_out);
+    InstallStopHandlers();
+    const engine::LoadedScenario s = engine::LoadScenarioFile(o.scenario);
+    return body(s, o);
+  });
 }
 
 std::string CommonOptionsHelp() {

@@ -48,8 +48,7 @@ struct Options {
   double startup_timeout_s = 60.0; // waiting for the other processes
   double step_timeout_s = 10.0;    // lockstep: no progress for this long is a failure
   double realtime_factor = 0.0;    // 0: lockstep; F > 0: paced at F x real time
-  uint32_t id = 0;                 // agent: vehicle id (the first of ids)
-  std::vector<uint32_t> ids;       // agent: every vehicle id of --id LIST ("3", "1-5", "1,4,7-9")
+  std::vector<uint32_t> ids;       // agent: the vehicle ids of --id LIST ("3", "1-5", "1,4,7-9")
   std::string out;                 // monitor: run folder
   long inject_nan_step = -1;       // agent, for tests: send a NaN command at this step
   uint32_t inject_nan_id = 0;      // ...from this vehicle only (0: every agent of the process)
@@ -100,8 +99,11 @@ class StatusBoard {
   uint32_t my_id_;
   Role role_;
   mutable std::mutex mu_;
-  std::map<uint32_t, msg::Status> seen_;
-  std::map<uint32_t, Clock::time_point> heard_;
+  struct Heard {
+    msg::Status status;    // the latest status of that process
+    Clock::time_point at;  // when it arrived
+  };
+  std::map<uint32_t, Heard> seen_;
   std::mutex beat_mu_;
   RunState last_state_ = RunState::kReady;
   std::string last_message_;
@@ -149,20 +151,21 @@ bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, Stat
 std::string CommonOptionsHelp();
 
 // main() of a DDS process: parse the options (usage = synopsis + about +
-// common options + extra), install the signal handlers, load the scenario,
-// build App(scenario, options) and run it, mapping errors to exit codes.
+// common options + extra), install the signal handlers, load the scenario
+// and run body(scenario, options), mapping errors to exit codes.
+int ProcessMain(int argc, char** argv, const std::string& name, const std::string& synopsis, const std::string& about,
+                const std::string& extra, bool wants_id, bool wants_out,
+                const std::function<int(const engine::LoadedScenario&, const Options&)>& body);
+
+// The same for a process that is one App(scenario, options) and its Run().
 template <class App>
 int ProcessMain(int argc, char** argv, const std::string& name, const std::string& synopsis,
                 const std::string& about, const std::string& extra, bool wants_id, bool wants_out) {
-  return RunMain(name, [&] {
-    const std::string usage = "usage: " + name + " " + synopsis + "\n" + about + CommonOptionsHelp() + extra +
-                              "Exit: 0 at the end of the scenario, 2 bad input, 1 runtime failure.\n";
-    const Options o = ParseOptions(argc, argv, usage, wants_id, wants_out);
-    InstallStopHandlers();
-    const engine::LoadedScenario s = engine::LoadScenarioFile(o.scenario);
-    App app(s, o);
-    return app.Run();
-  });
+  return ProcessMain(argc, argv, name, synopsis, about, extra, wants_id, wants_out,
+                     [](const engine::LoadedScenario& s, const Options& o) {
+                       App app(s, o);
+                       return app.Run();
+                     });
 }
 
 inline std::chrono::milliseconds Ms(double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000.0)); }

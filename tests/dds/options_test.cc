@@ -31,7 +31,6 @@ TEST(IdListTest, RejectsMalformedDescendingRepeatedAndZero) {
 TEST(OptionsTest, AgentIdsAndTheNanHook) {
   Options o = Parse({"--id", "2-4", "s.pbtxt"});
   EXPECT_EQ(o.ids, (std::vector<uint32_t>{2, 3, 4}));
-  EXPECT_EQ(o.id, 2u);
   EXPECT_EQ(o.inject_nan_step, -1);
   o = Parse({"--id=7", "--inject-nan-at", "3:120", "s.pbtxt"});
   EXPECT_EQ(o.ids, (std::vector<uint32_t>{7}));
