@@ -34,14 +34,15 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   status_ = std::make_unique<runtime::StatusBoard>(participant, id, runtime::Role::kAgent, [this](const msg::Status&) { cv_.notify_all(); });
   error_pub_ = std::make_unique<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>>(participant, dds::ErrorTopic(id));
   command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(participant, dds::CommandTopic(id));
-  telemetry_pub_ = std::make_unique<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>>(participant, dds::TelemetryTopic(id), dds::kLogWriterProfile);
+  telemetry_pub_ = std::make_unique<dds::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(participant, dds::TelemetryTopic(id), dds::kLogWriterProfile);
+  telemetry_.id(id);
   // Neighbour-restricted subscriptions: one reader per neighbour's topic, none other.
   for (size_t slot = 0; slot < neighbour_ids_.size(); ++slot) {
     error_subs_.push_back(std::make_unique<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>(
         participant, dds::ErrorTopic(neighbour_ids_[slot]), [this, slot](const msg::TrackingError& m) { OnError(slot, m); }));
   }
-  leader_sub_ = std::make_unique<dds::Reader<msg::LeaderState, msg::LeaderStatePubSubType>>(
-      participant, dds::LeaderTopic(), [this](const msg::LeaderState& m) { OnLeader(m); });
+  leader_sub_ = std::make_unique<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>>(
+      participant, dds::LeaderTopic(), [this](const msg::LeaderBlock& m) { OnLeader(m); });
   state_sub_ = std::make_unique<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>(
       participant, dds::StateTopic(id), [this](const msg::VehicleState& m) { OnState(m); });
 }
@@ -61,10 +62,11 @@ AgentApp::Pending& AgentApp::At(uint64_t step) {
 
 bool AgentApp::Acceptable(uint64_t step, bool finite) {
   // Stale (a step already completed), too far ahead, or not finite: rejected and counted.
-  // In lockstep nothing can be more than 2 steps ahead (the leader runs one ahead of the
-  // plant); in real time this agent may lag behind the plant, so any step up to the
-  // horizon is kept (older ones are dropped when a newer state arrives).
-  const uint64_t ahead = o_.realtime_factor > 0.0 ? static_cast<uint64_t>(last_step_) : 2;
+  // In lockstep nothing can be more than dds::kLeaderLeadSteps ahead (the leader's
+  // blocks run ahead of the plant, everything else is at most one step ahead); in real
+  // time this agent may lag behind the plant, so any step up to the horizon is kept
+  // (older ones are dropped when a newer state arrives).
+  const uint64_t ahead = o_.realtime_factor > 0.0 ? static_cast<uint64_t>(last_step_) : dds::kLeaderLeadSteps;
   if (!finite || step < current_ || step > static_cast<uint64_t>(last_step_) || step > current_ + ahead || done_) {
     ++rejected_;
     return false;
@@ -87,10 +89,14 @@ void AgentApp::OnState(const msg::VehicleState& m) {
   Advance();
 }
 
-void AgentApp::OnLeader(const msg::LeaderState& m) {
+void AgentApp::OnLeader(const msg::LeaderBlock& block) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!Acceptable(m.step(), runtime::Finite(m))) return;
-  At(m.step()).leader = runtime::FromMsg(m);
+  if (block.states().empty()) ++rejected_;  // carries nothing: not a valid sample
+  // Each state stands on its own: a bad one is rejected and counted, the
+  // others of the block are used.
+  for (const msg::LeaderState& m : block.states()) {
+    if (Acceptable(m.step(), runtime::Finite(m))) At(m.step()).leader = runtime::FromMsg(m);
+  }
   Advance();
 }
 
@@ -132,7 +138,7 @@ void AgentApp::Advance() {
       cmd.load_factor(std::numeric_limits<double>::quiet_NaN());  // test hook: a corrupt command
     }
     command_pub_->WriteReliably(cmd);
-    msg::Telemetry tm;
+    msg::Telemetry& tm = telemetry_.records().emplace_back();
     tm.id(id_);
     tm.step(k);
     tm.t_s(t);
@@ -146,7 +152,7 @@ void AgentApp::Advance() {
     tm.tau_f_mps2(runtime::ToMsg(c.out.tau_f_mps2));
     tm.u_mps2(runtime::ToMsg(c.out.u_mps2));
     tm.rejected_samples(rejected_);
-    telemetry_pub_->write(tm);
+    if (telemetry_.records().size() >= dds::kTelemetryBatchSteps || static_cast<long>(k) >= last_step_) SendTelemetry();
     cstate_ = c.out.next;
     pending_.erase(it);
     ++completed_;
@@ -158,6 +164,12 @@ void AgentApp::Advance() {
     }
     current_ = k + 1;
   }
+}
+
+void AgentApp::SendTelemetry() {
+  if (telemetry_.records().empty()) return;
+  telemetry_pub_->write(telemetry_);
+  telemetry_.records().clear();
 }
 
 std::string AgentApp::Missing() const {
@@ -210,10 +222,10 @@ int AgentApp::Run() {
   const auto alive = [&] {
     if (Clock::now() - last_progress_ >= runtime::kBeatPeriod) status_->Beat();
   };
-  if (!runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_, [&] { return Missing(); },
-                      alive)) {
-    return runtime::kExitRuntime;
-  }
+  const bool finished = runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_,
+                                       [&] { return Missing(); }, alive);
+  SendTelemetry();  // what a failed run computed still reaches the monitor's log
+  if (!finished) return runtime::kExitRuntime;
   lock.unlock();
   command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));

@@ -4,7 +4,8 @@
 // Subscribes: swarm/state/<i> (own plant state), swarm/leader,
 //             swarm/error/<j> for each neighbour j in N_i only, swarm/status.
 // Publishes:  swarm/error/<i> (to its neighbours), swarm/command/<i> (plant),
-//             swarm/telemetry/<i> (monitor), swarm/status.
+//             swarm/telemetry/<i> (monitor, dds::kTelemetryBatchSteps steps per
+//             sample), swarm/status.
 //
 // Step k: own state k + leader k -> core::Agent::Track -> publish error k;
 // + every neighbour's error k -> core::Agent::Control -> command k, telemetry k.
@@ -37,7 +38,8 @@ class AgentApp {
     std::optional<core::TrackResult> track;
   };
   void OnState(const msg::VehicleState& m);
-  void OnLeader(const msg::LeaderState& m);
+  void OnLeader(const msg::LeaderBlock& block);
+  void SendTelemetry();  // the batch so far, with mu_ held
   void OnError(size_t slot, const msg::TrackingError& m);
   Pending& At(uint64_t step);
   bool Acceptable(uint64_t step, bool finite);
@@ -68,9 +70,10 @@ class AgentApp {
   std::unique_ptr<runtime::StatusBoard> status_;
   std::unique_ptr<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>> error_pub_;
   std::unique_ptr<dds::Writer<msg::Command, msg::CommandPubSubType>> command_pub_;
-  std::unique_ptr<dds::Writer<msg::Telemetry, msg::TelemetryPubSubType>> telemetry_pub_;
+  std::unique_ptr<dds::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>> telemetry_pub_;
+  msg::TelemetryBatch telemetry_;  // computed steps not yet sent (dds::kTelemetryBatchSteps per sample)
   std::unique_ptr<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>> state_sub_;
-  std::unique_ptr<dds::Reader<msg::LeaderState, msg::LeaderStatePubSubType>> leader_sub_;
+  std::unique_ptr<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>> leader_sub_;
   std::vector<std::unique_ptr<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>> error_subs_;
 };
 

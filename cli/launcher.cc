@@ -39,6 +39,7 @@ struct Child {
   bool running = false;
   int status = 0;
   long max_rss_kb = 0;  // peak resident set size, from wait4
+  double cpu_s = 0.0;   // user + system CPU time, from wait4
 };
 
 std::string FindBinary(const std::string& self_exe, const std::string& name, const std::string& subdir) {
@@ -317,6 +318,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       if (wait4(c.pid, &c.status, WNOHANG, &ru) == c.pid) {
         c.running = false;
         c.max_rss_kb = ru.ru_maxrss;
+        c.cpu_s = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
         --alive;
         if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) && failure.empty()) {
           failure = Describe(c) + ": " + LastLine(c.log);
@@ -355,13 +357,15 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   close(pipe_fd[0]);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   {
-    // Peak memory of each process, also kept in logs/resources.txt.
+    // Peak memory and CPU time of each process, also kept in logs/resources.txt.
     std::ostringstream r;
     long agents_max = 0, agents_sum = 0, agents = 0;
+    double agents_cpu = 0.0;
     for (const Child& c : children) {
       if (c.name.rfind("agent", 0) == 0) {
         agents_max = std::max(agents_max, c.max_rss_kb);
         agents_sum += c.max_rss_kb;
+        agents_cpu += c.cpu_s;
         ++agents;
       } else {
         r << "peak RSS " << c.name << ": " << c.max_rss_kb / 1024.0 << " MiB\n";
@@ -371,6 +375,10 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       r << "peak RSS agents: max " << agents_max / 1024.0 << " MiB, mean " << agents_sum / 1024.0 / agents
         << " MiB over " << agents << "\n";
     }
+    for (const Child& c : children) {
+      if (c.name.rfind("agent", 0) != 0) r << "CPU " << c.name << ": " << c.cpu_s << " s\n";
+    }
+    if (agents > 0) r << "CPU agents: " << agents_cpu << " s over " << agents << "\n";
     std::ofstream(out + "/logs/resources.txt") << r.str();
     std::cout << r.str();
   }

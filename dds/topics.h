@@ -2,13 +2,13 @@
 // the types are in idl/swarm_topics.idl, the names here).
 //
 //   topic                     type                       publisher   subscribers
-//   swarm/clock               swarm::msg::Clock          plant       leader, agents, monitor
-//   swarm/leader              swarm::msg::LeaderState    leader      agents, monitor
+//   swarm/clock               swarm::msg::Clock          plant       leader
+//   swarm/leader              swarm::msg::LeaderBlock    leader      agents
 //   swarm/state/<id>          swarm::msg::VehicleState   plant       agent <id> (a following leader)
 //   swarm/fleet               swarm::msg::FleetState     plant       monitor
-//   swarm/error/<id>          swarm::msg::TrackingError  agent <id>  neighbours, monitor
+//   swarm/error/<id>          swarm::msg::TrackingError  agent <id>  neighbours
 //   swarm/command/<id>        swarm::msg::Command        agent <id>  plant
-//   swarm/telemetry/<id>      swarm::msg::Telemetry      agent <id>  monitor
+//   swarm/telemetry/<id>      swarm::msg::TelemetryBatch agent <id>  monitor
 //   swarm/status              swarm::msg::Status         everyone    leader, monitor
 //
 // Per-vehicle topics carry the vehicle id in the name (so that a process
@@ -21,6 +21,14 @@
 
 namespace swarm {
 namespace dds {
+
+// Batching (each at most the IDL's sequence bound, 64). The leader keeps at
+// least half a block published beyond the plant's clock; in lockstep an agent
+// therefore sees leader states up to kLeaderLeadSteps beyond its current step
+// and accepts nothing further ahead.
+inline constexpr uint32_t kLeaderBlockSteps = 16;
+inline constexpr uint32_t kLeaderLeadSteps = 2 * kLeaderBlockSteps + 2;
+inline constexpr uint32_t kTelemetryBatchSteps = 16;
 
 inline constexpr const char* kClockTopic = "swarm/clock";
 inline constexpr const char* kLeaderTopic = "swarm/leader";

@@ -18,7 +18,7 @@ LeaderApp::LeaderApp(const engine::LoadedScenario& scenario, const runtime::Opti
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_leader"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kLeaderStatusId, runtime::Role::kLeader,
                                                    [this](const msg::Status&) { cv_.notify_all(); });
-  leader_pub_ = std::make_unique<dds::Writer<msg::LeaderState, msg::LeaderStatePubSubType>>(*participant_, dds::LeaderTopic());
+  leader_pub_ = std::make_unique<dds::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType>>(*participant_, dds::LeaderTopic());
   clock_sub_ = std::make_unique<dds::Reader<msg::Clock, msg::ClockPubSubType>>(
       *participant_, dds::ClockTopic(), [this](const msg::Clock& c) { OnClock(c); });
   if (!o_.follow_topic.empty()) {
@@ -32,7 +32,7 @@ LeaderApp::~LeaderApp() {
   clock_sub_.reset();
 }
 
-void LeaderApp::Publish(uint64_t step) {
+msg::LeaderState LeaderApp::StateAt(uint64_t step) const {
   const double t = step * s_.scenario.timing.control_period_s;
   core::LeaderState state;
   if (real_) {
@@ -46,19 +46,33 @@ void LeaderApp::Publish(uint64_t step) {
   } else {
     state = s_.scenario.leader->Evaluate(t);
   }
-  leader_pub_->WriteReliably(runtime::ToMsg(step, core::MakeBroadcast(state, s_.scenario.frame)));
+  return runtime::ToMsg(step, core::MakeBroadcast(state, s_.scenario.frame));
+}
+
+void LeaderApp::PublishBlock(uint64_t steps) {
+  msg::LeaderBlock block;
+  for (uint64_t k = 0; k < steps && published_ <= static_cast<uint64_t>(last_step_); ++k) {
+    block.states().push_back(StateAt(published_++));
+  }
+  if (!block.states().empty()) leader_pub_->WriteReliably(block);
 }
 
 void LeaderApp::PublishDue() {
-  // Keep one step ahead of the plant's clock.
+  // The virtual leader: at least half a block beyond the clock. A following
+  // leader: one step ahead, one step at a time.
   const double period = s_.scenario.timing.control_period_s;
-  while (clock_step_ >= 0 && published_ <= static_cast<uint64_t>(clock_step_) + 1 &&
+  const uint64_t lead = follow_sub_ ? 1 : 1 + dds::kLeaderBlockSteps / 2;
+  while (clock_step_ >= 0 && published_ <= static_cast<uint64_t>(clock_step_) + lead &&
          published_ <= static_cast<uint64_t>(last_step_)) {
-    if (follow_sub_ && o_.realtime_factor <= 0.0 &&
+    if (!follow_sub_) {
+      PublishBlock(dds::kLeaderBlockSteps);
+      continue;
+    }
+    if (o_.realtime_factor <= 0.0 &&
         !(real_ && real_->t_s() >= (static_cast<double>(published_) - 1.0) * period - 1e-9)) {
       return;  // lockstep: wait for the real vehicle's sample of the previous step
     }
-    Publish(published_++);
+    PublishBlock(1);
   }
 }
 
@@ -101,7 +115,7 @@ int LeaderApp::Run() {
   if (!runtime::WaitForParties(parties, *status_, "leader", o_.startup_timeout_s)) return runtime::kExitRuntime;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (published_ == 0) Publish(published_++);
+    if (published_ == 0) PublishBlock(follow_sub_ ? 1 : dds::kLeaderBlockSteps);
     last_progress_ = Clock::now();
   }
   status_->Publish(runtime::RunState::kReady);

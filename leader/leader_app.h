@@ -4,9 +4,11 @@
 // Publishes:  swarm/leader (p0 and derivatives, the formation frame R_r with
 //             omega_r and its derivative), swarm/status.
 //
-// Step 0 is published once every agent's reader has matched; on clock k it
-// publishes step k+1, one step ahead, so the leader is never on the
-// lockstep's critical path.
+// Steps 0..15 are published once every agent's reader has matched; then the
+// virtual leader stays at least half a block ahead of the plant's clock,
+// sending the trajectory in blocks (swarm::msg::LeaderBlock,
+// dds::kLeaderBlockSteps steps each), so it is never on the lockstep's
+// critical path and costs each agent one delivery per block.
 //
 // Non-virtual leader (--follow TOPIC): the leader forwards a real vehicle's
 // navigation solution, a swarm::msg::VehicleState stream on TOPIC (p, v, a
@@ -16,7 +18,8 @@
 // consecutive accelerations). In lockstep, step q >= 1 waits for a sample
 // with t_s >= (q-1) T, so runs stay deterministic; in real time the newest
 // sample is used. Until the first sample arrives, step 0 is the scenario's
-// leader at t = 0.
+// leader at t = 0. A following leader cannot look ahead: it sends blocks of
+// one step, one step ahead of the clock.
 #pragma once
 
 #include <optional>
@@ -33,7 +36,8 @@ class LeaderApp {
   int Run();
 
  private:
-  void Publish(uint64_t step);
+  msg::LeaderState StateAt(uint64_t step) const;
+  void PublishBlock(uint64_t steps);  // steps published_.. (at most the horizon), with mu_ held
   void OnClock(const msg::Clock& c);
   void OnReal(const msg::VehicleState& m);
   void PublishDue();  // with mu_ held
@@ -51,7 +55,7 @@ class LeaderApp {
   runtime::Clock::time_point last_progress_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
-  std::unique_ptr<dds::Writer<msg::LeaderState, msg::LeaderStatePubSubType>> leader_pub_;
+  std::unique_ptr<dds::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType>> leader_pub_;
   std::unique_ptr<dds::Reader<msg::Clock, msg::ClockPubSubType>> clock_sub_;
   std::unique_ptr<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>> follow_sub_;
 };

@@ -44,9 +44,9 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kMonitorStatusId, runtime::Role::kMonitor,
                                                    [this](const msg::Status& st) { OnStatus(st); });
   for (size_t i = 0; i < n_; ++i) {
-    telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::Telemetry, msg::TelemetryPubSubType>>(
+    telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(
         *participant_, dds::TelemetryTopic(static_cast<uint32_t>(i + 1)),
-        [this, i](const msg::Telemetry& m) { OnTelemetry(i, m); }, dds::kLogReaderProfile));
+        [this, i](const msg::TelemetryBatch& b) { OnTelemetryBatch(i, b); }, dds::kLogReaderProfile));
   }
   fleet_sub_ = std::make_unique<dds::Reader<msg::FleetState, msg::FleetStatePubSubType>>(
       *participant_, dds::FleetTopic(), [this](const msg::FleetState& m) { OnFleet(m); }, dds::kLogReaderProfile);
@@ -136,8 +136,17 @@ void MonitorApp::OnStatus(const msg::Status& st) {
   cv_.notify_all();
 }
 
-void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
+void MonitorApp::OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b) {
   std::lock_guard<std::mutex> lock(mu_);
+  if (b.id() != i + 1 || b.records().empty()) {
+    ++rejected_batches_;  // not vehicle i's batch, or nothing in it: none of it can be attributed
+    return;
+  }
+  for (const msg::Telemetry& m : b.records()) OnTelemetry(i, m);
+  Flush();
+}
+
+void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
   const char* why = m.id() != i + 1                                ? "unknown id"
                     : !runtime::Finite(m)                            ? "not finite"
                     : m.step() < next_                               ? "stale"
@@ -164,7 +173,6 @@ void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
   row.rec.vehicles[i] = {runtime::FromMsg(m.p_m()),   runtime::FromMsg(m.pd_m()),      runtime::FromMsg(m.e_m()),
                          runtime::FromMsg(m.ec_m()),  runtime::FromMsg(m.s()),         runtime::FromMsg(m.tau_mps2()),
                          runtime::FromMsg(m.tau_s_mps2()), runtime::FromMsg(m.tau_f_mps2()), runtime::FromMsg(m.u_mps2())};
-  Flush();
 }
 
 void MonitorApp::Flush() {
@@ -324,7 +332,7 @@ int MonitorApp::Run() {
   std::ostringstream health;
   uint64_t plant_rejected = 0, plant_late = 0, plant_missed = 0;
   health << "  \"health\": {\"incomplete_steps\": " << incomplete_ << ", \"log_records\": " << log_->written()
-         << ", \"fleet_rejected\": " << rejected_fleet_
+         << ", \"fleet_rejected\": " << rejected_fleet_ << ", \"telemetry_batches_rejected\": " << rejected_batches_
          << ", \"vehicles\": [";
   for (size_t i = 0; i < n_; ++i) {
     const auto& [pr, pl, pm] = plant_health_[i];

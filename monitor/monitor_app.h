@@ -2,8 +2,9 @@
 // signals) and chattering figures; writes the run's timeseries.csv and
 // summary.json in exactly the format of `swarm sim`.
 //
-// Subscribes: swarm/telemetry/<i> for every vehicle, swarm/fleet (every
-//             vehicle's state, one sample per step), swarm/status.
+// Subscribes: swarm/telemetry/<i> for every vehicle (batches of several
+//             steps), swarm/fleet (every vehicle's state, one sample per
+//             step), swarm/status.
 // Publishes:  swarm/status.
 // Writes:     timeseries.csv, summary.json (with health counts), run.swlog
 //             (every sample seen, idl/runlog.proto), chattering_rolling.csv
@@ -34,7 +35,8 @@ class MonitorApp {
     std::vector<char> have;
     size_t count = 0;
   };
-  void OnTelemetry(size_t i, const msg::Telemetry& m);
+  void OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b);
+  void OnTelemetry(size_t i, const msg::Telemetry& m);  // one record, with mu_ held; Flush() after
   void OnFleet(const msg::FleetState& m);  // every vehicle's OnState
   void OnState(size_t i, const msg::VehicleState& m);
   void OnStatus(const msg::Status& s);
@@ -55,6 +57,7 @@ class MonitorApp {
   std::vector<engine::StepRecord> records_;
   std::vector<uint64_t> rejected_, received_, agent_rejected_;
   uint64_t rejected_fleet_ = 0;  // fleet samples of the wrong size
+  uint64_t rejected_batches_ = 0;  // telemetry batches with a wrong id or no records
   std::vector<long> latest_;  // newest step received per vehicle, -1: none
   std::vector<uint64_t> missing_, states_;  // steps without this vehicle's telemetry; states received
   std::vector<std::tuple<uint64_t, uint64_t, uint64_t>> plant_health_;  // rejected, late, missed commands
@@ -69,7 +72,7 @@ class MonitorApp {
   std::unique_ptr<engine::TimeseriesWriter> csv_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
-  std::vector<std::unique_ptr<dds::Reader<msg::Telemetry, msg::TelemetryPubSubType>>> telemetry_subs_;
+  std::vector<std::unique_ptr<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>> telemetry_subs_;
   std::unique_ptr<dds::Reader<msg::FleetState, msg::FleetStatePubSubType>> fleet_sub_;
 };
 

@@ -1,7 +1,9 @@
 // Test helper for tests/integration/dds_run_test.sh: joins a running swarm's
 // domain and publishes invalid samples that every process must reject and
 // count, never use: commands with an unknown id and stale commands on
-// swarm/command/2, and NaN tracking errors on swarm/error/1.
+// swarm/command/2, NaN tracking errors on swarm/error/1, leader blocks that
+// are empty or hold a NaN state for a step just ahead on swarm/leader, and
+// telemetry batches with a wrong id or a NaN record on swarm/telemetry/2.
 // Usage: rogue_publisher DOMAIN SECONDS
 #include <chrono>
 #include <cstdio>
@@ -30,8 +32,13 @@ int main(int argc, char** argv) {
   sd::Participant participant(config);
   sd::Writer<msg::Command, msg::CommandPubSubType> command_pub(participant, sd::CommandTopic(2));
   sd::Writer<msg::TrackingError, msg::TrackingErrorPubSubType> error_pub(participant, sd::ErrorTopic(1));
-  // The plant reads swarm/command/2; agents 2 and 3 read swarm/error/1.
-  if (!command_pub.WaitForMatched(1, std::chrono::seconds(60)) || !error_pub.WaitForMatched(2, std::chrono::seconds(60))) {
+  sd::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType> leader_pub(participant, sd::LeaderTopic());
+  sd::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType> telemetry_pub(participant, sd::TelemetryTopic(2),
+                                                                                sd::kLogWriterProfile);
+  // The plant reads swarm/command/2; agents 2 and 3 read swarm/error/1; all
+  // five agents read swarm/leader; the monitor reads swarm/telemetry/2.
+  if (!command_pub.WaitForMatched(1, std::chrono::seconds(60)) || !error_pub.WaitForMatched(2, std::chrono::seconds(60)) ||
+      !leader_pub.WaitForMatched(5, std::chrono::seconds(60)) || !telemetry_pub.WaitForMatched(1, std::chrono::seconds(60))) {
     std::fprintf(stderr, "rogue_publisher: the swarm's readers did not match\n");
     return 1;
   }
@@ -61,9 +68,28 @@ int main(int argc, char** argv) {
     poisoned.id(1);
     poisoned.step(0);
     poisoned.e_m().x(nan);
+    msg::LeaderBlock empty_block;  // no states at all
+    msg::LeaderBlock nan_block;    // one state for a step just ahead, NaN position
+    msg::LeaderState nan_leader;
+    nan_leader.step(clock_step + 3);
+    nan_leader.p0_m().x(nan);
+    nan_block.states().push_back(nan_leader);
+    msg::TelemetryBatch wrong_batch;  // id 7 on vehicle 2's topic
+    wrong_batch.id(7);
+    wrong_batch.records().emplace_back().id(7);
+    msg::TelemetryBatch nan_batch;  // vehicle 2's id, one NaN record
+    nan_batch.id(2);
+    msg::Telemetry& nan_record = nan_batch.records().emplace_back();
+    nan_record.id(2);
+    nan_record.step(clock_step + 3);
+    nan_record.e_m().x(nan);
     command_pub.write(unknown);
     command_pub.write(stale);
     error_pub.write(poisoned);
+    leader_pub.write(empty_block);
+    leader_pub.write(nan_block);
+    telemetry_pub.write(wrong_batch);
+    telemetry_pub.write(nan_batch);
     ++sent;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

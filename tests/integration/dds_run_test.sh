@@ -133,6 +133,19 @@ if [ "${prej:-0}" -gt 0 ] && [ "${plate:-0}" -gt 0 ] && [ "${a2:-0}" -gt 0 ] && 
 else
   bad "rejections not counted: plant '$plant_rej', agent 2 '$a2', agent 3 '$a3'"
 fi
+# Agents 1, 4 and 5 read no swarm/error/1: what they rejected are the empty
+# and NaN leader blocks. The monitor counts the wrong-id telemetry batches and
+# the NaN records of vehicle 2.
+a1=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent1.log")
+a4=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent4.log")
+a5=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent5.log")
+batches=$(sed -n 's/.*"telemetry_batches_rejected": \([0-9]*\).*/\1/p' "$tmp/rogue/summary.json")
+t2=$(grep -o '{"id": 2, "telemetry_received": [0-9]*, "telemetry_rejected": [0-9]*' "$tmp/rogue/summary.json" | sed 's/.*: //')
+if [ "${a1:-0}" -gt 0 ] && [ "${a4:-0}" -gt 0 ] && [ "${a5:-0}" -gt 0 ] && [ "${batches:-0}" -gt 0 ] && [ "${t2:-0}" -gt 0 ]; then
+  ok "counted: agents 1, 4, 5 rejected $a1, $a4, $a5 bad leader samples; the monitor $batches wrong-id telemetry batches and $t2 NaN records"
+else
+  bad "leader/telemetry rejections not counted: agents 1, 4, 5 '$a1' '$a4' '$a5', batches '$batches', vehicle 2 records '$t2'"
+fi
 
 # 3. Neighbour-restricted subscriptions (Fig. 3 graph).
 declare -A expect=([1]="2 3" [2]="1 3 4" [3]="1 2 5" [4]="2" [5]="3")
