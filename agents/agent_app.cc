@@ -15,7 +15,7 @@ namespace swarm::agents {
 using runtime::Clock;
 
 AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
-                   dds::Participant& participant)
+                   dds::Participant& participant, LocalBus& bus)
     : s_(scenario),
       o_(options),
       id_(id),
@@ -27,6 +27,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
         }
         return engine::MakeAgent(scenario.scenario, static_cast<int>(id) - 1);
       }()),
+      bus_(bus),
       last_step_(scenario.scenario.timing.control_steps()) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
@@ -42,16 +43,29 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
         participant, dds::ErrorTopic(neighbour_ids_[slot]), [this, slot](const msg::TrackingError& m) { OnError(slot, m); }));
   }
   leader_sub_ = std::make_unique<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>>(
-      participant, dds::LeaderTopic(), [this](const msg::LeaderBlock& m) { OnLeader(m); });
+      participant, dds::LeaderTopic(), [this](const msg::LeaderBlock& m) { Locked([&] { OnLeader(m); }); });
   state_sub_ = std::make_unique<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>(
-      participant, dds::StateTopic(id), [this](const msg::VehicleState& m) { OnState(m); });
+      participant, dds::StateTopic(id), [this](const msg::VehicleState& m) { Locked([&] { OnState(m); }); });
 }
 
-AgentApp::~AgentApp() {
+AgentApp::~AgentApp() { CloseReaders(); }
+
+void AgentApp::CloseReaders() {
   // Readers first: no callback may run while the rest is destroyed.
   state_sub_.reset();
   leader_sub_.reset();
   error_subs_.clear();
+}
+
+template <class F>
+void AgentApp::Locked(F&& f) {
+  std::vector<msg::TrackingError> out;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    f();
+    out.swap(outbox_);
+  }
+  for (const msg::TrackingError& m : out) bus_.Deliver(m);
 }
 
 AgentApp::Pending& AgentApp::At(uint64_t step) {
@@ -75,7 +89,6 @@ bool AgentApp::Acceptable(uint64_t step, bool finite) {
 }
 
 void AgentApp::OnState(const msg::VehicleState& m) {
-  std::lock_guard<std::mutex> lock(mu_);
   if (m.id() != id_ || !Acceptable(m.step(), runtime::Finite(m))) {
     if (m.id() != id_) ++rejected_;
     return;
@@ -90,7 +103,6 @@ void AgentApp::OnState(const msg::VehicleState& m) {
 }
 
 void AgentApp::OnLeader(const msg::LeaderBlock& block) {
-  std::lock_guard<std::mutex> lock(mu_);
   if (block.states().empty()) ++rejected_;  // carries nothing: not a valid sample
   // Each state stands on its own: a bad one is rejected and counted, the
   // others of the block are used.
@@ -101,7 +113,6 @@ void AgentApp::OnLeader(const msg::LeaderBlock& block) {
 }
 
 void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
-  std::lock_guard<std::mutex> lock(mu_);
   if (m.id() != neighbour_ids_[slot]) {
     ++rejected_;  // unknown id on this neighbour's topic
     return;
@@ -122,7 +133,9 @@ void AgentApp::Advance() {
     if (!p.track) {
       if (!p.state || !p.leader) return;
       p.track = agent_.Track(*p.state, *p.leader);
-      error_pub_->WriteReliably(runtime::ToMsg(id_, k, p.leader->t_s, p.track->error));
+      const msg::TrackingError e = runtime::ToMsg(id_, k, p.leader->t_s, p.track->error);
+      error_pub_->WriteReliably(e);  // neighbours in other processes
+      outbox_.push_back(e);          // neighbours in this one, once mu_ is released
     }
     std::vector<core::ErrorTriple> nb;
     nb.reserve(p.neighbours.size());
@@ -182,7 +195,8 @@ std::string AgentApp::Missing() const {
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
     if (it == pending_.end() || !it->second.neighbours[k]) {
       o << (any ? "," : "") << " the error of neighbour " << neighbour_ids_[k];
-      if (error_subs_[k]->gone() || runtime::Silent(*status_, neighbour_ids_[k], heard_from_[k], Clock::now())) {
+      if (error_subs_[k] &&  // a controller of this process cannot be gone alone
+          (error_subs_[k]->gone() || runtime::Silent(*status_, neighbour_ids_[k], heard_from_[k], Clock::now()))) {
         o << " (agent " << neighbour_ids_[k] << " is gone)";
       }
       any = true;
@@ -192,16 +206,19 @@ std::string AgentApp::Missing() const {
 }
 
 int AgentApp::Run() {
-  // Wait for every party this agent exchanges data with.
+  // Wait for every party this agent exchanges data with. The graph is
+  // undirected: the neighbours that read swarm/error/<i> over DDS are the
+  // ones this agent hears over DDS.
   const std::string me = "agent " + std::to_string(id_);
   std::vector<runtime::Party> parties{
       runtime::MatchedAtLeast([&] { return state_sub_->matched(); }, 1, "the plant (swarm/state/" + std::to_string(id_) + ")"),
       runtime::MatchedAtLeast([&] { return leader_sub_->matched(); }, 1, "the leader"),
       runtime::MatchedAtLeast([&] { return command_pub_->matched(); }, 1, "the plant (swarm/command)"),
-      runtime::MatchedAtLeast([&] { return error_pub_->matched(); }, static_cast<int>(neighbour_ids_.size()),
+      runtime::MatchedAtLeast([&] { return error_pub_->matched(); }, static_cast<int>(remote_neighbours_),
                               "the neighbours' readers of swarm/error/" + std::to_string(id_))};
   if (o_.with_monitor) parties.push_back(runtime::MatchedAtLeast([&] { return telemetry_pub_->matched(); }, 1, "the monitor"));
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
+    if (!error_subs_[k]) continue;  // on the bus: built with this process
     parties.push_back(runtime::MatchedAtLeast([&, k] { return error_subs_[k]->matched(); }, 1,
                                               "agent " + std::to_string(neighbour_ids_[k])));
   }

@@ -9,13 +9,15 @@
 //
 // Step k: own state k + leader k -> core::Agent::Track -> publish error k;
 // + every neighbour's error k -> core::Agent::Control -> command k, telemetry k.
-// The work runs inside the DDS listener that completes a step's inputs.
+// The work runs inside the DDS listener that completes a step's inputs (or
+// inside the LocalBus call, for an error from a controller of this process).
 #pragma once
 
 #include <map>
 #include <memory>
 #include <optional>
 
+#include "agents/local_bus.h"
 #include "core/agent.h"
 #include "runtime/process.h"
 
@@ -24,11 +26,17 @@ namespace swarm::agents {
 class AgentApp {
  public:
   // The controller of vehicle `id` on `participant`, which must outlive it.
+  // Neighbours that `bus` hosts (controllers of this process) are heard
+  // through it, the others over DDS; `bus` must outlive this too.
   // Throws std::invalid_argument for an id the scenario does not have.
   AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
-           dds::Participant& participant);
+           dds::Participant& participant, LocalBus& bus);
   ~AgentApp();
   int Run();
+  // Deletes the DDS readers: no callback of this controller runs after it
+  // returns. Called by the destructor; call it on every controller of a
+  // process before destroying any (their callbacks reach each other).
+  void CloseReaders();
 
  private:
   struct Pending {
@@ -44,6 +52,10 @@ class AgentApp {
   Pending& At(uint64_t step);
   bool Acceptable(uint64_t step, bool finite);
   void Advance();  // with mu_ held
+  // Runs f with mu_ held, then hands the errors it computed to this
+  // process's other controllers, with mu_ released (LocalBus).
+  template <class F>
+  void Locked(F&& f);
   std::string Missing() const;
 
   const engine::LoadedScenario& s_;
@@ -52,6 +64,9 @@ class AgentApp {
   int index_;
   core::Agent agent_;
   std::vector<uint32_t> neighbour_ids_;
+  LocalBus& bus_;
+  size_t remote_neighbours_ = 0;  // neighbours heard over DDS (not on bus_)
+  std::vector<msg::TrackingError> outbox_;  // for bus_, filled with mu_ held
   long last_step_;
 
   std::mutex mu_;
@@ -74,6 +89,7 @@ class AgentApp {
   msg::TelemetryBatch telemetry_;  // computed steps not yet sent (dds::kTelemetryBatchSteps per sample)
   std::unique_ptr<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>> state_sub_;
   std::unique_ptr<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>> leader_sub_;
+  // Per neighbour slot; null for a neighbour on bus_.
   std::vector<std::unique_ptr<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>> error_subs_;
 };
 

@@ -17,8 +17,19 @@ std::string ParticipantName(const std::vector<uint32_t>& ids) {
 
 int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o) {
   swarm::dds::Participant participant(runtime::MakeParticipantConfig(o, ParticipantName(o.ids)));
+  // Errors between this process's controllers go over the bus (local_bus.h).
+  swarm::agents::LocalBus bus(o.ids);
   std::vector<std::unique_ptr<swarm::agents::AgentApp>> apps;
-  for (uint32_t id : o.ids) apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant));
+  // Every controller's readers closed before any controller is destroyed:
+  // a callback of one reaches the others through the bus.
+  struct CloseAll {
+    std::vector<std::unique_ptr<swarm::agents::AgentApp>>& apps;
+    ~CloseAll() {
+      for (auto& a : apps) a->CloseReaders();
+    }
+  } close_all{apps};
+  for (uint32_t id : o.ids) apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant, bus));
+  bus.Seal();
   if (apps.size() == 1) return apps.front()->Run();
   // One thread per controller: each waits for its own parties and steps in
   // its own listeners; the process fails if any of them does.
@@ -38,8 +49,9 @@ int main(int argc, char** argv) {
       argc, argv, "swarm_agent", "--id LIST [options] SCENARIO",
       "The controller of vehicle I: reads its own state, the leader and its graph neighbours'\n"
       "errors over DDS and publishes its command, its error and its telemetry.\n"
-      "--id takes one vehicle (3) or several (1-5, 1,4,7-9): one controller each, with the same\n"
-      "topics as separate processes would use, in one process and one DDS participant.\n",
+      "--id takes one vehicle (3) or several (1-5, 1,4,7-9): one controller each, in one process\n"
+      "and one DDS participant, with the topics separate processes would use; errors between\n"
+      "neighbours of the same process are handed over in memory instead of through DDS.\n",
       "  --without-monitor     do not wait for a monitor\n"
       "  --inject-nan-at [ID:]K test hook: send a NaN command at step K (from vehicle ID only)\n",
       /*wants_id=*/true, /*wants_out=*/false, RunAgents);
