@@ -200,8 +200,20 @@
         paces acknowledgements, and each one costs every matched reader a
         wake-up and an ACKNACK: with 50 vehicles a 2 ms heartbeat made the
         run 5x slower (0.19x against 1.04x real time, docs/benchmarks.md).
+      * nackSupressionDuration 10 ms on one host (0 across hosts). Fast DDS
+        2.9 restarts a reader proxy's NACK-suppression timer for every sample
+        it sends (ReaderProxy::from_unsent_to_status), and a restart only
+        wakes the event thread when the timer is idle. With 0 the timer fires
+        at once, so every sample to every reader woke the writer process's
+        event thread, which then fought the sending thread for the writer's
+        mutex: with 10 ms it wakes at most 100 times a second per reader. The
+        cost is that a NACK for a sample younger than 10 ms is ignored: on
+        shared memory nothing is lost, and the next heartbeat's NACK repairs
+        a lost UDP packet. Paper scenario: 19x -> 26-29x real time
+        (docs/benchmarks.md).
       * swarm_stream_writer_lan (chosen by Writer when the participant is not
-        loopback-only): the same with a 2 ms heartbeat, so that a lost packet
+        loopback-only): the same with a 2 ms heartbeat and no NACK
+        suppression, so that a lost packet
         is repaired within a few ms. Measured with 20% random loss on one
         host's link (tests/integration/multihost_test.sh): 20 s of the paper
         scenario took 61 s with a 10 ms heartbeat and 1 ms delays, 14 s with
@@ -247,7 +259,7 @@
         <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><nanosec>0</nanosec></nackResponseDelay>
-        <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
+        <nackSupressionDuration><nanosec>10000000</nanosec></nackSupressionDuration>
       </times>
     </publisher>
     <!-- swarm_stream_writer for several hosts: 2 ms heartbeat (see swarm_stream_writer). -->
@@ -369,10 +381,11 @@
       </times>
     </subscriber>
     <!--
-      swarm/telemetry/<id>: the run log. Lossless on purpose: KEEP_ALL with a
+      swarm/telemetry/<id> and swarm/fleet: the run log. Lossless on purpose: KEEP_ALL with a
       bounded history, so a slow monitor applies back-pressure (write() blocks
       up to 5 s, then fails and is counted) instead of losing samples, as
-      KEEP_LAST would. 2000 samples per instance = 20 s of steps at 10 ms;
+      KEEP_LAST would. 2000 samples per instance = 2000 batches of 16 steps
+      (swarm/fleet: 2000 steps, 20 s at 10 ms);
       acknowledgements come every heartbeat (100 ms; 2 ms across hosts), so the history drains.
     -->
     <publisher profile_name="swarm_log_writer">
@@ -398,7 +411,7 @@
         <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><nanosec>0</nanosec></nackResponseDelay>
-        <nackSupressionDuration><nanosec>0</nanosec></nackSupressionDuration>
+        <nackSupressionDuration><nanosec>10000000</nanosec></nackSupressionDuration>
       </times>
     </publisher>
     <!-- swarm_log_writer for several hosts: 2 ms heartbeat (see swarm_stream_writer). -->

@@ -51,8 +51,10 @@ TEST(WriterTest, WriteAfterCloseReturnsFalse) {
 }
 
 // One host: the 100 ms heartbeat (shared memory loses nothing; each heartbeat
-// costs every reader a wake-up). Across hosts Writer picks the "_lan" variant,
-// whose 2 ms heartbeat repairs a lost packet quickly.
+// costs every reader a wake-up) and 10 ms NACK suppression (with 0, every
+// sample to every reader wakes the writer's event thread). Across hosts
+// Writer picks the "_lan" variant, whose 2 ms heartbeat and no suppression
+// repair a lost packet quickly.
 TEST(WriterTest, LoopbackWritersUseTheSlowHeartbeatAndLanVariantsTheFastOne) {
   Participant participant(LoopbackConfig("heartbeat"));
   ASSERT_TRUE(participant.loopback_only());
@@ -60,12 +62,14 @@ TEST(WriterTest, LoopbackWritersUseTheSlowHeartbeatAndLanVariantsTheFastOne) {
   StateWriter log(participant, PrivateTopic("log"), kLogWriterProfile);
   for (auto* w : {stream.get(), log.get()}) {
     EXPECT_EQ(w->get_qos().reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 100000000u));
+    EXPECT_EQ(w->get_qos().reliable_writer_qos().times.nackSupressionDuration, eprosima::fastrtps::Duration_t(0, 10000000u));
   }
   for (const std::string profile : {kStreamWriterProfile, kLogWriterProfile}) {
     eprosima::fastdds::dds::DataWriterQos qos;
     ASSERT_EQ(participant.publisher()->get_datawriter_qos_from_profile(profile + "_lan", qos), ReturnCode_t::RETCODE_OK)
         << profile;
     EXPECT_EQ(qos.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 2000000u)) << profile;
+    EXPECT_EQ(qos.reliable_writer_qos().times.nackSupressionDuration, eprosima::fastrtps::Duration_t(0, 0u)) << profile;
   }
 }
 
