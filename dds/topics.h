@@ -29,6 +29,13 @@ namespace dds {
 inline constexpr uint32_t kLeaderBlockSteps = 16;
 inline constexpr uint32_t kLeaderLeadSteps = 2 * kLeaderBlockSteps + 2;
 inline constexpr uint32_t kTelemetryBatchSteps = 16;
+// swarm/fleet: as many whole steps as fit the IDL's 256 states, at most 16
+// (5 vehicles: 16 steps a sample, 50 vehicles: 5, 129 or more: 1).
+inline constexpr uint32_t kFleetStatesMax = 256;
+inline constexpr uint32_t FleetBatchSteps(uint32_t vehicles) {
+  const uint32_t fit = vehicles == 0 ? 1 : kFleetStatesMax / vehicles;
+  return fit < 1 ? 1 : (fit > kTelemetryBatchSteps ? kTelemetryBatchSteps : fit);
+}
 
 inline constexpr const char* kClockTopic = "swarm/clock";
 inline constexpr const char* kLeaderTopic = "swarm/leader";

@@ -25,6 +25,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   missing_.assign(n_, 0);
   plant_health_.assign(n_, {0, 0, 0});
   states_.assign(n_, 0);
+  last_state_step_.assign(n_, -1);
   csv_ = std::make_unique<engine::TimeseriesWriter>(o_.out, static_cast<int>(n_));
   runlog::Header header;
   header.set_software_version(SWARM_VERSION);
@@ -85,13 +86,13 @@ void MonitorApp::LogTelemetry(const msg::Telemetry& m, const char* rejected) {
 }
 
 void MonitorApp::OnFleet(const msg::FleetState& m) {
-  if (m.vehicles().size() != n_) {
-    // Not this scenario's fleet: nothing in it can be attributed; counted.
+  if (m.vehicles().empty() || m.vehicles().size() % n_ != 0) {
+    // Not whole steps of this scenario's fleet: nothing in it can be attributed; counted.
     std::lock_guard<std::mutex> lock(mu_);
     ++rejected_fleet_;
     return;
   }
-  for (size_t i = 0; i < n_; ++i) OnState(i, m.vehicles()[i]);
+  for (size_t k = 0; k < m.vehicles().size(); ++k) OnState(k % n_, m.vehicles()[k]);
 }
 
 void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
@@ -118,6 +119,7 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
     return;
   }
   ++states_[i];
+  last_state_step_[i] = std::max(last_state_step_[i], static_cast<long>(m.step()));
   plant_health_[i] = {m.rejected_commands(), m.late_commands(), m.missed_commands()};
 }
 
@@ -321,7 +323,7 @@ int MonitorApp::Run() {
   for (int k = 0; k < 100; ++k) {
     std::unique_lock<std::mutex> l(mu_);
     bool all = true;
-    for (size_t i = 0; i < n_; ++i) all = all && states_[i] > 0;
+    for (size_t i = 0; i < n_; ++i) all = all && last_state_step_[i] >= last_step_;
     if (all) break;
     l.unlock();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

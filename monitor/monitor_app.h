@@ -3,8 +3,8 @@
 // summary.json in exactly the format of `swarm sim`.
 //
 // Subscribes: swarm/telemetry/<i> for every vehicle (batches of several
-//             steps), swarm/fleet (every vehicle's state, one sample per
-//             step), swarm/status.
+//             steps), swarm/fleet (every vehicle's state, a few steps per
+//             sample), swarm/status.
 // Publishes:  swarm/status.
 // Writes:     timeseries.csv, summary.json (with health counts), run.swlog
 //             (every sample seen, idl/runlog.proto), chattering_rolling.csv
@@ -56,10 +56,11 @@ class MonitorApp {
   uint64_t next_ = 0;  // next step to log
   std::vector<engine::StepRecord> records_;
   std::vector<uint64_t> rejected_, received_, agent_rejected_;
-  uint64_t rejected_fleet_ = 0;  // fleet samples of the wrong size
+  uint64_t rejected_fleet_ = 0;  // fleet samples that are not whole steps of n vehicles
   uint64_t rejected_batches_ = 0;  // telemetry batches with a wrong id or no records
   std::vector<long> latest_;  // newest step received per vehicle, -1: none
   std::vector<uint64_t> missing_, states_;  // steps without this vehicle's telemetry; states received
+  std::vector<long> last_state_step_;       // newest step of each vehicle's valid state, -1 before the first
   std::vector<std::tuple<uint64_t, uint64_t, uint64_t>> plant_health_;  // rejected, late, missed commands
   std::unique_ptr<engine::RunLogWriter> log_;
   std::mutex log_mu_;  // guards log_ and record_; taken after mu_, never before

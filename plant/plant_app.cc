@@ -37,7 +37,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   // instead of loss if it falls behind).
   fleet_pub_ = std::make_unique<dds::Writer<msg::FleetState, msg::FleetStatePubSubType>>(
       *participant_, dds::FleetTopic(), dds::kLogWriterProfile);
-  fleet_.vehicles().resize(n_);
+  fleet_.vehicles().reserve(n_ * dds::FleetBatchSteps(static_cast<uint32_t>(n_)));
   for (size_t i = 0; i < n_; ++i) {
     const uint32_t id = static_cast<uint32_t>(i + 1);
     state_pubs_.push_back(
@@ -54,24 +54,31 @@ PlantApp::~PlantApp() { command_subs_.clear(); }
 
 void PlantApp::PublishStep() {
   const double t = step_ * s_.scenario.timing.control_period_s;
-  fleet_.step(step_);
-  fleet_.t_s(t);
   for (size_t i = 0; i < n_; ++i) {
     const core::Measurement m = plants_[i].Measure(t, x_[i], inputs_[i]);
-    msg::VehicleState& s = fleet_.vehicles()[i];
-    s = runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m);
+    msg::VehicleState s = runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m);
     s.rejected_commands(rejected_[i]);
     s.late_commands(late_[i]);
     s.missed_commands(missed_[i]);
     state_pubs_[i]->WriteReliably(s);
+    if (o_.with_monitor) fleet_.vehicles().push_back(std::move(s));
   }
   step_started_ = Clock::now();
-  if (o_.with_monitor) fleet_pub_->write(fleet_);
+  if (fleet_.vehicles().size() >= n_ * dds::FleetBatchSteps(static_cast<uint32_t>(n_)) ||
+      static_cast<long>(step_) >= last_step_) {
+    SendFleet();
+  }
   msg::Clock c;
   c.step(step_);
   c.t_s(t);
   c.final_step(static_cast<long>(step_) >= last_step_);
   clock_pub_->WriteReliably(c);
+}
+
+void PlantApp::SendFleet() {
+  if (fleet_.vehicles().empty()) return;
+  fleet_pub_->write(fleet_);
+  fleet_.vehicles().clear();
 }
 
 bool PlantApp::StepPhysics() {
@@ -241,6 +248,7 @@ int PlantApp::Run() {
   const auto total = [](const std::vector<uint64_t>& v) { return std::accumulate(v.begin(), v.end(), uint64_t{0}); };
   const uint64_t rejected = total(rejected_), late = total(late_), missed = total(missed_);
   std::vector<float> step_us = step_us_;
+  SendFleet();  // a run that stopped early: the states so far still reach the log
   lock.unlock();
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();
   for (const auto& w : state_pubs_) retries += w->retries(), failed_writes += w->failures();

@@ -2,7 +2,8 @@
 //
 // Subscribes: swarm/command/<i> for every vehicle, swarm/status.
 // Publishes:  swarm/state/<i> for every vehicle (its agent), swarm/fleet (all
-//             of them in one sample, for the monitor), swarm/clock, swarm/status.
+//             of them, dds::FleetBatchSteps(n) steps per sample, for the
+//             monitor), swarm/clock, swarm/status.
 //
 // Lockstep (default): state k and clock k are published; when every agent's
 // command k has arrived (inside the listener of the last one) each vehicle's
@@ -29,6 +30,7 @@ class PlantApp {
  private:
   void OnCommand(size_t i, const msg::Command& m);
   void PublishStep();         // state k and clock k, with mu_ held
+  void SendFleet();           // the fleet steps collected so far, as one sample, with mu_ held
   bool StepPhysics();         // advance every vehicle by one period, with mu_ held
   bool NextStep();            // StepPhysics, then publish step k+1, with mu_ held
   std::string MissingCommands() const;
@@ -68,7 +70,7 @@ class PlantApp {
   std::unique_ptr<runtime::StatusBoard> status_;
   std::unique_ptr<dds::Writer<msg::Clock, msg::ClockPubSubType>> clock_pub_;
   std::unique_ptr<dds::Writer<msg::FleetState, msg::FleetStatePubSubType>> fleet_pub_;
-  msg::FleetState fleet_;  // reused by PublishStep
+  msg::FleetState fleet_;  // the steps not yet sent to the monitor
   std::vector<std::unique_ptr<dds::Writer<msg::VehicleState, msg::VehicleStatePubSubType>>> state_pubs_;
   std::vector<std::unique_ptr<dds::Reader<msg::Command, msg::CommandPubSubType>>> command_subs_;
 };

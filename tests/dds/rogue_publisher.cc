@@ -3,7 +3,8 @@
 // count, never use: commands with an unknown id and stale commands on
 // swarm/command/2, NaN tracking errors on swarm/error/1, leader blocks that
 // are empty or hold a NaN state for a step just ahead on swarm/leader, and
-// telemetry batches with a wrong id or a NaN record on swarm/telemetry/2.
+// telemetry batches with a wrong id or a NaN record on swarm/telemetry/2, and
+// swarm/fleet samples that are not whole steps of the fleet.
 // Usage: rogue_publisher DOMAIN SECONDS
 #include <chrono>
 #include <cstdio>
@@ -35,10 +36,12 @@ int main(int argc, char** argv) {
   sd::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType> leader_pub(participant, sd::LeaderTopic());
   sd::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType> telemetry_pub(participant, sd::TelemetryTopic(2),
                                                                                 sd::kLogWriterProfile);
+  sd::Writer<msg::FleetState, msg::FleetStatePubSubType> fleet_pub(participant, sd::FleetTopic(), sd::kLogWriterProfile);
   // The plant reads swarm/command/2; agents 2 and 3 read swarm/error/1; all
-  // five agents read swarm/leader; the monitor reads swarm/telemetry/2.
+  // five agents read swarm/leader; the monitor reads swarm/telemetry/2 and swarm/fleet.
   if (!command_pub.WaitForMatched(1, std::chrono::seconds(60)) || !error_pub.WaitForMatched(2, std::chrono::seconds(60)) ||
-      !leader_pub.WaitForMatched(5, std::chrono::seconds(60)) || !telemetry_pub.WaitForMatched(1, std::chrono::seconds(60))) {
+      !leader_pub.WaitForMatched(5, std::chrono::seconds(60)) || !telemetry_pub.WaitForMatched(1, std::chrono::seconds(60)) ||
+      !fleet_pub.WaitForMatched(1, std::chrono::seconds(60))) {
     std::fprintf(stderr, "rogue_publisher: the swarm's readers did not match\n");
     return 1;
   }
@@ -83,6 +86,8 @@ int main(int argc, char** argv) {
     nan_record.id(2);
     nan_record.step(clock_step + 3);
     nan_record.e_m().x(nan);
+    msg::FleetState partial_fleet;  // 3 states: not whole steps of 5 vehicles
+    partial_fleet.vehicles().resize(3);
     command_pub.write(unknown);
     command_pub.write(stale);
     error_pub.write(poisoned);
@@ -90,6 +95,7 @@ int main(int argc, char** argv) {
     leader_pub.write(nan_block);
     telemetry_pub.write(wrong_batch);
     telemetry_pub.write(nan_batch);
+    fleet_pub.write(partial_fleet);
     ++sent;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -14,6 +14,24 @@ TEST(TopicsTest, NamesAreStable) {
   EXPECT_EQ(ErrorTopic(7), "swarm/error/7");
   EXPECT_EQ(CommandTopic(42), "swarm/command/42");
   EXPECT_EQ(TelemetryTopic(4294967295u), "swarm/telemetry/4294967295");
+  EXPECT_EQ(FleetTopic(), "swarm/fleet");
+}
+
+// Batches fit the IDL's sequence bounds (64 leader states, 64 telemetry
+// records, 256 fleet states), and a fleet sample holds whole steps.
+TEST(TopicsTest, BatchesFitTheirSequenceBounds) {
+  EXPECT_LE(kLeaderBlockSteps, 64u);
+  EXPECT_LE(kTelemetryBatchSteps, 64u);
+  EXPECT_GT(kLeaderLeadSteps, kLeaderBlockSteps + kLeaderBlockSteps / 2);
+  EXPECT_EQ(FleetBatchSteps(5), 16u);
+  EXPECT_EQ(FleetBatchSteps(20), 12u);
+  EXPECT_EQ(FleetBatchSteps(50), 5u);
+  EXPECT_EQ(FleetBatchSteps(129), 1u);
+  EXPECT_EQ(FleetBatchSteps(256), 1u);
+  for (uint32_t n = 1; n <= kFleetStatesMax; ++n) {
+    EXPECT_GE(FleetBatchSteps(n), 1u) << n;
+    EXPECT_LE(n * FleetBatchSteps(n), kFleetStatesMax) << n;
+  }
 }
 
 }  // namespace

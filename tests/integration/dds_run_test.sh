@@ -140,11 +140,12 @@ a1=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent1.lo
 a4=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent4.log")
 a5=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent5.log")
 batches=$(sed -n 's/.*"telemetry_batches_rejected": \([0-9]*\).*/\1/p' "$tmp/rogue/summary.json")
+fleets=$(sed -n 's/.*"fleet_rejected": \([0-9]*\).*/\1/p' "$tmp/rogue/summary.json")
 t2=$(grep -o '{"id": 2, "telemetry_received": [0-9]*, "telemetry_rejected": [0-9]*' "$tmp/rogue/summary.json" | sed 's/.*: //')
-if [ "${a1:-0}" -gt 0 ] && [ "${a4:-0}" -gt 0 ] && [ "${a5:-0}" -gt 0 ] && [ "${batches:-0}" -gt 0 ] && [ "${t2:-0}" -gt 0 ]; then
-  ok "counted: agents 1, 4, 5 rejected $a1, $a4, $a5 bad leader samples; the monitor $batches wrong-id telemetry batches and $t2 NaN records"
+if [ "${a1:-0}" -gt 0 ] && [ "${a4:-0}" -gt 0 ] && [ "${a5:-0}" -gt 0 ] && [ "${batches:-0}" -gt 0 ] && [ "${t2:-0}" -gt 0 ] && [ "${fleets:-0}" -gt 0 ]; then
+  ok "counted: agents 1, 4, 5 rejected $a1, $a4, $a5 bad leader samples; the monitor $batches wrong-id telemetry batches, $t2 NaN records and $fleets partial fleet samples"
 else
-  bad "leader/telemetry rejections not counted: agents 1, 4, 5 '$a1' '$a4' '$a5', batches '$batches', vehicle 2 records '$t2'"
+  bad "leader/telemetry/fleet rejections not counted: agents 1, 4, 5 '$a1' '$a4' '$a5', batches '$batches', vehicle 2 records '$t2', fleet '$fleets'"
 fi
 
 # 3. Neighbour-restricted subscriptions (Fig. 3 graph).
