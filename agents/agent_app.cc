@@ -99,6 +99,10 @@ void AgentApp::OnState(const msg::VehicleState& m) {
     current_ = m.step();
   }
   At(m.step()).state = runtime::FromMsg(m);
+  if (!have_first_state_) {
+    have_first_state_ = true;  // the run has started: the step timeout counts from here
+    last_progress_ = Clock::now();
+  }
   Advance();
 }
 
@@ -226,14 +230,12 @@ int AgentApp::Run() {
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
-  bool started = false;
   // Until the plant's first state arrives it may still wait for slower
-  // processes (the leader's step 0 can come much earlier): use the start-up timeout.
-  const auto limit = [&] {
-    started = started || current_ > 0 ||
-              std::any_of(pending_.begin(), pending_.end(), [](const auto& p) { return p.second.state; });
-    return started ? o_.step_timeout_s : o_.startup_timeout_s;
-  };
+  // processes (the leader's first block can come much earlier): use the
+  // start-up timeout. The step timeout then counts from that first state
+  // (OnState resets last_progress_), not from this agent's own start: with a
+  // slow start-up the two can lie more than a step timeout apart.
+  const auto limit = [&] { return have_first_state_ ? o_.step_timeout_s : o_.startup_timeout_s; };
   // While it waits, this agent tells those who wait for it that it is alive
   // (its commands and errors say so while it runs).
   const auto alive = [&] {

@@ -81,6 +81,7 @@ class AgentApp {
   std::vector<uint64_t> received_from_;  // error samples per neighbour slot
   std::vector<runtime::Clock::time_point> heard_from_;  // last error sample per neighbour slot
   runtime::Clock::time_point last_progress_;
+  bool have_first_state_ = false;  // a state from the plant has arrived: the run has started
 
   std::unique_ptr<runtime::StatusBoard> status_;
   std::unique_ptr<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>> error_pub_;

@@ -122,7 +122,7 @@ int LeaderApp::Run() {
   std::unique_lock<std::mutex> lock(mu_);
   bool started = false;
   const auto limit = [&] {
-    started = started || published_ > 1;
+    started = started || clock_step_ >= 0;  // the plant has started (OnClock set last_progress_)
     return started ? o_.step_timeout_s : o_.startup_timeout_s;
   };
   const auto stalled = [&] { return "leader: no clock from the plant for " + std::to_string(limit()) + " s"; };

@@ -15,6 +15,7 @@
 #   5a. the same without the launcher: the plant names vehicle 3 after --step-timeout;
 #   5b. Ctrl-C (SIGINT) to `swarm run` stops every child;
 #   5c. the leader can forward a real vehicle's state (non-virtual leader);
+#   5d. a slow start-up (one agent 5 s late) is not taken for a stall;
 #   6. a NaN command is rejected and counted by the plant and never flown;
 #   7. real-time mode is paced by the wall clock, and at a pace the agents
 #      cannot follow the run still completes, counting missed commands;
@@ -261,6 +262,39 @@ if grep -q "the agent of vehicle 3 is gone" "$tmp/hand/plant.log" && [ "$codes" 
   ok "by hand: agent 3 killed -> $(tail -n 1 "$tmp/hand/plant.log"); all others exit 1"
 else
   bad "by hand: exit codes$codes; plant: $(tail -n 1 "$tmp/hand/plant.log")"
+fi
+
+# 5d. A slow start is not a stall: by hand, with a 2 s step timeout, agent 5
+#     starts 5 s after the others. Agents 1, 2 and 4 (not its neighbours) are
+#     ready at once and then wait, past their step timeout, for the plant's
+#     first state (the plant waits for agent 5); their step timeout counts
+#     from that first state, not from their own start, so the run completes
+#     and equals the engine. (Before that fix an agent failed when its 50 ms
+#     watch happened to look between its first state and its first step.)
+"$swarm" sim "$tmp/short.pbtxt" --out "$tmp/slow-sim" >/dev/null || bad "swarm sim of the short scenario failed"
+domain=$(( 200 + $$ % 20 ))
+mkdir -p "$tmp/slow"
+pids=()
+"$build/plant/swarm_plant" --domain $domain --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/plant.log" 2>&1 & pids+=($!)
+"$build/leader/swarm_leader" --domain $domain --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/leader.log" 2>&1 & pids+=($!)
+"$build/monitor/swarm_monitor" --domain $domain --step-timeout 2 --out "$tmp/slow/out" "$tmp/short.pbtxt" > "$tmp/slow/monitor.log" 2>&1 &
+pids+=($!)
+"$build/agents/swarm_agent" --domain $domain --id 1-3 --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/agents1-3.log" 2>&1 & pids+=($!)
+"$build/agents/swarm_agent" --domain $domain --id 4 --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/agent4.log" 2>&1 & pids+=($!)
+launched+=("${pids[@]}")
+sleep 5
+"$build/agents/swarm_agent" --domain $domain --id 5 --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/agent5.log" 2>&1 &
+pids+=($!)
+launched+=("$!")
+codes=""
+for p in "${pids[@]}"; do
+  wait "$p"
+  codes="$codes $?"
+done
+if [ "$codes" = " 0 0 0 0 0 0" ] && [ -z "$(differs "$tmp/slow-sim/timeseries.csv" "$tmp/slow/out/timeseries.csv")" ]; then
+  ok "slow start (agent 5 5 s late, step timeout 2 s): every process exits 0, result equals the engine"
+else
+  bad "slow start: exit codes$codes; $(tail -qn 1 "$tmp"/slow/*.log | tr '\n' ' ')"
 fi
 
 # 5b. Ctrl-C (SIGINT) to the launcher stops every child.
