@@ -37,10 +37,18 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(participant, dds::CommandTopic(id));
   telemetry_pub_ = std::make_unique<dds::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(participant, dds::TelemetryTopic(id), dds::kLogWriterProfile);
   telemetry_.id(id);
-  // Neighbour-restricted subscriptions: one reader per neighbour's topic, none other.
+  // Neighbour-restricted subscriptions: one reader per neighbour's topic, none other;
+  // a neighbour whose controller runs in this process is heard on the bus instead.
   for (size_t slot = 0; slot < neighbour_ids_.size(); ++slot) {
-    error_subs_.push_back(std::make_unique<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>(
-        participant, dds::ErrorTopic(neighbour_ids_[slot]), [this, slot](const msg::TrackingError& m) { OnError(slot, m); }));
+    const auto on_error = [this, slot](const msg::TrackingError& m) { Locked([&] { OnError(slot, m); }); };
+    if (bus_.Hosts(neighbour_ids_[slot])) {
+      bus_.Subscribe(neighbour_ids_[slot], on_error);
+      error_subs_.push_back(nullptr);
+    } else {
+      error_subs_.push_back(std::make_unique<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>(
+          participant, dds::ErrorTopic(neighbour_ids_[slot]), on_error));
+      ++remote_neighbours_;
+    }
   }
   leader_sub_ = std::make_unique<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>>(
       participant, dds::LeaderTopic(), [this](const msg::LeaderBlock& m) { Locked([&] { OnLeader(m); }); });
@@ -225,6 +233,19 @@ int AgentApp::Run() {
     if (!error_subs_[k]) continue;  // on the bus: built with this process
     parties.push_back(runtime::MatchedAtLeast([&, k] { return error_subs_[k]->matched(); }, 1,
                                               "agent " + std::to_string(neighbour_ids_[k])));
+  }
+  {
+    // Who is heard how: the integration test checks the split.
+    std::ostringstream how;
+    how << me << ": neighbours over DDS {";
+    for (size_t k = 0, first = 1; k < neighbour_ids_.size(); ++k) {
+      if (error_subs_[k]) how << (first ? "" : " ") << neighbour_ids_[k], first = 0;
+    }
+    how << "}, on the local bus {";
+    for (size_t k = 0, first = 1; k < neighbour_ids_.size(); ++k) {
+      if (!error_subs_[k]) how << (first ? "" : " ") << neighbour_ids_[k], first = 0;
+    }
+    std::cout << how.str() << "}" << std::endl;
   }
   if (!runtime::WaitForParties(parties, *status_, me, o_.startup_timeout_s)) return runtime::kExitRuntime;
   status_->Publish(runtime::RunState::kReady);

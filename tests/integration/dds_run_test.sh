@@ -177,6 +177,19 @@ if "$swarm" run "$scenario" --agents-per-process 3 --out "$tmp/grouped" > "$tmp/
     [ "$got" = "${expect[$i]}" ] && [ "$counts" = "10001" ] || wrong="$wrong agent $i: {$got} ($counts);"
   done
   if [ -z "$wrong" ]; then ok "grouped: each agent received errors from exactly its neighbours, 10001 each"; else bad "grouped:$wrong"; fi
+  # Neighbours in the same process are heard on the local bus, the others over DDS.
+  declare -A split=([1]="{} {2 3}" [2]="{4} {1 3}" [3]="{5} {1 2}" [4]="{2} {}" [5]="{3} {}")
+  wrong=""
+  for i in 1 2 3 4 5; do
+    line=$(grep -h "^agent $i: neighbours over DDS" "$tmp"/grouped/logs/agents*.log)
+    got=$(echo "$line" | sed -n 's/.*over DDS \({[0-9 ]*}\), on the local bus \({[0-9 ]*}\)/\1 \2/p')
+    [ "$got" = "${split[$i]}" ] || wrong="$wrong agent $i: '$line';"
+  done
+  if [ -z "$wrong" ]; then
+    ok "grouped: neighbours in the same process on the local bus (agent 2: DDS {4}, bus {1 3}), the others over DDS"
+  else
+    bad "grouped: DDS/bus split wrong:$wrong"
+  fi
 else
   bad "grouped run failed or its logs are not agents1-3.log, agents4-5.log: $(tail -n 3 "$tmp/grouped.log")"
 fi
