@@ -9,10 +9,10 @@
 # Each scenario runs once per agent-process layout: "n" is one process per
 # agent (the default of swarm run), a number P spreads the controllers over P
 # processes (swarm run --agents-per-process ceil(n/P)).
-# Usage: [SWARM_BENCH_RUNS=R] [SWARM_BENCH_ONLY=paper] tools/bench-dds.sh [HORIZON_S [LAYOUT...]]
+# Usage: [SWARM_BENCH_RUNS=R] [SWARM_BENCH_ONLY=NAME] tools/bench-dds.sh [HORIZON_S [LAYOUT...]]
 #   HORIZON_S: of the generated scenarios, default 20; LAYOUT default: n 2;
-#   R runs of each (default 1), one line each; SWARM_BENCH_ONLY=paper skips
-#   the generated scenarios.
+#   R runs of each (default 1), one line each; NAME runs one scenario only:
+#   paper, ring_20, random_20, ring_50 or random_50.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 swarm="$root/build/cli/swarm"
@@ -56,12 +56,15 @@ run() {
     'BEGIN { printf "%-16s %9d %7d %11.3f %9.1f %11.0f %10.0f %10.0f %12.1f %12.1f %8.1f\n", s, n, P, w / h, h / w, m, p, x, a, pl, (tt > 0 ? 100 * st / tt : 0) }'
 }
 runs=${SWARM_BENCH_RUNS:-1}
-for layout in "${layouts[@]}"; do
-  for _ in $(seq "$runs"); do run paper "$root/scenarios/paper.pbtxt" "$layout"; done
-done
-[ "${SWARM_BENCH_ONLY:-}" = paper ] && exit 0
+only=${SWARM_BENCH_ONLY:-}
+if [ -z "$only" ] || [ "$only" = paper ]; then
+  for layout in "${layouts[@]}"; do
+    for _ in $(seq "$runs"); do run paper "$root/scenarios/paper.pbtxt" "$layout"; done
+  done
+fi
 for n in 20 50; do
   for g in ring random; do
+    [ -z "$only" ] || [ "$only" = "${g}_$n" ] || continue
     "$swarm" generate --vehicles "$n" --graph "$g" --seed 1 --horizon "$horizon" --out "$work/gen_${g}_$n.pbtxt"
     for layout in "${layouts[@]}"; do
       for _ in $(seq "$runs"); do run "${g}_$n" "$work/gen_${g}_$n.pbtxt" "$layout"; done
