@@ -245,7 +245,8 @@ int AgentApp::Run() {
     for (size_t k = 0, first = 1; k < neighbour_ids_.size(); ++k) {
       if (!error_subs_[k]) how << (first ? "" : " ") << neighbour_ids_[k], first = 0;
     }
-    std::cout << how.str() << "}" << std::endl;
+    how << "}\n";
+    std::cout << how.str() << std::flush;  // one write: controllers of one process print concurrently
   }
   if (!runtime::WaitForParties(parties, *status_, me, o_.startup_timeout_s)) return runtime::kExitRuntime;
   status_->Publish(runtime::RunState::kReady);
@@ -271,11 +272,12 @@ int AgentApp::Run() {
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
-  std::cout << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1
-            << " steps computed; rejected samples " << rejected_
-            << "; error samples received from neighbours:";
-  for (size_t k = 0; k < neighbour_ids_.size(); ++k) std::cout << " " << neighbour_ids_[k] << "=" << received_from_[k];
-  std::cout << std::endl;
+  std::ostringstream done;  // one write: controllers of one process print concurrently
+  done << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1
+       << " steps computed; rejected samples " << rejected_ << "; error samples received from neighbours:";
+  for (size_t k = 0; k < neighbour_ids_.size(); ++k) done << " " << neighbour_ids_[k] << "=" << received_from_[k];
+  done << "\n";
+  std::cout << done.str() << std::flush;
   return runtime::kExitOk;
 }
 
