@@ -82,13 +82,14 @@ AgentApp::Pending& AgentApp::At(uint64_t step) {
   return p;
 }
 
-bool AgentApp::Acceptable(uint64_t step, bool finite) {
+bool AgentApp::Acceptable(uint64_t step, bool finite, uint64_t lockstep_ahead) {
   // Stale (a step already completed), too far ahead, or not finite: rejected and counted.
-  // In lockstep nothing can be more than dds::kLeaderLeadSteps ahead (the leader's
-  // blocks run ahead of the plant, everything else is at most one step ahead); in real
-  // time this agent may lag behind the plant, so any step up to the horizon is kept
-  // (older ones are dropped when a newer state arrives).
-  const uint64_t ahead = o_.realtime_factor > 0.0 ? static_cast<uint64_t>(last_step_) : dds::kLeaderLeadSteps;
+  // In lockstep nothing can be more than `lockstep_ahead` steps ahead: kLockstepAhead
+  // for a state or a neighbour's error, dds::kLeaderLeadSteps for a leader state (its
+  // blocks run ahead of the plant). In real time this agent may lag behind the plant,
+  // so any step up to the horizon is kept (older ones are dropped when a newer state
+  // arrives).
+  const uint64_t ahead = o_.realtime_factor > 0.0 ? static_cast<uint64_t>(last_step_) : lockstep_ahead;
   if (!finite || step < current_ || step > static_cast<uint64_t>(last_step_) || step > current_ + ahead || done_) {
     ++rejected_;
     return false;
@@ -97,7 +98,7 @@ bool AgentApp::Acceptable(uint64_t step, bool finite) {
 }
 
 void AgentApp::OnState(const msg::VehicleState& m) {
-  if (m.id() != id_ || !Acceptable(m.step(), runtime::Finite(m))) {
+  if (m.id() != id_ || !Acceptable(m.step(), runtime::Finite(m), kLockstepAhead)) {
     if (m.id() != id_) ++rejected_;
     return;
   }
@@ -119,7 +120,7 @@ void AgentApp::OnLeader(const msg::LeaderBlock& block) {
   // Each state stands on its own: a bad one is rejected and counted, the
   // others of the block are used.
   for (const msg::LeaderState& m : block.states()) {
-    if (Acceptable(m.step(), runtime::Finite(m))) At(m.step()).leader = runtime::FromMsg(m);
+    if (Acceptable(m.step(), runtime::Finite(m), dds::kLeaderLeadSteps)) At(m.step()).leader = runtime::FromMsg(m);
   }
   Advance();
 }
@@ -130,7 +131,7 @@ void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
     return;
   }
   heard_from_[slot] = Clock::now();
-  if (!Acceptable(m.step(), runtime::Finite(m))) return;
+  if (!Acceptable(m.step(), runtime::Finite(m), kLockstepAhead)) return;
   ++received_from_[slot];
   At(m.step()).neighbours[slot] = runtime::FromMsg(m);
   Advance();
@@ -265,18 +266,18 @@ int AgentApp::Run() {
   };
   const bool finished = runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_,
                                        [&] { return Missing(); }, alive);
-  SendTelemetry();  // what a failed run computed still reaches the monitor's log
   if (!finished) return runtime::kExitRuntime;
-  lock.unlock();
-  command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
-  telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
-  error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
-  status_->Publish(runtime::RunState::kDone);
+  // The snapshot for the done line, while no listener can change it.
   std::ostringstream done;  // one write: controllers of one process print concurrently
   done << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1
        << " steps computed; rejected samples " << rejected_ << "; error samples received from neighbours:";
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) done << " " << neighbour_ids_[k] << "=" << received_from_[k];
   done << "\n";
+  lock.unlock();
+  command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  status_->Publish(runtime::RunState::kDone);
   std::cout << done.str() << std::flush;
   return runtime::kExitOk;
 }

@@ -2,7 +2,9 @@
 // (--id 1-5): one AgentApp each, on one shared participant (agents/main.cc).
 //
 // Subscribes: swarm/state/<i> (own plant state), swarm/leader,
-//             swarm/error/<j> for each neighbour j in N_i only, swarm/status.
+//             swarm/error/<j> for each neighbour j in N_i only (a neighbour
+//             whose controller runs in this process: on the LocalBus instead,
+//             no DDS reader), swarm/status.
 // Publishes:  swarm/error/<i> (to its neighbours), swarm/command/<i> (plant),
 //             swarm/telemetry/<i> (monitor, dds::kTelemetryBatchSteps steps per
 //             sample), swarm/status.
@@ -50,7 +52,10 @@ class AgentApp {
   void SendTelemetry();  // the batch so far, with mu_ held
   void OnError(size_t slot, const msg::TrackingError& m);
   Pending& At(uint64_t step);
-  bool Acceptable(uint64_t step, bool finite);
+  // A state or error is at most one step ahead in lockstep (the old window, 2, kept
+  // one step of slack).
+  static constexpr uint64_t kLockstepAhead = 2;
+  bool Acceptable(uint64_t step, bool finite, uint64_t lockstep_ahead);
   void Advance();  // with mu_ held
   // Runs f with mu_ held, then hands the errors it computed to this
   // process's other controllers, with mu_ released (LocalBus).

@@ -16,9 +16,10 @@
 // another's runs, and two threads cannot take two controllers' locks in
 // opposite orders (the deadlock that keeps intra-process delivery off).
 //
-// Life cycle: Subscribe() while the controllers are built, then Seal();
-// Deliver() only after Seal(), which publishes the subscriptions to every
-// thread. The handlers must not run once their controller is destroyed: close
+// Life cycle: Subscribe() while the controllers are built, then Seal(),
+// which publishes the subscriptions to every thread. Deliver() before Seal()
+// hands nothing over: no error of a run can exist then (the plant starts
+// after every controller is ready), so only a stray sample can cause one. The handlers must not run once their controller is destroyed: close
 // every controller's DDS readers (the only callers of Deliver) before
 // destroying any of them.
 #pragma once
@@ -28,10 +29,9 @@
 #include <functional>
 #include <map>
 #include <set>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
+#include "core/types.h"
 #include "swarm_topics.h"
 
 namespace swarm::agents {
@@ -45,11 +45,11 @@ class LocalBus {
 
   bool Hosts(uint32_t id) const { return hosted_.count(id) != 0; }
 
-  // `handler` receives every error vehicle `from` sends. Throws
-  // std::logic_error after Seal() or for a vehicle this process does not run.
+  // `handler` receives every error vehicle `from` sends. Only before Seal(),
+  // and only for a vehicle this process runs (aborts otherwise: a bug).
   void Subscribe(uint32_t from, Handler handler) {
-    if (sealed_.load()) throw std::logic_error("LocalBus::Subscribe after Seal");
-    if (!Hosts(from)) throw std::logic_error("LocalBus: vehicle " + std::to_string(from) + " is not in this process");
+    SWARM_ASSERT(!sealed_.load());
+    SWARM_ASSERT(Hosts(from));
     handlers_[from].push_back(std::move(handler));
   }
 
@@ -57,7 +57,7 @@ class LocalBus {
 
   // Hands `m` to every subscriber of vehicle m.id(). No lock may be held.
   void Deliver(const msg::TrackingError& m) const {
-    if (!sealed_.load()) throw std::logic_error("LocalBus::Deliver before Seal");
+    if (!sealed_.load()) return;  // before the run (see above)
     const auto it = handlers_.find(m.id());
     if (it == handlers_.end()) return;
     for (const Handler& h : it->second) h(m);

@@ -9,7 +9,7 @@
 //   swarm/error/<id>          swarm::msg::TrackingError  agent <id>  neighbours
 //   swarm/command/<id>        swarm::msg::Command        agent <id>  plant
 //   swarm/telemetry/<id>      swarm::msg::TelemetryBatch agent <id>  monitor
-//   swarm/status              swarm::msg::Status         everyone    leader, monitor
+//   swarm/status              swarm::msg::Status         everyone    everyone
 //
 // Per-vehicle topics carry the vehicle id in the name (so that a process
 // subscribes only to the vehicles it needs) and also as the @key field `id`.
@@ -22,13 +22,18 @@
 namespace swarm {
 namespace dds {
 
-// Batching (each at most the IDL's sequence bound, 64). The leader keeps at
-// least half a block published beyond the plant's clock; in lockstep an agent
-// therefore sees leader states up to kLeaderLeadSteps beyond its current step
-// and accepts nothing further ahead.
+// Batching (each at most the IDL's sequence bound, 64). On clock k the leader
+// publishes blocks until step k + kLeaderMinLeadSteps is out, so the last
+// block ends at most kLeaderBlockSteps - 1 further. An agent's current step
+// is never behind the clock (the plant publishes clock k after every command
+// of step k - 1), so in lockstep an agent sees leader states at most
+// kLeaderLeadSteps beyond its current step and rejects anything further.
 inline constexpr uint32_t kLeaderBlockSteps = 16;
-inline constexpr uint32_t kLeaderLeadSteps = 2 * kLeaderBlockSteps + 2;
+inline constexpr uint32_t kLeaderMinLeadSteps = 1 + kLeaderBlockSteps / 2;
+inline constexpr uint32_t kLeaderLeadSteps = kLeaderMinLeadSteps + kLeaderBlockSteps - 1;
+static_assert(kLeaderBlockSteps <= 64, "swarm::msg::LeaderBlock holds at most 64 states");
 inline constexpr uint32_t kTelemetryBatchSteps = 16;
+static_assert(kTelemetryBatchSteps <= 64, "swarm::msg::TelemetryBatch holds at most 64 records");
 // swarm/fleet: as many whole steps as fit the IDL's 256 states, at most 16
 // (5 vehicles: 16 steps a sample, 50 vehicles: 5, 129 or more: 1).
 inline constexpr uint32_t kFleetStatesMax = 256;

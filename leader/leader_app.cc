@@ -61,7 +61,7 @@ void LeaderApp::PublishDue() {
   // The virtual leader: at least half a block beyond the clock. A following
   // leader: one step ahead, one step at a time.
   const double period = s_.scenario.timing.control_period_s;
-  const uint64_t lead = follow_sub_ ? 1 : 1 + dds::kLeaderBlockSteps / 2;
+  const uint64_t lead = follow_sub_ ? 1 : dds::kLeaderMinLeadSteps;
   while (clock_step_ >= 0 && published_ <= static_cast<uint64_t>(clock_step_) + lead &&
          published_ <= static_cast<uint64_t>(last_step_)) {
     if (!follow_sub_) {

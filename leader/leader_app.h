@@ -4,8 +4,8 @@
 // Publishes:  swarm/leader (p0 and derivatives, the formation frame R_r with
 //             omega_r and its derivative), swarm/status.
 //
-// Steps 0..15 are published once every agent's reader has matched; then the
-// virtual leader stays at least half a block ahead of the plant's clock,
+// The virtual leader publishes steps 0..15 once every agent is ready; then it
+// stays dds::kLeaderMinLeadSteps (9) ahead of the plant's clock or more,
 // sending the trajectory in blocks (swarm::msg::LeaderBlock,
 // dds::kLeaderBlockSteps steps each), so it is never on the lockstep's
 // critical path and costs each agent one delivery per block.

@@ -1,5 +1,6 @@
 #include "monitor/monitor_app.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -303,7 +304,12 @@ int MonitorApp::Run() {
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
-  const auto limit = [&] { return next_ > 0 ? o_.step_timeout_s : o_.startup_timeout_s; };
+  // Telemetry comes in batches: in real time at a slow factor one batch can
+  // take longer than the step timeout to fill, so allow twice that.
+  const double batch_wall_s = o_.realtime_factor > 0.0 ? 2.0 * dds::kTelemetryBatchSteps *
+                                                             s_.scenario.timing.control_period_s / o_.realtime_factor
+                                                       : 0.0;
+  const auto limit = [&] { return next_ > 0 ? std::max(o_.step_timeout_s, batch_wall_s) : o_.startup_timeout_s; };
   const auto stalled = [&] {
     std::ostringstream msg;
     msg << "monitor: no complete telemetry for step " << next_ << " within " << limit() << " s; missing vehicle";

@@ -248,7 +248,6 @@ int PlantApp::Run() {
   const auto total = [](const std::vector<uint64_t>& v) { return std::accumulate(v.begin(), v.end(), uint64_t{0}); };
   const uint64_t rejected = total(rejected_), late = total(late_), missed = total(missed_);
   std::vector<float> step_us = step_us_;
-  SendFleet();  // a run that stopped early: the states so far still reach the log
   lock.unlock();
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();
   for (const auto& w : state_pubs_) retries += w->retries(), failed_writes += w->failures();

@@ -40,7 +40,7 @@ run() {
   count=$((count + 1))
   local out="$work/$count-$name"
   "$swarm" run "$file" --agents-per-process "$k" --out "$out" > "$out.log" 2>&1 ||
-    { local kept; kept=$(mktemp -d /tmp/swarm-bench-failed.XXXXXX); cp -r "$out" "$out.log" "$kept/"
+    { local kept; kept=$(mktemp -d /tmp/swarm-bench-failed.XXXXXX); cp -r "$out" "$out.log" "$kept/" 2>/dev/null || true
       echo "$name: run failed (logs kept in $kept)"; tail -n 5 "$out.log"; return 0; }
   read -r s1 t1 < <(cpu_ticks)
   local plant="$out/logs/plant.log" res="$out/logs/resources.txt"
@@ -57,6 +57,10 @@ run() {
 }
 runs=${SWARM_BENCH_RUNS:-1}
 only=${SWARM_BENCH_ONLY:-}
+case "$only" in
+  "" | paper | ring_20 | random_20 | ring_50 | random_50) ;;
+  *) echo "bench-dds.sh: SWARM_BENCH_ONLY='$only': expected paper, ring_20, random_20, ring_50 or random_50" >&2; exit 2 ;;
+esac
 if [ -z "$only" ] || [ "$only" = paper ]; then
   for layout in "${layouts[@]}"; do
     for _ in $(seq "$runs"); do run paper "$root/scenarios/paper.pbtxt" "$layout"; done

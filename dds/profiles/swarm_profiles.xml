@@ -384,8 +384,8 @@
       swarm/telemetry/<id> and swarm/fleet: the run log. Lossless on purpose: KEEP_ALL with a
       bounded history, so a slow monitor applies back-pressure (write() blocks
       up to 5 s, then fails and is counted) instead of losing samples, as
-      KEEP_LAST would. 2000 samples per instance = 2000 batches of 16 steps
-      (swarm/fleet: 2000 steps, 20 s at 10 ms);
+      KEEP_LAST would. 2000 samples per instance = 2000 batches (telemetry:
+      32000 steps; swarm/fleet: 32000 steps for 5 vehicles, 10000 for 50);
       acknowledgements come every heartbeat (100 ms; 2 ms across hosts), so the history drains.
     -->
     <publisher profile_name="swarm_log_writer">

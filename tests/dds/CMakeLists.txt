@@ -27,8 +27,7 @@ gtest_discover_tests(dds_test
 # runtime/convert: bit-exact round trips and validity checks; agents::LocalBus
 # (no participant).
 add_executable(runtime_convert_test convert_test.cc local_bus_test.cc options_test.cc)
-target_include_directories(runtime_convert_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
-target_link_libraries(runtime_convert_test PRIVATE swarm_runtime GTest::gtest_main)
+target_link_libraries(runtime_convert_test PRIVATE swarm_runtime swarm_local_bus GTest::gtest_main)
 swarm_warnings(runtime_convert_test)
 gtest_discover_tests(runtime_convert_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds)
 

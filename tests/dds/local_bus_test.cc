@@ -40,15 +40,24 @@ TEST(LocalBusTest, DeliversTheSampleUnchanged) {
   EXPECT_EQ(got, sent);
 }
 
-TEST(LocalBusTest, RefusesVehiclesOfOtherProcessesAndMisuse) {
+TEST(LocalBusTest, HandsNothingOverBeforeSeal) {
+  LocalBus bus({1, 2});
+  int heard = 0;
+  bus.Subscribe(1, [&](const msg::TrackingError&) { ++heard; });
+  bus.Deliver(ErrorOf(1, 0));  // a stray sample before the run
+  EXPECT_EQ(heard, 0);
+  bus.Seal();
+  bus.Deliver(ErrorOf(1, 0));
+  EXPECT_EQ(heard, 1);
+}
+
+TEST(LocalBusDeathTest, SubscribingToAnotherProcessesVehicleOrAfterSealIsABug) {
   LocalBus bus({1, 2});
   EXPECT_TRUE(bus.Hosts(1));
   EXPECT_FALSE(bus.Hosts(3));
-  EXPECT_THROW(bus.Subscribe(3, [](const msg::TrackingError&) {}), std::logic_error);
-  EXPECT_THROW(bus.Deliver(ErrorOf(1, 0)), std::logic_error);  // before Seal
+  EXPECT_DEATH(bus.Subscribe(3, [](const msg::TrackingError&) {}), "internal invariant failed: Hosts\\(from\\)");
   bus.Seal();
-  EXPECT_THROW(bus.Subscribe(1, [](const msg::TrackingError&) {}), std::logic_error);  // after Seal
-  EXPECT_NO_THROW(bus.Deliver(ErrorOf(1, 0)));
+  EXPECT_DEATH(bus.Subscribe(1, [](const msg::TrackingError&) {}), "internal invariant failed: !sealed_");
 }
 
 }  // namespace
