@@ -264,11 +264,13 @@ int PlantApp::Run() {
             << s_.scenario.timing.horizon_s / wall << "x real time); rejected commands " << rejected
             << ", late commands " << late << ", missed commands " << missed << std::endl;
   if (!step_us.empty()) {
-    // Lockstep step time: from publishing step k to the last command of step k.
+    // Lockstep step time: from publishing step k to the last command of step k
+    // (step_us[k] is step k's).
+    const size_t slowest = static_cast<size_t>(std::max_element(step_us.begin(), step_us.end()) - step_us.begin());
     std::sort(step_us.begin(), step_us.end());
     const auto at = [&](double q) { return step_us[static_cast<size_t>(q * (step_us.size() - 1))]; };
     std::cout << "plant: step time median " << at(0.5) << " us, p99 " << at(0.99) << " us, max "
-              << step_us.back() << " us over " << step_us.size() << " steps" << std::endl;
+              << step_us.back() << " us (step " << slowest << ") over " << step_us.size() << " steps" << std::endl;
   }
   return runtime::kExitOk;
 }
