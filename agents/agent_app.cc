@@ -237,17 +237,15 @@ int AgentApp::Run() {
   }
   {
     // Who is heard how: the integration test checks the split.
-    std::ostringstream how;
-    how << me << ": neighbours over DDS {";
-    for (size_t k = 0, first = 1; k < neighbour_ids_.size(); ++k) {
-      if (error_subs_[k]) how << (first ? "" : " ") << neighbour_ids_[k], first = 0;
-    }
-    how << "}, on the local bus {";
-    for (size_t k = 0, first = 1; k < neighbour_ids_.size(); ++k) {
-      if (!error_subs_[k]) how << (first ? "" : " ") << neighbour_ids_[k], first = 0;
-    }
-    how << "}\n";
-    std::cout << how.str() << std::flush;  // one write: controllers of one process print concurrently
+    const auto heard = [&](bool over_dds) {
+      std::string list;
+      for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
+        if ((error_subs_[k] != nullptr) == over_dds) list += (list.empty() ? "" : " ") + std::to_string(neighbour_ids_[k]);
+      }
+      return "{" + list + "}";
+    };
+    // One write: controllers of one process print concurrently.
+    std::cout << me + ": neighbours over DDS " + heard(true) + ", on the local bus " + heard(false) + "\n" << std::flush;
   }
   if (!runtime::WaitForParties(parties, *status_, me, o_.startup_timeout_s)) return runtime::kExitRuntime;
   status_->Publish(runtime::RunState::kReady);

@@ -19,9 +19,10 @@
 // Life cycle: Subscribe() while the controllers are built, then Seal(),
 // which publishes the subscriptions to every thread. Deliver() before Seal()
 // hands nothing over: no error of a run can exist then (the plant starts
-// after every controller is ready), so only a stray sample can cause one. The handlers must not run once their controller is destroyed: close
-// every controller's DDS readers (the only callers of Deliver) before
-// destroying any of them.
+// after every controller is ready), so only a stray sample can cause one.
+// The handlers must not run once their controller is destroyed: close every
+// controller's DDS readers (the only callers of Deliver) before destroying
+// any of them.
 #pragma once
 
 #include <atomic>

@@ -120,11 +120,8 @@ int LeaderApp::Run() {
   }
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
-  bool started = false;
-  const auto limit = [&] {
-    started = started || clock_step_ >= 0;  // the plant has started (OnClock set last_progress_)
-    return started ? o_.step_timeout_s : o_.startup_timeout_s;
-  };
+  // Once the plant has started (a clock came, and OnClock set last_progress_): the step timeout.
+  const auto limit = [&] { return clock_step_ >= 0 ? o_.step_timeout_s : o_.startup_timeout_s; };
   const auto stalled = [&] { return "leader: no clock from the plant for " + std::to_string(limit()) + " s"; };
   if (!runtime::Watch(lock, cv_, *status_, [&] { return finished_; }, limit, last_progress_, stalled)) {
     return runtime::kExitRuntime;

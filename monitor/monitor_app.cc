@@ -25,7 +25,6 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   latest_.assign(n_, -1);
   missing_.assign(n_, 0);
   plant_health_.assign(n_, {0, 0, 0});
-  states_.assign(n_, 0);
   last_state_step_.assign(n_, -1);
   csv_ = std::make_unique<engine::TimeseriesWriter>(o_.out, static_cast<int>(n_));
   runlog::Header header;
@@ -119,7 +118,6 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
     ++rejected_[i];
     return;
   }
-  ++states_[i];
   last_state_step_[i] = std::max(last_state_step_[i], static_cast<long>(m.step()));
   plant_health_[i] = {m.rejected_commands(), m.late_commands(), m.missed_commands()};
 }

@@ -59,7 +59,7 @@ class MonitorApp {
   uint64_t rejected_fleet_ = 0;  // fleet samples that are not whole steps of n vehicles
   uint64_t rejected_batches_ = 0;  // telemetry batches with a wrong id or no records
   std::vector<long> latest_;  // newest step received per vehicle, -1: none
-  std::vector<uint64_t> missing_, states_;  // steps without this vehicle's telemetry; states received
+  std::vector<uint64_t> missing_;           // steps without this vehicle's telemetry
   std::vector<long> last_state_step_;       // newest step of each vehicle's valid state, -1 before the first
   std::vector<std::tuple<uint64_t, uint64_t, uint64_t>> plant_health_;  // rejected, late, missed commands
   std::unique_ptr<engine::RunLogWriter> log_;

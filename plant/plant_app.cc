@@ -18,6 +18,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
     : s_(scenario),
       o_(options),
       n_(scenario.scenario.vehicles.size()),
+      fleet_batch_states_(n_ * dds::FleetBatchSteps(static_cast<uint32_t>(n_))),
       last_step_(scenario.scenario.timing.control_steps()) {
   for (const core::VehicleSpec& v : s_.scenario.vehicles) {
     plants_.emplace_back(v.disturbance);
@@ -37,7 +38,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   // instead of loss if it falls behind).
   fleet_pub_ = std::make_unique<dds::Writer<msg::FleetState, msg::FleetStatePubSubType>>(
       *participant_, dds::FleetTopic(), dds::kLogWriterProfile);
-  fleet_.vehicles().reserve(n_ * dds::FleetBatchSteps(static_cast<uint32_t>(n_)));
+  fleet_.vehicles().reserve(fleet_batch_states_);
   for (size_t i = 0; i < n_; ++i) {
     const uint32_t id = static_cast<uint32_t>(i + 1);
     state_pubs_.push_back(
@@ -64,10 +65,7 @@ void PlantApp::PublishStep() {
     if (o_.with_monitor) fleet_.vehicles().push_back(std::move(s));
   }
   step_started_ = Clock::now();
-  if (fleet_.vehicles().size() >= n_ * dds::FleetBatchSteps(static_cast<uint32_t>(n_)) ||
-      static_cast<long>(step_) >= last_step_) {
-    SendFleet();
-  }
+  if (fleet_.vehicles().size() >= fleet_batch_states_ || static_cast<long>(step_) >= last_step_) SendFleet();
   msg::Clock c;
   c.step(step_);
   c.t_s(t);

@@ -45,6 +45,7 @@ class PlantApp {
   const engine::LoadedScenario& s_;
   runtime::Options o_;
   size_t n_;
+  size_t fleet_batch_states_;  // n_ x dds::FleetBatchSteps(n_): a full swarm/fleet sample
   long last_step_;
   std::vector<core::PointMassPlant> plants_;
   std::vector<core::PlantState> x_;
