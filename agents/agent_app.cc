@@ -32,7 +32,12 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
   heard_from_.assign(neighbour_ids_.size(), Clock::now());
-  status_ = std::make_unique<runtime::StatusBoard>(participant, id, runtime::Role::kAgent, [this](const msg::Status&) { cv_.notify_all(); });
+  status_ = std::make_unique<runtime::StatusBoard>(participant, id, runtime::Role::kAgent,
+                                                   runtime::MakeIdentity(scenario, options),
+                                                   [this](const msg::Status&) { cv_.notify_all(); });
+  std::vector<uint32_t> watched{runtime::kPlantStatusId, runtime::kLeaderStatusId};
+  if (o_.with_monitor) watched.push_back(runtime::kMonitorStatusId);
+  status_->Watch(watched);
   error_pub_ = std::make_unique<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>>(participant, dds::ErrorTopic(id));
   command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(participant, dds::CommandTopic(id));
   telemetry_pub_ = std::make_unique<dds::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(participant, dds::TelemetryTopic(id), dds::kLogWriterProfile);
@@ -257,13 +262,8 @@ int AgentApp::Run() {
   // (OnState resets last_progress_), not from this agent's own start: with a
   // slow start-up the two can lie more than a step timeout apart.
   const auto limit = [&] { return have_first_state_ ? o_.step_timeout_s : o_.startup_timeout_s; };
-  // While it waits, this agent tells those who wait for it that it is alive
-  // (its commands and errors say so while it runs).
-  const auto alive = [&] {
-    if (Clock::now() - last_progress_ >= runtime::kBeatPeriod) status_->Beat();
-  };
   const bool finished = runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_,
-                                       [&] { return Missing(); }, alive);
+                                       [&] { return Missing(); });
   if (!finished) return runtime::kExitRuntime;
   // The snapshot for the done line, while no listener can change it.
   std::ostringstream done;  // one write: controllers of one process print concurrently
@@ -277,6 +277,7 @@ int AgentApp::Run() {
   error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   std::cout << done.str() << std::flush;
+  if (o_.with_monitor) runtime::AwaitMonitor(*status_, me);
   return runtime::kExitOk;
 }
 

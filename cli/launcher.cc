@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "engine/output.h"
+#include "engine/run_options.h"
 #include "engine/scenario_loader.h"
 #include "engine/summary.h"
 
@@ -73,7 +74,9 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int st
     // The child dies with the launcher, whatever kills it.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    // O_APPEND: the launcher appends the monitor's stdout lines to the same
+    // file, and every write of either lands at the end, none over another.
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0644);
     if (fd < 0) _exit(127);
     dup2(stdout_fd >= 0 ? stdout_fd : fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
@@ -88,10 +91,58 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int st
   return pid;
 }
 
+// A process's last words: the last line of its log in the form every
+// process ends with on failure (runtime::RunMain: "swarm_plant: failed: ...",
+// "...: bad input: ...", "...: stopped by SIGTERM"), else "".
+std::string LastWords(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (line.rfind("swarm_", 0) != 0) continue;
+    const size_t colon = line.find(": ");
+    if (colon == std::string::npos) continue;
+    const std::string rest = line.substr(colon + 2);
+    if (rest.rfind("failed: ", 0) == 0 || rest.rfind("bad input: ", 0) == 0 || rest.rfind("stopped by ", 0) == 0) {
+      last = rest.rfind("failed: ", 0) == 0 ? rest.substr(8) : rest;
+    }
+  }
+  return last;
+}
+
+std::string SignalName(int sig) {
+  const char* name = sigabbrev_np(sig);
+  return std::to_string(sig) + (name != nullptr ? std::string(" (SIG") + name + ")" : "");
+}
+
+// "plant was killed by signal 9 (SIGKILL); its last line: ..." or
+// "agent 3 exited with code 1: agent 3 stalled at ...".
 std::string Describe(const Child& c) {
-  if (WIFEXITED(c.status)) return c.name + " exited with code " + std::to_string(WEXITSTATUS(c.status));
-  if (WIFSIGNALED(c.status)) return c.name + " was killed by signal " + std::to_string(WTERMSIG(c.status));
+  const std::string words = LastWords(c.log);
+  if (WIFEXITED(c.status)) {
+    const std::string what = c.name + " exited with code " + std::to_string(WEXITSTATUS(c.status));
+    if (!words.empty()) return what + ": " + words;
+    const std::string last = LastLine(c.log);
+    return what + (last.empty() ? " and left an empty log" : "; its log ends: " + last);
+  }
+  if (WIFSIGNALED(c.status)) {
+    const std::string last = LastLine(c.log);
+    return c.name + " was killed by signal " + SignalName(WTERMSIG(c.status)) + " (not by swarm run): no last words" +
+           (last.empty() ? "; its log is empty" : "; its log ends: " + last);
+  }
   return c.name + " stopped";
+}
+
+// Of the processes that ended abnormally, the one that is the cause: one
+// killed by a signal (nothing else can name it better), else one with a
+// reason of its own (not "stopping: X failed: ..."), else the first.
+const Child* Cause(const std::vector<const Child*>& failed) {
+  for (const Child* c : failed) {
+    if (WIFSIGNALED(c->status)) return c;
+  }
+  for (const Child* c : failed) {
+    if (LastWords(c->log).rfind("stopping: ", 0) != 0) return c;
+  }
+  return failed.empty() ? nullptr : failed.front();
 }
 
 void StopAll(std::vector<Child>& children) {
@@ -132,25 +183,33 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   int domain = -1;
   long nan_vehicle = -1, nan_step = -1;  // test hook: --inject-nan-at ID:STEP
   long per_process = 1;                  // --agents-per-process K
+  std::string run_id;                    // --run-id, else a new one
+  bool allow_degraded = false;           // --allow-degraded: a degraded run exits 0
   std::string follow;                    // --leader-follow TOPIC: non-virtual leader
   std::vector<std::string> monitor_args;  // summary windows, for the monitor only
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
-      std::cout << "usage: swarm run SCENARIO [--out DIR] [--realtime[=FACTOR]] [--domain N]\n"
+      std::cout << "usage: swarm run SCENARIO [--out DIR] [--realtime[=FACTOR]] [--domain N] [--run-id ID]\n"
                    "                 [--step-timeout S] [--startup-timeout S] [--inject-nan-at ID:STEP]\n"
-                   "                 [--leader-follow TOPIC] [--agents-per-process K]\n"
+                   "                 [--leader-follow TOPIC] [--agents-per-process K] [--allow-degraded]\n"
                    "                 [--steady-from S] [--tail-from S] [--band M]\n"
                    "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
                    "$SWARM_DDS_PROFILE says otherwise): swarm_leader, swarm_plant, one swarm_agent per\n"
                    "vehicle and swarm_monitor. DIR (default runs/<scenario>-<time>/) receives logs/ with\n"
                    "each process's output and the monitor's timeseries.csv and summary.json, in the\n"
-                   "format of `swarm sim`. The domain id defaults to one derived from this process id.\n"
+                   "format of `swarm sim`. Every run has its own id (--run-id, default a new random one),\n"
+                   "passed to every process and used as the DDS partition of all its topics: runs on one\n"
+                   "domain never see each other's samples. The domain defaults to one derived from this\n"
+                   "process id.\n"
                    "--inject-nan-at ID:STEP is a test hook: agent ID sends a NaN command at STEP.\n"
                    "--leader-follow TOPIC makes the leader forward a real vehicle's VehicleState samples.\n"
                    "--agents-per-process K runs the controllers K to a process (swarm_agent --id 1-K, ...;\n"
                    "same topics and results, fewer processes: faster on few cores; default 1).\n"
-                   "Exit: 0 success, 2 bad input, 1 a process failed (named), 130 interrupted.\n";
+                   "A run that completed but degraded (missed, late or rejected commands or samples,\n"
+                   "incomplete steps: summary.json \"health\") exits 3, or 0 with --allow-degraded.\n"
+                   "Exit: 0 success, 1 a process failed (named, with its reason), 2 bad input,\n"
+                   "3 degraded, 130 interrupted.\n";
       return 0;
     }
     auto value = [&](const std::string& name) -> std::string {
@@ -160,25 +219,37 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     };
     if (a == "--out" || a.rfind("--out=", 0) == 0) {
       out = value("--out");
+      engine::CheckOutDir("--out", out);
     } else if (a == "--domain" || a.rfind("--domain=", 0) == 0) {
-      const double d = engine::ParseNumberOption("--domain", value("--domain"));
-      if (d < 0 || d > 232 || d != static_cast<int>(d)) throw std::invalid_argument("--domain: expected 0..232");
-      domain = static_cast<int>(d);
-    } else if (a == "--realtime" || a.rfind("--realtime=", 0) == 0) {
+      domain = static_cast<int>(engine::ParseDomain("--domain", value("--domain")));
+    } else if (a == "--run-id" || a.rfind("--run-id=", 0) == 0) {
+      run_id = engine::CheckRunId("--run-id", value("--run-id"));
+    } else if (a == "--allow-degraded") {
+      allow_degraded = true;
+    } else if (a == "--realtime") {
       pass.push_back(a);
-    } else if (a == "--step-timeout" || a == "--startup-timeout") {
+    } else if (a.rfind("--realtime=", 0) == 0) {
+      engine::ParseRealtimeFactor("--realtime", a.substr(11));  // checked here: bad input names no child
       pass.push_back(a);
-      pass.push_back(value(a));
-    } else if (a.rfind("--step-timeout=", 0) == 0 || a.rfind("--startup-timeout=", 0) == 0) {
-      pass.push_back(a);
+    } else if (a == "--step-timeout" || a == "--startup-timeout" || a.rfind("--step-timeout=", 0) == 0 ||
+               a.rfind("--startup-timeout=", 0) == 0) {
+      const std::string name = a.substr(0, a.find('='));
+      pass.push_back(name);
+      pass.push_back(std::to_string(engine::ParseTimeout(name, value(name))));
     } else if (a == "--steady-from" || a == "--tail-from" || a == "--band") {
-      monitor_args.push_back(a);
-      monitor_args.push_back(value(a));
+      engine::SummaryOptions check;
+      std::vector<std::string> one{a, value(a)};
+      size_t k = 0;
+      engine::ParseSummaryOption(one, &k, &check);  // throws on a bad value
+      monitor_args.insert(monitor_args.end(), one.begin(), one.end());
     } else if (a == "--leader-follow" || a.rfind("--leader-follow=", 0) == 0) {
       follow = value("--leader-follow");
     } else if (a == "--agents-per-process" || a.rfind("--agents-per-process=", 0) == 0) {
-      const double k = engine::ParseNumberOption("--agents-per-process", value("--agents-per-process"));
-      if (k < 1 || k != static_cast<long>(k)) throw std::invalid_argument("--agents-per-process: expected K >= 1");
+      const std::string v = value("--agents-per-process");
+      const double k = engine::ParseNumberOption("--agents-per-process", v);
+      if (!(k >= 1 && k <= 1e6) || k != static_cast<long>(k)) {
+        throw std::invalid_argument("--agents-per-process: expected a whole K >= 1, got '" + v + "'");
+      }
       per_process = static_cast<long>(k);
     } else if (a == "--inject-nan-at" || a.rfind("--inject-nan-at=", 0) == 0) {
       const std::string v = value("--inject-nan-at");
@@ -206,11 +277,15 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
     out = "runs/" + s.scenario.name + "-" + stamp;
   }
+  engine::CheckOutDir("--out", out);
+  // Runs that share a domain (this default collides now and then) are kept
+  // apart by their run ids: every entity of a run is in its own partition.
   if (domain < 0) domain = 1 + static_cast<int>(getpid() % 200);
+  if (run_id.empty()) run_id = engine::NewRunId();
   engine::MakeDirectories(out + "/logs");
   const std::string abs_scenario = fs::absolute(scenario).string();
   const std::vector<std::string> common = [&] {
-    std::vector<std::string> c{"--domain", std::to_string(domain)};
+    std::vector<std::string> c{"--run-id", run_id, "--domain", std::to_string(domain)};
     c.insert(c.end(), pass.begin(), pass.end());
     c.push_back(abs_scenario);
     return c;
@@ -235,8 +310,8 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     children.push_back(c);
   };
   const size_t n = s.scenario.vehicles.size();
-  std::cout << "swarm run: " << s.scenario.name << ", " << n << " vehicles, domain " << domain << " -> " << out
-            << std::endl;
+  std::cout << "swarm run: " << s.scenario.name << ", " << n << " vehicles, run " << run_id << ", domain " << domain
+            << " -> " << out << std::endl;
   try {
     std::vector<std::string> monitor{FindBinary(self_exe, "swarm_monitor", "monitor"), "--out", out};
     monitor.insert(monitor.end(), monitor_args.begin(), monitor_args.end());
@@ -275,10 +350,23 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
 
   const auto t0 = std::chrono::steady_clock::now();
   std::string pending;
-  std::string failure;
+  std::string stuck;                   // a process that would not leave after the run
+  std::vector<const Child*> failed;    // ended abnormally, in order
+  std::optional<std::chrono::steady_clock::time_point> first_failure;
+  bool degraded = false;
+  std::string degraded_line;           // the monitor's "DEGRADED" line
   size_t alive = children.size();
   bool pipe_open = true;
   std::optional<std::chrono::steady_clock::time_point> run_over;  // plant and monitor done
+  const auto exited_ok = [](const Child& c) {
+    if (!WIFEXITED(c.status)) return false;
+    const int code = WEXITSTATUS(c.status);
+    return code == engine::kExitOk || (c.name == "monitor" && code == engine::kExitDegraded);
+  };
+  // After the first abnormal end, the others get a moment to end by
+  // themselves (they stop within a second of a failure they hear of), so that
+  // the cause can be told from what followed it (Cause).
+  const auto kCauseWindow = std::chrono::milliseconds(1500);
   while (alive > 0 || pipe_open) {
     if (g_interrupted) {
       StopAll(children);
@@ -304,6 +392,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
               const double t = std::atof(line.c_str() + 4);
               if (wall > 0) std::printf("  (wall %.1f s, %.1fx real time)", wall, t / wall);
             }
+            if (line.rfind("monitor: DEGRADED", 0) == 0) degraded_line = line;
             std::cout << std::endl;
             std::ofstream(out + "/logs/monitor.log", std::ios::app) << line << "\n";
           }
@@ -312,6 +401,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     } else {
       usleep(50000);
     }
+    const auto now = std::chrono::steady_clock::now();
     for (Child& c : children) {
       if (!c.running) continue;
       struct rusage ru {};
@@ -320,8 +410,11 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
         c.max_rss_kb = ru.ru_maxrss;
         c.cpu_s = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
         --alive;
-        if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) && failure.empty()) {
-          failure = Describe(c) + ": " + LastLine(c.log);
+        if (!exited_ok(c)) {
+          failed.push_back(&c);
+          if (!first_failure) first_failure = now;
+        } else if (c.name == "monitor" && WEXITSTATUS(c.status) == engine::kExitDegraded) {
+          degraded = true;
         }
       }
     }
@@ -330,29 +423,33 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     // Fast DDS's participant teardown with 50 agents) and is a failure.
     bool over = true;
     for (const Child& c : children) {
-      if ((c.name == "plant" || c.name == "monitor") && (c.running || !WIFEXITED(c.status) || WEXITSTATUS(c.status) != 0)) {
-        over = false;
-      }
+      if ((c.name == "plant" || c.name == "monitor") && (c.running || !exited_ok(c))) over = false;
     }
-    if (over && failure.empty()) {
-      const auto now = std::chrono::steady_clock::now();
+    if (over && failed.empty()) {
       if (!run_over) run_over = now;
       if (now - *run_over > std::chrono::seconds(kShutdownGraceS)) {
         for (const Child& c : children) {
-          if (c.running && failure.empty()) {
-            failure = c.name + " did not exit within " + std::to_string(kShutdownGraceS) +
-                      " s after the run ended (stuck in its shutdown): " + LastLine(c.log);
+          if (c.running && stuck.empty()) {
+            stuck = c.name + " did not exit within " + std::to_string(kShutdownGraceS) +
+                    " s after the run ended (stuck in its shutdown): " + LastLine(c.log);
           }
         }
       }
     }
-    if (!failure.empty()) {
+    const bool settle = !failed.empty() && (alive == 0 || now - *first_failure > kCauseWindow);
+    if (settle || !stuck.empty()) {
       StopAll(children);
       close(pipe_fd[0]);
+      const std::string failure = stuck.empty() ? Describe(*Cause(failed)) : stuck;
       std::cerr << "swarm run: " << failure << "\nswarm run: stopped every process; logs in " << out << "/logs"
                 << std::endl;
-      return 1;
+      return engine::kExitRuntime;
     }
+  }
+  if (!failed.empty()) {
+    close(pipe_fd[0]);
+    std::cerr << "swarm run: " << Describe(*Cause(failed)) << "\nswarm run: logs in " << out << "/logs" << std::endl;
+    return engine::kExitRuntime;
   }
   close(pipe_fd[0]);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -384,7 +481,14 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   }
   std::cout << "swarm run: done in " << wall << " s wall; " << out << "/timeseries.csv, " << out << "/summary.json"
             << std::endl;
-  return 0;
+  if (degraded) {
+    std::cout << "swarm run: the run is DEGRADED"
+              << (degraded_line.empty() ? std::string(" (see summary.json health)")
+                                        : ": " + degraded_line.substr(degraded_line.find(": ", 17) + 2))
+              << (allow_degraded ? "; exit 0 (--allow-degraded)" : "; exit 3") << std::endl;
+    return allow_degraded ? engine::kExitOk : engine::kExitDegraded;
+  }
+  return engine::kExitOk;
 }
 
 }  // namespace swarm::cli

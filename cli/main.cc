@@ -17,6 +17,7 @@
 #include "engine/report.h"
 #include "engine/runlog.h"
 #include "engine/output.h"
+#include "engine/run_options.h"
 #include "engine/scenario_loader.h"
 #include "engine/summary.h"
 #include "cli/launcher.h"
@@ -25,7 +26,7 @@ namespace {
 
 using namespace swarm;
 
-constexpr int kOk = 0, kRuntime = 1, kBadInput = 2;
+constexpr int kOk = engine::kExitOk, kRuntime = engine::kExitRuntime, kBadInput = engine::kExitBadInput;
 
 const char* kUsage =
     "usage: swarm <command> [options]\n"
@@ -42,8 +43,9 @@ const char* kUsage =
     "  report RUN_DIR [--scenario FILE]  (re)write RUN_DIR/report.md and its figures\n"
     "  compare --out DIR RUN_DIR...      overlay runs, side-by-side metrics and ratios\n"
     "  log RUN_LOG [--csv]               print a run log (run.swlog), or its timeseries as CSV\n"
+    "  run-id                            print a new run id (for processes started by hand)\n"
     "Run 'swarm <command> --help' for a command's options.\n"
-    "Exit codes: 0 success, 2 bad input, 1 runtime failure.\n";
+    "Exit codes: 0 success, 1 runtime failure, 2 bad input, 3 (run) completed but degraded.\n";
 
 struct BadUsage : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
@@ -86,6 +88,8 @@ int Sim(const std::vector<std::string>& args) {
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--out" && i + 1 < args.size()) {
       out = args[++i];
+    } else if (args[i].rfind("--out=", 0) == 0) {
+      out = args[i].substr(6);
     } else if (args[i] == "--controller" && i + 1 < args.size()) {
       controller = args[++i];
     } else if (args[i] == "--report") {
@@ -101,6 +105,7 @@ int Sim(const std::vector<std::string>& args) {
   }
   if (scenario.empty() || out.empty()) throw BadUsage("sim needs SCENARIO and --out DIR");
   engine::LoadedScenario s = engine::LoadScenarioFile(scenario);
+  engine::CheckOutDir("--out", out);
   if (!controller.empty()) {
     core::ControllerType type;
     if (!core::ParseControllerName(controller, &type)) {
@@ -318,6 +323,16 @@ int main(int argc, char** argv) {
     if (cmd == "compare") return Compare(args);
     if (cmd == "log") return Log(args);
     if (cmd == "run") return cli::RunCommand(args, SelfExe(argv[0]));
+    if (cmd == "run-id") {
+      if (!args.empty() && !HasHelp(args)) throw BadUsage("run-id takes no arguments");
+      if (HasHelp(args)) {
+        std::cout << "usage: swarm run-id\nPrints a new run id (for processes started by hand, compose or\n"
+                     "across hosts: give every process of one run the same --run-id or $SWARM_RUN_ID).\n";
+        return kOk;
+      }
+      std::cout << engine::NewRunId() << "\n";
+      return kOk;
+    }
     throw BadUsage("unknown command '" + cmd + "'");
   } catch (const BadUsage& e) {
     std::cerr << "swarm: " << e.what() << "\n" << kUsage;

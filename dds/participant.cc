@@ -344,11 +344,22 @@ Participant::Participant(const Config& config) : domain_id_(config.domain_id) {
     }
   }
 
-  // 7. One publisher and one subscriber per participant.
+  // 7. One publisher and one subscriber per participant, both in the
+  //    configured partition (a run's own: its samples never reach another
+  //    run's readers, even on the same domain).
   try {
-    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::PublisherQos pub_qos = participant_->get_default_publisher_qos();
+    fdds::SubscriberQos sub_qos = participant_->get_default_subscriber_qos();
+    if (!config.partition.empty()) {
+      pub_qos.partition().clear();
+      pub_qos.partition().push_back(config.partition.c_str());
+      sub_qos.partition().clear();
+      sub_qos.partition().push_back(config.partition.c_str());
+    }
+    partition_ = config.partition;
+    publisher_ = participant_->create_publisher(pub_qos);
     Check(publisher_ != nullptr, "create_publisher failed");
-    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(sub_qos);
     Check(subscriber_ != nullptr, "create_subscriber failed");
   } catch (...) {
     Destroy();

@@ -75,6 +75,10 @@ struct ParticipantConfig {
   // swarm_multicast only: IPv4 address of the one interface to use.
   // Empty: $SWARM_DDS_INTERFACE.
   std::string interface_ip;
+  // DDS partition of the participant's Publisher and Subscriber (so of every
+  // endpoint): entities match only within one partition. Empty: the default
+  // partition. The processes of one run use runtime::RunPartition(run id).
+  std::string partition;
 };
 
 // Why `qos` is not loopback-only, or "" if it is: builtin transports
@@ -105,6 +109,7 @@ class Participant {
   uint32_t domain_id() const { return domain_id_; }
   const std::string& profile() const { return profile_; }
   const std::string& profiles_file() const { return profiles_file_; }
+  const std::string& partition() const { return partition_; }
   bool loopback_only() const { return loopback_only_; }
   // Expires when the participant is destroyed; Writer and Reader hold it so
   // that they neither use nor delete entities of a destroyed participant.
@@ -118,6 +123,7 @@ class Participant {
   uint32_t domain_id_ = 0;
   std::string profile_;
   std::string profiles_file_;
+  std::string partition_;
   bool loopback_only_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

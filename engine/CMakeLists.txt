@@ -6,6 +6,7 @@ add_library(swarm_engine STATIC
   output.cc
   record.cc
   report.cc
+  run_options.cc
   runlog.cc
   scenario_loader.cc
   summary.cc

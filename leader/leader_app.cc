@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <thread>
 
@@ -17,7 +18,11 @@ LeaderApp::LeaderApp(const engine::LoadedScenario& scenario, const runtime::Opti
     : s_(scenario), o_(options), last_step_(scenario.scenario.timing.control_steps()) {
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_leader"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kLeaderStatusId, runtime::Role::kLeader,
+                                                   runtime::MakeIdentity(s_, o_),
                                                    [this](const msg::Status&) { cv_.notify_all(); });
+  std::vector<uint32_t> watched{runtime::kPlantStatusId};
+  if (o_.with_monitor) watched.push_back(runtime::kMonitorStatusId);
+  status_->Watch(watched);
   leader_pub_ = std::make_unique<dds::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType>>(*participant_, dds::LeaderTopic());
   clock_sub_ = std::make_unique<dds::Reader<msg::Clock, msg::ClockPubSubType>>(
       *participant_, dds::ClockTopic(), [this](const msg::Clock& c) { OnClock(c); });
@@ -122,7 +127,13 @@ int LeaderApp::Run() {
   std::unique_lock<std::mutex> lock(mu_);
   // Once the plant has started (a clock came, and OnClock set last_progress_): the step timeout.
   const auto limit = [&] { return clock_step_ >= 0 ? o_.step_timeout_s : o_.startup_timeout_s; };
-  const auto stalled = [&] { return "leader: no clock from the plant for " + std::to_string(limit()) + " s"; };
+  const auto stalled = [&] {
+    const double quiet = std::chrono::duration<double>(Clock::now() - last_progress_).count();
+    char line[160];
+    std::snprintf(line, sizeof line, "leader: no clock from the plant for %.1f s (limit %g s) after step %ld", quiet,
+                  limit(), clock_step_);
+    return std::string(line);
+  };
   if (!runtime::Watch(lock, cv_, *status_, [&] { return finished_; }, limit, last_progress_, stalled)) {
     return runtime::kExitRuntime;
   }
@@ -130,6 +141,7 @@ int LeaderApp::Run() {
   leader_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   std::cout << "leader: done, " << published_ << " steps published; rejected samples " << rejected_ << std::endl;
+  if (o_.with_monitor) runtime::AwaitMonitor(*status_, "leader");
   return runtime::kExitOk;
 }
 

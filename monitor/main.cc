@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
       "in real-time mode, steps that never complete are skipped and counted.\n",
       "  --steady-from S       start of the steady-state window [s] (default 0.6 x horizon)\n"
       "  --tail-from S         start of the tail window for max |e| [s] (default 0.8 x horizon)\n"
-      "  --band M              convergence band for the settling time [m] (default 0.1)\n",
+      "  --band M              convergence band for the settling time [m] (default 0.1)\n"
+      "  --allow-degraded      exit 0, not 3, when the run completed degraded (summary.json health)\n",
       /*wants_id=*/false, /*wants_out=*/true);
 }

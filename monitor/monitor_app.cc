@@ -43,7 +43,11 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   started_ = Clock::now();
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_monitor"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kMonitorStatusId, runtime::Role::kMonitor,
+                                                   runtime::MakeIdentity(s_, o_),
                                                    [this](const msg::Status& st) { OnStatus(st); });
+  std::vector<uint32_t> watched{runtime::kPlantStatusId, runtime::kLeaderStatusId};
+  for (size_t i = 0; i < n_; ++i) watched.push_back(static_cast<uint32_t>(i + 1));
+  status_->Watch(watched);
   for (size_t i = 0; i < n_; ++i) {
     telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(
         *participant_, dds::TelemetryTopic(static_cast<uint32_t>(i + 1)),
@@ -336,24 +340,52 @@ int MonitorApp::Run() {
   const engine::Summary sum =
       engine::Summarize(records, s_.scenario.timing.control_period_s, engine::GraphEdges(s_.scenario), o_.summary);
   std::ostringstream health;
-  uint64_t plant_rejected = 0, plant_late = 0, plant_missed = 0;
-  health << "  \"health\": {\"incomplete_steps\": " << incomplete_ << ", \"log_records\": " << log_->written()
-         << ", \"fleet_rejected\": " << rejected_fleet_ << ", \"telemetry_batches_rejected\": " << rejected_batches_
-         << ", \"vehicles\": [";
+  uint64_t plant_rejected = 0, plant_late = 0, plant_missed = 0, agents_rejected = 0, monitor_rejected = 0;
+  std::ostringstream vehicles;
   for (size_t i = 0; i < n_; ++i) {
     const auto& [pr, pl, pm] = plant_health_[i];
     plant_rejected += pr;
     plant_late += pl;
     plant_missed += pm;
-    health << (i ? ", " : "") << "{\"id\": " << i + 1 << ", \"telemetry_received\": " << received_[i]
-           << ", \"telemetry_rejected\": " << rejected_[i] << ", \"steps_missing\": " << missing_[i]
-           << ", \"agent_rejected\": " << agent_rejected_[i] << ", \"plant_rejected_commands\": " << pr
-           << ", \"plant_late_commands\": " << pl << ", \"plant_missed_commands\": " << pm << "}";
+    agents_rejected += agent_rejected_[i];
+    monitor_rejected += rejected_[i];
+    vehicles << (i ? ", " : "") << "{\"id\": " << i + 1 << ", \"telemetry_received\": " << received_[i]
+             << ", \"telemetry_rejected\": " << rejected_[i] << ", \"steps_missing\": " << missing_[i]
+             << ", \"agent_rejected\": " << agent_rejected_[i] << ", \"plant_rejected_commands\": " << pr
+             << ", \"plant_late_commands\": " << pl << ", \"plant_missed_commands\": " << pm << "}";
   }
-  health << "]}";
+  monitor_rejected += rejected_fleet_ + rejected_batches_;
+  // Degraded (docs/dds.md): anything a perfect run never has. Every threshold
+  // is zero: in lockstep each of these counts is 0 unless something went
+  // wrong, and each one means the result may not be the scenario's.
+  std::vector<std::string> reasons;
+  const auto reason = [&](uint64_t count, const std::string& what) {
+    if (count > 0) reasons.push_back(std::to_string(count) + " " + what);
+  };
+  reason(incomplete_, "steps incomplete (rows missing from timeseries.csv)");
+  reason(plant_missed, "commands missed by the plant (not there in time; the previous one was held)");
+  reason(plant_late, "commands that reached the plant after their step");
+  reason(plant_rejected, "commands rejected by the plant (NaN/Inf, wrong id, duplicate, future step)");
+  reason(agents_rejected, "input samples rejected by the agents");
+  reason(monitor_rejected, "samples rejected by the monitor");
+  std::string degraded, reasons_json;
+  for (const std::string& r : reasons) degraded += (degraded.empty() ? "" : "; ") + r;
+  for (const std::string& r : reasons) reasons_json += (reasons_json.empty() ? "" : ", ") + engine::JsonString(r);
+  health << "  \"health\": {\"status\": \"" << (reasons.empty() ? "ok" : "degraded") << "\", \"reasons\": ["
+         << reasons_json << "], \"incomplete_steps\": " << incomplete_ << ", \"log_records\": " << log_->written()
+         << ", \"fleet_rejected\": " << rejected_fleet_ << ", \"telemetry_batches_rejected\": " << rejected_batches_
+         << ", \"plant_missed_commands\": " << plant_missed << ", \"plant_late_commands\": " << plant_late
+         << ", \"plant_rejected_commands\": " << plant_rejected << ", \"agents_rejected_samples\": " << agents_rejected
+         << ", \"monitor_rejected_samples\": " << monitor_rejected << ", \"vehicles\": [" << vehicles.str() << "]}";
+  // The identity every process announced: the run id and the scenario they all loaded.
+  std::string agreed;
+  for (uint32_t id : status_->Agreeing()) agreed += (agreed.empty() ? "" : ", ") + engine::JsonString(runtime::StatusName(id));
+  const std::string identity = "  \"run_id\": " + engine::JsonString(o_.run_id) +
+                               ",\n  \"processes_agreed\": {\"scenario_fnv1a64\": " + engine::JsonString(s_.hash) +
+                               ", \"version\": " + engine::JsonString(SWARM_VERSION) + ", \"processes\": [" + agreed + "]}";
   const std::string mode = o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep";
   engine::WriteFileAtomically(o_.out + "/summary.json",
-                              engine::SummaryJson(sum, engine::SummaryHeader(s_, mode) + ",\n" + health.str()));
+                              engine::SummaryJson(sum, engine::SummaryHeader(s_, mode) + ",\n" + identity + ",\n" + health.str()));
   for (const engine::StepRecord& r : records) csv_->Write(r);
   csv_->Commit();
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());
@@ -364,7 +396,8 @@ int MonitorApp::Run() {
   std::ostringstream description;
   description << "Scenario `" << s_.scenario.name << "` (`" << s_.path << "`, FNV-1a " << s_.hash << "), controller `"
               << core::ControllerName(s_.scenario.controller.type) << "`, " << n_ << " vehicles, " << mode
-              << " over DDS (leader, plant, agents and monitor as separate processes).\n\nHealth: " << incomplete_ << " incomplete steps; plant "
+              << " over DDS (leader, plant, agents and monitor as separate processes), run `" << o_.run_id
+              << "`.\n\nHealth: **" << (reasons.empty() ? std::string("ok") : "DEGRADED: " + degraded) << "**. " << incomplete_ << " incomplete steps; plant "
               << plant_rejected << " rejected, " << plant_late << " late, " << plant_missed
               << " missed commands; full counts in summary.json. Every sample the monitor saw is in run.swlog ("
               << log_->written() << " records; `swarm log run.swlog`).";
@@ -374,11 +407,15 @@ int MonitorApp::Run() {
   } catch (const std::exception& e) {
     std::cerr << "monitor: no report: " << e.what() << std::endl;  // the data files are complete
   }
-  status_->Publish(runtime::RunState::kDone);
+  status_->Publish(runtime::RunState::kDone, reasons.empty() ? "" : "degraded: " + degraded);
+  if (!reasons.empty()) {
+    // One write: the launcher quotes this line.
+    std::cout << ("monitor: DEGRADED run (summary.json health): " + degraded + "\n") << std::flush;
+  }
   std::cout << "monitor: done; max |e| over the last 20% = " << sum.max_abs_e_tail_m
             << " m, RMS e over the last 40% = " << sum.rms_e_steady_m << " m, mean TV(tau) = " << sum.mean_tv_tau_per_s
             << "; wrote " << o_.out << "/timeseries.csv and summary.json" << std::endl;
-  return runtime::kExitOk;
+  return reasons.empty() || o_.allow_degraded ? runtime::kExitOk : runtime::kExitDegraded;
 }
 
 }  // namespace swarm::monitor

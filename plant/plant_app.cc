@@ -20,6 +20,11 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
       n_(scenario.scenario.vehicles.size()),
       fleet_batch_states_(n_ * dds::FleetBatchSteps(static_cast<uint32_t>(n_))),
       last_step_(scenario.scenario.timing.control_steps()) {
+  if (n_ > dds::kFleetStatesMax) {
+    throw std::invalid_argument(s_.path + ": vehicle: the DDS processes take at most " +
+                                std::to_string(dds::kFleetStatesMax) + " vehicles (one swarm/fleet sample holds " +
+                                std::to_string(dds::kFleetStatesMax) + " states), got " + std::to_string(n_));
+  }
   for (const core::VehicleSpec& v : s_.scenario.vehicles) {
     plants_.emplace_back(v.disturbance);
     x_.push_back(core::StateFromPositionVelocity(v.p0_m, v.v0_mps));
@@ -32,7 +37,12 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   heard_from_.assign(n_, Clock::now());
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
+                                                   runtime::MakeIdentity(s_, o_),
                                                    [this](const msg::Status&) { cv_.notify_all(); });
+  // The agents are watched by their commands too (GoneAgents).
+  std::vector<uint32_t> watched{runtime::kLeaderStatusId};
+  if (o_.with_monitor) watched.push_back(runtime::kMonitorStatusId);
+  status_->Watch(watched);
   clock_pub_ = std::make_unique<dds::Writer<msg::Clock, msg::ClockPubSubType>>(*participant_, dds::ClockTopic());
   // Lossless like the telemetry: the monitor logs every state (back-pressure
   // instead of loss if it falls behind).
@@ -219,6 +229,7 @@ int PlantApp::Run() {
   std::fill(heard_from_.begin(), heard_from_.end(), last_progress_);
   PublishStep();
   const double period = s_.scenario.timing.control_period_s;
+  bool stopped = false;
   while (!finished_ && failure_.empty()) {
     if (o_.realtime_factor > 0.0) {
       // Real time: step k ends at t0 + (k + 1) T / F, whatever has arrived.
@@ -237,10 +248,12 @@ int PlantApp::Run() {
       if (finished_ || !failure_.empty()) break;
       if (Clock::now() - last_progress_ > runtime::Ms(o_.step_timeout_s)) failure_ = MissingCommands();
     }
-    if (runtime::StopRequested()) return runtime::kExitRuntime;
+    if (runtime::StopRequested()) {
+      stopped = true;
+      break;
+    }
     if (failure_.empty()) failure_ = LostAgents();
-    const std::string other = status_->OtherFailure();
-    if (!other.empty() && failure_.empty()) failure_ = "stopping: " + other;
+    if (failure_.empty()) failure_ = status_->Trouble();
   }
   const std::string failure = failure_;
   const auto total = [](const std::vector<uint64_t>& v) { return std::accumulate(v.begin(), v.end(), uint64_t{0}); };
@@ -250,6 +263,14 @@ int PlantApp::Run() {
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();
   for (const auto& w : state_pubs_) retries += w->retries(), failed_writes += w->failures();
   std::cerr << "plant: write retries " << retries << ", failed writes " << failed_writes << std::endl;
+  if (stopped) {
+    try {
+      runtime::ThrowStopped("plant");
+    } catch (const runtime::StopRequest& e) {
+      status_->Publish(runtime::RunState::kFailed, e.what());
+      throw;
+    }
+  }
   if (!failure.empty()) runtime::Fail(*status_, failure);
   // Stay until the last states and clock are acknowledged: a lost sample can
   // only be repaired while its writer exists (matters on lossy links).
@@ -270,6 +291,7 @@ int PlantApp::Run() {
     std::cout << "plant: step time median " << at(0.5) << " us, p99 " << at(0.99) << " us, max "
               << step_us.back() << " us (step " << slowest << ") over " << step_us.size() << " steps" << std::endl;
   }
+  if (o_.with_monitor) runtime::AwaitMonitor(*status_, "plant");
   return runtime::kExitOk;
 }
 

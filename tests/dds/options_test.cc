@@ -1,6 +1,7 @@
 // runtime::ParseOptions / ParseIdList: the agent's --id LIST and its test hook.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -9,7 +10,8 @@
 namespace swarm::runtime {
 namespace {
 
-Options Parse(std::vector<std::string> args) {
+Options Parse(std::vector<std::string> args, bool with_run_id = true) {
+  if (with_run_id) args.insert(args.begin(), {"--run-id", "test-run"});
   args.insert(args.begin(), "swarm_agent");
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -42,6 +44,56 @@ TEST(OptionsTest, AgentIdsAndTheNanHook) {
   EXPECT_THROW(Parse({"--id", "1", "--inject-nan-at", "1-2:5", "s.pbtxt"}), BadUsage);
   EXPECT_THROW(Parse({"--id", "1", "--inject-nan-at", "-4", "s.pbtxt"}), BadUsage);
   EXPECT_THROW(Parse({"s.pbtxt"}), BadUsage);  // no --id
+}
+
+TEST(OptionsTest, EveryProcessNeedsAValidRunId) {
+  EXPECT_EQ(Parse({"--id", "1", "s.pbtxt"}).run_id, "test-run");
+  EXPECT_THROW(Parse({"--id", "1", "s.pbtxt"}, /*with_run_id=*/false), BadUsage);
+  for (const char* bad : {"", "a b", "x/y", "r;rm", "\xc3\xa9"}) {
+    EXPECT_THROW(Parse({"--id", "1", "--run-id", bad, "s.pbtxt"}, false), BadUsage) << bad;
+  }
+  EXPECT_THROW(Parse({"--id", "1", "--run-id", std::string(65, 'a'), "s.pbtxt"}, false), BadUsage);
+  EXPECT_EQ(Parse({"--id", "1", "--run-id=A.b_c-9", "s.pbtxt"}, false).run_id, "A.b_c-9");
+  // Two new ids differ, and each is a valid id.
+  const std::string a = NewRunId(), b = NewRunId();
+  EXPECT_NE(a, b);
+  EXPECT_EQ(CheckRunId("x", a), a);
+  EXPECT_EQ(RunPartition("r1"), "swarm.run.r1");
+}
+
+TEST(OptionsTest, NumericFlagsAreCheckedAgainstTheirRanges) {
+  struct Case {
+    std::vector<std::string> args;
+    bool ok;
+  };
+  const std::vector<Case> cases = {
+      {{"--realtime"}, true},           {{"--realtime=2"}, true},          {{"--realtime=0.001"}, true},
+      {{"--realtime=0"}, false},        {{"--realtime=-1"}, false},        {{"--realtime=abc"}, false},
+      {{"--realtime=1e9"}, false},      {{"--realtime=nan"}, false},       {{"--realtime=inf"}, false},
+      {{"--step-timeout", "5"}, true},  {{"--step-timeout", "0"}, false},  {{"--step-timeout", "-3"}, false},
+      {{"--step-timeout", "1e9"}, false}, {{"--startup-timeout=0.05"}, false}, {{"--startup-timeout=x"}, false},
+      {{"--domain", "0"}, true},        {{"--domain", "232"}, true},       {{"--domain", "233"}, false},
+      {{"--domain", "-1"}, false},      {{"--domain", "1.5"}, false},      {{"--domain", "abc"}, false},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = c.args;
+    args.insert(args.end(), {"--id", "1", "s.pbtxt"});
+    if (c.ok) {
+      EXPECT_NO_THROW(Parse(args)) << c.args[0] << " " << (c.args.size() > 1 ? c.args[1] : "");
+    } else {
+      EXPECT_THROW(Parse(args), BadUsage) << c.args[0] << " " << (c.args.size() > 1 ? c.args[1] : "");
+    }
+  }
+}
+
+TEST(OptionsTest, TheDomainFromTheEnvironmentIsCheckedToo) {
+  setenv("SWARM_DDS_DOMAIN", "7", 1);
+  EXPECT_EQ(Parse({"--id", "1", "s.pbtxt"}).domain, 7u);
+  for (const char* bad : {"abc", "300", "-2", ""}) {
+    setenv("SWARM_DDS_DOMAIN", bad, 1);
+    EXPECT_THROW(Parse({"--id", "1", "s.pbtxt"}), BadUsage) << bad;
+  }
+  unsetenv("SWARM_DDS_DOMAIN");
 }
 
 }  // namespace

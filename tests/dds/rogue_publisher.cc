@@ -5,7 +5,10 @@
 // are empty or hold a NaN state for a step just ahead on swarm/leader, and
 // telemetry batches with a wrong id or a NaN record on swarm/telemetry/2, and
 // swarm/fleet samples that are not whole steps of the fleet.
-// Usage: rogue_publisher DOMAIN SECONDS
+// Usage: rogue_publisher DOMAIN SECONDS [RUN_ID]
+// With RUN_ID it joins that run's partition (runtime::RunPartition) and its
+// samples reach the run's processes; without, it publishes in the default
+// partition, which no run's process reads.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,8 +24,8 @@
 #include "swarm_topicsPubSubTypes.h"
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: rogue_publisher DOMAIN SECONDS\n");
+  if (argc != 3 && argc != 4) {
+    std::fprintf(stderr, "usage: rogue_publisher DOMAIN SECONDS [RUN_ID]\n");
     return 2;
   }
   namespace sd = swarm::dds;
@@ -30,6 +33,7 @@ int main(int argc, char** argv) {
   sd::ParticipantConfig config;
   config.domain_id = static_cast<uint32_t>(std::atoi(argv[1]));
   config.name = "swarm_rogue";
+  if (argc == 4) config.partition = std::string("swarm.run.") + argv[3];  // runtime::RunPartition
   sd::Participant participant(config);
   sd::Writer<msg::Command, msg::CommandPubSubType> command_pub(participant, sd::CommandTopic(2));
   sd::Writer<msg::TrackingError, msg::TrackingErrorPubSubType> error_pub(participant, sd::ErrorTopic(1));

@@ -1,6 +1,7 @@
-// runtime::StatusBoard heartbeats and runtime::Silent: how a process that
-// died without a goodbye (or whose host is cut off) is told from one that
-// only waits.
+// runtime::StatusBoard: heartbeats from a thread of its own, runtime::Silent
+// and Gone (how a process that died without a goodbye, or whose host is cut
+// off, is told from one that only waits), the identity every process
+// announces (run id, scenario hash, version) and what it refuses.
 #include <chrono>
 #include <optional>
 #include <thread>
@@ -18,41 +19,41 @@ using dds::test::LoopbackConfig;
 using dds::test::WaitUntil;
 using std::chrono::milliseconds;
 
-// Agent `id`'s status board and the plant's, on two participants; the agent
-// has said "ready" and the plant has heard it.
+Identity Id(const std::string& run, const std::string& hash = "00112233445566ff", const std::string& version = "1.0") {
+  return Identity{run, hash, "paper.pbtxt", version};
+}
+
+// Agent `id`'s status board and the plant's, on two participants; the plant
+// has heard the agent.
 struct StatusBoardTest : ::testing::Test {
-  void Start(uint32_t id) {
-    agent.emplace(agent_side, id, Role::kAgent);
-    plant.emplace(plant_side, kPlantStatusId, Role::kPlant);
+  void Start(uint32_t id, Identity agent_id = Id("run-a"), Identity plant_id = Id("run-a")) {
+    agent.emplace(agent_side, id, Role::kAgent, agent_id);
+    plant.emplace(plant_side, kPlantStatusId, Role::kPlant, plant_id);
     agent->Publish(RunState::kReady);
-    ASSERT_TRUE(WaitUntil([&] { return plant->LastHeard(id).has_value(); }, milliseconds(10000)));
+  }
+  void StartHeard(uint32_t id) {
+    Start(id);
+    ASSERT_TRUE(WaitUntil([&] { return plant->Seen(id, RunState::kReady); }, milliseconds(10000)));
   }
   dds::Participant agent_side{LoopbackConfig("agent")};
   dds::Participant plant_side{LoopbackConfig("plant")};
   std::optional<StatusBoard> agent, plant;
 };
 
-TEST_F(StatusBoardTest, BeatResendsTheLastStatusAtMostOncePerPeriod) {
-  ASSERT_NO_FATAL_FAILURE(Start(7));
+TEST_F(StatusBoardTest, HeartbeatsArriveEveryPeriodWithoutBeingAskedFor) {
+  ASSERT_NO_FATAL_FAILURE(StartHeard(7));
+  // GIVEN a process that publishes nothing more, WHEN two periods pass,
+  // THEN its last status has been heard anew at least once, still "ready".
   const Clock::time_point first = *plant->LastHeard(7);
-  const Clock::time_point published = Clock::now();
-
-  // Within the period a beat sends nothing.
-  agent->Beat();
-  std::this_thread::sleep_for(milliseconds(300));
-  EXPECT_EQ(*plant->LastHeard(7), first);
-
-  // After it, the last status goes out again: heard anew, still "ready".
-  std::this_thread::sleep_until(published + kBeatPeriod + milliseconds(50));
-  agent->Beat();
-  ASSERT_TRUE(WaitUntil([&] { return *plant->LastHeard(7) > first; }, milliseconds(5000)));
+  ASSERT_TRUE(WaitUntil([&] { return *plant->LastHeard(7) > first; }, kBeatPeriod * 3));
   EXPECT_TRUE(plant->Seen(7, RunState::kReady));
   EXPECT_FALSE(plant->Seen(7, RunState::kRunning));
   EXPECT_EQ(plant->OtherFailure(), "");
+  EXPECT_EQ(plant->Trouble(), "");
 }
 
 TEST_F(StatusBoardTest, SilentCountsFromTheLatestOfSampleAndHeartbeat) {
-  ASSERT_NO_FATAL_FAILURE(Start(3));
+  ASSERT_NO_FATAL_FAILURE(StartHeard(3));
   const Clock::time_point heard = *plant->LastHeard(3);
   const Clock::time_point long_ago = heard - std::chrono::seconds(60);
 
@@ -65,6 +66,79 @@ TEST_F(StatusBoardTest, SilentCountsFromTheLatestOfSampleAndHeartbeat) {
   // Never heard on the status topic: only the sample counts.
   EXPECT_FALSE(Silent(*plant, 4, heard, heard + kSilentLimit - milliseconds(100)));
   EXPECT_TRUE(Silent(*plant, 4, heard, heard + kSilentLimit + milliseconds(100)));
+}
+
+TEST_F(StatusBoardTest, AWatchedProcessThatStopsBeatingIsGoneAfterTheLimit) {
+  ASSERT_NO_FATAL_FAILURE(StartHeard(5));
+  plant->Watch({5, kLeaderStatusId});
+  // Alive and beating: not gone; the leader was never heard: not gone either
+  // (start-up waits have their own timeout).
+  EXPECT_EQ(plant->Gone(Clock::now()), "");
+  EXPECT_EQ(plant->Gone(Clock::now() + kSilentLimit - milliseconds(500)), "");
+  // WHEN it dies without a goodbye (its board destroyed: no more beats),
+  // THEN it is named once it has been silent for the limit.
+  agent.reset();
+  const Clock::time_point last = *plant->LastHeard(5);
+  EXPECT_EQ(plant->Gone(last + kSilentLimit - milliseconds(100)), "");
+  EXPECT_EQ(plant->Gone(last + kSilentLimit + milliseconds(100)), "the agent 5");
+  ASSERT_TRUE(WaitUntil([&] { return !plant->Trouble().empty(); }, kSilentLimit + std::chrono::seconds(2)));
+  EXPECT_NE(plant->Trouble().find("agent 5 is gone"), std::string::npos) << plant->Trouble();
+}
+
+TEST_F(StatusBoardTest, AProcessThatSaidDoneMayLeave) {
+  ASSERT_NO_FATAL_FAILURE(StartHeard(2));
+  plant->Watch({2});
+  agent->Publish(RunState::kDone);
+  ASSERT_TRUE(WaitUntil([&] { return plant->Seen(2, RunState::kDone); }, milliseconds(5000)));
+  agent.reset();
+  EXPECT_EQ(plant->Gone(Clock::now() + std::chrono::seconds(60)), "");
+}
+
+TEST_F(StatusBoardTest, AnotherScenarioIsRefusedNamingBothHashes) {
+  ASSERT_NO_FATAL_FAILURE(Start(4, Id("run-a", "aaaaaaaaaaaaaaaa"), Id("run-a", "bbbbbbbbbbbbbbbb")));
+  ASSERT_TRUE(WaitUntil([&] { return !plant->Mismatch().empty() && !agent->Mismatch().empty(); }, milliseconds(10000)));
+  for (const std::string& m : {plant->Mismatch(), agent->Mismatch()}) {
+    EXPECT_NE(m.find("scenario mismatch"), std::string::npos) << m;
+    EXPECT_NE(m.find("aaaaaaaaaaaaaaaa"), std::string::npos) << m;
+    EXPECT_NE(m.find("bbbbbbbbbbbbbbbb"), std::string::npos) << m;
+    EXPECT_NE(m.find("agent 4"), std::string::npos) << m;
+    EXPECT_NE(m.find("plant"), std::string::npos) << m;
+  }
+  EXPECT_NE(plant->Trouble().find("plant: scenario mismatch"), std::string::npos) << plant->Trouble();
+  EXPECT_EQ(plant->Agreeing(), std::vector<uint32_t>{kPlantStatusId});
+}
+
+TEST_F(StatusBoardTest, AnotherVersionIsRefused) {
+  ASSERT_NO_FATAL_FAILURE(Start(4, Id("run-a", "aaaaaaaaaaaaaaaa", "0.1.0"), Id("run-a", "aaaaaaaaaaaaaaaa", "0.2.0")));
+  ASSERT_TRUE(WaitUntil([&] { return !plant->Mismatch().empty(); }, milliseconds(10000)));
+  EXPECT_NE(plant->Mismatch().find("software version mismatch"), std::string::npos) << plant->Mismatch();
+}
+
+TEST_F(StatusBoardTest, TheSameScenarioAgrees) {
+  ASSERT_NO_FATAL_FAILURE(StartHeard(1));
+  EXPECT_EQ(plant->Mismatch(), "");
+  EXPECT_EQ(plant->Agreeing(), (std::vector<uint32_t>{1, kPlantStatusId}));
+}
+
+TEST_F(StatusBoardTest, AStatusOfAnotherRunIsRejectedAndCounted) {
+  // Same domain, same (default) partition, another run id: the data
+  // partition keeps real runs apart; this is the board's own check.
+  ASSERT_NO_FATAL_FAILURE(Start(6, Id("run-b"), Id("run-a")));
+  ASSERT_TRUE(WaitUntil([&] { return plant->foreign() > 0; }, milliseconds(10000)));
+  EXPECT_FALSE(plant->LastHeard(6).has_value());
+  EXPECT_EQ(plant->Mismatch(), "");
+}
+
+TEST_F(StatusBoardTest, AProcessesOwnFailureIsNamedBeforeOneThatOnlyStops) {
+  ASSERT_NO_FATAL_FAILURE(StartHeard(3));
+  dds::Participant third_side{LoopbackConfig("leader")};
+  StatusBoard leader(third_side, kLeaderStatusId, Role::kLeader, Id("run-a"));
+  leader.Publish(RunState::kFailed, "stopping: agent 3 failed: agent 3: boom");
+  ASSERT_TRUE(WaitUntil([&] { return !plant->OtherFailure().empty(); }, milliseconds(10000)));
+  agent->Publish(RunState::kFailed, "agent 3: boom");
+  ASSERT_TRUE(WaitUntil([&] { return plant->OtherFailure().rfind("agent 3 failed", 0) == 0; }, milliseconds(10000)))
+      << plant->OtherFailure();
+  EXPECT_EQ(plant->OtherFailure(), "agent 3 failed: agent 3: boom");
 }
 
 }  // namespace
