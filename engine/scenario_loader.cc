@@ -82,23 +82,61 @@ std::string Num(double v) {
   std::snprintf(b, sizeof b, "%.17g", v);
   return b;
 }
+// A limit, as written in docs/conventions.md (1e+06, 0.001).
+std::string Lim(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
 
-core::Vec3 Vec(const Where& w, const char* name, const pb::RepeatedField<double>& f) {
+// The limits of every numeric field (docs/conventions.md, "Input ranges"):
+// wide enough for any fixed-wing formation, narrow enough that no value
+// overflows, loses all precision or asks for unbounded memory on the way.
+constexpr double kMaxPosition_m = 1e7;       // |component| of a position (10 000 km)
+constexpr double kMaxSpeed_mps = 1e3;        // |component| of a velocity, and speeds
+constexpr double kMaxAccel_mps2 = 1e3;       // disturbances and their bounds
+constexpr double kMaxRate_radps = 1e3;       // angular frequencies
+constexpr double kMaxAngle_rad = 1e3;        // phases and courses (any number of turns, still precise)
+constexpr double kMaxGamma_rad = 1.5;        // flight-path angles: |gamma| < pi/2 with margin
+constexpr double kMaxGain = 1e6;             // gains, weights, eta, slopes, boundary layers
+constexpr double kMaxLength_m = 1e6;         // amplitudes, radii, clearances
+constexpr double kMaxZeta_radps = 1e4;       // LPF cut-off
+constexpr double kMinPhysicsStep_s = 1e-6, kMaxPhysicsStep_s = 1.0;
+constexpr double kMaxControlPeriod_s = 60.0;
+constexpr double kMaxHorizon_s = 1e6;
+constexpr double kMaxControlSteps = 1e7;     // horizon / control period
+constexpr double kMaxPhysicsSteps = 1e9;     // control steps x substeps, per vehicle
+constexpr double kMaxVehicleSteps = 2e7;     // (control steps + 1) x vehicles: the records kept in memory
+constexpr int kMaxVehicles = 10000;
+constexpr double kMaxKnotInterval_s = 1e6;
+
+// v within [-max_abs, max_abs], finite.
+double Finite(const Where& w, const char* name, double v, double max_abs) {
+  if (!std::isfinite(v) || std::abs(v) > max_abs) {
+    w.Fail(name, -1, "expected a finite number within +-" + Lim(max_abs) + ", got " + Num(v));
+  }
+  return v;
+}
+// v in (0, max], present.
+double Positive(const Where& w, const char* name, bool has, double v, double max) {
+  if (!has) w.Fail(name, -1, "missing; expected a number > 0");
+  if (!(v > 0.0) || !(v <= max)) w.Fail(name, -1, "expected a number in (0, " + Lim(max) + "], got " + Num(v));
+  return v;
+}
+// v in [lo, hi].
+double Within(const Where& w, const char* name, double v, double lo, double hi) {
+  if (!(v >= lo && v <= hi)) w.Fail(name, -1, "expected a number in [" + Lim(lo) + ", " + Lim(hi) + "], got " + Num(v));
+  return v;
+}
+
+core::Vec3 Vec(const Where& w, const char* name, const pb::RepeatedField<double>& f, double max_abs) {
   if (f.size() != 3) w.Fail(name, -1, "expected 3 values [x, y, z], got " + std::to_string(f.size()));
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(f.Get(i))) w.Fail(name, i, "expected a finite number");
+    if (!std::isfinite(f.Get(i)) || std::abs(f.Get(i)) > max_abs) {
+      w.Fail(name, i, "expected a finite number within +-" + Lim(max_abs) + ", got " + Num(f.Get(i)));
+    }
   }
   return core::Vec3(f.Get(0), f.Get(1), f.Get(2));
-}
-
-double Finite(const Where& w, const char* name, double v) {
-  if (!std::isfinite(v)) w.Fail(name, -1, "expected a finite number, got " + Num(v));
-  return v;
-}
-double Positive(const Where& w, const char* name, bool has, double v) {
-  if (!has) w.Fail(name, -1, "missing; expected a number > 0");
-  if (!(v > 0.0) || !std::isfinite(v)) w.Fail(name, -1, "expected a finite number > 0, got " + Num(v));
-  return v;
 }
 
 core::Signal ToSignal(const Where& w, const config::Signal& s) {
@@ -106,10 +144,11 @@ core::Signal ToSignal(const Where& w, const config::Signal& s) {
   for (int i = 0; i < s.sin_size(); ++i) {
     const Where ws = w.Child("sin", s.sin(i), i);
     const auto& q = s.sin(i);
-    sins.push_back({Finite(ws, "amplitude", q.amplitude()), Finite(ws, "omega_radps", q.omega_radps()),
-                    Finite(ws, "phase_rad", q.phase_rad())});
+    sins.push_back({Finite(ws, "amplitude", q.amplitude(), kMaxLength_m),
+                    Finite(ws, "omega_radps", q.omega_radps(), kMaxRate_radps),
+                    Finite(ws, "phase_rad", q.phase_rad(), kMaxAngle_rad)});
   }
-  return core::Signal(Finite(w, "offset", s.offset()), Finite(w, "rate", s.rate()), sins);
+  return core::Signal(Finite(w, "offset", s.offset(), kMaxLength_m), Finite(w, "rate", s.rate(), kMaxSpeed_mps), sins);
 }
 
 std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const config::Disturbance& d,
@@ -117,27 +156,30 @@ std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const con
   using D = config::Disturbance;
   switch (d.kind_case()) {
     case D::kPaper: {
-      const double a = d.paper().amplitude_mps2(), om = d.paper().omega_radps();
+      const Where wp = w.Child("paper", d.paper());
+      const double a = Finite(wp, "amplitude_mps2", d.paper().amplitude_mps2(), kMaxAccel_mps2);
+      const double om = Finite(wp, "omega_radps", d.paper().omega_radps(), kMaxRate_radps);
       return std::make_shared<core::SinusoidalDisturbance>(core::Vec3::Constant(a), core::Vec3::Constant(om),
                                                            core::Vec3::Zero());
     }
     case D::kConstant:
       return std::make_shared<core::ConstantDisturbance>(
-          Vec(w.Child("constant", d.constant()), "b_mps2", d.constant().b_mps2()));
+          Vec(w.Child("constant", d.constant()), "b_mps2", d.constant().b_mps2(), kMaxAccel_mps2));
     case D::kSinusoidal: {
       const Where ws = w.Child("sinusoidal", d.sinusoidal());
       return std::make_shared<core::SinusoidalDisturbance>(
-          Vec(ws, "amplitude_mps2", d.sinusoidal().amplitude_mps2()),
-          Vec(ws, "omega_radps", d.sinusoidal().omega_radps()), Vec(ws, "phase_rad", d.sinusoidal().phase_rad()));
+          Vec(ws, "amplitude_mps2", d.sinusoidal().amplitude_mps2(), kMaxAccel_mps2),
+          Vec(ws, "omega_radps", d.sinusoidal().omega_radps(), kMaxRate_radps),
+          Vec(ws, "phase_rad", d.sinusoidal().phase_rad(), kMaxAngle_rad));
     }
     case D::kBoundedRandom: {
       const Where wr = w.Child("bounded_random", d.bounded_random());
       const auto& r = d.bounded_random();
-      const core::Vec3 bound = Vec(wr, "bound_mps2", r.bound_mps2());
+      const core::Vec3 bound = Vec(wr, "bound_mps2", r.bound_mps2(), kMaxAccel_mps2);
       if ((bound.array() < 0.0).any()) wr.Fail("bound_mps2", -1, "expected bounds >= 0");
       // Each vehicle draws its own sequence from the scenario's seed.
       return std::make_shared<core::BoundedRandomDisturbance>(
-          bound, Positive(wr, "knot_interval_s", r.has_knot_interval_s(), r.knot_interval_s()),
+          bound, Positive(wr, "knot_interval_s", r.has_knot_interval_s(), r.knot_interval_s(), kMaxKnotInterval_s),
           r.seed() * 1000003ull + vehicle_id);
     }
     case D::kNone:
@@ -154,19 +196,21 @@ std::shared_ptr<const core::Leader> ToLeader(const Where& w, const config::Leade
     case L::kPaper: {
       const auto& p = l.paper();
       const Where wp = w.Child("paper", p);
-      if (!(std::abs(p.gamma_rad()) < 1.5)) wp.Fail("gamma_rad", -1, "expected |gamma| < 1.5 rad");
-      if (!(p.vx_mps() > 0.0)) wp.Fail("vx_mps", -1, "expected a speed > 0");
-      traj = std::make_shared<core::PaperTrajectory>(p.x0_m(), p.vx_mps(), p.y_amplitude_m(), p.y_omega_radps(),
-                                                     p.gamma_rad(), p.z0_m());
+      traj = std::make_shared<core::PaperTrajectory>(
+          Finite(wp, "x0_m", p.x0_m(), kMaxPosition_m), Positive(wp, "vx_mps", true, p.vx_mps(), kMaxSpeed_mps),
+          Finite(wp, "y_amplitude_m", p.y_amplitude_m(), kMaxLength_m),
+          Finite(wp, "y_omega_radps", p.y_omega_radps(), kMaxRate_radps),
+          Within(wp, "gamma_rad", p.gamma_rad(), -kMaxGamma_rad, kMaxGamma_rad), Finite(wp, "z0_m", p.z0_m(), kMaxPosition_m));
       break;
     }
     case L::kStraight: {
       const auto& s = l.straight();
       const Where ws = w.Child("straight", s);
-      if (!(std::abs(s.gamma_rad()) < 1.5)) ws.Fail("gamma_rad", -1, "expected |gamma| < 1.5 rad");
-      traj = std::make_shared<core::StraightTrajectory>(Vec(ws, "start_m", s.start_m()),
-                                                        Positive(ws, "speed_mps", s.has_speed_mps(), s.speed_mps()),
-                                                        s.course_rad(), s.gamma_rad());
+      traj = std::make_shared<core::StraightTrajectory>(
+          Vec(ws, "start_m", s.start_m(), kMaxPosition_m),
+          Positive(ws, "speed_mps", s.has_speed_mps(), s.speed_mps(), kMaxSpeed_mps),
+          Finite(ws, "course_rad", s.course_rad(), kMaxAngle_rad),
+          Within(ws, "gamma_rad", s.gamma_rad(), -kMaxGamma_rad, kMaxGamma_rad));
       break;
     }
     case L::kHelix: {
@@ -174,9 +218,11 @@ std::shared_ptr<const core::Leader> ToLeader(const Where& w, const config::Leade
       const Where wh = w.Child("helix", h);
       if (h.direction() != 1 && h.direction() != -1) wh.Fail("direction", -1, "expected +1 or -1");
       traj = std::make_shared<core::HelixTrajectory>(
-          Vec(wh, "center_m", h.center_m()), Positive(wh, "radius_m", h.has_radius_m(), h.radius_m()),
-          Positive(wh, "horizontal_speed_mps", h.has_horizontal_speed_mps(), h.horizontal_speed_mps()),
-          h.gamma_rad(), h.direction(), h.phase_rad());
+          Vec(wh, "center_m", h.center_m(), kMaxPosition_m),
+          Positive(wh, "radius_m", h.has_radius_m(), h.radius_m(), kMaxLength_m),
+          Positive(wh, "horizontal_speed_mps", h.has_horizontal_speed_mps(), h.horizontal_speed_mps(), kMaxSpeed_mps),
+          Within(wh, "gamma_rad", h.gamma_rad(), -kMaxGamma_rad, kMaxGamma_rad), h.direction(),
+          Finite(wh, "phase_rad", h.phase_rad(), kMaxAngle_rad));
       break;
     }
     case L::kWaypoints: {
@@ -187,8 +233,8 @@ std::shared_ptr<const core::Leader> ToLeader(const Where& w, const config::Leade
         const auto& p = l.waypoints().waypoint(i);
         const Where wi = ww.Child("waypoint", p, i);
         if (i > 0 && !(p.t_s() > ts.back())) wi.Fail("t_s", -1, "expected times increasing strictly");
-        ts.push_back(Finite(wi, "t_s", p.t_s()));
-        ps.push_back(Vec(wi, "position_m", p.position_m()));
+        ts.push_back(Within(wi, "t_s", p.t_s(), -kMaxHorizon_s, kMaxHorizon_s));
+        ps.push_back(Vec(wi, "position_m", p.position_m(), kMaxPosition_m));
       }
       if (ts.size() < 2) ww.FailHere("expected at least 2 waypoints");
       traj = std::make_shared<core::WaypointTrajectory>(ts, ps);
@@ -210,9 +256,9 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
   // Timing.
   if (!p.has_timing()) w.Fail("timing", -1, "missing; expected timing { horizon_s: ... }");
   const Where wt = w.Child("timing", p.timing());
-  s.timing.physics_step_s = Positive(wt, "physics_step_s", true, p.timing().physics_step_s());
-  s.timing.control_period_s = Positive(wt, "control_period_s", true, p.timing().control_period_s());
-  s.timing.horizon_s = Positive(wt, "horizon_s", p.timing().has_horizon_s(), p.timing().horizon_s());
+  s.timing.physics_step_s = Within(wt, "physics_step_s", p.timing().physics_step_s(), kMinPhysicsStep_s, kMaxPhysicsStep_s);
+  s.timing.control_period_s = Positive(wt, "control_period_s", true, p.timing().control_period_s(), kMaxControlPeriod_s);
+  s.timing.horizon_s = Positive(wt, "horizon_s", p.timing().has_horizon_s(), p.timing().horizon_s(), kMaxHorizon_s);
   const double ratio = s.timing.control_period_s / s.timing.physics_step_s;
   if (ratio < 1.0 - 1e-12 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
     wt.Fail("control_period_s", -1, "expected a whole multiple of physics_step_s (" + Num(s.timing.physics_step_s) + ")");
@@ -220,6 +266,16 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
   const double steps = s.timing.horizon_s / s.timing.control_period_s;
   if (std::abs(steps - std::round(steps)) > 1e-6) {
     wt.Fail("horizon_s", -1, "expected a whole multiple of control_period_s (" + Num(s.timing.control_period_s) + ")");
+  }
+  if (s.timing.control_period_s < s.timing.physics_step_s) {
+    wt.Fail("control_period_s", -1, "expected at least physics_step_s (" + Num(s.timing.physics_step_s) + ")");
+  }
+  if (steps > kMaxControlSteps) {
+    wt.Fail("horizon_s", -1, "expected at most " + Lim(kMaxControlSteps) + " control steps (horizon_s / control_period_s), got " + Num(steps));
+  }
+  if (steps * std::round(ratio) > kMaxPhysicsSteps) {
+    wt.Fail("physics_step_s", -1, "expected at most " + Lim(kMaxPhysicsSteps) + " physics steps per vehicle over the horizon, got " +
+                                      Num(steps * std::round(ratio)));
   }
 
   // Controller (before vehicles: the default zeta comes from it).
@@ -237,27 +293,28 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
   double default_zeta = 1.0;
   if (c.has_gains()) {
     const Where wg = wc.Child("gains", c.gains());
-    cs.kp = Positive(wg, "kp", c.gains().has_kp(), c.gains().kp());
-    cs.kd = Positive(wg, "kd", c.gains().has_kd(), c.gains().kd());
+    cs.kp = Positive(wg, "kp", c.gains().has_kp(), c.gains().kp(), kMaxGain);
+    cs.kd = Positive(wg, "kd", c.gains().has_kd(), c.gains().kd(), kMaxGain);
     cs.has_pd = true;
   }
   if (c.has_lpf_smc()) {
     const Where wl = wc.Child("lpf_smc", c.lpf_smc());
-    cs.eta_lpf = Positive(wl, "eta", c.lpf_smc().has_eta(), c.lpf_smc().eta());
-    default_zeta = Positive(wl, "zeta", c.lpf_smc().has_zeta(), c.lpf_smc().zeta());
+    cs.eta_lpf = Positive(wl, "eta", c.lpf_smc().has_eta(), c.lpf_smc().eta(), kMaxGain);
+    default_zeta = Positive(wl, "zeta", c.lpf_smc().has_zeta(), c.lpf_smc().zeta(), kMaxZeta_radps);
     cs.has_lpf = true;
   }
   if (c.has_smc()) {
     const Where wm = wc.Child("smc", c.smc());
-    cs.smc_slope = Positive(wm, "slope", c.smc().has_slope(), c.smc().slope());
-    cs.smc_eta = Positive(wm, "eta", c.smc().has_eta(), c.smc().eta());
+    cs.smc_slope = Positive(wm, "slope", c.smc().has_slope(), c.smc().slope(), kMaxGain);
+    cs.smc_eta = Positive(wm, "eta", c.smc().has_eta(), c.smc().eta(), kMaxGain);
     cs.has_smc = true;
   }
   if (c.has_sat_smc()) {
     const Where wm = wc.Child("sat_smc", c.sat_smc());
-    cs.sat_slope = Positive(wm, "slope", c.sat_smc().has_slope(), c.sat_smc().slope());
-    cs.sat_eta = Positive(wm, "eta", c.sat_smc().has_eta(), c.sat_smc().eta());
-    cs.sat_boundary = Positive(wm, "boundary_layer", c.sat_smc().has_boundary_layer(), c.sat_smc().boundary_layer());
+    cs.sat_slope = Positive(wm, "slope", c.sat_smc().has_slope(), c.sat_smc().slope(), kMaxGain);
+    cs.sat_eta = Positive(wm, "eta", c.sat_smc().has_eta(), c.sat_smc().eta(), kMaxGain);
+    cs.sat_boundary =
+        Positive(wm, "boundary_layer", c.sat_smc().has_boundary_layer(), c.sat_smc().boundary_layer(), kMaxGain);
     cs.has_sat = true;
   }
   const char* needs = nullptr;
@@ -270,6 +327,11 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
   // Vehicles.
   const int n = p.vehicle_size();
   if (n == 0) w.Fail("vehicle", -1, "missing; expected at least one vehicle { id: 1 ... }");
+  if (n > kMaxVehicles) w.Fail("vehicle", kMaxVehicles, "expected at most " + std::to_string(kMaxVehicles) + " vehicles, got " + std::to_string(n));
+  if ((steps + 1.0) * n > kMaxVehicleSteps) {
+    w.Fail("vehicle", -1, "expected (control steps + 1) x vehicles <= " + Lim(kMaxVehicleSteps) + " (the records kept in memory), got " +
+                              Num((steps + 1.0) * n) + "; shorten timing.horizon_s");
+  }
   std::vector<double> lambda;
   for (int i = 0; i < n; ++i) {
     const auto& v = p.vehicle(i);
@@ -281,17 +343,16 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
     }
     core::VehicleSpec vs;
     vs.id = i + 1;
-    vs.p0_m = Vec(wv, "position_m", v.position_m());
-    vs.v0_mps = Vec(wv, "velocity_mps", v.velocity_mps());
+    vs.p0_m = Vec(wv, "position_m", v.position_m(), kMaxPosition_m);
+    vs.v0_mps = Vec(wv, "velocity_mps", v.velocity_mps(), kMaxSpeed_mps);
     if (!(vs.v0_mps.head<2>().norm() > 0.0)) wv.Fail("velocity_mps", -1, "expected a non-zero horizontal speed (fixed wing)");
     if (!v.has_clearance()) wv.Fail("clearance", -1, "missing; expected clearance { x {...} y {...} z {...} }");
     const Where wcl = wv.Child("clearance", v.clearance());
     const config::Signal* axes[3] = {&v.clearance().x(), &v.clearance().y(), &v.clearance().z()};
     const char* names[3] = {"x", "y", "z"};
     for (int a = 0; a < 3; ++a) vs.clearance.axis[a] = ToSignal(wcl.Child(names[a], *axes[a]), *axes[a]);
-    lambda.push_back(v.lambda());
-    if (!(v.lambda() > 0.0)) wv.Fail("lambda", -1, "expected lambda > 0, got " + Num(v.lambda()));
-    vs.zeta = v.has_zeta() ? Positive(wv, "zeta", true, v.zeta()) : default_zeta;
+    lambda.push_back(Positive(wv, "lambda", true, v.lambda(), kMaxGain));
+    vs.zeta = v.has_zeta() ? Positive(wv, "zeta", true, v.zeta(), kMaxZeta_radps) : default_zeta;
     if (v.has_disturbance()) {
       vs.disturbance = ToDisturbance(wv.Child("disturbance", v.disturbance()), v.disturbance(), vs.id);
     } else {
@@ -311,7 +372,7 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
         we.Fail(f, -1, "expected a vehicle id in 1.." + std::to_string(n) + ", got " + std::to_string(id));
       }
     }
-    if (!(e.weight() > 0.0)) we.Fail("weight", -1, "expected a weight > 0, got " + Num(e.weight()));
+    Positive(we, "weight", true, e.weight(), kMaxGain);
     if (e.a() == e.b()) we.FailHere("edge (" + std::to_string(e.a()) + ", " + std::to_string(e.b()) +
                                   ") is a self loop; expected two different vehicles");
     for (const core::Edge& seen : edges) {
@@ -348,10 +409,12 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
   if (p.has_bounds()) {
     const Where wb = w.Child("bounds", p.bounds());
     s.has_bounds = true;
-    s.bounds.delta = Vec(wb, "delta_mps2", p.bounds().delta_mps2());
-    s.bounds.delta_dot = Vec(wb, "delta_dot_mps3", p.bounds().delta_dot_mps3());
-    s.bounds.omega_radps = Finite(wb, "omega_radps", p.bounds().omega_radps());
-    s.epsilon = Positive(wb, "epsilon", p.bounds().has_epsilon(), p.bounds().epsilon());
+    s.bounds.delta = Vec(wb, "delta_mps2", p.bounds().delta_mps2(), kMaxAccel_mps2);
+    s.bounds.delta_dot = Vec(wb, "delta_dot_mps3", p.bounds().delta_dot_mps3(), kMaxGain);
+    if ((s.bounds.delta.array() < 0.0).any()) wb.Fail("delta_mps2", -1, "expected bounds >= 0");
+    if ((s.bounds.delta_dot.array() < 0.0).any()) wb.Fail("delta_dot_mps3", -1, "expected bounds >= 0");
+    s.bounds.omega_radps = Within(wb, "omega_radps", p.bounds().omega_radps(), 0.0, kMaxRate_radps);
+    s.epsilon = Positive(wb, "epsilon", p.bounds().has_epsilon(), p.bounds().epsilon(), kMaxGain);
   }
   return s;
 }

@@ -359,7 +359,9 @@ std::string StatusBoard::Gone(Clock::time_point now) const {
   for (uint32_t id : watched_) {
     const auto it = seen_.find(id);
     if (it == seen_.end() || it->second.status.state() == static_cast<uint32_t>(RunState::kDone)) continue;
-    if (now - it->second.at > kSilentLimit) gone += (gone.empty() ? "the " : ", the ") + StatusName(id);
+    if (now - it->second.at > kSilentLimit) {
+      gone += (gone.empty() ? "" : ", ") + std::string(id > kLeaderStatusId - 1 ? "the " : "") + StatusName(id);
+    }
   }
   return gone;
 }

@@ -80,7 +80,7 @@ TEST_F(StatusBoardTest, AWatchedProcessThatStopsBeatingIsGoneAfterTheLimit) {
   agent.reset();
   const Clock::time_point last = *plant->LastHeard(5);
   EXPECT_EQ(plant->Gone(last + kSilentLimit - milliseconds(100)), "");
-  EXPECT_EQ(plant->Gone(last + kSilentLimit + milliseconds(100)), "the agent 5");
+  EXPECT_EQ(plant->Gone(last + kSilentLimit + milliseconds(100)), "agent 5");
   ASSERT_TRUE(WaitUntil([&] { return !plant->Trouble().empty(); }, kSilentLimit + std::chrono::seconds(2)));
   EXPECT_NE(plant->Trouble().find("agent 5 is gone"), std::string::npos) << plant->Trouble();
 }

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -165,7 +166,7 @@ const BrokenCase kBroken[] = {
     // Connectivity is a property of the whole edge list: reported at its first edge.
     {"disconnected graph", 21, "", 20, "edge", "disconnected"},
     {"negative weight", 21, "edge { a: 1 b: 3 weight: -0.5 }", 21, "edge[1].weight", "-0.5"},
-    {"physics step 0", 31, "  physics_step_s: 0", 31, "timing.physics_step_s", "> 0"},
+    {"physics step 0", 31, "  physics_step_s: 0", 31, "timing.physics_step_s", "in [1e-06, 1]"},
     {"control period not a multiple of the physics step", 32, "  control_period_s: 0.0105", 32,
      "timing.control_period_s", "whole multiple"},
     {"horizon not a multiple of the control period", 33, "  horizon_s: 1.005", 33, "timing.horizon_s",
@@ -176,9 +177,9 @@ const BrokenCase kBroken[] = {
     // A missing top-level field has no line of its own: the scenario (line 1) is named.
     {"missing leader", 22, "", 1, "leader", "missing"},
     {"missing frame", 23, "", 1, "frame", "missing"},
-    {"zero lambda", 11, "  velocity_mps: [45, 0, 0] lambda: 0", 11, "vehicle[1].lambda", "lambda > 0"},
+    {"zero lambda", 11, "  velocity_mps: [45, 0, 0] lambda: 0", 11, "vehicle[1].lambda", "in (0, 1e+06]"},
     {"stationary vehicle", 17, "  velocity_mps: [0, 0, -5]", 17, "vehicle[2].velocity_mps", "horizontal speed"},
-    {"negative kp", 26, "  gains { kp: -0.0625 kd: 0.5 }", 26, "controller.gains.kp", "> 0"},
+    {"negative kp", 26, "  gains { kp: -0.0625 kd: 0.5 }", 26, "controller.gains.kp", "in (0, 1e+06]"},
 };
 
 TEST(ScenarioLoaderTest, BrokenScenariosNameFileLineAndField) {
@@ -330,6 +331,139 @@ TEST(CliTest, SimRunsThePaperScenario) {
   const TempDir dir;
   EXPECT_EQ(RunCli("sim " + kScenarios + "paper.pbtxt --out " + (dir.path() / "paper").string(), dir), 0);
   EXPECT_TRUE(fs::exists(dir.path() / "paper" / "summary.json"));
+}
+
+}  // namespace
+}  // namespace swarm::engine
+
+namespace swarm::engine {
+namespace {
+
+// Every numeric field out of its range (docs/conventions.md, "Input ranges"):
+// GIVEN scenarios/paper.pbtxt with one text replaced, WHEN loaded, THEN a
+// ScenarioError names FILE:LINE and the field; never an abort, an overflow
+// or a huge allocation later.
+struct RangeCase {
+  const char* from;   // text in paper.pbtxt
+  const char* to;     // its replacement
+  const char* field;  // the field path the message must name
+};
+
+const RangeCase kOutOfRange[] = {
+    {"physics_step_s: 0.001", "physics_step_s: 1e-300", "timing.physics_step_s"},
+    {"physics_step_s: 0.001", "physics_step_s: 2", "timing.physics_step_s"},
+    {"physics_step_s: 0.001", "physics_step_s: nan", "timing.physics_step_s"},
+    {"control_period_s: 0.01", "control_period_s: 1e300", "timing.control_period_s"},
+    {"control_period_s: 0.01", "control_period_s: -0.01", "timing.control_period_s"},
+    {"horizon_s: 100", "horizon_s: 1e308", "timing.horizon_s"},
+    {"horizon_s: 100", "horizon_s: inf", "timing.horizon_s"},
+    {"horizon_s: 100", "horizon_s: 200000", "timing.horizon_s"},   // 2e7 control steps
+    {"physics_step_s: 0.001 control_period_s: 0.01 horizon_s: 100",
+     "physics_step_s: 0.000001 control_period_s: 1 horizon_s: 2000", "timing.physics_step_s"},  // 2e9 physics steps
+    {"physics_step_s: 0.001 control_period_s: 0.01 horizon_s: 100",
+     "physics_step_s: 0.001 control_period_s: 0.01 horizon_s: 50000", "vehicle"},  // 5e6 steps x 5 vehicles
+    {"position_m: [60, 0, -100]", "position_m: [1e300, 0, -100]", "vehicle[0].position_m[0]"},
+    {"position_m: [60, 0, -100]", "position_m: [60, -2e7, -100]", "vehicle[0].position_m[1]"},
+    {"velocity_mps: [50, 5, 0]", "velocity_mps: [50, 5, 1e4]", "vehicle[0].velocity_mps[2]"},
+    {"x { offset: 0 }", "x { offset: 1e9 }", "vehicle[0].clearance.x.offset"},
+    {"y { offset: 0 }", "y { offset: 0 rate: 1e5 }", "vehicle[0].clearance.y.rate"},
+    {"amplitude: 10 omega_radps: 0.1 phase_rad: 0 }", "amplitude: 1e300 omega_radps: 0.1 phase_rad: 0 }",
+     "vehicle[0].clearance.z.sin[0].amplitude"},
+    {"amplitude: 10 omega_radps: 0.1 phase_rad: 0 }", "amplitude: 10 omega_radps: 1e6 phase_rad: 0 }",
+     "vehicle[0].clearance.z.sin[0].omega_radps"},
+    {"amplitude: 10 omega_radps: 0.1 phase_rad: 0 }", "amplitude: 10 omega_radps: 0.1 phase_rad: -1e20 }",
+     "vehicle[0].clearance.z.sin[0].phase_rad"},
+    {"velocity_mps: [50, 5, 0]", "velocity_mps: [50, 5, 0] lambda: 1e300", "vehicle[0].lambda"},
+    {"velocity_mps: [50, 5, 0]", "velocity_mps: [50, 5, 0] zeta: 1e9", "vehicle[0].zeta"},
+    {"velocity_mps: [50, 5, 0]", "velocity_mps: [50, 5, 0] zeta: -1", "vehicle[0].zeta"},
+    {"edge { a: 1 b: 2 }", "edge { a: 1 b: 2 weight: 1e300 }", "edge[0].weight"},
+    {"x0_m: 80", "x0_m: 1e300", "leader.paper.x0_m"},
+    {"vx_mps: 45", "vx_mps: 1e6", "leader.paper.vx_mps"},
+    {"vx_mps: 45", "vx_mps: 0", "leader.paper.vx_mps"},
+    {"y_amplitude_m: 20", "y_amplitude_m: 1e300", "leader.paper.y_amplitude_m"},
+    {"y_omega_radps: 0.1", "y_omega_radps: 1e300", "leader.paper.y_omega_radps"},
+    {"gamma_rad: 0.087266462599716474", "gamma_rad: 1.6", "leader.paper.gamma_rad"},
+    {"z0_m: -100", "z0_m: -1e300", "leader.paper.z0_m"},
+    {"leader { paper {", "leader { straight { start_m: [0, 0, -100] speed_mps: 2e3 } } xleader { paper {",
+     "leader.straight.speed_mps"},
+    {"leader { paper {", "leader { straight { start_m: [0, 0, -100] speed_mps: 40 gamma_rad: -1.55 } } xleader { paper {",
+     "leader.straight.gamma_rad"},
+    {"leader { paper {", "leader { straight { start_m: [0, 0, -100] speed_mps: 40 course_rad: 1e30 } } xleader { paper {",
+     "leader.straight.course_rad"},
+    {"leader { paper {", "leader { straight { start_m: [0, 0, 1e300] speed_mps: 40 } } xleader { paper {",
+     "leader.straight.start_m[2]"},
+    {"leader { paper {",
+     "leader { helix { center_m: [0, 0, -100] radius_m: 200 horizontal_speed_mps: 40 gamma_rad: 1.56 } } xleader { paper {",
+     "leader.helix.gamma_rad"},
+    {"leader { paper {",
+     "leader { helix { center_m: [0, 0, -100] radius_m: 1e300 horizontal_speed_mps: 40 } } xleader { paper {",
+     "leader.helix.radius_m"},
+    {"leader { paper {",
+     "leader { helix { center_m: [0, 0, -100] radius_m: 200 horizontal_speed_mps: 40 phase_rad: 1e300 } } xleader { paper {",
+     "leader.helix.phase_rad"},
+    {"leader { paper {",
+     "leader { waypoints { waypoint { t_s: 0 position_m: [0, 0, -100] } waypoint { t_s: 1e300 position_m: [1, 0, -100] } } } "
+     "xleader { paper {",
+     "leader.waypoints.waypoint[1].t_s"},
+    {"leader { paper {",
+     "leader { waypoints { waypoint { t_s: 0 position_m: [0, 0, -100] } waypoint { t_s: 200 position_m: [1e300, 0, -100] } } } "
+     "xleader { paper {",
+     "leader.waypoints.waypoint[1].position_m[0]"},
+    {"amplitude_mps2: 0.2 omega_radps: 0.5", "amplitude_mps2: 1e300 omega_radps: 0.5", "disturbance.paper.amplitude_mps2"},
+    {"amplitude_mps2: 0.2 omega_radps: 0.5", "amplitude_mps2: 0.2 omega_radps: nan", "disturbance.paper.omega_radps"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }", "disturbance { constant { b_mps2: [0, 1e300, 0] } }",
+     "disturbance.constant.b_mps2[1]"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }",
+     "disturbance { sinusoidal { amplitude_mps2: [1, 1, 1] omega_radps: [1, 1, 1e300] phase_rad: [0, 0, 0] } }",
+     "disturbance.sinusoidal.omega_radps[2]"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }",
+     "disturbance { bounded_random { bound_mps2: [0.2, 0.2, 0.2] knot_interval_s: 1e300 } }",
+     "disturbance.bounded_random.knot_interval_s"},
+    {"delta_mps2: [0.2, 0.2, 0.2]", "delta_mps2: [0.2, -0.2, 0.2]", "bounds.delta_mps2"},
+    {"delta_dot_mps3: [0.1, 0.1, 0.1]", "delta_dot_mps3: [0.1, 0.1, 1e300]", "bounds.delta_dot_mps3[2]"},
+    {"omega_radps: 0.17", "omega_radps: -0.17", "bounds.omega_radps"},
+    {"epsilon: 0.42", "epsilon: 1e300", "bounds.epsilon"},
+    {"gains { kp: 0.0625 kd: 0.5 }", "gains { kp: 0.0625 kd: 1e300 }", "controller.gains.kd"},
+    {"lpf_smc { eta: 1.0 zeta: 1.0 }", "lpf_smc { eta: 1e300 zeta: 1.0 }", "controller.lpf_smc.eta"},
+    {"lpf_smc { eta: 1.0 zeta: 1.0 }", "lpf_smc { eta: 1.0 zeta: 0 }", "controller.lpf_smc.zeta"},
+    {"smc { slope: 0.25 eta: 0.77 }", "smc { slope: 1e300 eta: 0.77 }", "controller.smc.slope"},
+    {"smc { slope: 0.25 eta: 0.77 }", "smc { slope: 0.25 eta: -1 }", "controller.smc.eta"},
+    {"boundary_layer: 0.05", "boundary_layer: 1e300", "controller.sat_smc.boundary_layer"},
+};
+
+TEST(ScenarioLoaderTest, EveryNumericFieldOutOfItsRangeIsRefusedWithFileLineAndField) {
+  std::ifstream in(kScenarios + "paper.pbtxt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string base = ss.str();
+  for (const RangeCase& c : kOutOfRange) {
+    SCOPED_TRACE(c.to);
+    std::string text = base;
+    const size_t at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    text.replace(at, std::strlen(c.from), c.to);
+    // The stand-in "xleader" turns the original leader line into an error of
+    // its own: drop it when a case replaces the leader.
+    const size_t x = text.find("xleader { paper {");
+    if (x != std::string::npos) text.erase(x, text.find('\n', x) - x);
+    try {
+      LoadScenarioText(text, "range.pbtxt");
+      ADD_FAILURE() << "loaded without error";
+    } catch (const ScenarioError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("range.pbtxt:", 0), 0u) << msg;
+      EXPECT_NE(msg.find(std::string(": ") + c.field + ":"), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(ScenarioLoaderTest, AFolderIsNotAScenario) {
+  try {
+    LoadScenarioFile(kScenarios);
+    ADD_FAILURE() << "a folder loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
