@@ -132,6 +132,15 @@ std::string Describe(const Child& c) {
   return c.name + " stopped";
 }
 
+// After a failed run: the files a killed monitor left half-written
+// (*.partial) go, so that nothing half-written is left behind; logs/ stays.
+void RemovePartials(const std::string& out) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out, ec)) {
+    if (e.path().extension() == ".partial") fs::remove(e.path(), ec);
+  }
+}
+
 // Of the processes that ended abnormally, the one that is the cause: one
 // killed by a signal (nothing else can name it better), else one with a
 // reason of its own (not "stopping: X failed: ..."), else the first.
@@ -282,7 +291,11 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   // apart by their run ids: every entity of a run is in its own partition.
   if (domain < 0) domain = 1 + static_cast<int>(getpid() % 200);
   if (run_id.empty()) run_id = engine::NewRunId();
-  engine::MakeDirectories(out + "/logs");
+  try {
+    engine::MakeDirectories(out + "/logs");
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("--out " + out + ": " + e.what());  // bad input: exit 2
+  }
   const std::string abs_scenario = fs::absolute(scenario).string();
   const std::vector<std::string> common = [&] {
     std::vector<std::string> c{"--run-id", run_id, "--domain", std::to_string(domain)};
@@ -441,6 +454,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       StopAll(children);
       close(pipe_fd[0]);
       const std::string failure = stuck.empty() ? Describe(*Cause(failed)) : stuck;
+      RemovePartials(out);
       std::cerr << "swarm run: " << failure << "\nswarm run: stopped every process; logs in " << out << "/logs"
                 << std::endl;
       return engine::kExitRuntime;
@@ -448,6 +462,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   }
   if (!failed.empty()) {
     close(pipe_fd[0]);
+    RemovePartials(out);
     std::cerr << "swarm run: " << Describe(*Cause(failed)) << "\nswarm run: logs in " << out << "/logs" << std::endl;
     return engine::kExitRuntime;
   }

@@ -9,13 +9,26 @@
 # Set SWARM_DDS_PROFILE / SWARM_DDS_DISCOVERY_SERVER / SWARM_DDS_INTERFACE to
 # override (e.g. swarm_multicast on a network that routes multicast).
 #
-# With SWARM_HOLD=1 a role that finished successfully stays up until it is
-# stopped, so that `docker compose up --exit-code-from monitor` ends with the
-# monitor's status, not with the first agent to finish.
+# With SWARM_HOLD=1 a role that finished stays up until it is stopped, so
+# that `docker compose up --exit-code-from monitor` ends with the monitor's
+# status, not with the first agent to finish, and, when a role fails or its
+# process is killed, not before the others (the monitor first) have named it:
+# the monitor exits 1 with the cause within a few seconds, and compose with it.
+# The role's own end is printed first ("swarm-entrypoint: ...").
 set -u
 own_ip() { hostname -i | awk '{ print $1 }'; }
 if [ "${1:-}" = discovery-server ]; then
-  exec fast-discovery-server -i 0 -l "$(own_ip)" -p "${SWARM_DDS_DISCOVERY_PORT:-11811}"
+  # PID 1 gets no default signal handlers, and the server only stops on
+  # SIGINT: run it as a child and turn SIGTERM (docker stop, compose down)
+  # into SIGINT, so that it stops at once instead of being killed after 10 s.
+  fast-discovery-server -i 0 -l "$(own_ip)" -p "${SWARM_DDS_DISCOVERY_PORT:-11811}" &
+  server=$!
+  trap 'kill -INT "$server" 2>/dev/null' TERM INT
+  wait "$server"
+  rc=$?
+  # A trapped signal interrupts wait: wait once more for the server's own end.
+  kill -0 "$server" 2>/dev/null && wait "$server"
+  exit 0
 fi
 if [ -z "${SWARM_DDS_PROFILE:-}" ] && [ -n "${SWARM_DDS_DISCOVERY_HOST:-}" ]; then
   export SWARM_DDS_PROFILE=swarm_discovery_server
@@ -35,10 +48,25 @@ if [ -z "${SWARM_DDS_INTERFACE:-}" ]; then
   SWARM_DDS_INTERFACE=$(own_ip)
   export SWARM_DDS_INTERFACE
 fi
-"$@"
+# The role runs as a child so that a SIGTERM from compose reaches it (and it
+# says so) and so that its end can be reported here.
+"$@" &
+child=$!
+trap 'kill -TERM "$child" 2>/dev/null' TERM INT
+wait "$child"
 rc=$?
-if [ "$rc" -eq 0 ] && [ "${SWARM_HOLD:-0}" = 1 ]; then
-  trap 'exit 0' TERM INT
+if kill -0 "$child" 2>/dev/null; then
+  wait "$child"  # a trapped signal interrupted wait
+  rc=$?
+fi
+trap - TERM INT
+if [ "$rc" -gt 128 ] && [ "$rc" -ne 143 ] && [ "$rc" -ne 130 ]; then
+  echo "swarm-entrypoint: $1 was killed by signal $((rc - 128)) (exit $rc)" >&2
+elif [ "$rc" -ne 0 ]; then
+  echo "swarm-entrypoint: $1 exited with code $rc" >&2
+fi
+if [ "${SWARM_HOLD:-0}" = 1 ]; then
+  trap 'exit "$rc"' TERM INT
   while :; do sleep 3600 & wait $!; done
 fi
 exit "$rc"

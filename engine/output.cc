@@ -30,9 +30,14 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
 
 TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles)
     : tmp_(dir + "/timeseries.csv.partial"), final_(dir + "/timeseries.csv") {
-  MakeDirectories(dir);
+  // The run folder is what the user named (--out): failing to make it is bad input.
+  try {
+    MakeDirectories(dir);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("--out " + dir + ": " + e.what());
+  }
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write " + tmp_);
+  if (!out_) throw std::invalid_argument("--out " + dir + ": cannot write " + tmp_);
   WriteCsvHeader(out_, vehicles);
 }
 

@@ -360,7 +360,7 @@ std::string StatusBoard::Gone(Clock::time_point now) const {
     const auto it = seen_.find(id);
     if (it == seen_.end() || it->second.status.state() == static_cast<uint32_t>(RunState::kDone)) continue;
     if (now - it->second.at > kSilentLimit) {
-      gone += (gone.empty() ? "" : ", ") + std::string(id > kLeaderStatusId - 1 ? "the " : "") + StatusName(id);
+      gone += (gone.empty() ? "" : ", ") + std::string(id >= kLeaderStatusId ? "the " : "") + StatusName(id);
     }
   }
   return gone;
@@ -371,12 +371,15 @@ std::string StatusBoard::Trouble() const {
   if (!other.empty()) return "stopping: " + other;
   const std::string mismatch = Mismatch();
   if (!mismatch.empty()) return StatusName(my_id_) + ": " + mismatch;
-  const std::string gone = Gone(Clock::now());
-  if (!gone.empty()) {
-    return StatusName(my_id_) + ": " + gone + " is gone (no status from it for " +
-           std::to_string(kSilentLimit.count()) + " s: killed, frozen or cut off)";
-  }
-  return "";
+  // One fault (a host cut off, say) takes several processes, whose last beats
+  // lie up to a beat period apart: once the first has been silent for the
+  // limit, wait kGoneGrace more, so that the message names all of them.
+  const auto now = Clock::now();
+  if (Gone(now - kGoneGrace).empty()) return "";
+  const std::string gone = Gone(now);
+  const bool several = gone.find(", ") != std::string::npos;
+  return StatusName(my_id_) + ": " + gone + (several ? " are" : " is") + " gone (no status for " +
+         std::to_string(kSilentLimit.count()) + " s: killed, frozen or cut off)";
 }
 
 uint64_t StatusBoard::foreign() const {

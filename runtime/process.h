@@ -123,6 +123,10 @@ using Clock = std::chrono::steady_clock;
 // process. A process that said "done" may leave.
 inline constexpr std::chrono::seconds kBeatPeriod{1};
 inline constexpr std::chrono::seconds kSilentLimit{3};
+// Trouble() names gone processes kGoneGrace after the first is silent for
+// kSilentLimit, so one fault that takes several is named whole: a dead
+// process is named 4.2 s (at most about 4.3 s) after its last heartbeat.
+inline constexpr std::chrono::milliseconds kGoneGrace{1200};
 
 // Publishes this process's status and follows everyone else's.
 class StatusBoard {

@@ -4,7 +4,12 @@
 # docker compose (plant, leader, 5 agents, monitor in separate containers on an
 # internal network), and checks that the command's exit status is 0, that the
 # monitor's report and results land on the host, and that the result equals
-# the in-process engine's. Cleans up its containers and network, even on failure.
+# the in-process engine's, and that the discovery server stops on SIGTERM (exit
+# 0, not killed after compose's 10 s). Then, for the plant, the leader, agent 3
+# and the monitor: its process killed with -9 mid-run makes `compose up` exit
+# non-zero, with the monitor's last words (or compose's own line, for the
+# monitor) naming it, and no complete outputs. Cleans up its containers and
+# network, even on failure.
 # Skips where no Docker engine answers.
 # Usage: compose_test.sh BUILD_DIR SOURCE_DIR
 set -u
@@ -30,8 +35,12 @@ passes=0
 fails=0
 ok() { echo "PASS: $*"; passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+export SWARM_RUN_ID="compose-$$"
 cleanup() {
-  SWARM_RUN_DIR="$tmp/run" "${compose[@]}" -p "$project" -f "$src/docker/compose.yaml" down -v --remove-orphans >/dev/null 2>&1
+  for p in $(docker ps -aq --filter "label=com.docker.compose.project=$project"); do docker rm -f "$p" >/dev/null 2>&1; done
+  for pr in "$project" "$project"k; do
+    SWARM_RUN_DIR="$tmp/run" "${compose[@]}" -p "$pr" -f "$src/docker/compose.yaml" down -v --remove-orphans >/dev/null 2>&1
+  done
   [ -n "${KEEP_TMP:-}" ] || rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -67,5 +76,51 @@ else
 fi
 published=$(docker ps -a --filter "label=com.docker.compose.project=$project" --format '{{.Ports}}' | tr -d '\n')
 [ -z "$published" ] && ok "no container port is published to the host" || bad "published ports: $published"
+disc=$("${compose[@]}" -p "$project" -f "$src/docker/compose.yaml" ps -q discovery 2>/dev/null)
+disc_rc=$(docker inspect -f '{{.State.ExitCode}}' "$disc" 2>/dev/null)
+if [ "$disc_rc" = 0 ]; then
+  ok "the discovery server stopped on compose's SIGTERM (exit 0)"
+else
+  bad "the discovery server's exit code is '$disc_rc' (137: it ignored SIGTERM and was killed)"
+fi
+SWARM_RUN_DIR="$tmp/run" "${compose[@]}" -p "$project" -f "$src/docker/compose.yaml" down -v --remove-orphans >/dev/null 2>&1
+
+# kill -9 of one role's process (the container's main program, a child of the
+# entrypoint) at t = 5 s of a 20 s scenario.
+mkdir -p "$tmp/scen"
+sed 's/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper.pbtxt" > "$tmp/scen/p20.pbtxt"
+kp="${project}k"
+for role in plant leader agent3 monitor; do
+  run_dir="$tmp/k-$role"
+  mkdir -p "$run_dir"
+  export SWARM_RUN_ID="compose-$role-$$"
+  SWARM_RUN_DIR="$run_dir" SWARM_SCENARIOS="$tmp/scen" SWARM_SCENARIO=p20.pbtxt timeout 300 \
+    "${compose[@]}" -p "$kp" -f "$src/docker/compose.yaml" up --exit-code-from monitor > "$tmp/k-$role.log" 2>&1 &
+  up=$!
+  mon=""
+  for _ in $(seq 1 600); do
+    mon=$(SWARM_RUN_DIR="$run_dir" "${compose[@]}" -p "$kp" -f "$src/docker/compose.yaml" ps -q monitor 2>/dev/null)
+    [ -n "$mon" ] && docker logs "$mon" 2>&1 | grep -q "t =    5" && break
+    sleep 0.2
+  done
+  ctr=$(SWARM_RUN_DIR="$run_dir" "${compose[@]}" -p "$kp" -f "$src/docker/compose.yaml" ps -q "$role" 2>/dev/null)
+  init=$(docker inspect -f '{{.State.Pid}}' "$ctr" 2>/dev/null)
+  victim=$(pgrep -P "$init" -f swarm_ | head -n 1)
+  if [ -n "$victim" ]; then kill -KILL "$victim"; fi
+  wait "$up"
+  rc=$?
+  case $role in
+    agent3) want="agent 3 is gone" ;;
+    monitor) want="monitor.* exited with code 137" ;;
+    *) want="the $role is gone" ;;
+  esac
+  if [ -n "$victim" ] && [ $rc -ne 0 ] && grep -qE "$want" "$tmp/k-$role.log" && [ ! -e "$run_dir/summary.json" ] &&
+     [ ! -e "$run_dir/timeseries.csv" ]; then
+    ok "compose, $role's process killed -9: 'compose up' exits $rc, naming it: $(grep -E "$want" "$tmp/k-$role.log" | tail -n 1 | cut -c1-150)"
+  else
+    bad "compose, $role killed -9 (pid '$victim'): exit $rc; $(grep -E 'failed:|exited with' "$tmp/k-$role.log" | tail -n 3)"
+  fi
+  SWARM_RUN_DIR="$run_dir" "${compose[@]}" -p "$kp" -f "$src/docker/compose.yaml" down -v --remove-orphans >/dev/null 2>&1
+done
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]

@@ -19,7 +19,12 @@
 #   6. a NaN command is rejected and counted by the plant and never flown;
 #   7. real-time mode is paced by the wall clock, and at a pace the agents
 #      cannot follow the run still completes, counting missed commands;
-#   8. eth0 sent no packet during the DDS runs (loopback-only profile).
+#   8. eth0 sent no packet during the DDS runs (loopback-only profile);
+#   9. run integrity: two runs on one domain never mix (9a); a process with
+#      another scenario is refused (9b); a frozen agent in real time makes the
+#      run degraded, exit 3 (9c); kill -9 of the plant, leader or monitor is
+#      named, by the launcher and by hand (9d, 9e); SIGTERM is said (9f);
+#      out-of-range input is exit 2 (9g).
 set -u
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -113,15 +118,17 @@ fi
 # 2b. Invalid samples from a rogue participant (unknown id, stale step, NaN)
 #     are rejected and counted, and the result is still exactly the engine's.
 domain=$(( 150 + $$ % 50 ))
-"$swarm" run "$scenario" --domain $domain --out "$tmp/rogue" > "$tmp/rogue.log" 2>&1 &
+"$swarm" run "$scenario" --domain $domain --run-id rogue-$$ --out "$tmp/rogue" > "$tmp/rogue.log" 2>&1 &
 launcher=$!
 launched+=("$launcher")
-"$build/tests/dds/rogue_publisher" $domain 2 > "$tmp/rogue_pub.log" 2>&1
+"$build/tests/dds/rogue_publisher" $domain 2 rogue-$$ > "$tmp/rogue_pub.log" 2>&1
 rogue_rc=$?
 wait "$launcher"
 rc=$?
-if [ $rc -eq 0 ] && [ $rogue_rc -eq 0 ] && cmp -s "$tmp/sim/timeseries.csv" "$tmp/rogue/timeseries.csv"; then
-  ok "with a rogue publisher the run is still identical to the engine ($(cat "$tmp/rogue_pub.log"))"
+# Rejected samples make the run degraded (exit 3), whatever the result.
+if [ $rc -eq 3 ] && [ $rogue_rc -eq 0 ] && cmp -s "$tmp/sim/timeseries.csv" "$tmp/rogue/timeseries.csv" &&
+   grep -q '"status": "degraded"' "$tmp/rogue/summary.json" && grep -q "the run is DEGRADED" "$tmp/rogue.log"; then
+  ok "with a rogue publisher the run is still identical to the engine, and says it is degraded (exit 3) ($(cat "$tmp/rogue_pub.log"))"
 else
   bad "rogue run: exit $rc, rogue exit $rogue_rc ($(cat "$tmp/rogue_pub.log")), results identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/rogue/timeseries.csv" && echo yes || echo no)"
 fi
@@ -208,10 +215,10 @@ check_bad() {
     bad "$name: exit $rc, stderr: $(head -c 300 "$tmp/err.txt")"
   fi
 }
-check_bad swarm_leader "$build/leader/swarm_leader" --domain 231 "$tmp/bad.pbtxt"
-check_bad swarm_plant "$build/plant/swarm_plant" --domain 231 "$tmp/bad.pbtxt"
-check_bad swarm_agent "$build/agents/swarm_agent" --domain 231 --id 1 "$tmp/bad.pbtxt"
-check_bad swarm_monitor "$build/monitor/swarm_monitor" --domain 231 --out "$tmp/badmon" "$tmp/bad.pbtxt"
+check_bad swarm_leader "$build/leader/swarm_leader" --run-id bad --domain 231 "$tmp/bad.pbtxt"
+check_bad swarm_plant "$build/plant/swarm_plant" --run-id bad --domain 231 "$tmp/bad.pbtxt"
+check_bad swarm_agent "$build/agents/swarm_agent" --run-id bad --domain 231 --id 1 "$tmp/bad.pbtxt"
+check_bad swarm_monitor "$build/monitor/swarm_monitor" --run-id bad --domain 231 --out "$tmp/badmon" "$tmp/bad.pbtxt"
 check_bad "swarm run" "$swarm" run "$tmp/bad.pbtxt" --out "$tmp/badrun"
 check_bad "swarm sim" "$swarm" sim "$tmp/bad.pbtxt" --out "$tmp/badsim"
 for d in badmon badrun badsim; do
@@ -247,11 +254,13 @@ else
 fi
 
 # 5a. Started by hand (no launcher): when agent 3 dies, nothing comes from it
-#     (its neighbours, waiting, send status heartbeats) and after 3 s of silence
-#     the plant stops, naming vehicle 3 alone; every other process follows. The
-#     step timeout (6 s) is longer than the 3 s + 1.2 s it takes.
+#     (every process sends status heartbeats) and after 3 s of silence the
+#     plant or the monitor stops, naming agent 3 alone; every other process
+#     follows, quoting that reason. The step timeout (6 s) is longer than the
+#     3 s + 1.2 s it takes.
 domain=$(( 100 + $$ % 50 ))
 mkdir -p "$tmp/hand"
+export SWARM_RUN_ID=hand-$$
 pids=()
 "$build/plant/swarm_plant" --domain $domain --step-timeout 6 "$scenario" > "$tmp/hand/plant.log" 2>&1 & pids+=($!)
 for i in 1 2 3 4 5; do
@@ -271,11 +280,17 @@ for k in 0 1 2 4 5 6 7; do
   wait "${pids[$k]}"
   codes="$codes $?"
 done
-if grep -q "the agent of vehicle 3 is gone" "$tmp/hand/plant.log" && [ "$codes" = " 1 1 1 1 1 1 1" ]; then
-  ok "by hand: agent 3 killed -> $(tail -n 1 "$tmp/hand/plant.log"); all others exit 1"
+unnamed=""
+for f in plant leader monitor agent1 agent2 agent4 agent5; do
+  grep -E "^swarm_[a-z]+: failed: .*(agent 3 is gone|the agent of vehicle 3 is gone)" "$tmp/hand/$f.log" |
+    grep -qvE "vehicle [0-9, ]*[1245]" || unnamed="$unnamed $f"
+done
+if [ -z "$unnamed" ] && [ "$codes" = " 1 1 1 1 1 1 1" ]; then
+  ok "by hand: agent 3 killed -> $(tail -n 1 "$tmp/hand/plant.log"); all others exit 1 naming agent 3 alone"
 else
-  bad "by hand: exit codes$codes; plant: $(tail -n 1 "$tmp/hand/plant.log")"
+  bad "by hand: exit codes$codes; not naming agent 3 alone:$unnamed; plant: $(tail -n 1 "$tmp/hand/plant.log")"
 fi
+unset SWARM_RUN_ID
 
 # 5d. A slow start is not a stall: by hand, with a 2 s step timeout, agent 5
 #     starts 5 s after the others. Agents 1, 2 and 4 (not its neighbours) are
@@ -287,6 +302,7 @@ fi
 "$swarm" sim "$tmp/short.pbtxt" --out "$tmp/slow-sim" >/dev/null || bad "swarm sim of the short scenario failed"
 domain=$(( 200 + $$ % 20 ))
 mkdir -p "$tmp/slow"
+export SWARM_RUN_ID=slow-$$
 pids=()
 "$build/plant/swarm_plant" --domain $domain --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/plant.log" 2>&1 & pids+=($!)
 "$build/leader/swarm_leader" --domain $domain --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/leader.log" 2>&1 & pids+=($!)
@@ -309,6 +325,7 @@ if [ "$codes" = " 0 0 0 0 0 0" ] && [ -z "$(differs "$tmp/slow-sim/timeseries.cs
 else
   bad "slow start: exit codes$codes; $(tail -qn 1 "$tmp"/slow/*.log | tr '\n' ' ')"
 fi
+unset SWARM_RUN_ID
 
 # 5b. Ctrl-C (SIGINT) to the launcher stops every child.
 "$swarm" run "$scenario" --out "$tmp/int" > "$tmp/int.log" 2>&1 &
@@ -341,8 +358,17 @@ else
   bad "run with --leader-follow failed: $(tail -n 2 "$tmp/follow.log")"
 fi
 
-# 6. A NaN command (test hook) is rejected and counted, and never reaches the plant.
-if "$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --out "$tmp/nan" > "$tmp/nan.log" 2>&1; then
+# 6. A NaN command (test hook) is rejected and counted, and never reaches the
+#    plant; the run says it is degraded, and --allow-degraded makes that exit 0.
+"$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --out "$tmp/nan-strict" > "$tmp/nan-strict.log" 2>&1
+rc=$?
+if [ $rc -eq 3 ] && grep -q '"status": "degraded"' "$tmp/nan-strict/summary.json" &&
+   grep -q "swarm run: the run is DEGRADED: 1 commands rejected by the plant" "$tmp/nan-strict.log"; then
+  ok "a rejected command makes the run degraded: exit 3, health in summary.json and on the console"
+else
+  bad "NaN command without --allow-degraded: exit $rc, $(grep -i degraded "$tmp/nan-strict.log" | tail -n 1)"
+fi
+if "$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --allow-degraded --out "$tmp/nan" > "$tmp/nan.log" 2>&1; then
   nan_health=$(grep -o '"id": 2, [^}]*' "$tmp/nan/summary.json" | grep -o '"plant_rejected_commands": [0-9]*')
   if grep -q "rejected commands 1," "$tmp/nan/logs/plant.log" && ! grep -qi nan "$tmp/nan/timeseries.csv" &&
      [ "$nan_health" = '"plant_rejected_commands": 1' ]; then
@@ -356,7 +382,9 @@ fi
 
 # 7. Real-time mode.
 start_ms=$(( $(date +%s%N) / 1000000 ))
-if "$swarm" run "$tmp/short.pbtxt" --realtime=1 --out "$tmp/rt1" > "$tmp/rt1.log" 2>&1; then
+# (--allow-degraded: this checks the pacing; a late command on a loaded
+# machine is reported, not a failure here.)
+if "$swarm" run "$tmp/short.pbtxt" --realtime=1 --allow-degraded --out "$tmp/rt1" > "$tmp/rt1.log" 2>&1; then
   wall_ms=$(( $(date +%s%N) / 1000000 - start_ms ))
   # 3 s simulated at 1x cannot take less than 3 s of wall time (2.9 s allows for timer granularity).
   if [ "$wall_ms" -ge 2900 ] && grep -q '"mode": "dds-realtime"' "$tmp/rt1/summary.json"; then
@@ -367,16 +395,18 @@ if "$swarm" run "$tmp/short.pbtxt" --realtime=1 --out "$tmp/rt1" > "$tmp/rt1.log
 else
   bad "real-time run at 1x failed: $(tail -n 2 "$tmp/rt1.log")"
 fi
-if "$swarm" run "$tmp/short.pbtxt" --realtime=200 --out "$tmp/rt200" > "$tmp/rt200.log" 2>&1; then
+"$swarm" run "$tmp/short.pbtxt" --realtime=200 --out "$tmp/rt200" > "$tmp/rt200.log" 2>&1
+rc=$?
+if [ $rc -eq 3 ]; then
   missed=$(sed -n 's/.*missed commands \([0-9]*\).*/\1/p' "$tmp/rt200/logs/plant.log")
   incomplete=$(sed -n 's/.*"incomplete_steps": \([0-9]*\).*/\1/p' "$tmp/rt200/summary.json")
-  if [ "${missed:-0}" -gt 0 ] && [ "${incomplete:-0}" -gt 0 ]; then
-    ok "real time at 200x completes and counts $missed missed commands, $incomplete incomplete steps"
+  if [ "${missed:-0}" -gt 0 ] && [ "${incomplete:-0}" -gt 0 ] && grep -q '"status": "degraded"' "$tmp/rt200/summary.json"; then
+    ok "real time at 200x completes degraded (exit 3), counting $missed missed commands, $incomplete incomplete steps"
   else
     bad "real time at 200x: missed '${missed}', incomplete '${incomplete}'"
   fi
 else
-  bad "real-time run at 200x failed: $(tail -n 2 "$tmp/rt200.log")"
+  bad "real-time run at 200x: exit $rc (expected 3, degraded): $(tail -n 2 "$tmp/rt200.log")"
 fi
 
 # 7b. A process stuck in its shutdown after the run (seen once in Fast DDS's
@@ -398,6 +428,204 @@ elif grep -q "agent 2 did not exit within 20 s after the run ended" "$tmp/stuck.
   ok "a process stuck after the run is named and killed after $(( $(date +%s) - start )) s"
 else
   bad "a process stuck in its shutdown: $(tail -n 2 "$tmp/stuck.log"); the hung process $(cat "$tmp/stuck.pid" 2>/dev/null) $(kill -0 "$(cat "$tmp/stuck.pid" 2>/dev/null)" 2>/dev/null && echo "is still there" || echo "is gone")"
+fi
+
+# 9. Run integrity.
+sed 's/horizon_s: 100/horizon_s: 20/' "$scenario" > "$tmp/p20.pbtxt"
+sed 's/kp: 0.0625/kp: 0.07/' "$tmp/p20.pbtxt" > "$tmp/p20kp.pbtxt"
+"$swarm" sim "$tmp/p20.pbtxt" --out "$tmp/p20-sim" >/dev/null
+"$swarm" sim "$tmp/p20kp.pbtxt" --out "$tmp/p20kp-sim" >/dev/null
+# Starts the 8 processes of a run by hand: hand_run DIR RUN_ID DOMAIN SCENARIO
+# [AGENT3_SCENARIO]; their PIDs in hand_pids (plant leader monitor agent1..5).
+hand_run() {
+  local dir=$1 id=$2 dom=$3 sc=$4 sc3=${5:-$4}
+  mkdir -p "$dir"
+  hand_pids=()
+  "$build/plant/swarm_plant" --run-id "$id" --domain "$dom" "$sc" > "$dir/plant.log" 2>&1 & hand_pids+=($!)
+  "$build/leader/swarm_leader" --run-id "$id" --domain "$dom" "$sc" > "$dir/leader.log" 2>&1 & hand_pids+=($!)
+  "$build/monitor/swarm_monitor" --run-id "$id" --domain "$dom" --out "$dir/out" "$sc" > "$dir/monitor.log" 2>&1 &
+  hand_pids+=($!)
+  for i in 1 2 3 4 5; do
+    local f=$sc
+    [ $i = 3 ] && f=$sc3
+    "$build/agents/swarm_agent" --run-id "$id" --domain "$dom" --id $i "$f" > "$dir/agent$i.log" 2>&1 & hand_pids+=($!)
+  done
+  launched+=("${hand_pids[@]}")
+}
+# Waits for hand_pids but index $1 (-1: none); their exit codes in `codes`
+# as " c c c ..." (not $(...): a subshell cannot wait for these processes).
+hand_wait() {
+  codes=""
+  local k
+  for k in 0 1 2 3 4 5 6 7; do
+    [ "$k" = "$1" ] && continue
+    wait "${hand_pids[$k]}" 2>/dev/null
+    codes="$codes $?"
+  done
+}
+# Waits until file $1 shows simulated time $2 (as printed: "t =    5").
+wait_for_t() { for _ in $(seq 1 600); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1; }
+# No outputs that pretend to be complete. `swarm run` also removes the *.partial
+# files a killed monitor leaves; by hand they stay, named as such.
+no_outputs() { [ ! -e "$1/timeseries.csv" ] && [ ! -e "$1/summary.json" ] && [ ! -e "$1/report.md" ]; }
+no_partials() { [ -z "$(ls "$1"/*.partial 2>/dev/null)" ]; }
+
+# 9a. Two runs on one domain at once, one by the launcher and one by hand,
+#     with different scenarios (k_p), and a publisher of invalid samples on the
+#     same domain outside both runs: each run is healthy (exit 0) and equals
+#     its own engine result.
+domain=$(( 60 + $$ % 20 ))
+"$swarm" run "$tmp/p20.pbtxt" --domain $domain --out "$tmp/mixA" > "$tmp/mixA.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+hand_run "$tmp/mixB" "mixB-$$" $domain "$tmp/p20kp.pbtxt"
+"$build/tests/dds/rogue_publisher" $domain 3 > "$tmp/mix_rogue.log" 2>&1 &
+rogue=$!
+launched+=("$rogue")
+wait "$launcher"
+rcA=$?
+hand_wait -1
+codesB=$codes
+kill "$rogue" 2>/dev/null; wait "$rogue" 2>/dev/null
+if [ $rcA -eq 0 ] && [ "$codesB" = " 0 0 0 0 0 0 0 0" ] && cmp -s "$tmp/p20-sim/timeseries.csv" "$tmp/mixA/timeseries.csv" &&
+   cmp -s "$tmp/p20kp-sim/timeseries.csv" "$tmp/mixB/out/timeseries.csv" && grep -q '"status": "ok"' "$tmp/mixA/summary.json" &&
+   grep -q '"status": "ok"' "$tmp/mixB/out/summary.json"; then
+  ok "two runs on domain $domain at once (launcher + by hand, different k_p) and a foreign publisher: each healthy and equal to its engine"
+else
+  bad "two runs on one domain: launcher exit $rcA, by hand$codesB; A $(tail -n 1 "$tmp/mixA.log"); B $(tail -qn 1 "$tmp"/mixB/monitor.log)"
+fi
+if grep -q "\"run_id\": \"mixB-$$\"" "$tmp/mixB/out/summary.json" &&
+   grep -q '"processes": \["agent 1", "agent 2", "agent 3", "agent 4", "agent 5", "leader", "plant", "monitor"\]' "$tmp/mixB/out/summary.json"; then
+  ok "summary.json records the run id and the 8 processes that agreed on its scenario hash"
+else
+  bad "summary.json lacks the run id or the agreeing processes: $(grep -E 'run_id|processes_agreed' "$tmp/mixB/out/summary.json")"
+fi
+
+# 9b. One process with another scenario (agent 3: k_p differs): refused at
+#     start-up, every process exits 1 naming agent 3 and both hashes, nothing runs.
+hash_ok=$(sed -n 's/.*"fnv1a64": "\([0-9a-f]\{16\}\)".*/\1/p' "$tmp/p20-sim/summary.json" | head -1)
+hash_kp=$(sed -n 's/.*"fnv1a64": "\([0-9a-f]\{16\}\)".*/\1/p' "$tmp/p20kp-sim/summary.json" | head -1)
+[ -n "$hash_ok" ] && [ -n "$hash_kp" ] && [ "$hash_ok" != "$hash_kp" ] || bad "cannot read the two scenario hashes ('$hash_ok', '$hash_kp')"
+hand_run "$tmp/mism" "mism-$$" $(( 80 + $$ % 20 )) "$tmp/p20.pbtxt" "$tmp/p20kp.pbtxt"
+hand_wait -1
+unnamed=""
+for f in plant leader monitor agent1 agent2 agent3 agent4 agent5; do
+  line=$(grep -E "^swarm_[a-z]+: failed: .*scenario mismatch" "$tmp/mism/$f.log" | tail -n 1)
+  { [[ "$line" == *"agent 3"* ]] && [[ "$line" == *"$hash_ok"* ]] && [[ "$line" == *"$hash_kp"* ]]; } || unnamed="$unnamed $f"
+done
+if [ "$codes" = " 1 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && no_outputs "$tmp/mism/out" &&
+   ! grep -q "^agent 3: done" "$tmp/mism/agent3.log" && ! grep -q "plant: done" "$tmp/mism/plant.log"; then
+  ok "a process with another scenario is refused: all 8 exit 1 naming agent 3, $hash_ok and $hash_kp; nothing ran"
+else
+  bad "scenario mismatch: exit codes$codes; not naming agent 3 and both hashes:$unnamed; $(grep -h "mismatch" "$tmp"/mism/plant.log | head -c 300)"
+fi
+
+# 9c. A frozen agent in real time (SIGSTOP for 1.5 s at 5x): the run completes,
+#     says it is degraded on the console and in summary.json, and exits 3.
+"$swarm" run "$tmp/p20.pbtxt" --realtime=5 --out "$tmp/frozen" > "$tmp/frozen.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+wait_for_t "$tmp/frozen.log" "t =    5"
+victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
+kill -STOP "$victim"; sleep 1.5; kill -CONT "$victim"
+wait "$launcher"
+rc=$?
+missed=$(sed -n 's/.*"plant_missed_commands": \([0-9]*\), "plant_late.*/\1/p' "$tmp/frozen/summary.json" | head -1)
+if [ $rc -eq 3 ] && grep -q '"status": "degraded"' "$tmp/frozen/summary.json" && [ "${missed:-0}" -gt 0 ] &&
+   grep -q "swarm run: the run is DEGRADED: .*commands missed by the plant" "$tmp/frozen.log"; then
+  ok "an agent frozen 1.5 s at 5x real time: exit 3, degraded ($missed missed commands) on the console and in summary.json"
+else
+  bad "frozen agent: exit $rc, missed '$missed', $(grep -E 'DEGRADED|swarm run:' "$tmp/frozen.log" | tail -n 2)"
+fi
+
+# 9d. kill -9 of the plant, the leader and the monitor under the launcher:
+#     exit 1 naming the killed process, no process left, no outputs.
+for role in plant leader monitor; do
+  "$swarm" run "$tmp/p20.pbtxt" --out "$tmp/k-$role" > "$tmp/k-$role.log" 2>&1 &
+  launcher=$!
+  launched+=("$launcher")
+  wait_for_t "$tmp/k-$role.log" "t =    5"
+  children=$(pgrep -P "$launcher" | tr '\n' ' ')
+  kill -KILL "$(pgrep -P "$launcher" -f "swarm_$role ")"
+  wait "$launcher"
+  rc=$?
+  sleep 0.3
+  left=""
+  for p in $children; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
+  if [ $rc -eq 1 ] && grep -q "^swarm run: $role was killed by signal 9 (SIGKILL)" "$tmp/k-$role.log" && [ -z "$left" ] &&
+     no_outputs "$tmp/k-$role" && no_partials "$tmp/k-$role"; then
+    ok "swarm run, $role killed -9: exit 1, '$(grep "^swarm run: $role" "$tmp/k-$role.log" | cut -c1-90)...', no process left, no outputs"
+  else
+    bad "swarm run, $role killed -9: exit $rc, left '$left', $(grep '^swarm run:' "$tmp/k-$role.log" | tail -n 2)"
+  fi
+done
+
+# 9e. kill -9 of the plant, the leader and the monitor by hand: every other
+#     process exits 1 within a few seconds, its last words naming the killed one.
+k=0
+for role in plant leader monitor; do
+  hand_run "$tmp/hk-$role" "hk-$role-$$" $(( 40 + k + $$ % 15 )) "$tmp/p20.pbtxt"
+  wait_for_t "$tmp/hk-$role/monitor.log" "t =    5"
+  start=$(date +%s%N)
+  kill -KILL "${hand_pids[$k]}"
+  hand_wait $k
+  took=$(( ($(date +%s%N) - start) / 1000000 ))
+  unnamed=""
+  for f in plant leader monitor agent1 agent2 agent3 agent4 agent5; do
+    [ $f = $role ] && continue
+    grep -qE "^swarm_[a-z]+: failed: .*the $role is gone" "$tmp/hk-$role/$f.log" || unnamed="$unnamed $f"
+  done
+  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ $took -lt 6000 ] && no_outputs "$tmp/hk-$role/out"; then
+    ok "by hand, $role killed -9: the 7 others exit 1 within $took ms, each naming the $role; no outputs"
+  else
+    bad "by hand, $role killed -9: codes$codes after $took ms; not naming it:$unnamed"
+  fi
+  k=$((k + 1))
+done
+
+# 9f. SIGTERM to the plant by hand: it says so and exits 143; the others exit 1
+#     naming it.
+hand_run "$tmp/term" "term-$$" $(( 90 + $$ % 10 )) "$tmp/p20.pbtxt"
+wait_for_t "$tmp/term/monitor.log" "t =    5"
+kill -TERM "${hand_pids[0]}"
+wait "${hand_pids[0]}"
+rc_plant=$?
+hand_wait 0
+if [ $rc_plant -eq 143 ] && grep -q "^swarm_plant: plant: stopped by SIGTERM" "$tmp/term/plant.log" &&
+   [ "$codes" = " 1 1 1 1 1 1 1" ] && grep -q "plant failed: plant: stopped by SIGTERM" "$tmp/term/agent3.log"; then
+  ok "SIGTERM to the plant: it exits 143 saying so; the others exit 1 naming it"
+else
+  bad "SIGTERM to the plant: exit $rc_plant, others$codes; $(tail -n 1 "$tmp/term/plant.log"); $(tail -n 1 "$tmp/term/agent3.log")"
+fi
+
+# 9g. Bad numbers and flags are bad input (exit 2), with nothing written.
+sed 's/horizon_s: 100/horizon_s: 1e308/' "$scenario" > "$tmp/huge.pbtxt"
+sed 's/physics_step_s: 0.001/physics_step_s: 1e-300/' "$scenario" > "$tmp/tiny.pbtxt"
+sed 's/position_m: \[60, 0, -100\]/position_m: [1e300, 0, -100]/' "$scenario" > "$tmp/far.pbtxt"
+touch "$tmp/a-file"
+wrong=""
+expect2() {
+  "$@" > "$tmp/e2.out" 2> "$tmp/e2.err"
+  local rc=$?
+  [ $rc -eq 2 ] && grep -qE -e "$want2" "$tmp/e2.err" || wrong="$wrong [$* -> $rc: $(head -c 150 "$tmp/e2.err")]"
+}
+want2="huge.pbtxt:[0-9]+: timing.horizon_s"; expect2 "$swarm" validate "$tmp/huge.pbtxt"
+expect2 "$swarm" sim "$tmp/huge.pbtxt" --out "$tmp/e2sim"
+want2="tiny.pbtxt:[0-9]+: timing.physics_step_s"; expect2 "$swarm" validate "$tmp/tiny.pbtxt"
+want2="far.pbtxt:[0-9]+: vehicle\[0\].position_m\[0\]"; expect2 "$swarm" validate "$tmp/far.pbtxt"
+expect2 "$build/plant/swarm_plant" --run-id e2 "$tmp/far.pbtxt"
+want2="is a folder"; expect2 "$swarm" validate "$src/scenarios"
+want2="--out .*a-file: exists and is not a folder"; expect2 "$swarm" sim "$scenario" --out "$tmp/a-file"
+expect2 "$swarm" run "$scenario" --out "$tmp/a-file"
+want2="--realtime: expected"
+for v in -1 0 abc 1e9; do expect2 "$swarm" run "$scenario" --realtime=$v --out "$tmp/e2run"; done
+want2="--step-timeout: expected"; expect2 "$swarm" run "$scenario" --step-timeout -5 --out "$tmp/e2run"
+want2="missing --run-id"; expect2 "$build/agents/swarm_agent" --id 1 "$scenario"
+want2="SWARM_DDS_DOMAIN"; expect2 env SWARM_DDS_DOMAIN=abc "$build/leader/swarm_leader" --run-id e2 "$scenario"
+if [ -z "$wrong" ] && [ ! -e "$tmp/e2sim" ] && [ ! -e "$tmp/e2run" ]; then
+  ok "out-of-range numbers, bad flags and bad --out are bad input: exit 2 with the file, line and field, nothing written"
+else
+  bad "bad input not refused as expected:$wrong"
 fi
 
 # 8. Nothing left the machine.

@@ -13,7 +13,9 @@
 #      still identical, and how much slower;
 #   4. the same loss in real-time mode: completes, late/missed commands reported;
 #   5. host 3's link cut mid-run: the run ends with an error naming vehicles 3-5,
-#      and no process is left.
+#      and no process is left;
+#   6. kill -9 of the plant, the leader and the monitor on host 1: every other
+#      process, on every host, exits 1 naming the killed one; no outputs.
 # Needs root, iproute2 (ip netns) and nftables; says SKIP otherwise.
 # Usage: multihost_test.sh BUILD_DIR SOURCE_DIR
 set -u
@@ -81,7 +83,7 @@ run() {
   local name=$1 scen=$2 profile=$3; shift 3
   local out="$tmp/$name" envs=()
   mkdir -p "$out/logs"
-  local common=(--domain 7 --step-timeout 8 --startup-timeout 60 "$@" "$scen")
+  local common=(--run-id "mh-$name-$$" --domain 7 --step-timeout 8 --startup-timeout 60 "$@" "$scen")
   envs_for() {
     echo "SWARM_DDS_PROFILE=$profile SWARM_DDS_INTERFACE=$net.$1 SWARM_DDS_DISCOVERY_SERVER=$net.1:11811"
   }
@@ -108,6 +110,11 @@ run() {
   if [ -n "${CUT_AFTER:-}" ]; then
     for _ in $(seq 1 600); do grep -q "t =   $CUT_AFTER" "$out/logs/monitor.log" 2>/dev/null && break; sleep 0.1; done
     ip -n "$tag-h3" link set eth0 down
+  fi
+  # KILL=0|1|2: kill -9 the monitor, the plant or the leader at t = 5 s.
+  if [ -n "${KILL:-}" ]; then
+    for _ in $(seq 1 600); do grep -q "t =    5" "$out/logs/monitor.log" 2>/dev/null && break; sleep 0.1; done
+    kill -KILL "${started[$KILL]}"
   fi
   codes=""
   for p in "${started[@]}"; do
@@ -174,8 +181,13 @@ NFT
   fi
   codes=$(run loss_rt "$tmp/p20.pbtxt" swarm_multicast --realtime=1)
   late=$(sed -n 's/.*late commands \([0-9]*\), missed commands \([0-9]*\).*/\1 late, \2 missed/p' "$tmp/loss_rt/logs/plant.log")
-  if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && [ -n "$late" ] && grep -q '"mode": "dds-realtime"' "$tmp/loss_rt/summary.json"; then
-    ok "20% packet loss on host 3, real time: completed, plant reports $late commands"
+  # The monitor (first) exits 3 when the run is degraded (late or missed
+  # commands), else 0; summary.json says which.
+  health=$(sed -n 's/.*"health": {"status": "\([a-z]*\)".*/\1/p' "$tmp/loss_rt/summary.json")
+  want_codes=" 0 0 0 0 0 0 0 0"
+  [ "$health" = degraded ] && want_codes=" 3 0 0 0 0 0 0 0"
+  if [ "$codes" = "$want_codes" ] && [ -n "$late" ] && [ -n "$health" ] && grep -q '"mode": "dds-realtime"' "$tmp/loss_rt/summary.json"; then
+    ok "20% packet loss on host 3, real time: completed, plant reports $late commands; health $health (monitor exit ${codes:1:1})"
   else
     bad "20% loss real time: exit codes$codes; plant: $(tail -n 1 "$tmp/loss_rt/logs/plant.log")"
   fi
@@ -188,11 +200,32 @@ if want cut; then
   reason=$(grep -h "gone\|failed\|no command" "$tmp/cut/logs/plant.log" | tail -n 1)
   left=""
   for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
-  if echo "$codes" | grep -qv ' 0 0 0 0 0 0 0 0' && echo "$reason" | grep -q "vehicle 3, 4, 5 is gone" && [ -z "$left" ]; then
+  if echo "$codes" | grep -qv ' 0 0 0 0 0 0 0 0' && echo "$reason" | grep -qE "vehicle 3, 4, 5 is gone|agent 3, agent 4, agent 5 are gone" &&
+     [ -z "$left" ]; then
     ok "link of host 3 cut: every process stopped (exit codes$codes); plant: $reason"
   else
     bad "link cut: exit codes$codes; plant: $reason; left:$left"
   fi
+fi
+
+# 6. kill -9 of a process on host 1: the others, on every host, name it.
+if want kill; then
+  k=0
+  for role in monitor plant leader; do
+    codes=$(KILL=$k run "kill-$role" "$tmp/p20.pbtxt" swarm_discovery_server)
+    unnamed=""
+    for f in monitor plant leader agent1 agent2 agent3 agent4 agent5; do
+      [ $f = $role ] && continue
+      grep -qE "^swarm_[a-z]+: failed: .*the $role is gone" "$tmp/kill-$role/logs/$f.log" || unnamed="$unnamed $f"
+    done
+    want_codes=$(echo " 1 1 1 1 1 1 1 1" | awk -v k=$k '{ $(k + 1) = "137"; print " " $0 }')
+    if [ "$codes" = "$want_codes" ] && [ -z "$unnamed" ] && [ ! -e "$tmp/kill-$role/summary.json" ]; then
+      ok "across hosts, $role killed -9: every other process exits 1 naming the $role (exit codes$codes)"
+    else
+      bad "across hosts, $role killed -9: exit codes$codes (want$want_codes); not naming it:$unnamed"
+    fi
+    k=$((k + 1))
+  done
 fi
 
 for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
