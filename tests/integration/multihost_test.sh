@@ -194,21 +194,7 @@ NFT
   ip netns exec "$tag-h3" nft delete table inet swarm_loss
 fi
 
-# 5. Cut host 3's link at t = 5 s.
-if want cut; then
-  codes=$(CUT_AFTER=5 run cut "$scenario" swarm_multicast)
-  reason=$(grep -h "gone\|failed\|no command" "$tmp/cut/logs/plant.log" | tail -n 1)
-  left=""
-  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
-  if echo "$codes" | grep -qv ' 0 0 0 0 0 0 0 0' && echo "$reason" | grep -qE "vehicle 3, 4, 5 is gone|agent 3, agent 4, agent 5 are gone" &&
-     [ -z "$left" ]; then
-    ok "link of host 3 cut: every process stopped (exit codes$codes); plant: $reason"
-  else
-    bad "link cut: exit codes$codes; plant: $reason; left:$left"
-  fi
-fi
-
-# 6. kill -9 of a process on host 1: the others, on every host, name it.
+# 5a. (before 5, which leaves host 3 cut off) kill -9 of a process on host 1: the others, on every host, name it.
 if want kill; then
   k=0
   for role in monitor plant leader; do
@@ -226,6 +212,20 @@ if want kill; then
     fi
     k=$((k + 1))
   done
+fi
+
+# 5. Cut host 3's link at t = 5 s.
+if want cut; then
+  codes=$(CUT_AFTER=5 run cut "$scenario" swarm_multicast)
+  reason=$(grep -h "gone\|failed\|no command" "$tmp/cut/logs/plant.log" | tail -n 1)
+  left=""
+  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
+  if echo "$codes" | grep -qv ' 0 0 0 0 0 0 0 0' && echo "$reason" | grep -qE "vehicle 3, 4, 5 is gone|agent 3, agent 4, agent 5 are gone" &&
+     [ -z "$left" ]; then
+    ok "link of host 3 cut: every process stopped (exit codes$codes); plant: $reason"
+  else
+    bad "link cut: exit codes$codes; plant: $reason; left:$left"
+  fi
 fi
 
 for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
