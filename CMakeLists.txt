@@ -14,6 +14,7 @@ option(SWARM_BUILD_DDS "Build the DDS processes (needs Fast DDS and fastddsgen)"
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(benchmark QUIET)
 

@@ -192,21 +192,27 @@ engine::ComparedRun LoadRun(const std::string& dir, const std::string& scenario_
   const std::vector<engine::StepRecord> records = engine::ReadTimeseriesCsv(dir + "/timeseries.csv");
   if (records.size() < 2) throw std::runtime_error(dir + "/timeseries.csv: fewer than two rows");
   run.vehicles = static_cast<int>(records.front().vehicles.size());
-  std::string summary_text;
-  {
-    std::ifstream in(dir + "/summary.json");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    summary_text = ss.str();
+  // The controller and the scenario file, if summary.json is there (a run
+  // folder may hold only timeseries.csv); a summary.json that is not JSON is
+  // an error naming the file.
+  std::string controller, scenario_file;
+  if (std::ifstream in{dir + "/summary.json"}) {
+    engine::Json summary;
+    try {
+      summary = engine::Json::parse(in);
+    } catch (const engine::Json::exception& e) {
+      throw std::invalid_argument(dir + "/summary.json: not valid JSON: " + e.what());
+    }
+    const auto text = [&](const char* object, const char* key) -> std::string {
+      const auto o = summary.find(object);
+      if (o == summary.end() || !o->is_object()) return "";
+      const auto v = o->find(key);
+      return v != o->end() && v->is_string() ? v->get<std::string>() : "";
+    };
+    controller = text("controller", "type");
+    scenario_file = text("scenario", "file");
   }
-  const auto field = [&](const std::string& key) -> std::string {
-    const size_t k = summary_text.find("\"" + key + "\": \"");
-    if (k == std::string::npos) return "";
-    const size_t start = k + key.size() + 5;
-    return summary_text.substr(start, summary_text.find('"', start) - start);
-  };
-  const std::string controller = field("type");
-  std::string scenario = scenario_override.empty() ? field("file") : scenario_override;
+  std::string scenario = scenario_override.empty() ? scenario_file : scenario_override;
   std::vector<std::pair<int, int>> edges;
   if (!scenario.empty() && std::ifstream(scenario)) {
     edges = engine::GraphEdges(engine::LoadScenarioFile(scenario).scenario);

@@ -1,4 +1,5 @@
 #include "core/leader.h"
+#include "core/constants.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -15,7 +16,6 @@ constexpr double kGlW[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193
                             0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
                             0.0622535239386479, 0.0271524594117541};
 constexpr int kPanelsPerPeriod = 16;
-constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 

@@ -12,6 +12,6 @@ add_library(swarm_engine STATIC
   summary.cc
 )
 target_include_directories(swarm_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_engine PUBLIC swarm_core swarm_proto)
+target_link_libraries(swarm_engine PUBLIC swarm_core swarm_proto nlohmann_json::nlohmann_json)
 target_compile_definitions(swarm_engine PUBLIC SWARM_VERSION="${PROJECT_VERSION}")
 swarm_warnings(swarm_engine)

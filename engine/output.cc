@@ -62,36 +62,43 @@ void TimeseriesWriter::Abort() {
 
 TimeseriesWriter::~TimeseriesWriter() { Abort(); }
 
-std::string SummaryHeader(const LoadedScenario& ls, const std::string& mode) {
+Json SummaryHeader(const LoadedScenario& ls, const std::string& mode) {
   const core::Scenario& s = ls.scenario;
-  std::ostringstream o;
-  o << "  \"software\": {\"name\": \"swarm\", \"version\": " << JsonString(SWARM_VERSION) << "},\n";
-  o << "  \"mode\": " << JsonString(mode) << ",\n";
-  o << "  \"scenario\": {\"name\": " << JsonString(s.name) << ", \"file\": " << JsonString(ls.path)
-    << ", \"fnv1a64\": " << JsonString(ls.hash) << ", \"vehicles\": " << s.vehicles.size()
-    << ", \"physics_step_s\": " << s.timing.physics_step_s << ", \"control_period_s\": "
-    << s.timing.control_period_s << ", \"horizon_s\": " << s.timing.horizon_s << "},\n";
+  Json o;
+  o["software"] = {{"name", "swarm"}, {"version", SWARM_VERSION}};
+  o["mode"] = mode;
+  o["scenario"] = {{"name", s.name},
+                   {"file", ls.path},
+                   {"fnv1a64", ls.hash},
+                   {"vehicles", s.vehicles.size()},
+                   {"physics_step_s", s.timing.physics_step_s},
+                   {"control_period_s", s.timing.control_period_s},
+                   {"horizon_s", s.timing.horizon_s}};
   const core::ControllerSpec& c = s.controller;
-  o << "  \"controller\": {\"type\": " << JsonString(core::ControllerName(c.type));
-  char b[256];
+  Json controller = {{"type", core::ControllerName(c.type)}};
   switch (c.type) {
     case core::ControllerType::kLpfSmc:
-      std::snprintf(b, sizeof b, ", \"kp\": %.17g, \"kd\": %.17g, \"eta\": %.17g, \"zeta\": %.17g", c.kp, c.kd,
-                    c.eta_lpf, s.vehicles.front().zeta);
+      controller["kp"] = c.kp;
+      controller["kd"] = c.kd;
+      controller["eta"] = c.eta_lpf;
+      controller["zeta"] = s.vehicles.front().zeta;
       break;
     case core::ControllerType::kPd:
-      std::snprintf(b, sizeof b, ", \"kp\": %.17g, \"kd\": %.17g", c.kp, c.kd);
+      controller["kp"] = c.kp;
+      controller["kd"] = c.kd;
       break;
     case core::ControllerType::kSmc:
-      std::snprintf(b, sizeof b, ", \"slope\": %.17g, \"eta\": %.17g", c.smc_slope, c.smc_eta);
+      controller["slope"] = c.smc_slope;
+      controller["eta"] = c.smc_eta;
       break;
     case core::ControllerType::kSatSmc:
-      std::snprintf(b, sizeof b, ", \"slope\": %.17g, \"eta\": %.17g, \"boundary_layer\": %.17g", c.sat_slope,
-                    c.sat_eta, c.sat_boundary);
+      controller["slope"] = c.sat_slope;
+      controller["eta"] = c.sat_eta;
+      controller["boundary_layer"] = c.sat_boundary;
       break;
   }
-  o << b << "}";
-  return o.str();
+  o["controller"] = controller;
+  return o;
 }
 
 std::vector<std::pair<int, int>> GraphEdges(const core::Scenario& s) {

@@ -28,7 +28,7 @@ class TimeseriesWriter {
 };
 
 // The JSON members that describe the scenario and the software.
-std::string SummaryHeader(const LoadedScenario& s, const std::string& mode);
+Json SummaryHeader(const LoadedScenario& s, const std::string& mode);
 
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 void MakeDirectories(const std::string& dir);

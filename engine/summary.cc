@@ -134,72 +134,65 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
   return out;
 }
 
-std::string JsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
-}
-
 namespace {
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+// null for NaN/Inf (nlohmann writes those as null too; explicit here).
+Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+Json Metrics(const core::ChatteringMetrics& m) {
+  return Json{{"total_variation_per_s", Num(m.total_variation_per_s)},
+              {"sign_changes_per_s", Num(m.sign_changes_per_s)},
+              {"ripple_rms", Num(m.ripple_rms)},
+              {"high_frequency_fraction", Num(m.high_frequency_fraction)}};
 }
-std::string Metrics(const core::ChatteringMetrics& m) {
-  return "{\"total_variation_per_s\": " + Num(m.total_variation_per_s) +
-         ", \"sign_changes_per_s\": " + Num(m.sign_changes_per_s) + ", \"ripple_rms\": " + Num(m.ripple_rms) +
-         ", \"high_frequency_fraction\": " + Num(m.high_frequency_fraction) + "}";
-}
+Json Settle(double t) { return t < 0 ? Json(nullptr) : Num(t); }
 }  // namespace
 
-std::string SummaryJson(const Summary& s, const std::string& header) {
-  std::ostringstream o;
-  o << "{\n" << header << (header.empty() ? "" : ",\n");
-  o << "  \"windows\": {\"horizon_s\": " << Num(s.horizon_s) << ", \"steady_from_s\": " << Num(s.steady_from_s)
-    << ", \"tail_from_s\": " << Num(s.tail_from_s) << ", \"band_m\": " << Num(s.band_m) << "},\n";
-  o << "  \"fleet\": {\"max_abs_e_tail_m\": " << Num(s.max_abs_e_tail_m)
-    << ", \"rms_e_steady_m\": " << Num(s.rms_e_steady_m) << ", \"settle_time_s\": "
-    << (s.settle_time_s < 0 ? "null" : Num(s.settle_time_s)) << ", \"peak_abs_tau_mps2\": " << Num(s.peak_abs_tau_mps2)
-    << ", \"mean_tv_tau_per_s\": " << Num(s.mean_tv_tau_per_s) << ", \"mean_tv_u_per_s\": " << Num(s.mean_tv_u_per_s)
-    << ", \"mean_sign_changes_tau_per_s\": " << Num(s.mean_sign_changes_tau_per_s)
-    << ", \"mean_ripple_tau\": " << Num(s.mean_ripple_tau) << ", \"mean_hf_fraction_tau\": "
-    << Num(s.mean_hf_fraction_tau) << "},\n";
-  o << "  \"formation\": {\"max_abs_tail_m\": " << Num(s.max_formation_error_tail_m)
-    << ", \"rms_steady_m\": " << Num(s.rms_formation_error_steady_m) << ", \"edges\": [";
-  for (size_t k = 0; k < s.edges.size(); ++k) {
-    o << (k ? ", " : "") << "{\"a\": " << s.edges[k].a << ", \"b\": " << s.edges[k].b
-      << ", \"max_abs_tail_m\": " << Num(s.edges[k].max_abs_tail_m) << ", \"rms_steady_m\": "
-      << Num(s.edges[k].rms_steady_m) << "}";
+Json SummaryToJson(const Summary& s) {
+  Json o;
+  o["windows"] = {{"horizon_s", Num(s.horizon_s)},
+                  {"steady_from_s", Num(s.steady_from_s)},
+                  {"tail_from_s", Num(s.tail_from_s)},
+                  {"band_m", Num(s.band_m)}};
+  o["fleet"] = {{"max_abs_e_tail_m", Num(s.max_abs_e_tail_m)},
+                {"rms_e_steady_m", Num(s.rms_e_steady_m)},
+                {"settle_time_s", Settle(s.settle_time_s)},
+                {"peak_abs_tau_mps2", Num(s.peak_abs_tau_mps2)},
+                {"mean_tv_tau_per_s", Num(s.mean_tv_tau_per_s)},
+                {"mean_tv_u_per_s", Num(s.mean_tv_u_per_s)},
+                {"mean_sign_changes_tau_per_s", Num(s.mean_sign_changes_tau_per_s)},
+                {"mean_ripple_tau", Num(s.mean_ripple_tau)},
+                {"mean_hf_fraction_tau", Num(s.mean_hf_fraction_tau)}};
+  Json edges = Json::array();
+  for (const EdgeFigures& e : s.edges) {
+    edges.push_back({{"a", e.a}, {"b", e.b}, {"max_abs_tail_m", Num(e.max_abs_tail_m)}, {"rms_steady_m", Num(e.rms_steady_m)}});
   }
-  o << "]},\n";
-  o << "  \"vehicles\": [\n";
+  o["formation"] = {{"max_abs_tail_m", Num(s.max_formation_error_tail_m)},
+                    {"rms_steady_m", Num(s.rms_formation_error_steady_m)},
+                    {"edges", edges}};
+  Json vehicles = Json::array();
   const char* axes[] = {"x", "y", "z"};
-  for (size_t i = 0; i < s.vehicles.size(); ++i) {
-    const VehicleFigures& f = s.vehicles[i];
-    o << "    {\"id\": " << f.id << ", \"max_abs_e_tail_m\": " << Num(f.max_abs_e_tail_m)
-      << ", \"rms_e_steady_m\": " << Num(f.rms_e_steady_m) << ", \"settle_time_s\": "
-      << (f.settle_time_s < 0 ? "null" : Num(f.settle_time_s)) << ", \"peak_abs_tau_mps2\": "
-      << Num(f.peak_abs_tau_mps2) << ",\n     \"tau\": {";
-    for (int a = 0; a < 3; ++a) o << (a ? ", " : "") << "\"" << axes[a] << "\": " << Metrics(f.tau[a]);
-    o << "},\n     \"u\": {";
-    for (int a = 0; a < 3; ++a) o << (a ? ", " : "") << "\"" << axes[a] << "\": " << Metrics(f.u[a]);
-    o << "}}" << (i + 1 < s.vehicles.size() ? "," : "") << "\n";
+  for (const VehicleFigures& f : s.vehicles) {
+    Json tau, u;
+    for (int a = 0; a < 3; ++a) {
+      tau[axes[a]] = Metrics(f.tau[a]);
+      u[axes[a]] = Metrics(f.u[a]);
+    }
+    vehicles.push_back({{"id", f.id},
+                        {"max_abs_e_tail_m", Num(f.max_abs_e_tail_m)},
+                        {"rms_e_steady_m", Num(f.rms_e_steady_m)},
+                        {"settle_time_s", Settle(f.settle_time_s)},
+                        {"peak_abs_tau_mps2", Num(f.peak_abs_tau_mps2)},
+                        {"tau", tau},
+                        {"u", u}});
   }
-  o << "  ]\n}\n";
-  return o.str();
+  o["vehicles"] = vehicles;
+  return o;
+}
+
+std::string SummaryJson(const Summary& s, const Json& header) {
+  Json all = header.is_object() ? header : Json::object();
+  const Json figures = SummaryToJson(s);  // named: items() of a temporary would dangle
+  for (const auto& item : figures.items()) all[item.key()] = item.value();
+  return all.dump(2) + "\n";
 }
 
 }  // namespace swarm::engine

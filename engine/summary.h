@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/chattering.h"
 #include "engine/record.h"
 
@@ -72,10 +74,17 @@ Summary Summarize(const std::vector<StepRecord>& records, double control_period_
                   const std::vector<std::pair<int, int>>& edges = {},
                   const SummaryOptions& options = SummaryOptions());
 
-// summary.json body; `header` is a JSON object's members (without braces)
-// describing the scenario, controller and software, put first.
-std::string SummaryJson(const Summary& s, const std::string& header);
+// JSON objects keep their members in the order written (summary.json is read
+// by people too). Non-finite numbers are written as null.
+using Json = nlohmann::ordered_json;
 
-std::string JsonString(const std::string& s);
+// The figures of summary.json: windows, fleet, formation, vehicles
+// (docs/output-format.md; schema docs/summary.schema.json).
+Json SummaryToJson(const Summary& s);
+
+// summary.json: the members of `header` (software, mode, scenario,
+// controller, and for DDS runs run_id, processes_agreed, health) first, then
+// SummaryToJson(s); two-space indented, ending in a newline.
+std::string SummaryJson(const Summary& s, const Json& header);
 
 }  // namespace swarm::engine

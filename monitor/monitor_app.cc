@@ -339,9 +339,8 @@ int MonitorApp::Run() {
   std::lock_guard<std::mutex> relock(mu_);
   const engine::Summary sum =
       engine::Summarize(records, s_.scenario.timing.control_period_s, engine::GraphEdges(s_.scenario), o_.summary);
-  std::ostringstream health;
   uint64_t plant_rejected = 0, plant_late = 0, plant_missed = 0, agents_rejected = 0, monitor_rejected = 0;
-  std::ostringstream vehicles;
+  engine::Json vehicles = engine::Json::array();
   for (size_t i = 0; i < n_; ++i) {
     const auto& [pr, pl, pm] = plant_health_[i];
     plant_rejected += pr;
@@ -349,10 +348,14 @@ int MonitorApp::Run() {
     plant_missed += pm;
     agents_rejected += agent_rejected_[i];
     monitor_rejected += rejected_[i];
-    vehicles << (i ? ", " : "") << "{\"id\": " << i + 1 << ", \"telemetry_received\": " << received_[i]
-             << ", \"telemetry_rejected\": " << rejected_[i] << ", \"steps_missing\": " << missing_[i]
-             << ", \"agent_rejected\": " << agent_rejected_[i] << ", \"plant_rejected_commands\": " << pr
-             << ", \"plant_late_commands\": " << pl << ", \"plant_missed_commands\": " << pm << "}";
+    vehicles.push_back({{"id", i + 1},
+                        {"telemetry_received", received_[i]},
+                        {"telemetry_rejected", rejected_[i]},
+                        {"steps_missing", missing_[i]},
+                        {"agent_rejected", agent_rejected_[i]},
+                        {"plant_rejected_commands", pr},
+                        {"plant_late_commands", pl},
+                        {"plant_missed_commands", pm}});
   }
   monitor_rejected += rejected_fleet_ + rejected_batches_;
   // Degraded (docs/dds.md): anything a perfect run never has. Every threshold
@@ -368,24 +371,28 @@ int MonitorApp::Run() {
   reason(plant_rejected, "commands rejected by the plant (NaN/Inf, wrong id, duplicate, future step)");
   reason(agents_rejected, "input samples rejected by the agents");
   reason(monitor_rejected, "samples rejected by the monitor");
-  std::string degraded, reasons_json;
+  std::string degraded;
   for (const std::string& r : reasons) degraded += (degraded.empty() ? "" : "; ") + r;
-  for (const std::string& r : reasons) reasons_json += (reasons_json.empty() ? "" : ", ") + engine::JsonString(r);
-  health << "  \"health\": {\"status\": \"" << (reasons.empty() ? "ok" : "degraded") << "\", \"reasons\": ["
-         << reasons_json << "], \"incomplete_steps\": " << incomplete_ << ", \"log_records\": " << log_->written()
-         << ", \"fleet_rejected\": " << rejected_fleet_ << ", \"telemetry_batches_rejected\": " << rejected_batches_
-         << ", \"plant_missed_commands\": " << plant_missed << ", \"plant_late_commands\": " << plant_late
-         << ", \"plant_rejected_commands\": " << plant_rejected << ", \"agents_rejected_samples\": " << agents_rejected
-         << ", \"monitor_rejected_samples\": " << monitor_rejected << ", \"vehicles\": [" << vehicles.str() << "]}";
-  // The identity every process announced: the run id and the scenario they all loaded.
-  std::string agreed;
-  for (uint32_t id : status_->Agreeing()) agreed += (agreed.empty() ? "" : ", ") + engine::JsonString(runtime::StatusName(id));
-  const std::string identity = "  \"run_id\": " + engine::JsonString(o_.run_id) +
-                               ",\n  \"processes_agreed\": {\"scenario_fnv1a64\": " + engine::JsonString(s_.hash) +
-                               ", \"version\": " + engine::JsonString(SWARM_VERSION) + ", \"processes\": [" + agreed + "]}";
   const std::string mode = o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep";
-  engine::WriteFileAtomically(o_.out + "/summary.json",
-                              engine::SummaryJson(sum, engine::SummaryHeader(s_, mode) + ",\n" + identity + ",\n" + health.str()));
+  engine::Json header = engine::SummaryHeader(s_, mode);
+  // The identity every process announced: the run id and the scenario they all loaded.
+  engine::Json agreed = engine::Json::array();
+  for (uint32_t id : status_->Agreeing()) agreed.push_back(runtime::StatusName(id));
+  header["run_id"] = o_.run_id;
+  header["processes_agreed"] = {{"scenario_fnv1a64", s_.hash}, {"version", SWARM_VERSION}, {"processes", agreed}};
+  header["health"] = {{"status", reasons.empty() ? "ok" : "degraded"},
+                      {"reasons", reasons},
+                      {"incomplete_steps", incomplete_},
+                      {"log_records", log_->written()},
+                      {"fleet_rejected", rejected_fleet_},
+                      {"telemetry_batches_rejected", rejected_batches_},
+                      {"plant_missed_commands", plant_missed},
+                      {"plant_late_commands", plant_late},
+                      {"plant_rejected_commands", plant_rejected},
+                      {"agents_rejected_samples", agents_rejected},
+                      {"monitor_rejected_samples", monitor_rejected},
+                      {"vehicles", vehicles}};
+  engine::WriteFileAtomically(o_.out + "/summary.json", engine::SummaryJson(sum, header));
   for (const engine::StepRecord& r : records) csv_->Write(r);
   csv_->Commit();
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());

@@ -292,7 +292,7 @@ void StatusBoard::Write(RunState state, const std::string& message) {
   s.id(my_id_);
   s.role(static_cast<uint32_t>(role_));
   s.state(static_cast<uint32_t>(state));
-  s.message(message.substr(0, 255));
+  s.message(message.substr(0, 511));
   s.run_id(identity_.run_id.substr(0, 64));
   s.scenario_hash(identity_.scenario_hash.substr(0, 16));
   s.scenario_file(identity_.scenario_file.substr(0, 128));
@@ -314,7 +314,9 @@ std::string StatusBoard::OtherFailure() const {
     if (id == my_id_ || heard.status.state() != static_cast<uint32_t>(RunState::kFailed)) continue;
     const std::string message = heard.status.message().to_string();
     if (Primary(message)) return StatusName(id) + " failed: " + message;
-    if (secondary.empty()) secondary = StatusName(id) + " failed: " + message;
+    // A relay ("stopping: X failed: ...") is passed on as its cause, never
+    // nested ("stopping: leader failed: stopping: X failed: ...").
+    if (secondary.empty()) secondary = message.substr(std::string("stopping: ").size());
   }
   return secondary;
 }
@@ -324,7 +326,7 @@ std::string StatusBoard::Mismatch() const {
   const std::string me = StatusName(my_id_);
   const auto describe = [](const std::string& who, const std::string& file, const std::string& hash,
                            const std::string& version) {
-    return who + " loaded " + file + " (FNV-1a " + hash + ", version " + version + ")";
+    return who + " loaded " + file + " (FNV-1a " + hash + ", v" + version + ")";
   };
   // The plant first: it is the run's reference when several differ.
   std::vector<uint32_t> order;
@@ -339,11 +341,12 @@ std::string StatusBoard::Mismatch() const {
       continue;
     }
     const bool version = st.version().to_string() != identity_.version;
+    // Short enough to travel whole in a Status message when relayed.
     return std::string(version ? "software version" : "scenario") + " mismatch: " +
            describe(StatusName(id), st.scenario_file().to_string(), st.scenario_hash().to_string(),
                     st.version().to_string()) +
            ", but " + describe(me, identity_.scenario_file, identity_.scenario_hash, identity_.version) +
-           "; every process of a run must load the same scenario file with the same build; refused, nothing runs";
+           ": refused, nothing runs";
   }
   return "";
 }

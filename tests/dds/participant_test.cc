@@ -11,6 +11,8 @@
 #include <string>
 #include <thread>
 
+#include <atomic>
+
 #include <gtest/gtest.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -236,7 +238,7 @@ TEST(ParticipantTest, LoopbackProfileSendsNothingOnEth0) {
     Participant a(LoopbackConfig("eth0_a"));
     Participant b(LoopbackConfig("eth0_b"));
     ClockWriter writer(a, PrivateTopic("clock"));
-    int received = 0;
+    std::atomic<int> received{0};
     ClockReader reader(b, PrivateTopic("clock"), [&](const msg::Clock&) { ++received; });
     ASSERT_TRUE(writer.WaitForMatched(1, milliseconds(10000)));
     msg::Clock clock;
@@ -245,6 +247,9 @@ TEST(ParticipantTest, LoopbackProfileSendsNothingOnEth0) {
       ASSERT_TRUE(writer.write(clock));
     }
     EXPECT_TRUE(writer.WaitForAcknowledgments(milliseconds(5000)));
+    // The samples did travel (over loopback or shared memory), so an
+    // unmoved eth0 counter means something.
+    EXPECT_TRUE(WaitUntil([&] { return received.load() == 100; }, milliseconds(5000))) << received.load();
     // Cover the initial discovery announcements (10 x 50 ms) and more.
     std::this_thread::sleep_for(milliseconds(1000));
   }

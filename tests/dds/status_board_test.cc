@@ -129,11 +129,23 @@ TEST_F(StatusBoardTest, AStatusOfAnotherRunIsRejectedAndCounted) {
   EXPECT_EQ(plant->Mismatch(), "");
 }
 
+TEST_F(StatusBoardTest, ARelayIsPassedOnAsItsCauseNeverNested) {
+  ASSERT_NO_FATAL_FAILURE(StartHeard(3));
+  dds::Participant third_side{LoopbackConfig("leader")};
+  StatusBoard leader(third_side, kLeaderStatusId, Role::kLeader, Id("run-a"));
+  // GIVEN only the leader's relay of agent 3's failure has arrived
+  leader.Publish(RunState::kFailed, "stopping: agent 3 failed: agent 3: boom");
+  ASSERT_TRUE(WaitUntil([&] { return !plant->OtherFailure().empty(); }, milliseconds(10000)));
+  // THEN the cause is passed on, not "leader failed: stopping: ..."
+  EXPECT_EQ(plant->OtherFailure(), "agent 3 failed: agent 3: boom");
+  EXPECT_EQ(plant->Trouble(), "stopping: agent 3 failed: agent 3: boom");
+}
+
 TEST_F(StatusBoardTest, AProcessesOwnFailureIsNamedBeforeOneThatOnlyStops) {
   ASSERT_NO_FATAL_FAILURE(StartHeard(3));
   dds::Participant third_side{LoopbackConfig("leader")};
   StatusBoard leader(third_side, kLeaderStatusId, Role::kLeader, Id("run-a"));
-  leader.Publish(RunState::kFailed, "stopping: agent 3 failed: agent 3: boom");
+  leader.Publish(RunState::kFailed, "stopping: monitor failed: monitor: first");
   ASSERT_TRUE(WaitUntil([&] { return !plant->OtherFailure().empty(); }, milliseconds(10000)));
   agent->Publish(RunState::kFailed, "agent 3: boom");
   ASSERT_TRUE(WaitUntil([&] { return plant->OtherFailure().rfind("agent 3 failed", 0) == 0; }, milliseconds(10000)))

@@ -73,14 +73,14 @@ TEST(WriterTest, LoopbackWritersUseTheSlowHeartbeatAndLanVariantsTheFastOne) {
   }
 }
 
-// fastddsgen 2.3 maps string<256> to fixed_string<256>: the setter
+// fastddsgen 2.3 maps string<512> to fixed_string<512>: the setter
 // truncates, so an over-long status message is sent cut, never refused.
 TEST(WriterTest, BoundedStringIsTruncatedNotRefused) {
   Participant participant(LoopbackConfig("bounded"));
   StatusWriter writer(participant, PrivateTopic("status"), kStatusWriterProfile);
   msg::Status status;
-  status.message(std::string(300, 'x'));
-  EXPECT_EQ(status.message().size(), 256u);
+  status.message(std::string(600, 'x'));
+  EXPECT_EQ(status.message().size(), 512u);
   EXPECT_TRUE(writer.write(status));
   EXPECT_EQ(writer.failures(), 0u);
 }

@@ -98,7 +98,9 @@ if "$swarm" log "$tmp/dds/run.swlog" --csv > "$tmp/fromlog.csv" && cmp -s "$tmp/
 else
   bad "run.swlog does not read back to timeseries.csv"
 fi
-json() { sed -n "s/.*\"$2\": \([-0-9.e+]*\).*/\1/p" "$1" | head -n 1; }
+# jq FILTER of a summary.json: jq_of FILE FILTER.
+jq_of() { jq -r "$2" "$1" 2>/dev/null; }
+json() { jq_of "$1" ".fleet.$2"; }
 "$swarm" run "$src/scenarios/paper_smc.pbtxt" --out "$tmp/dds_smc" > "$tmp/smc.log" 2>&1 || bad "SMC run failed: $(tail -n 2 "$tmp/smc.log")"
 tv_lpf=$(json "$tmp/dds/summary.json" mean_tv_tau_per_s)
 tv_smc=$(json "$tmp/dds_smc/summary.json" mean_tv_tau_per_s)
@@ -113,6 +115,32 @@ if "$swarm" compare --out "$tmp/cmp" "$tmp/dds" "$tmp/dds_smc" > /dev/null && gr
   ok "swarm compare wrote compare.md with the metrics table and overlays"
 else
   bad "swarm compare failed"
+fi
+
+# 2c. summary.json (in-process and DDS) against docs/summary.schema.json, with
+#     an independent validator (Debian's python3-jsonschema).
+if /usr/bin/python3 -c 'import jsonschema' 2>/dev/null; then
+  if schema_out=$(/usr/bin/python3 - "$src/docs/summary.schema.json" "$tmp/sim/summary.json" "$tmp/dds/summary.json" "$tmp/dds_smc/summary.json" 2>&1 <<'PY'
+import json, sys, jsonschema
+schema = json.load(open(sys.argv[1]))
+jsonschema.Draft7Validator.check_schema(schema)
+for path in sys.argv[2:]:
+    jsonschema.validate(json.load(open(path)), schema)
+# The schema is not vacuous: a summary without its fleet figures, or a
+# DDS summary without health, is refused.
+bad = json.load(open(sys.argv[3])); del bad["health"]
+try:
+    jsonschema.validate(bad, schema); sys.exit("a DDS summary without health passed")
+except jsonschema.ValidationError:
+    pass
+PY
+  ); then
+    ok "summary.json of swarm sim and of two DDS runs valid against docs/summary.schema.json (python3-jsonschema)"
+  else
+    bad "summary.json does not match docs/summary.schema.json: $(echo "$schema_out" | tail -n 3)"
+  fi
+else
+  echo "SKIP: no python3-jsonschema for the summary.json schema check"
 fi
 
 # 2b. Invalid samples from a rogue participant (unknown id, stale step, NaN)
@@ -147,9 +175,9 @@ fi
 a1=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent1.log")
 a4=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent4.log")
 a5=$(sed -n 's/.*rejected samples \([0-9]*\);.*/\1/p' "$tmp/rogue/logs/agent5.log")
-batches=$(sed -n 's/.*"telemetry_batches_rejected": \([0-9]*\).*/\1/p' "$tmp/rogue/summary.json")
-fleets=$(sed -n 's/.*"fleet_rejected": \([0-9]*\).*/\1/p' "$tmp/rogue/summary.json")
-t2=$(grep -o '{"id": 2, "telemetry_received": [0-9]*, "telemetry_rejected": [0-9]*' "$tmp/rogue/summary.json" | sed 's/.*: //')
+batches=$(jq_of "$tmp/rogue/summary.json" .health.telemetry_batches_rejected)
+fleets=$(jq_of "$tmp/rogue/summary.json" .health.fleet_rejected)
+t2=$(jq_of "$tmp/rogue/summary.json" '.health.vehicles[] | select(.id == 2) | .telemetry_rejected')
 if [ "${a1:-0}" -gt 0 ] && [ "${a4:-0}" -gt 0 ] && [ "${a5:-0}" -gt 0 ] && [ "${batches:-0}" -gt 0 ] && [ "${t2:-0}" -gt 0 ] && [ "${fleets:-0}" -gt 0 ]; then
   ok "counted: agents 1, 4, 5 rejected $a1, $a4, $a5 bad leader samples; the monitor $batches wrong-id telemetry batches, $t2 NaN records and $fleets partial fleet samples"
 else
@@ -369,7 +397,7 @@ else
   bad "NaN command without --allow-degraded: exit $rc, $(grep -i degraded "$tmp/nan-strict.log" | tail -n 1)"
 fi
 if "$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --allow-degraded --out "$tmp/nan" > "$tmp/nan.log" 2>&1; then
-  nan_health=$(grep -o '"id": 2, [^}]*' "$tmp/nan/summary.json" | grep -o '"plant_rejected_commands": [0-9]*')
+  nan_health="\"plant_rejected_commands\": $(jq_of "$tmp/nan/summary.json" '.health.vehicles[] | select(.id == 2) | .plant_rejected_commands')"
   if grep -q "rejected commands 1," "$tmp/nan/logs/plant.log" && ! grep -qi nan "$tmp/nan/timeseries.csv" &&
      [ "$nan_health" = '"plant_rejected_commands": 1' ]; then
     ok "the NaN command of agent 2 was rejected and counted (summary.json: $nan_health); every logged value stayed finite"
@@ -399,7 +427,7 @@ fi
 rc=$?
 if [ $rc -eq 3 ]; then
   missed=$(sed -n 's/.*missed commands \([0-9]*\).*/\1/p' "$tmp/rt200/logs/plant.log")
-  incomplete=$(sed -n 's/.*"incomplete_steps": \([0-9]*\).*/\1/p' "$tmp/rt200/summary.json")
+  incomplete=$(jq_of "$tmp/rt200/summary.json" .health.incomplete_steps)
   if [ "${missed:-0}" -gt 0 ] && [ "${incomplete:-0}" -gt 0 ] && grep -q '"status": "degraded"' "$tmp/rt200/summary.json"; then
     ok "real time at 200x completes degraded (exit 3), counting $missed missed commands, $incomplete incomplete steps"
   else
@@ -494,8 +522,9 @@ if [ $rcA -eq 0 ] && [ "$codesB" = " 0 0 0 0 0 0 0 0" ] && cmp -s "$tmp/p20-sim/
 else
   bad "two runs on one domain: launcher exit $rcA, by hand$codesB; A $(tail -n 1 "$tmp/mixA.log"); B $(tail -qn 1 "$tmp"/mixB/monitor.log)"
 fi
-if grep -q "\"run_id\": \"mixB-$$\"" "$tmp/mixB/out/summary.json" &&
-   grep -q '"processes": \["agent 1", "agent 2", "agent 3", "agent 4", "agent 5", "leader", "plant", "monitor"\]' "$tmp/mixB/out/summary.json"; then
+if [ "$(jq_of "$tmp/mixB/out/summary.json" .run_id)" = "mixB-$$" ] &&
+   [ "$(jq_of "$tmp/mixB/out/summary.json" '.processes_agreed.processes | join(",")')" = "agent 1,agent 2,agent 3,agent 4,agent 5,leader,plant,monitor" ] &&
+   [ "$(jq_of "$tmp/mixB/out/summary.json" .processes_agreed.scenario_fnv1a64)" = "$(jq_of "$tmp/p20kp-sim/summary.json" .scenario.fnv1a64)" ]; then
   ok "summary.json records the run id and the 8 processes that agreed on its scenario hash"
 else
   bad "summary.json lacks the run id or the agreeing processes: $(grep -E 'run_id|processes_agreed' "$tmp/mixB/out/summary.json")"
@@ -503,8 +532,8 @@ fi
 
 # 9b. One process with another scenario (agent 3: k_p differs): refused at
 #     start-up, every process exits 1 naming agent 3 and both hashes, nothing runs.
-hash_ok=$(sed -n 's/.*"fnv1a64": "\([0-9a-f]\{16\}\)".*/\1/p' "$tmp/p20-sim/summary.json" | head -1)
-hash_kp=$(sed -n 's/.*"fnv1a64": "\([0-9a-f]\{16\}\)".*/\1/p' "$tmp/p20kp-sim/summary.json" | head -1)
+hash_ok=$(jq_of "$tmp/p20-sim/summary.json" .scenario.fnv1a64)
+hash_kp=$(jq_of "$tmp/p20kp-sim/summary.json" .scenario.fnv1a64)
 [ -n "$hash_ok" ] && [ -n "$hash_kp" ] && [ "$hash_ok" != "$hash_kp" ] || bad "cannot read the two scenario hashes ('$hash_ok', '$hash_kp')"
 hand_run "$tmp/mism" "mism-$$" $(( 80 + $$ % 20 )) "$tmp/p20.pbtxt" "$tmp/p20kp.pbtxt"
 hand_wait -1
@@ -530,7 +559,7 @@ victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
 kill -STOP "$victim"; sleep 1.5; kill -CONT "$victim"
 wait "$launcher"
 rc=$?
-missed=$(sed -n 's/.*"plant_missed_commands": \([0-9]*\), "plant_late.*/\1/p' "$tmp/frozen/summary.json" | head -1)
+missed=$(jq_of "$tmp/frozen/summary.json" .health.plant_missed_commands)
 if [ $rc -eq 3 ] && grep -q '"status": "degraded"' "$tmp/frozen/summary.json" && [ "${missed:-0}" -gt 0 ] &&
    grep -q "swarm run: the run is DEGRADED: .*commands missed by the plant" "$tmp/frozen.log"; then
   ok "an agent frozen 1.5 s at 5x real time: exit 3, degraded ($missed missed commands) on the console and in summary.json"

@@ -183,7 +183,7 @@ NFT
   late=$(sed -n 's/.*late commands \([0-9]*\), missed commands \([0-9]*\).*/\1 late, \2 missed/p' "$tmp/loss_rt/logs/plant.log")
   # The monitor (first) exits 3 when the run is degraded (late or missed
   # commands), else 0; summary.json says which.
-  health=$(sed -n 's/.*"health": {"status": "\([a-z]*\)".*/\1/p' "$tmp/loss_rt/summary.json")
+  health=$(jq -r .health.status "$tmp/loss_rt/summary.json" 2>/dev/null)
   want_codes=" 0 0 0 0 0 0 0 0"
   [ "$health" = degraded ] && want_codes=" 3 0 0 0 0 0 0 0"
   if [ "$codes" = "$want_codes" ] && [ -n "$late" ] && [ -n "$health" ] && grep -q '"mode": "dds-realtime"' "$tmp/loss_rt/summary.json"; then

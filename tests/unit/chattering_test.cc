@@ -2,6 +2,7 @@
 // form: a constant, a ramp, sines below and above the cut-off, and a square
 // wave toggling every sample.
 #include "core/chattering.h"
+#include "core/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +13,6 @@
 namespace swarm::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDt = 0.01;  // the control period of Section 4
 
 // x[k] = f(k dt), k = 0..n-1.
@@ -116,13 +116,31 @@ TEST(ChatteringTest, ShortSignalsGiveZero) {
   EXPECT_EQ(HighFrequencyEnergyFraction({}, kDt), 0.0);
 }
 
-TEST(ChatteringTest, ComputeChatteringBundlesTheMetrics) {
-  const std::vector<double> x = Sample([](double t) { return std::sin(3 * t) + 0.1 * std::sin(90 * t); }, 700);
-  const ChatteringMetrics m = ComputeChattering(x, kDt, 0.5, 2.0);
-  EXPECT_EQ(m.total_variation_per_s, TotalVariationPerSecond(x, kDt));
-  EXPECT_EQ(m.sign_changes_per_s, IncrementSignChangesPerSecond(x, kDt));
-  EXPECT_EQ(m.ripple_rms, RippleRms(x, kDt, 0.5));
-  EXPECT_EQ(m.high_frequency_fraction, HighFrequencyEnergyFraction(x, kDt, 2.0));
+TEST(ChatteringTest, ComputeChatteringGivesTheClosedFormsOfAMixedSignal) {
+  // GIVEN 3 sin(2 pi 0.2 t) + sin(2 pi 10 t) over 10 s (1000 samples: both
+  // sines on DFT bins), with the ripple window and cut-off passed through
+  const std::vector<double> x = Sample(
+      [](double t) { return 3.0 * std::sin(2 * kPi * 0.2 * t) + std::sin(2 * kPi * 10.0 * t); }, 1000);
+  const ChatteringMetrics m = ComputeChattering(x, kDt, /*ripple_window_s=*/0.1, /*cutoff_hz=*/1.0);
+  // THEN the energy above 1 Hz is the fast sine's: 1 / (9 + 1)
+  EXPECT_NEAR(m.high_frequency_fraction, 0.1, 1e-9);
+  // AND the fast sine dominates the variation: its derivative (2 pi 10 =
+  // 62.8) beats the slow one's (2 pi 0.2 x 3 = 3.8) everywhere, so x rises and
+  // falls with it, the slow slope adding on the rise what it takes on the
+  // fall. Sampled 10 times a period, its highest samples are sin(72 deg) =
+  // 0.951, so TV per second is 4 x 0.951 x 10 = 38.0 rather than 4 A f = 40
+  EXPECT_NEAR(m.total_variation_per_s, 38.0, 0.5);
+  // AND the increments change sign twice per fast period: 20 per second
+  EXPECT_NEAR(m.sign_changes_per_s, 20.0, 0.5);
+  // AND a 0.1 s window is 11 samples, 1.1 fast periods: 10 of them sum to 0
+  // and the 11th is in antiphase with the centre, so the average is -x_fast /
+  // 11, while it follows the slow sine (1 - sinc(pi 0.2 0.1) ~ 7e-4): the
+  // ripple is (1 + 1/11) / sqrt(2) = 0.771 (the shortened end windows change
+  // it by less than 0.01)
+  EXPECT_NEAR(m.ripple_rms, (1.0 + 1.0 / 11) / std::sqrt(2.0), 0.02);
+  // AND the bundle passes its window and cut-off on: a cut-off above 10 Hz
+  // leaves nothing above it
+  EXPECT_NEAR(ComputeChattering(x, kDt, 0.1, 20.0).high_frequency_fraction, 0.0, 1e-9);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // erratum 3, and its consistency with the point-mass plant (Eq. 9, erratum 2):
 // the round trip tau -> Gamma -> (T-D, n, phi) -> p'' reproduces tau + R b.
 #include "core/nldi.h"
+#include "core/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,6 @@
 namespace swarm::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const Vec3 kG(0.0, 0.0, kGravity_mps2);
 
 Vec3 RandomTau(test::Random* rng) {

@@ -117,5 +117,50 @@ TEST(PlantTest, AdvanceStopsAtTheEdgeOfTheDomain) {
   EXPECT_LT(x[3], 0.05);  // it got as far as the last step before the stall
 }
 
+// The plant integrates with its own written-out RK4 (b(t) evaluated once per
+// distinct time): GIVEN a turning, climbing, disturbed vehicle, THEN one
+// Advance step equals core::Rk4Step on the plant's own Derivative (so what
+// the Rk4Test cases prove holds for the plant), and its error falls 16-fold
+// when h halves (fourth order) against a reference at h / 64.
+struct PlantIntegratorTest : ::testing::Test {
+  PlantIntegratorTest()
+      : plant(std::make_shared<SinusoidalDisturbance>(Vec3(0.2, 0.3, -0.1), Vec3(0.5, 1.1, 0.7), Vec3(0.1, 0.2, 0.3))) {
+    x0 = StateFromPositionVelocity(Vec3(10, -5, -100), Vec3(40, 12, -3));
+    inputs = PointMassPlant::TrimInputs(x0);
+    inputs.load_factor *= 1.15;  // pull up
+    inputs.bank_rad = 0.35;       // and turn
+    inputs.thrust_minus_drag_per_mass_mps2 += 0.8;
+  }
+  PlantState Integrate(double h, double t_end) const {
+    PlantState x = x0;
+    EXPECT_TRUE(plant.Advance(0.3, h, static_cast<int>(std::lround(t_end / h)), inputs, &x));
+    return x;
+  }
+  PointMassPlant plant;
+  PlantState x0;
+  AircraftInputs inputs;
+};
+
+TEST_F(PlantIntegratorTest, OneStepIsTheClassicRk4OfItsDerivative) {
+  const double h = 0.01, t = 0.3;
+  const Vec3 gamma = GammaFromInputs(inputs);  // held over the step
+  PlantState by_plant = x0;
+  ASSERT_TRUE(plant.Advance(t, h, 1, inputs, &by_plant));
+  const PlantState by_rk4 =
+      Rk4Step(x0, t, h, [&](double tt, const PlantState& x) { return plant.Derivative(tt, x, gamma); });
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(by_plant[i], by_rk4[i], 1e-12 * (1 + std::abs(by_rk4[i]))) << i;
+}
+
+TEST_F(PlantIntegratorTest, ConvergesAtFourthOrder) {
+  const double t_end = 2.0;
+  const PlantState reference = Integrate(0.2 / 64, t_end);
+  const double e1 = (Integrate(0.2, t_end) - reference).norm();
+  const double e2 = (Integrate(0.1, t_end) - reference).norm();
+  const double e3 = (Integrate(0.05, t_end) - reference).norm();
+  // The observed order log2(e1 / e2) is 4 up to higher-order terms.
+  EXPECT_NEAR(std::log2(e1 / e2), 4.0, 0.3) << e1 << " " << e2;
+  EXPECT_NEAR(std::log2(e2 / e3), 4.0, 0.3) << e2 << " " << e3;
+}
+
 }  // namespace
 }  // namespace swarm::core

@@ -2,6 +2,9 @@
 // damaged files are refused with a message naming the file.
 #include "engine/runlog.h"
 
+#include <cstring>
+#include <random>
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -117,7 +120,7 @@ TEST(TimeseriesCsvTest, RoundTripAndMalformedLines) {
   std::ofstream(path) << csv.str();
   const std::vector<StepRecord> back = ReadTimeseriesCsv(path);
   ASSERT_EQ(back.size(), 1u);
-  EXPECT_EQ(back[0].vehicles[0].e, r.vehicles[0].e);  // %.17g round-trips exactly
+  EXPECT_EQ(back[0].vehicles[0].e, r.vehicles[0].e);  // the shortest form round-trips exactly
   EXPECT_EQ(back[0].vehicles[1].u, r.vehicles[1].u);
   std::ofstream(path, std::ios::app) << "0.02,1,2\n";
   try {
@@ -126,6 +129,51 @@ TEST(TimeseriesCsvTest, RoundTripAndMalformedLines) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path + ":3:"), std::string::npos) << e.what();
   }
+  std::filesystem::remove(path);
+}
+
+TEST(TimeseriesCsvTest, ShortestFormRoundTripsEveryDoubleBitForBit) {
+  // GIVEN doubles of every magnitude (fixed seed: random bit patterns, so
+  // subnormals and extreme exponents too), -0 and values with short decimals
+  std::mt19937_64 rng(20261215);
+  std::vector<double> values{0.0, -0.0, 0.1, 1.0 / 3, 1e-300, 5e-324, 1.7976931348623157e308, -2.5, 100.0};
+  while (values.size() < 27 * 40) {
+    const uint64_t bits = rng();
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    if (std::isfinite(d)) values.push_back(d);
+  }
+  std::vector<StepRecord> rows;
+  for (size_t k = 0; k + 27 <= values.size(); k += 27) {
+    StepRecord r;
+    r.t_s = values[k];
+    r.vehicles.resize(1);
+    for (size_t s = 0; s < SignalNames().size(); ++s) {
+      core::Vec3& x = const_cast<core::Vec3&>(SignalOf(r.vehicles[0], s));
+      x = core::Vec3(values[k + 3 * s], values[k + 3 * s + 1], values[k + 3 * s + 2]);
+    }
+    rows.push_back(r);
+  }
+  // WHEN written and read back
+  std::ostringstream csv;
+  WriteCsvHeader(csv, 1);
+  for (const StepRecord& r : rows) WriteCsvRow(csv, r);
+  const std::string path = TempPath("shortest.csv");
+  std::ofstream(path) << csv.str();
+  const std::vector<StepRecord> back = ReadTimeseriesCsv(path);
+  // THEN every value is the same double, bit for bit (-0 stays -0)
+  ASSERT_EQ(back.size(), rows.size());
+  for (size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(std::memcmp(&back[k].t_s, &rows[k].t_s, sizeof(double)), 0) << k;
+    for (size_t s = 0; s < SignalNames().size(); ++s) {
+      for (int a = 0; a < 3; ++a) {
+        const double want = SignalOf(rows[k].vehicles[0], s)[a], got = SignalOf(back[k].vehicles[0], s)[a];
+        EXPECT_EQ(std::memcmp(&want, &got, sizeof(double)), 0) << k << " " << s << " " << a << ": " << want;
+      }
+    }
+  }
+  // AND short decimals stay short ("0.1", not 0.10000000000000001)
+  EXPECT_NE(csv.str().find(",0.1,"), std::string::npos);
   std::filesystem::remove(path);
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/scenario.h"
+#include "engine/summary.h"
 
 namespace swarm::engine {
 namespace {
@@ -328,9 +329,31 @@ TEST(CliTest, SimWritesTheRunFolder) {
 }
 
 TEST(CliTest, SimRunsThePaperScenario) {
+  // GIVEN the paper scenario WHEN `swarm sim --out=DIR` runs it
   const TempDir dir;
-  EXPECT_EQ(RunCli("sim " + kScenarios + "paper.pbtxt --out " + (dir.path() / "paper").string(), dir), 0);
-  EXPECT_TRUE(fs::exists(dir.path() / "paper" / "summary.json"));
+  const fs::path out = dir.path() / "paper";
+  ASSERT_EQ(RunCli("sim " + kScenarios + "paper.pbtxt --out=" + out.string(), dir), 0);
+  // THEN timeseries.csv has the header and one row per step, 0..10000
+  std::ifstream csv(out / "timeseries.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("t,p1_x,p1_y,p1_z,pd1_x", 0), 0u) << line.substr(0, 60);
+  size_t rows = 0;
+  std::string last;
+  while (std::getline(csv, line)) ++rows, last = line;
+  EXPECT_EQ(rows, 10001u);
+  EXPECT_EQ(last.rfind("100,", 0), 0u) << last.substr(0, 20);
+  // AND summary.json says what ran and the paper's outcome (Section 4: the
+  // formation converges; LPF-SMC max |e| over 80-100 s is centimetres)
+  std::ifstream in(out / "summary.json");
+  const Json summary = Json::parse(in);
+  EXPECT_EQ(summary["mode"], "in-process");
+  EXPECT_EQ(summary["controller"]["type"], "lpf_smc");
+  EXPECT_EQ(summary["scenario"]["vehicles"], 5);
+  EXPECT_LT(summary["fleet"]["max_abs_e_tail_m"].get<double>(), 0.15);
+  EXPECT_GT(summary["fleet"]["max_abs_e_tail_m"].get<double>(), 0.0);
+  EXPECT_FALSE(summary["fleet"]["settle_time_s"].is_null());
+  EXPECT_EQ(summary["vehicles"].size(), 5u);
 }
 
 }  // namespace
