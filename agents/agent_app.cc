@@ -28,7 +28,10 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
         return engine::MakeAgent(scenario.scenario, static_cast<int>(id) - 1);
       }()),
       bus_(bus),
-      last_step_(scenario.scenario.timing.control_steps()) {
+      last_step_(scenario.scenario.timing.control_steps()),
+      steps_(agent_.neighbour_indices().size(),
+             StepAssembler::Limits{static_cast<uint64_t>(last_step_), kLockstepAhead, dds::kLeaderLeadSteps,
+                                   options.realtime_factor > 0.0}) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
   heard_from_.assign(neighbour_ids_.size(), Clock::now());
@@ -81,38 +84,18 @@ void AgentApp::Locked(F&& f) {
   for (const msg::TrackingError& m : out) bus_.Deliver(m);
 }
 
-AgentApp::Pending& AgentApp::At(uint64_t step) {
-  Pending& p = pending_[step];
-  if (p.neighbours.size() != neighbour_ids_.size()) p.neighbours.resize(neighbour_ids_.size());
-  return p;
-}
-
-bool AgentApp::Acceptable(uint64_t step, bool finite, uint64_t lockstep_ahead) {
-  // Stale (a step already completed), too far ahead, or not finite: rejected and counted.
-  // In lockstep nothing can be more than `lockstep_ahead` steps ahead: kLockstepAhead
-  // for a state or a neighbour's error, dds::kLeaderLeadSteps for a leader state (its
-  // blocks run ahead of the plant). In real time this agent may lag behind the plant,
-  // so any step up to the horizon is kept (older ones are dropped when a newer state
-  // arrives).
-  const uint64_t ahead = o_.realtime_factor > 0.0 ? static_cast<uint64_t>(last_step_) : lockstep_ahead;
-  if (!finite || step < current_ || step > static_cast<uint64_t>(last_step_) || step > current_ + ahead || done_) {
-    ++rejected_;
-    return false;
-  }
-  return true;
+bool AgentApp::Accepted(StepAssembler::Verdict v) {
+  if (v == StepAssembler::Verdict::kAccepted) return true;
+  ++rejected_;  // stale, too far ahead, beyond the horizon, not finite, duplicate, after the end
+  return false;
 }
 
 void AgentApp::OnState(const msg::VehicleState& m) {
-  if (m.id() != id_ || !Acceptable(m.step(), runtime::Finite(m), kLockstepAhead)) {
-    if (m.id() != id_) ++rejected_;
+  if (m.id() != id_) {
+    ++rejected_;  // not this vehicle's state
     return;
   }
-  if (m.step() > current_) {
-    // Real-time mode: the plant moved on without this step; drop what is older.
-    pending_.erase(pending_.begin(), pending_.lower_bound(m.step()));
-    current_ = m.step();
-  }
-  At(m.step()).state = runtime::FromMsg(m);
+  if (!Accepted(steps_.OfferState(m.step(), runtime::Finite(m), runtime::FromMsg(m)))) return;
   if (!have_first_state_) {
     have_first_state_ = true;  // the run has started: the step timeout counts from here
     last_progress_ = Clock::now();
@@ -125,7 +108,7 @@ void AgentApp::OnLeader(const msg::LeaderBlock& block) {
   // Each state stands on its own: a bad one is rejected and counted, the
   // others of the block are used.
   for (const msg::LeaderState& m : block.states()) {
-    if (Acceptable(m.step(), runtime::Finite(m), dds::kLeaderLeadSteps)) At(m.step()).leader = runtime::FromMsg(m);
+    Accepted(steps_.OfferLeader(m.step(), runtime::Finite(m), runtime::FromMsg(m)));
   }
   Advance();
 }
@@ -136,33 +119,27 @@ void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
     return;
   }
   heard_from_[slot] = Clock::now();
-  if (!Acceptable(m.step(), runtime::Finite(m), kLockstepAhead)) return;
+  if (!Accepted(steps_.OfferNeighbour(slot, m.step(), runtime::Finite(m), runtime::FromMsg(m)))) return;
   ++received_from_[slot];
-  At(m.step()).neighbours[slot] = runtime::FromMsg(m);
   Advance();
 }
 
 void AgentApp::Advance() {
-  while (!done_) {
-    auto it = pending_.find(current_);
-    if (it == pending_.end()) return;
-    Pending& p = it->second;
-    const uint64_t k = current_;
-    if (!p.track) {
-      if (!p.state || !p.leader) return;
-      p.track = agent_.Track(*p.state, *p.leader);
-      const msg::TrackingError e = runtime::ToMsg(id_, k, p.leader->t_s, p.track->error);
+  while (!steps_.finished()) {
+    const uint64_t k = steps_.current();
+    const core::Measurement* state = steps_.state();
+    if (state == nullptr) return;  // its state or the leader's not there yet
+    const core::LeaderBroadcast& leader = *steps_.leader();
+    if (steps_.track() == nullptr) {
+      steps_.SetTrack(agent_.Track(*state, leader));
+      const msg::TrackingError e = runtime::ToMsg(id_, k, leader.t_s, steps_.track()->error);
       error_pub_->WriteReliably(e);  // neighbours in other processes
       outbox_.push_back(e);          // neighbours in this one, once mu_ is released
     }
-    std::vector<core::ErrorTriple> nb;
-    nb.reserve(p.neighbours.size());
-    for (const auto& e : p.neighbours) {
-      if (!e) return;
-      nb.push_back(*e);
-    }
-    const core::ControlResult c = agent_.Control(cstate_, *p.track, nb, *p.state);
-    const double t = p.leader->t_s;
+    if (!steps_.HasAllNeighbours()) return;
+    const core::TrackResult& track = *steps_.track();
+    const core::ControlResult c = agent_.Control(cstate_, track, steps_.Neighbours(), *state);
+    const double t = leader.t_s;
     msg::Command cmd = runtime::ToMsg(id_, k, t, c.inputs, c.out.tau_mps2);
     if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k &&
         (o_.inject_nan_id == 0 || o_.inject_nan_id == id_)) {
@@ -173,9 +150,9 @@ void AgentApp::Advance() {
     tm.id(id_);
     tm.step(k);
     tm.t_s(t);
-    tm.p_m(runtime::ToMsg(p.state->p_m));
-    tm.pd_m(runtime::ToMsg(p.track->desired.p_m));
-    tm.e_m(runtime::ToMsg(p.track->error.e));
+    tm.p_m(runtime::ToMsg(state->p_m));
+    tm.pd_m(runtime::ToMsg(track.desired.p_m));
+    tm.e_m(runtime::ToMsg(track.error.e));
     tm.ec_m(runtime::ToMsg(c.coupled.e));
     tm.s(runtime::ToMsg(c.out.s));
     tm.tau_mps2(runtime::ToMsg(c.out.tau_mps2));
@@ -185,15 +162,14 @@ void AgentApp::Advance() {
     tm.rejected_samples(rejected_);
     if (telemetry_.records().size() >= dds::kTelemetryBatchSteps || static_cast<long>(k) >= last_step_) SendTelemetry();
     cstate_ = c.out.next;
-    pending_.erase(it);
+    steps_.Complete();
     ++completed_;
     last_progress_ = Clock::now();
-    if (static_cast<long>(k) >= last_step_) {
+    if (steps_.finished()) {
       done_ = true;
       cv_.notify_all();
       return;
     }
-    current_ = k + 1;
   }
 }
 
@@ -205,13 +181,12 @@ void AgentApp::SendTelemetry() {
 
 std::string AgentApp::Missing() const {
   std::ostringstream o;
-  o << "agent " << id_ << " stalled at step " << current_ << ": waiting for";
-  const auto it = pending_.find(current_);
+  o << "agent " << id_ << " stalled at step " << steps_.current() << ": waiting for";
   bool any = false;
-  if (it == pending_.end() || !it->second.state) o << " its state from the plant", any = true;
-  if (it == pending_.end() || !it->second.leader) o << (any ? "," : "") << " the leader", any = true;
+  if (!steps_.HasState()) o << " its state from the plant", any = true;
+  if (!steps_.HasLeader()) o << (any ? "," : "") << " the leader", any = true;
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
-    if (it == pending_.end() || !it->second.neighbours[k]) {
+    if (!steps_.HasNeighbour(k)) {
       o << (any ? "," : "") << " the error of neighbour " << neighbour_ids_[k];
       if (error_subs_[k] &&  // a controller of this process cannot be gone alone
           (error_subs_[k]->gone() || runtime::Silent(*status_, neighbour_ids_[k], heard_from_[k], Clock::now()))) {

@@ -11,6 +11,8 @@
 //
 // Step k: own state k + leader k -> core::Agent::Track -> publish error k;
 // + every neighbour's error k -> core::Agent::Control -> command k, telemetry k.
+// Which samples a step has, and which are refused, is StepAssembler's (pure,
+// unit-tested); this class adds DDS, the lock and the core calls.
 // The work runs inside the DDS listener that completes a step's inputs (or
 // inside the LocalBus call, for an error from a controller of this process).
 #pragma once
@@ -20,6 +22,7 @@
 #include <optional>
 
 #include "agents/local_bus.h"
+#include "agents/step_assembler.h"
 #include "core/agent.h"
 #include "runtime/process.h"
 
@@ -41,21 +44,15 @@ class AgentApp {
   void CloseReaders();
 
  private:
-  struct Pending {
-    std::optional<core::Measurement> state;
-    std::optional<core::LeaderBroadcast> leader;
-    std::vector<std::optional<core::ErrorTriple>> neighbours;
-    std::optional<core::TrackResult> track;
-  };
   void OnState(const msg::VehicleState& m);
   void OnLeader(const msg::LeaderBlock& block);
   void SendTelemetry();  // the batch so far, with mu_ held
   void OnError(size_t slot, const msg::TrackingError& m);
-  Pending& At(uint64_t step);
   // A state or error is at most one step ahead in lockstep (the old window, 2, kept
   // one step of slack).
   static constexpr uint64_t kLockstepAhead = 2;
-  bool Acceptable(uint64_t step, bool finite, uint64_t lockstep_ahead);
+  // Counts a refused sample; true if accepted.
+  bool Accepted(StepAssembler::Verdict v);
   void Advance();  // with mu_ held
   // Runs f with mu_ held, then hands the errors it computed to this
   // process's other controllers, with mu_ released (LocalBus).
@@ -76,11 +73,10 @@ class AgentApp {
 
   std::mutex mu_;
   std::condition_variable cv_;
-  uint64_t current_ = 0;  // next step to complete
+  StepAssembler steps_;  // the current step and what it has
   bool done_ = false;
   std::string failure_;
   core::ControllerState cstate_;
-  std::map<uint64_t, Pending> pending_;
   uint64_t rejected_ = 0;
   uint64_t completed_ = 0;  // steps whose command was sent (real time may skip some)
   std::vector<uint64_t> received_from_;  // error samples per neighbour slot

@@ -276,7 +276,10 @@ void StatusBoard::Publish(RunState state, const std::string& message) {
   }
   Write(state, message);
   if (state == RunState::kDone || state == RunState::kFailed) {
-    status_pub_.WaitForAcknowledgments(std::chrono::milliseconds(500));
+    // The last words must reach the others before this process leaves (a
+    // lost "failed" would make them name it gone instead); returns at once
+    // when every reader has acknowledged.
+    status_pub_.WaitForAcknowledgments(std::chrono::seconds(2));
   }
 }
 

@@ -546,7 +546,8 @@ if [ "$codes" = " 1 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && no_outputs "$tmp/mi
    ! grep -q "^agent 3: done" "$tmp/mism/agent3.log" && ! grep -q "plant: done" "$tmp/mism/plant.log"; then
   ok "a process with another scenario is refused: all 8 exit 1 naming agent 3, $hash_ok and $hash_kp; nothing ran"
 else
-  bad "scenario mismatch: exit codes$codes; not naming agent 3 and both hashes:$unnamed; $(grep -h "mismatch" "$tmp"/mism/plant.log | head -c 300)"
+  first=$(echo $unnamed | cut -d' ' -f1)
+  bad "scenario mismatch: exit codes$codes; not naming agent 3 and both hashes ($hash_ok, $hash_kp):$unnamed; $first: $(tail -n 2 "$tmp/mism/$first.log" 2>/dev/null | head -c 400)"
 fi
 
 # 9c. A frozen agent in real time (SIGSTOP for 1.5 s at 5x): the run completes,
@@ -604,7 +605,7 @@ for role in plant leader monitor; do
     [ $f = $role ] && continue
     grep -qE "^swarm_[a-z]+: failed: .*the $role is gone" "$tmp/hk-$role/$f.log" || unnamed="$unnamed $f"
   done
-  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ $took -lt 6000 ] && no_outputs "$tmp/hk-$role/out"; then
+  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ $took -lt 8000 ] && no_outputs "$tmp/hk-$role/out"; then
     ok "by hand, $role killed -9: the 7 others exit 1 within $took ms, each naming the $role; no outputs"
   else
     bad "by hand, $role killed -9: codes$codes after $took ms; not naming it:$unnamed"

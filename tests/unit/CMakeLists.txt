@@ -33,3 +33,8 @@ swarm_unit_test(paper_reproduction_test swarm_engine paper_reproduction_test.cc)
 swarm_unit_test(generate_test swarm_engine generate_test.cc)
 swarm_unit_test(runlog_test swarm_engine runlog_test.cc)
 swarm_unit_test(summary_json_test swarm_engine summary_json_test.cc)
+
+# The agent's step logic (pure, core only; built with the DDS processes).
+if(SWARM_BUILD_DDS)
+  swarm_unit_test(step_assembler_test swarm_step_assembler step_assembler_test.cc)
+endif()
