@@ -25,14 +25,13 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
                                 std::to_string(dds::kFleetStatesMax) + " vehicles (one swarm/fleet sample holds " +
                                 std::to_string(dds::kFleetStatesMax) + " states), got " + std::to_string(n_));
   }
+  std::vector<core::AircraftInputs> trim;
   for (const core::VehicleSpec& v : s_.scenario.vehicles) {
     plants_.emplace_back(v.disturbance);
     x_.push_back(core::StateFromPositionVelocity(v.p0_m, v.v0_mps));
-    inputs_.push_back(core::PointMassPlant::TrimInputs(x_.back()));
+    trim.push_back(core::PointMassPlant::TrimInputs(x_.back()));
   }
-  have_.assign(n_, 0);
-  rejected_.assign(n_, 0);
-  late_.assign(n_, 0);
+  gate_ = std::make_unique<CommandGate>(trim);
   missed_.assign(n_, 0);
   heard_from_.assign(n_, Clock::now());
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
@@ -66,10 +65,10 @@ PlantApp::~PlantApp() { command_subs_.clear(); }
 void PlantApp::PublishStep() {
   const double t = step_ * s_.scenario.timing.control_period_s;
   for (size_t i = 0; i < n_; ++i) {
-    const core::Measurement m = plants_[i].Measure(t, x_[i], inputs_[i]);
+    const core::Measurement m = plants_[i].Measure(t, x_[i], gate_->inputs(i));
     msg::VehicleState s = runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m);
-    s.rejected_commands(rejected_[i]);
-    s.late_commands(late_[i]);
+    s.rejected_commands(gate_->rejected(i));
+    s.late_commands(gate_->late(i));
     s.missed_commands(missed_[i]);
     state_pubs_[i]->WriteReliably(s);
     if (o_.with_monitor) fleet_.vehicles().push_back(std::move(s));
@@ -93,7 +92,7 @@ bool PlantApp::StepPhysics() {
   const core::Timing& tm = s_.scenario.timing;
   const double t = step_ * tm.control_period_s;
   for (size_t i = 0; i < n_; ++i) {
-    if (!plants_[i].Advance(t, tm.physics_step_s, tm.substeps(), inputs_[i], &x_[i])) {
+    if (!plants_[i].Advance(t, tm.physics_step_s, tm.substeps(), gate_->inputs(i), &x_[i])) {
       failure_ = engine::LeftDomainMessage(static_cast<int>(i + 1), t);
       return false;
     }
@@ -104,34 +103,16 @@ bool PlantApp::StepPhysics() {
 void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   std::lock_guard<std::mutex> lock(mu_);
   heard_from_[i] = Clock::now();  // even a rejected sample says its writer lives
-  if (m.id() != i + 1) {
-    ++rejected_[i];  // unknown id on vehicle i's topic
-    return;
-  }
-  if (!running_ || finished_ || m.step() != step_) {
-    // Stale (an earlier step; in real time: late) or from the future: never used.
-    if (m.step() < step_) ++late_[i];
-    else ++rejected_[i];
-    return;
-  }
-  if (have_[i]) {
-    ++rejected_[i];  // duplicate
-    return;
-  }
-  have_[i] = 1;
-  ++have_count_;
-  if (!runtime::Finite(m) || !(m.load_factor() >= 0.0)) {
-    ++rejected_[i];  // NaN/Inf or a negative load factor: the previous inputs stay held
-  } else {
-    inputs_[i] = runtime::InputsFromMsg(m);
-  }
-  if (o_.realtime_factor > 0.0 || have_count_ < n_) return;
+  const CommandGate::Verdict v = gate_->Offer(i, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m));
+  if (v == CommandGate::Verdict::kRejected || v == CommandGate::Verdict::kLate) return;
+  if (o_.realtime_factor > 0.0 || !gate_->all_answered()) return;
   // Lockstep: the last command of this step has arrived.
   last_progress_ = Clock::now();
   step_us_.push_back(static_cast<float>(
       std::chrono::duration<double, std::micro>(last_progress_ - step_started_).count()));
   if (static_cast<long>(step_) >= last_step_) {
     finished_ = true;
+    gate_->Close();
     cv_.notify_all();
     return;
   }
@@ -141,8 +122,7 @@ void PlantApp::OnCommand(size_t i, const msg::Command& m) {
 bool PlantApp::NextStep() {
   if (!StepPhysics()) return false;
   ++step_;
-  std::fill(have_.begin(), have_.end(), 0);
-  have_count_ = 0;
+  gate_->Advance(step_);
   PublishStep();
   return true;
 }
@@ -152,7 +132,7 @@ std::string PlantApp::MissingCommands() const {
   o << "plant: no command for step " << step_ << " within " << o_.step_timeout_s << " s from vehicle";
   bool first = true;
   for (size_t i = 0; i < n_; ++i) {
-    if (!have_[i]) {
+    if (!gate_->answered(i)) {
       o << (first ? " " : ", ") << i + 1;
       first = false;
     }
@@ -224,7 +204,7 @@ int PlantApp::Run() {
   status_->Publish(runtime::RunState::kRunning);
   const auto t0 = Clock::now();
   std::unique_lock<std::mutex> lock(mu_);
-  running_ = true;
+  gate_->Open();
   last_progress_ = Clock::now();
   std::fill(heard_from_.begin(), heard_from_.end(), last_progress_);
   PublishStep();
@@ -237,9 +217,10 @@ int PlantApp::Run() {
                                   std::chrono::duration<double>((step_ + 1) * period / o_.realtime_factor));
       cv_.wait_until(lock, until, [&] { return !failure_.empty(); });
       if (Clock::now() < until) continue;
-      for (size_t i = 0; i < n_; ++i) missed_[i] += have_[i] ? 0 : 1;
+      for (size_t i = 0; i < n_; ++i) missed_[i] += gate_->answered(i) ? 0 : 1;
       if (static_cast<long>(step_) >= last_step_) {
         finished_ = true;
+        gate_->Close();
         break;
       }
       if (!NextStep()) break;
@@ -257,7 +238,9 @@ int PlantApp::Run() {
   }
   const std::string failure = failure_;
   const auto total = [](const std::vector<uint64_t>& v) { return std::accumulate(v.begin(), v.end(), uint64_t{0}); };
-  const uint64_t rejected = total(rejected_), late = total(late_), missed = total(missed_);
+  uint64_t rejected = 0, late = 0;
+  for (size_t i = 0; i < n_; ++i) rejected += gate_->rejected(i), late += gate_->late(i);
+  const uint64_t missed = total(missed_);
   std::vector<float> step_us = step_us_;
   lock.unlock();
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();

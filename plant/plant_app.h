@@ -5,6 +5,7 @@
 //             of them, dds::FleetBatchSteps(n) steps per sample, for the
 //             monitor), swarm/clock, swarm/status.
 //
+// Which command a vehicle flies is CommandGate's (pure, unit-tested).
 // Lockstep (default): state k and clock k are published; when every agent's
 // command k has arrived (inside the listener of the last one) each vehicle's
 // inputs are held and RK4 advances one control period; then step k+1.
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "core/plant.h"
+#include "plant/command_gate.h"
 #include "runtime/process.h"
 
 namespace swarm::plant {
@@ -49,16 +51,14 @@ class PlantApp {
   long last_step_;
   std::vector<core::PointMassPlant> plants_;
   std::vector<core::PlantState> x_;
-  std::vector<core::AircraftInputs> inputs_;
+  std::unique_ptr<CommandGate> gate_;  // which command each vehicle flies (pure, unit-tested)
 
   std::mutex mu_;
   std::condition_variable cv_;
   uint64_t step_ = 0;
-  bool running_ = false, finished_ = false;
+  bool finished_ = false;
   std::string failure_;
-  std::vector<char> have_;     // command for step_ arrived
-  size_t have_count_ = 0;
-  std::vector<uint64_t> rejected_, late_, missed_;  // per vehicle, published with its state
+  std::vector<uint64_t> missed_;  // per vehicle, published with its state (rejected, late: gate_)
   runtime::Clock::time_point last_progress_;
   std::vector<runtime::Clock::time_point> heard_from_;  // last command sample per vehicle
   // When an agent was first seen gone (see LostAgents).

@@ -1,0 +1,49 @@
+#include "plant/command_gate.h"
+
+#include <algorithm>
+
+#include "core/types.h"
+
+namespace swarm::plant {
+
+CommandGate::CommandGate(const std::vector<core::AircraftInputs>& initial)
+    : inputs_(initial), have_(initial.size(), 0), rejected_(initial.size(), 0), late_(initial.size(), 0) {}
+
+CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step, bool finite,
+                                        const core::AircraftInputs& inputs) {
+  SWARM_ASSERT(index < inputs_.size());
+  if (id != index + 1) {
+    ++rejected_[index];  // not this vehicle's command (unknown id on its topic)
+    return Verdict::kRejected;
+  }
+  if (!open_ || step != step_) {
+    // Stale (an earlier step; in real time: late) or from the future: never used.
+    if (step < step_) {
+      ++late_[index];
+      return Verdict::kLate;
+    }
+    ++rejected_[index];
+    return Verdict::kRejected;
+  }
+  if (have_[index]) {
+    ++rejected_[index];  // duplicate
+    return Verdict::kRejected;
+  }
+  have_[index] = 1;
+  ++answered_;
+  if (!finite || !(inputs.load_factor >= 0.0)) {
+    ++rejected_[index];  // NaN/Inf or a negative load factor: the previous inputs stay held
+    return Verdict::kHeld;
+  }
+  inputs_[index] = inputs;
+  return Verdict::kFlown;
+}
+
+void CommandGate::Advance(uint64_t next) {
+  SWARM_ASSERT(next > step_);
+  step_ = next;
+  std::fill(have_.begin(), have_.end(), 0);
+  answered_ = 0;
+}
+
+}  // namespace swarm::plant

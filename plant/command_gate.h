@@ -1,0 +1,59 @@
+// Which command of a step the plant flies, from samples that arrive in any
+// order: per vehicle at most one command per step, for the current step
+// only, finite and with a load factor >= 0; everything else is refused and
+// counted (rejected: wrong id, future step, duplicate, NaN/Inf, negative
+// load factor; late: an earlier step, in real time a command that came
+// after the plant moved on). A refused command of the current step still
+// counts as that vehicle's command for it: the previous inputs stay held
+// (a NaN command is answered, not waited for). Pure logic (core types only;
+// no DDS, no clock, no lock): PlantApp feeds it under its own lock.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/nldi.h"
+
+namespace swarm::plant {
+
+class CommandGate {
+ public:
+  enum class Verdict { kFlown, kHeld, kLate, kRejected };
+
+  // `vehicles` vehicles, each starting with `initial` inputs (trim).
+  explicit CommandGate(const std::vector<core::AircraftInputs>& initial);
+
+  // Gates are closed before Open() and after Close(): every sample then
+  // counts as rejected (or late, for an earlier step).
+  void Open() { open_ = true; }
+  void Close() { open_ = false; }
+
+  // A command sample on vehicle `index`'s topic: its id (1-based vehicle
+  // id), its step, whether every field is finite, and the inputs it carries.
+  Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, const core::AircraftInputs& inputs);
+
+  // The current step and how many vehicles have answered it.
+  uint64_t step() const { return step_; }
+  size_t answered() const { return answered_; }
+  bool all_answered() const { return answered_ == inputs_.size(); }
+  bool answered(size_t index) const { return have_[index] != 0; }
+  // On to step `next` (> step()): every vehicle unanswered again; the held
+  // inputs stay. In real time, the vehicles that did not answer step() are
+  // counted as missed by the caller (answered()).
+  void Advance(uint64_t next);
+
+  const core::AircraftInputs& inputs(size_t index) const { return inputs_[index]; }
+  uint64_t rejected(size_t index) const { return rejected_[index]; }
+  uint64_t late(size_t index) const { return late_[index]; }
+
+ private:
+  bool open_ = false;
+  uint64_t step_ = 0;
+  size_t answered_ = 0;
+  std::vector<core::AircraftInputs> inputs_;
+  std::vector<char> have_;
+  std::vector<uint64_t> rejected_, late_;
+};
+
+}  // namespace swarm::plant

@@ -1,0 +1,98 @@
+// plant::CommandGate: which command each vehicle flies, from samples in any
+// order: one per vehicle and step, the current step only, finite, load
+// factor >= 0; refused ones counted as rejected or late; a bad command of
+// the current step answers it with the previous inputs held. Pure logic.
+#include "plant/command_gate.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+namespace swarm::plant {
+namespace {
+
+using V = CommandGate::Verdict;
+
+core::AircraftInputs In(double n) {
+  core::AircraftInputs in;
+  in.load_factor = n;
+  in.thrust_minus_drag_per_mass_mps2 = 0.1 * n;
+  return in;
+}
+
+struct CommandGateTest : ::testing::Test {
+  CommandGate gate{{In(1.0), In(1.0)}};  // two vehicles, trimmed
+};
+
+TEST_F(CommandGateTest, AStepIsAnsweredWhenEveryVehicleHasSentItsCommand) {
+  gate.Open();
+  EXPECT_EQ(gate.Offer(1, 2, 0, true, In(1.2)), V::kFlown);
+  EXPECT_FALSE(gate.all_answered());
+  EXPECT_TRUE(gate.answered(1));
+  EXPECT_FALSE(gate.answered(0));
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(0.9)), V::kFlown);
+  EXPECT_TRUE(gate.all_answered());
+  EXPECT_EQ(gate.inputs(0).load_factor, 0.9);
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.2);
+  gate.Advance(1);
+  EXPECT_EQ(gate.answered(), 0u);
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.2);  // held until the next command
+}
+
+TEST_F(CommandGateTest, ForeignFutureDuplicateAndBeforeTheStartAreRejected) {
+  // Before the run starts: nothing is flown.
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(2.0)), V::kRejected);
+  gate.Open();
+  EXPECT_EQ(gate.Offer(0, 2, 0, true, In(2.0)), V::kRejected);  // vehicle 2's id on vehicle 1's topic
+  EXPECT_EQ(gate.Offer(0, 1, 1, true, In(2.0)), V::kRejected);  // a future step
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(1.1)), V::kFlown);
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(3.0)), V::kRejected);  // duplicate: the first one stays
+  EXPECT_EQ(gate.inputs(0).load_factor, 1.1);
+  EXPECT_EQ(gate.rejected(0), 4u);
+  EXPECT_EQ(gate.late(0), 0u);
+  EXPECT_EQ(gate.answered(), 1u);
+}
+
+TEST_F(CommandGateTest, LateCommandsAreCountedApart) {
+  gate.Open();
+  gate.Advance(5);
+  EXPECT_EQ(gate.Offer(1, 2, 4, true, In(2.0)), V::kLate);
+  EXPECT_EQ(gate.late(1), 1u);
+  EXPECT_EQ(gate.rejected(1), 0u);
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
+  EXPECT_FALSE(gate.answered(1));
+}
+
+TEST_F(CommandGateTest, ANonFiniteOrNegativeCommandAnswersTheStepWithThePreviousInputsHeld) {
+  gate.Open();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  core::AircraftInputs bad = In(1.5);
+  bad.bank_rad = nan;
+  EXPECT_EQ(gate.Offer(0, 1, 0, /*finite=*/false, bad), V::kHeld);
+  EXPECT_EQ(gate.Offer(1, 2, 0, true, In(-0.5)), V::kHeld);  // negative load factor
+  EXPECT_TRUE(gate.all_answered());  // answered: the plant does not wait for another
+  EXPECT_EQ(gate.inputs(0).load_factor, 1.0);
+  EXPECT_FALSE(std::isnan(gate.inputs(0).bank_rad));
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
+  EXPECT_EQ(gate.rejected(0), 1u);
+  EXPECT_EQ(gate.rejected(1), 1u);
+}
+
+TEST_F(CommandGateTest, AfterTheLastStepNothingIsFlown) {
+  gate.Open();
+  ASSERT_EQ(gate.Offer(0, 1, 0, true, In(1.1)), V::kFlown);
+  gate.Close();
+  EXPECT_EQ(gate.Offer(1, 2, 0, true, In(1.3)), V::kRejected);
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
+}
+
+TEST(CommandGateDeathTest, MisuseIsAnInvariantViolation) {
+  CommandGate gate({In(1.0)});
+  EXPECT_DEATH(gate.Offer(1, 2, 0, true, In(1.0)), "");  // no vehicle index 1
+  gate.Advance(3);
+  EXPECT_DEATH(gate.Advance(3), "");  // steps only go forward
+}
+
+}  // namespace
+}  // namespace swarm::plant
