@@ -89,7 +89,7 @@ void LeaderApp::OnClock(const msg::Clock& c) {
   }
   last_progress_ = Clock::now();
   clock_step_ = std::max(clock_step_, static_cast<long>(c.step()));
-  PublishDue();
+  PublishDueOrFail();
   if (c.final_step() || static_cast<long>(c.step()) >= last_step_) {
     finished_ = true;
     cv_.notify_all();
@@ -104,7 +104,21 @@ void LeaderApp::OnReal(const msg::VehicleState& m) {
   }
   real_prev_ = real_;
   real_ = m;
-  PublishDue();
+  PublishDueOrFail();
+}
+
+void LeaderApp::PublishDueOrFail() {
+  // A leader state that cannot be computed (a followed vehicle with no
+  // horizontal speed: its course is undefined) must stop the run with its
+  // reason, not vanish in the DDS listener (which would swallow it and leave
+  // the leader silently stalled).
+  if (!failure_.empty()) return;
+  try {
+    PublishDue();
+  } catch (const std::exception& e) {
+    failure_ = "leader: cannot compute the leader state for step " + std::to_string(published_) + ": " + e.what();
+    cv_.notify_all();
+  }
 }
 
 int LeaderApp::Run() {
@@ -120,8 +134,20 @@ int LeaderApp::Run() {
   if (!runtime::WaitForParties(parties, *status_, "leader", o_.startup_timeout_s)) return runtime::kExitRuntime;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (published_ == 0) PublishBlock(follow_sub_ ? 1 : dds::kLeaderBlockSteps);
+    try {
+      if (published_ == 0) PublishBlock(follow_sub_ ? 1 : dds::kLeaderBlockSteps);
+    } catch (const std::exception& e) {
+      failure_ = std::string("leader: cannot compute the leader state for step 0: ") + e.what();
+    }
     last_progress_ = Clock::now();
+  }
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    if (!failure_.empty()) {
+      const std::string failure = failure_;
+      lock.unlock();
+      runtime::Fail(*status_, failure);
+    }
   }
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
@@ -134,8 +160,14 @@ int LeaderApp::Run() {
                   limit(), clock_step_);
     return std::string(line);
   };
-  if (!runtime::Watch(lock, cv_, *status_, [&] { return finished_; }, limit, last_progress_, stalled)) {
+  if (!runtime::Watch(lock, cv_, *status_, [&] { return finished_ || !failure_.empty(); }, limit, last_progress_,
+                      stalled)) {
     return runtime::kExitRuntime;
+  }
+  if (!failure_.empty()) {
+    const std::string failure = failure_;
+    lock.unlock();
+    runtime::Fail(*status_, failure);
   }
   lock.unlock();
   leader_pub_->WaitForAcknowledgments(std::chrono::seconds(2));

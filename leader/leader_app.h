@@ -41,6 +41,7 @@ class LeaderApp {
   void OnClock(const msg::Clock& c);
   void OnReal(const msg::VehicleState& m);
   void PublishDue();  // with mu_ held
+  void PublishDueOrFail();  // PublishDue; an exception becomes failure_ (listeners must not throw)
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;
@@ -49,6 +50,7 @@ class LeaderApp {
   std::condition_variable cv_;
   uint64_t published_ = 0;  // next step to publish
   bool finished_ = false;
+  std::string failure_;  // set in a listener, reported by Run
   uint64_t rejected_ = 0;
   long clock_step_ = -1;  // newest clock step seen
   std::optional<msg::VehicleState> real_, real_prev_;

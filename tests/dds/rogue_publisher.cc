@@ -6,6 +6,9 @@
 // telemetry batches with a wrong id or a NaN record on swarm/telemetry/2, and
 // swarm/fleet samples that are not whole steps of the fleet.
 // Usage: rogue_publisher DOMAIN SECONDS [RUN_ID]
+//        rogue_publisher hover DOMAIN RUN_ID TOPIC: publishes, for 20 s, the
+//        VehicleState of a vehicle that hovers (no horizontal speed, so no
+//        course) on TOPIC, for a leader that follows it (--leader-follow).
 // With RUN_ID it joins that run's partition (runtime::RunPartition) and its
 // samples reach the run's processes; without, it publishes in the default
 // partition, which no run's process reads.
@@ -13,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <string>
 #include <thread>
 
 #include <atomic>
@@ -23,7 +27,38 @@
 #include "dds/writer.h"
 #include "swarm_topicsPubSubTypes.h"
 
+namespace {
+int Hover(int argc, char** argv) {
+  if (argc != 5) {
+    std::fprintf(stderr, "usage: rogue_publisher hover DOMAIN RUN_ID TOPIC\n");
+    return 2;
+  }
+  namespace sd = swarm::dds;
+  namespace msg = swarm::msg;
+  sd::ParticipantConfig config;
+  config.domain_id = static_cast<uint32_t>(std::atoi(argv[2]));
+  config.name = "swarm_hover";
+  config.partition = std::string("swarm.run.") + argv[3];
+  sd::Participant participant(config);
+  sd::Writer<msg::VehicleState, msg::VehicleStatePubSubType> pub(participant, argv[4]);
+  if (!pub.WaitForMatched(1, std::chrono::seconds(60))) return 1;
+  for (int k = 0; k < 2000; ++k) {
+    msg::VehicleState v;
+    v.id(1);
+    v.step(static_cast<uint64_t>(k));
+    v.t_s(0.01 * k);
+    v.p_m().z(-100.0);
+    v.speed_mps(0.0);
+    pub.write(v);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (pub.matched() == 0) break;  // the leader is gone
+  }
+  return 0;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "hover") return Hover(argc, argv);
   if (argc != 3 && argc != 4) {
     std::fprintf(stderr, "usage: rogue_publisher DOMAIN SECONDS [RUN_ID]\n");
     return 2;

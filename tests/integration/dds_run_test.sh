@@ -386,6 +386,25 @@ else
   bad "run with --leader-follow failed: $(tail -n 2 "$tmp/follow.log")"
 fi
 
+# 5e. A leader that follows a vehicle whose state gives no leader state (it
+#     hovers: no course) fails the run with that reason, named; it does not
+#     stall silently inside its DDS listener.
+"$swarm" run "$tmp/short.pbtxt" --leader-follow swarm/hover --run-id hover-$$ --domain $(( 20 + $$ % 20 )) \
+  --out "$tmp/hover" > "$tmp/hover.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+"$build/tests/dds/rogue_publisher" hover $(( 20 + $$ % 20 )) hover-$$ swarm/hover > "$tmp/hover_pub.log" 2>&1 &
+hover=$!
+launched+=("$hover")
+wait "$launcher"
+rc=$?
+kill "$hover" 2>/dev/null; wait "$hover" 2>/dev/null
+if [ $rc -eq 1 ] && grep -q "^swarm run: leader exited with code 1: leader: cannot compute the leader state for step [0-9]*: leader horizontal speed is zero" "$tmp/hover.log"; then
+  ok "a followed vehicle without a course: the leader fails the run naming why ($(grep '^swarm run: leader' "$tmp/hover.log" | cut -c1-120))"
+else
+  bad "a followed vehicle without a course: exit $rc, $(grep '^swarm run:' "$tmp/hover.log" | head -n 1)"
+fi
+
 # 6. A NaN command (test hook) is rejected and counted, and never reaches the
 #    plant; the run says it is degraded, and --allow-degraded makes that exit 0.
 "$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --out "$tmp/nan-strict" > "$tmp/nan-strict.log" 2>&1
