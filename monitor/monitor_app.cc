@@ -18,12 +18,13 @@ namespace swarm::monitor {
 using runtime::Clock;
 
 MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Options& options)
-    : s_(scenario), o_(options), n_(scenario.scenario.vehicles.size()), last_step_(scenario.scenario.timing.control_steps()) {
+    : s_(scenario),
+      o_(options),
+      n_(scenario.scenario.vehicles.size()),
+      last_step_(scenario.scenario.timing.control_steps()),
+      rows_(n_, static_cast<uint64_t>(last_step_)) {
   rejected_.assign(n_, 0);
-  received_.assign(n_, 0);
   agent_rejected_.assign(n_, 0);
-  latest_.assign(n_, -1);
-  missing_.assign(n_, 0);
   plant_health_.assign(n_, {0, 0, 0});
   last_state_step_.assign(n_, -1);
   csv_ = std::make_unique<engine::TimeseriesWriter>(o_.out, static_cast<int>(n_));
@@ -152,66 +153,34 @@ void MonitorApp::OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b) {
 }
 
 void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
-  const char* why = m.id() != i + 1                                ? "unknown id"
-                    : !runtime::Finite(m)                            ? "not finite"
-                    : m.step() < next_                               ? "stale"
-                    : m.step() > static_cast<uint64_t>(last_step_)   ? "beyond the horizon"
-                                                                     : nullptr;
-  if (why == nullptr && rows_.count(m.step()) && rows_[m.step()].have[i]) why = "duplicate";
-  LogTelemetry(m, why);
-  if (why != nullptr) {
+  const engine::VehicleSample v{runtime::FromMsg(m.p_m()),    runtime::FromMsg(m.pd_m()),
+                                runtime::FromMsg(m.e_m()),    runtime::FromMsg(m.ec_m()),
+                                runtime::FromMsg(m.s()),      runtime::FromMsg(m.tau_mps2()),
+                                runtime::FromMsg(m.tau_s_mps2()), runtime::FromMsg(m.tau_f_mps2()),
+                                runtime::FromMsg(m.u_mps2())};
+  const RowAssembler::Verdict verdict = rows_.Offer(i, m.id(), m.step(), runtime::Finite(m), m.t_s(), v);
+  LogTelemetry(m, RowAssembler::Why(verdict));
+  if (verdict != RowAssembler::Verdict::kAccepted) {
     ++rejected_[i];
     return;
   }
-  Row& row = rows_[m.step()];
-  if (row.have.empty()) {
-    row.have.assign(n_, 0);
-    row.rec.vehicles.resize(n_);
-    row.rec.step = static_cast<long>(m.step());
-  }
-  ++received_[i];
-  latest_[i] = std::max(latest_[i], static_cast<long>(m.step()));
   agent_rejected_[i] = m.rejected_samples();
-  row.have[i] = 1;
-  ++row.count;
-  row.rec.t_s = m.t_s();
-  row.rec.vehicles[i] = {runtime::FromMsg(m.p_m()),   runtime::FromMsg(m.pd_m()),      runtime::FromMsg(m.e_m()),
-                         runtime::FromMsg(m.ec_m()),  runtime::FromMsg(m.s()),         runtime::FromMsg(m.tau_mps2()),
-                         runtime::FromMsg(m.tau_s_mps2()), runtime::FromMsg(m.tau_f_mps2()), runtime::FromMsg(m.u_mps2())};
 }
 
 void MonitorApp::Flush() {
-  for (;;) {
-    auto it = rows_.begin();
-    if (it == rows_.end()) return;
-    // A row is final when complete, or when every vehicle it lacks has
-    // already sent a later step: agents handle steps in order, so it can no
-    // longer complete (real-time mode skips steps; lockstep never does).
-    bool final_row = true;
-    for (size_t i = 0; i < n_ && final_row; ++i) {
-      final_row = it->second.have[i] || (latest_[i] >= 0 && static_cast<uint64_t>(latest_[i]) > it->first);
-    }
-    if (!final_row) return;
-    incomplete_ += it->first - next_;  // steps of which nothing arrived at all
-    for (size_t i = 0; i < n_; ++i) missing_[i] += it->first - next_;
-    if (it->second.count != n_) {
-      for (size_t i = 0; i < n_; ++i) missing_[i] += it->second.have[i] ? 0 : 1;
-    }
-    if (it->second.count == n_) {
-      // timeseries.csv is written at the end (Run): formatting 17-digit
-      // numbers costs more than a step's DDS traffic and would compete with
-      // the lockstep for the CPU; the file only appears on success anyway.
-      records_.push_back(it->second.rec);
-      PrintStatus(it->second.rec);
-      WriteRolling(it->second.rec);
-    } else {
-      ++incomplete_;
-    }
-    next_ = it->first + 1;
-    rows_.erase(it);
-    last_progress_ = Clock::now();
-    cv_.notify_all();
+  std::vector<engine::StepRecord> final_rows = rows_.TakeFinal();
+  if (final_rows.empty() && rows_.next() == flushed_next_) return;
+  for (engine::StepRecord& r : final_rows) {
+    // timeseries.csv is written at the end (Run): formatting numbers costs
+    // more than a step's DDS traffic and would compete with the lockstep for
+    // the CPU; the file only appears on success anyway.
+    records_.push_back(std::move(r));
+    PrintStatus(records_.back());
+    WriteRolling(records_.back());
   }
+  flushed_next_ = rows_.next();
+  last_progress_ = Clock::now();
+  cv_.notify_all();
 }
 
 void MonitorApp::WriteRolling(const engine::StepRecord& r) {
@@ -291,7 +260,7 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
                 "t = %7.2f s  worst |e| = %8.4f m  worst |e^c| = %8.4f m  TV(tau) 1 s = %8.4f  TV(u) 1 s = %8.3f  "
                 "rejected %llu  incomplete %llu",
                 r.t_s, worst_e, worst_ec, tv, tv_u, static_cast<unsigned long long>(rejected),
-                static_cast<unsigned long long>(incomplete_));
+                static_cast<unsigned long long>(rows_.incomplete()));
   std::cout << line << std::endl;
 }
 
@@ -311,17 +280,16 @@ int MonitorApp::Run() {
   const double batch_wall_s = o_.realtime_factor > 0.0 ? 2.0 * dds::kTelemetryBatchSteps *
                                                              s_.scenario.timing.control_period_s / o_.realtime_factor
                                                        : 0.0;
-  const auto limit = [&] { return next_ > 0 ? std::max(o_.step_timeout_s, batch_wall_s) : o_.startup_timeout_s; };
+  const auto limit = [&] { return rows_.next() > 0 ? std::max(o_.step_timeout_s, batch_wall_s) : o_.startup_timeout_s; };
   const auto stalled = [&] {
     std::ostringstream msg;
-    msg << "monitor: no complete telemetry for step " << next_ << " within " << limit() << " s; missing vehicle";
-    const auto it = rows_.find(next_);
+    msg << "monitor: no complete telemetry for step " << rows_.next() << " within " << limit() << " s; missing vehicle";
     for (size_t i = 0; i < n_; ++i) {
-      if (it == rows_.end() || !it->second.have[i]) msg << " " << i + 1;
+      if (!rows_.Has(rows_.next(), i)) msg << " " << i + 1;
     }
     return msg.str();
   };
-  const auto done = [&] { return next_ > static_cast<uint64_t>(last_step_); };
+  const auto done = [&] { return rows_.done(); };
   if (!runtime::Watch(lock, cv_, *status_, done, limit, last_progress_, stalled)) return runtime::kExitRuntime;
   const std::vector<engine::StepRecord> records = records_;
   lock.unlock();
@@ -349,9 +317,9 @@ int MonitorApp::Run() {
     agents_rejected += agent_rejected_[i];
     monitor_rejected += rejected_[i];
     vehicles.push_back({{"id", i + 1},
-                        {"telemetry_received", received_[i]},
+                        {"telemetry_received", rows_.received(i)},
                         {"telemetry_rejected", rejected_[i]},
-                        {"steps_missing", missing_[i]},
+                        {"steps_missing", rows_.missing(i)},
                         {"agent_rejected", agent_rejected_[i]},
                         {"plant_rejected_commands", pr},
                         {"plant_late_commands", pl},
@@ -365,7 +333,7 @@ int MonitorApp::Run() {
   const auto reason = [&](uint64_t count, const std::string& what) {
     if (count > 0) reasons.push_back(std::to_string(count) + " " + what);
   };
-  reason(incomplete_, "steps incomplete (rows missing from timeseries.csv)");
+  reason(rows_.incomplete(), "steps incomplete (rows missing from timeseries.csv)");
   reason(plant_missed, "commands missed by the plant (not there in time; the previous one was held)");
   reason(plant_late, "commands that reached the plant after their step");
   reason(plant_rejected, "commands rejected by the plant (NaN/Inf, wrong id, duplicate, future step)");
@@ -382,7 +350,7 @@ int MonitorApp::Run() {
   header["processes_agreed"] = {{"scenario_fnv1a64", s_.hash}, {"version", SWARM_VERSION}, {"processes", agreed}};
   header["health"] = {{"status", reasons.empty() ? "ok" : "degraded"},
                       {"reasons", reasons},
-                      {"incomplete_steps", incomplete_},
+                      {"incomplete_steps", rows_.incomplete()},
                       {"log_records", log_->written()},
                       {"fleet_rejected", rejected_fleet_},
                       {"telemetry_batches_rejected", rejected_batches_},
@@ -404,7 +372,7 @@ int MonitorApp::Run() {
   description << "Scenario `" << s_.scenario.name << "` (`" << s_.path << "`, FNV-1a " << s_.hash << "), controller `"
               << core::ControllerName(s_.scenario.controller.type) << "`, " << n_ << " vehicles, " << mode
               << " over DDS (leader, plant, agents and monitor as separate processes), run `" << o_.run_id
-              << "`.\n\nHealth: **" << (reasons.empty() ? std::string("ok") : "DEGRADED: " + degraded) << "**. " << incomplete_ << " incomplete steps; plant "
+              << "`.\n\nHealth: **" << (reasons.empty() ? std::string("ok") : "DEGRADED: " + degraded) << "**. " << rows_.incomplete() << " incomplete steps; plant "
               << plant_rejected << " rejected, " << plant_late << " late, " << plant_missed
               << " missed commands; full counts in summary.json. Every sample the monitor saw is in run.swlog ("
               << log_->written() << " records; `swarm log run.swlog`).";

@@ -19,6 +19,7 @@
 #include "engine/output.h"
 #include "engine/record.h"
 #include "engine/runlog.h"
+#include "monitor/row_assembler.h"
 #include "runtime/process.h"
 
 namespace swarm::monitor {
@@ -30,11 +31,6 @@ class MonitorApp {
   int Run();
 
  private:
-  struct Row {
-    engine::StepRecord rec;
-    std::vector<char> have;
-    size_t count = 0;
-  };
   void OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b);
   void OnTelemetry(size_t i, const msg::Telemetry& m);  // one record, with mu_ held; Flush() after
   void OnFleet(const msg::FleetState& m);  // every vehicle's OnState
@@ -52,14 +48,12 @@ class MonitorApp {
   long last_step_;
   std::mutex mu_;
   std::condition_variable cv_;
-  std::map<uint64_t, Row> rows_;
-  uint64_t next_ = 0;  // next step to log
+  RowAssembler rows_;  // the telemetry of each step (pure, unit-tested)
+  uint64_t flushed_next_ = 0;  // rows_.next() at the last Flush
   std::vector<engine::StepRecord> records_;
-  std::vector<uint64_t> rejected_, received_, agent_rejected_;
+  std::vector<uint64_t> rejected_, agent_rejected_;
   uint64_t rejected_fleet_ = 0;  // fleet samples that are not whole steps of n vehicles
   uint64_t rejected_batches_ = 0;  // telemetry batches with a wrong id or no records
-  std::vector<long> latest_;  // newest step received per vehicle, -1: none
-  std::vector<uint64_t> missing_;           // steps without this vehicle's telemetry
   std::vector<long> last_state_step_;       // newest step of each vehicle's valid state, -1 before the first
   std::vector<std::tuple<uint64_t, uint64_t, uint64_t>> plant_health_;  // rejected, late, missed commands
   std::unique_ptr<engine::RunLogWriter> log_;
@@ -67,7 +61,6 @@ class MonitorApp {
   runlog::Record record_;
   runtime::Clock::time_point started_;
   std::ostringstream rolling_;  // chattering_rolling.csv, written at the end
-  uint64_t incomplete_ = 0;
   double next_print_s_ = 0.0;
   runtime::Clock::time_point last_progress_;
   std::unique_ptr<engine::TimeseriesWriter> csv_;

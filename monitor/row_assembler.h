@@ -1,0 +1,62 @@
+// The monitor's rows: every vehicle's telemetry of one step, assembled from
+// records that arrive in batches, per vehicle in step order but vehicles in
+// any order. Pure logic (engine records only; no DDS, no clock, no lock):
+// MonitorApp feeds it under its own lock and logs what it refuses.
+//
+// A record is refused when its id is not its topic's vehicle, it is not
+// finite, its step is before the next row to finish (stale) or beyond the
+// horizon, or the row already has that vehicle (duplicate). A row is final
+// when it is complete, or when every vehicle it lacks has already sent a
+// later step (agents work their steps in order, so it can never complete:
+// real time skips steps; lockstep never does). Final rows come out in step
+// order: complete ones as records for timeseries.csv, the others counted as
+// incomplete, as are steps of which nothing arrived at all.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "engine/record.h"
+
+namespace swarm::monitor {
+
+class RowAssembler {
+ public:
+  enum class Verdict { kAccepted, kUnknownId, kNotFinite, kStale, kBeyondHorizon, kDuplicate };
+  // The run log's word for a refused record ("unknown id", "not finite", ...); null if accepted.
+  static const char* Why(Verdict v);
+
+  RowAssembler(size_t vehicles, uint64_t last_step);
+
+  // Vehicle `index`'s telemetry record: its id (1-based), step, time, values.
+  Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, double t_s, const engine::VehicleSample& v);
+
+  // The rows that became final since the last call, complete ones only, in
+  // step order (incomplete ones are counted, not returned).
+  std::vector<engine::StepRecord> TakeFinal();
+
+  uint64_t next() const { return next_; }  // the next step to finish
+  bool done() const { return next_ > last_step_; }
+  uint64_t incomplete() const { return incomplete_; }
+  uint64_t received(size_t index) const { return received_[index]; }
+  uint64_t missing(size_t index) const { return missing_[index]; }  // steps without this vehicle
+  bool Has(uint64_t step, size_t index) const;
+
+ private:
+  struct Row {
+    engine::StepRecord rec;
+    std::vector<char> have;
+    size_t count = 0;
+  };
+  size_t n_;
+  uint64_t last_step_;
+  uint64_t next_ = 0;
+  uint64_t incomplete_ = 0;
+  std::map<uint64_t, Row> rows_;
+  std::vector<long> latest_;  // newest step received per vehicle, -1: none
+  std::vector<uint64_t> received_, missing_;
+};
+
+}  // namespace swarm::monitor

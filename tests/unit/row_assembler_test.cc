@@ -1,0 +1,82 @@
+// monitor::RowAssembler: the rows of timeseries.csv from per-vehicle
+// telemetry arriving in batches: complete rows in step order; duplicate,
+// stale, foreign, non-finite and beyond-horizon records refused; a row that
+// can no longer complete (real time skipped a step) is final and counted.
+#include "monitor/row_assembler.h"
+
+#include <gtest/gtest.h>
+
+namespace swarm::monitor {
+namespace {
+
+using V = RowAssembler::Verdict;
+
+engine::VehicleSample Sample(double e) {
+  engine::VehicleSample v{};
+  v.e = core::Vec3::Constant(e);
+  return v;
+}
+
+TEST(RowAssemblerTest, CompleteRowsComeOutInStepOrderWhateverTheArrival) {
+  RowAssembler rows(2, /*last_step=*/3);
+  // Vehicle 2's batch of steps 0-2 comes first: nothing is complete.
+  for (uint64_t k = 0; k <= 2; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
+  EXPECT_TRUE(rows.TakeFinal().empty());
+  // Vehicle 1's steps 0-1: rows 0 and 1 are.
+  for (uint64_t k = 0; k <= 1; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(10 + k)), V::kAccepted);
+  const std::vector<engine::StepRecord> out = rows.TakeFinal();
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].step, 0);
+  EXPECT_EQ(out[1].step, 1);
+  EXPECT_EQ(out[1].t_s, 0.01);
+  EXPECT_EQ(out[1].vehicles[0].e.x(), 11);
+  EXPECT_EQ(out[1].vehicles[1].e.x(), 21);
+  EXPECT_EQ(rows.next(), 2u);
+  EXPECT_FALSE(rows.done());
+  EXPECT_EQ(rows.incomplete(), 0u);
+}
+
+TEST(RowAssemblerTest, RefusedRecordsAndWhy) {
+  RowAssembler rows(2, 3);
+  EXPECT_EQ(rows.Offer(0, 2, 0, true, 0, Sample(0)), V::kUnknownId);  // vehicle 2's id on vehicle 1's topic
+  EXPECT_EQ(rows.Offer(0, 1, 0, false, 0, Sample(0)), V::kNotFinite);
+  EXPECT_EQ(rows.Offer(0, 1, 4, true, 0, Sample(0)), V::kBeyondHorizon);
+  ASSERT_EQ(rows.Offer(0, 1, 0, true, 0, Sample(1)), V::kAccepted);
+  EXPECT_EQ(rows.Offer(0, 1, 0, true, 0, Sample(2)), V::kDuplicate);
+  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0, Sample(3)), V::kAccepted);
+  ASSERT_EQ(rows.TakeFinal().size(), 1u);
+  EXPECT_EQ(rows.Offer(1, 2, 0, true, 0, Sample(3)), V::kStale);  // row 0 is done
+  EXPECT_EQ(rows.received(0), 1u);
+  EXPECT_STREQ(RowAssembler::Why(V::kDuplicate), "duplicate");
+  EXPECT_STREQ(RowAssembler::Why(V::kStale), "stale");
+  EXPECT_EQ(RowAssembler::Why(V::kAccepted), nullptr);
+}
+
+TEST(RowAssemblerTest, ARowThatCanNoLongerCompleteIsFinalAndCounted) {
+  // Real time: vehicle 1 skipped step 1 (its next record is step 2), and
+  // nobody sent step 3 at all.
+  RowAssembler rows(2, 4);
+  for (uint64_t k : {0, 1, 2, 4}) ASSERT_EQ(rows.Offer(1, 2, k, true, k, Sample(k)), V::kAccepted);
+  for (uint64_t k : {0, 2, 4}) ASSERT_EQ(rows.Offer(0, 1, k, true, k, Sample(k)), V::kAccepted);
+  const std::vector<engine::StepRecord> out = rows.TakeFinal();
+  ASSERT_EQ(out.size(), 3u);  // steps 0, 2, 4
+  EXPECT_EQ(out[1].step, 2);
+  EXPECT_EQ(out[2].step, 4);
+  EXPECT_EQ(rows.incomplete(), 2u);  // step 1 (half there) and step 3 (nothing)
+  EXPECT_EQ(rows.missing(0), 2u);    // vehicle 1 lacks steps 1 and 3
+  EXPECT_EQ(rows.missing(1), 1u);    // vehicle 2 lacks step 3
+  EXPECT_TRUE(rows.done());
+}
+
+TEST(RowAssemblerTest, ARowLackingAVehicleThatMaySendItLaterWaits) {
+  RowAssembler rows(2, 4);
+  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0, Sample(0)), V::kAccepted);
+  ASSERT_EQ(rows.Offer(1, 2, 1, true, 1, Sample(1)), V::kAccepted);
+  // Vehicle 1 has sent nothing yet: row 0 may still complete.
+  EXPECT_TRUE(rows.TakeFinal().empty());
+  EXPECT_EQ(rows.incomplete(), 0u);
+  EXPECT_EQ(rows.next(), 0u);
+}
+
+}  // namespace
+}  // namespace swarm::monitor
