@@ -239,8 +239,14 @@ TEST(ParticipantTest, LoopbackProfileSendsNothingOnEth0) {
     Participant b(LoopbackConfig("eth0_b"));
     ClockWriter writer(a, PrivateTopic("clock"));
     std::atomic<int> received{0};
-    ClockReader reader(b, PrivateTopic("clock"), [&](const msg::Clock&) { ++received; });
+    std::atomic<uint64_t> last{0};
+    ClockReader reader(b, PrivateTopic("clock"), [&](const msg::Clock& c) {
+      ++received;
+      last = c.step();
+    });
     ASSERT_TRUE(writer.WaitForMatched(1, milliseconds(10000)));
+    // Both sides matched: a reader that has not yet discovered the writer drops its samples.
+    ASSERT_TRUE(WaitUntil([&] { return reader.matched() >= 1; }, milliseconds(10000)));
     msg::Clock clock;
     for (uint64_t step = 0; step < 100; ++step) {
       clock.step(step);
@@ -248,8 +254,10 @@ TEST(ParticipantTest, LoopbackProfileSendsNothingOnEth0) {
     }
     EXPECT_TRUE(writer.WaitForAcknowledgments(milliseconds(5000)));
     // The samples did travel (over loopback or shared memory), so an
-    // unmoved eth0 counter means something.
-    EXPECT_TRUE(WaitUntil([&] { return received.load() == 100; }, milliseconds(5000))) << received.load();
+    // unmoved eth0 counter means something. (KEEP_LAST: the newest always
+    // arrives; a slow listener may see fewer than all 100.)
+    EXPECT_TRUE(WaitUntil([&] { return last.load() == 99; }, milliseconds(5000))) << received.load();
+    EXPECT_GE(received.load(), 32);
     // Cover the initial discovery announcements (10 x 50 ms) and more.
     std::this_thread::sleep_for(milliseconds(1000));
   }
