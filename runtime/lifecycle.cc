@@ -1,0 +1,152 @@
+#include "runtime/lifecycle.h"
+
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+namespace swarm::runtime {
+namespace {
+
+std::atomic<int> g_stop{0};
+
+void OnSignal(int sig) { g_stop.store(sig); }
+
+}  // namespace
+
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool StopRequested() { return g_stop.load() != 0; }
+int StopSignal() { return g_stop.load(); }
+
+void ThrowStopped(const std::string& me) {
+  const int sig = StopSignal();
+  throw StopRequest(me + ": stopped by " + (sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"));
+}
+
+int RunMain(const std::string& name, const std::function<int()>& body) {
+  // The last words, one write each (the launcher appends to the same log):
+  // "<name>: bad input: ...", "<name>: failed: ...", "<name>: stopped by ...".
+  const auto say = [&](const std::string& kind, const std::string& what) {
+    std::cerr << (name + ": " + kind + what + "\n") << std::flush;
+  };
+  try {
+    return body();
+  } catch (const BadUsage& e) {
+    say("bad input: ", std::string(e.what()) + " (see --help)");
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    say("bad input: ", e.what());
+    return kExitBadInput;
+  } catch (const StopRequest& e) {
+    say("", e.what());
+    return 128 + (StopSignal() != 0 ? StopSignal() : SIGTERM);
+  } catch (const std::exception& e) {
+    say("failed: ", e.what());
+    return kExitRuntime;
+  }
+}
+
+void Fail(StatusBoard& status, const std::string& message) {
+  status.Publish(RunState::kFailed, message);
+  throw std::runtime_error(message);
+}
+
+namespace {
+// A stop was requested: say so to the others, then throw StopRequest.
+[[noreturn]] void Stopped(StatusBoard& status, const std::string& me) {
+  try {
+    ThrowStopped(me);
+  } catch (const StopRequest& e) {
+    status.Publish(RunState::kFailed, e.what());
+    throw;
+  }
+}
+}  // namespace
+
+Party MatchedAtLeast(std::function<int()> matched, int want, std::string who) {
+  return [matched = std::move(matched), want, who = std::move(who)]() -> std::string {
+    const int got = matched();
+    if (got >= want) return "";
+    return want > 1 ? who + " (" + std::to_string(got) + " of " + std::to_string(want) + " matched)" : who;
+  };
+}
+
+Party ReadyParty(const StatusBoard& status, uint32_t id) {
+  return [&status, id]() -> std::string { return status.Seen(id, RunState::kReady) ? "" : StatusName(id); };
+}
+
+bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
+                    double timeout_s) {
+  const auto deadline = Clock::now() + Ms(timeout_s);
+  for (;;) {
+    std::string missing;
+    for (const Party& p : parties) {
+      const std::string who = p();
+      if (!who.empty()) missing += (missing.empty() ? "" : ", ") + who;
+    }
+    // Trouble before success: a mismatch heard with the last "ready" refuses the run.
+    if (StopRequested()) Stopped(status, me);
+    const std::string trouble = status.Trouble();
+    if (!trouble.empty()) Fail(status, trouble);
+    if (missing.empty()) return true;
+    if (Clock::now() > deadline) {
+      Fail(status, me + ": timed out after " + std::to_string(static_cast<int>(timeout_s)) + " s waiting for " + missing);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
+           const std::function<bool()>& done, const std::function<double()>& limit_s,
+           const Clock::time_point& last_progress, const std::function<std::string()>& stalled,
+           const std::function<void()>& tick) {
+  while (!done()) {
+    cv.wait_for(lock, std::chrono::milliseconds(50));
+    if (done()) break;
+    if (tick) tick();
+    if (StopRequested()) {
+      std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
+      Stopped(status, status.name());
+    }
+    const std::string trouble = status.Trouble();
+    if (!trouble.empty()) {
+      // Where this process stood, for the post-mortem: it may be the cause.
+      std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
+      Fail(status, trouble);
+    }
+    if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());
+  }
+  return true;
+}
+
+void AwaitMonitor(StatusBoard& status, const std::string& me) {
+  for (;;) {
+    if (status.Seen(kMonitorStatusId, RunState::kDone)) return;
+    if (StopRequested()) Stopped(status, me);
+    const std::string trouble = status.Trouble();
+    if (!trouble.empty()) Fail(status, trouble + "; the run's outputs are incomplete");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+int ProcessMain(int argc, char** argv, const std::string& name, const std::string& synopsis, const std::string& about,
+                const std::string& extra, bool wants_id, bool wants_out,
+                const std::function<int(const engine::LoadedScenario&, const Options&)>& body) {
+  return RunMain(name, [&] {
+    const std::string usage = "usage: " + name + " " + synopsis + "\n" + about + CommonOptionsHelp() + extra +
+                              "Exit: 0 at the end of the scenario, 1 runtime failure, 2 bad input, 3 (monitor)\n"
+                              "a degraded run, 143/130 stopped by SIGTERM/SIGINT.\n";
+    const Options o = ParseOptions(argc, argv, usage, wants_id, wants_out);
+    InstallStopHandlers();
+    const engine::LoadedScenario s = engine::LoadScenarioFile(o.scenario);
+    return body(s, o);
+  });
+}
+
+}  // namespace swarm::runtime

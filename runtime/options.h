@@ -1,0 +1,89 @@
+// The command line of every DDS process and what it says about the run:
+// options with checked ranges, the run identity, the participant's
+// configuration, exit codes.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dds/participant.h"
+#include "engine/run_options.h"
+#include "engine/scenario_loader.h"
+#include "engine/summary.h"
+
+namespace swarm::runtime {
+
+// Exit codes: engine/run_options.h (0 ok, 1 failure, 2 bad input, 3 degraded,
+// 128 + N stopped by signal N).
+using engine::kExitBadInput;
+using engine::kExitDegraded;
+using engine::kExitOk;
+using engine::kExitRuntime;
+
+struct BadUsage : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// What a process announces on swarm/status, and what must agree between the
+// processes of one run.
+struct Identity {
+  std::string run_id;         // --run-id / $SWARM_RUN_ID; also the DDS partition
+  std::string scenario_hash;  // FNV-1a 64 of the scenario file (engine::LoadedScenario::hash)
+  std::string scenario_file;  // its file name, for messages
+  std::string version;        // SWARM_VERSION
+};
+
+// A run id: 1..64 characters of [A-Za-z0-9._-]. Throws BadUsage.
+std::string CheckRunId(const std::string& opt, const std::string& id);
+// A new run id no other run shares: "<UTC time>-<64 random bits in hex>".
+std::string NewRunId();
+// The DDS partition of run `run_id`: every entity of a run's processes is in it.
+std::string RunPartition(const std::string& run_id);
+
+struct Options {
+  std::string scenario;
+  std::string run_id;              // --run-id, else $SWARM_RUN_ID; required
+  uint32_t domain = 0;             // --domain, else $SWARM_DDS_DOMAIN, else 0
+  std::string profile;             // --profile, else $SWARM_DDS_PROFILE, else loopback
+  double startup_timeout_s = 60.0; // waiting for the other processes (engine::ParseTimeout)
+  double step_timeout_s = 10.0;    // lockstep: no progress for this long is a failure (engine::ParseTimeout)
+  double realtime_factor = 0.0;    // 0: lockstep; F > 0: paced at F x real time (engine::ParseRealtimeFactor)
+  bool allow_degraded = false;     // monitor: exit 0 (not kExitDegraded) on a degraded run
+  std::vector<uint32_t> ids;       // agent: the vehicle ids of --id LIST ("3", "1-5", "1,4,7-9")
+  std::string out;                 // monitor: run folder
+  long inject_nan_step = -1;       // agent, for tests: send a NaN command at this step
+  uint32_t inject_nan_id = 0;      // ...from this vehicle only (0: every agent of the process)
+  bool with_monitor = true;        // plant/agents wait for the monitor
+  std::string follow_topic;        // leader: forward a real vehicle's VehicleState topic
+  engine::SummaryOptions summary;  // monitor: --steady-from, --tail-from, --band
+};
+
+// The checks of engine/run_options.h, throwing BadUsage.
+// --realtime's value: a number in [kRealtimeMin, kRealtimeMax]; throws BadUsage.
+double ParseRealtimeFactor(const std::string& opt, const std::string& v);
+// A timeout in [kTimeoutMin_s, kTimeoutMax_s]; throws BadUsage.
+double ParseTimeout(const std::string& opt, const std::string& v);
+// A DDS domain id, 0..232; throws BadUsage.
+uint32_t ParseDomain(const std::string& opt, const std::string& v);
+
+// "3", "1-5", "1,4,7-9": ascending order, no repeats; throws BadUsage.
+std::vector<uint32_t> ParseIdList(const std::string& opt, const std::string& v);
+
+// Parses argv. Prints `usage` and exits 0 on --help; throws BadUsage otherwise.
+Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants_id, bool wants_out);
+
+// Domain, profile, name and the run's partition (RunPartition(o.run_id)).
+dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string& name);
+
+// The identity a process of run `o` announces for scenario `s`.
+Identity MakeIdentity(const engine::LoadedScenario& s, const Options& o);
+
+// The options every process has, for its --help text.
+std::string CommonOptionsHelp();
+
+inline std::chrono::milliseconds Ms(double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000.0)); }
+
+}  // namespace swarm::runtime

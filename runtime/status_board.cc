@@ -1,0 +1,211 @@
+#include "runtime/status_board.h"
+
+#include <algorithm>
+
+#include "dds/topics.h"
+
+namespace swarm::runtime {
+namespace {
+
+bool Primary(const std::string& message) { return message.rfind("stopping: ", 0) != 0; }
+
+}  // namespace
+
+std::string StatusName(uint32_t id) {
+  if (id == kLeaderStatusId) return "leader";
+  if (id == kPlantStatusId) return "plant";
+  if (id == kMonitorStatusId) return "monitor";
+  return "agent " + std::to_string(id);
+}
+
+StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, Identity identity,
+                         std::function<void(const msg::Status&)> notify)
+    : my_id_(my_id),
+      role_(role),
+      identity_(std::move(identity)),
+      notify_(std::move(notify)),
+      status_pub_(p, dds::StatusTopic(), dds::kStatusWriterProfile),
+      status_sub_(
+          p, dds::StatusTopic(),
+          [this](const msg::Status& s) {
+            {
+              std::lock_guard<std::mutex> lock(mu_);
+              if (s.run_id().to_string() != identity_.run_id) {
+                ++foreign_;  // another run's process (a partition set up by hand?): never taken as ours
+                return;
+              }
+              seen_[s.id()] = {s, Clock::now()};
+            }
+            if (notify_) notify_(s);
+          },
+          dds::kStatusReaderProfile) {
+  Write(RunState::kStarting, "");
+  beat_thread_ = std::thread([this] { BeatLoop(); });
+}
+
+StatusBoard::~StatusBoard() {
+  {
+    std::lock_guard<std::mutex> lock(beat_mu_);
+    stop_beat_ = true;
+  }
+  beat_cv_.notify_all();
+  if (beat_thread_.joinable()) beat_thread_.join();
+}
+
+void StatusBoard::BeatLoop() {
+  std::unique_lock<std::mutex> lock(beat_mu_);
+  for (;;) {
+    if (beat_cv_.wait_for(lock, kBeatPeriod, [this] { return stop_beat_; })) return;
+    const RunState state = last_state_;
+    const std::string message = last_message_;
+    lock.unlock();
+    Write(state, message);
+    lock.lock();
+  }
+}
+
+void StatusBoard::Publish(RunState state, const std::string& message) {
+  {
+    std::lock_guard<std::mutex> lock(beat_mu_);
+    last_state_ = state;
+    last_message_ = message;
+  }
+  Write(state, message);
+  if (state == RunState::kDone || state == RunState::kFailed) {
+    // The last words must reach the others before this process leaves (a
+    // lost "failed" would make them name it gone instead); returns at once
+    // when every reader has acknowledged.
+    status_pub_.WaitForAcknowledgments(std::chrono::seconds(2));
+  }
+}
+
+std::optional<Clock::time_point> StatusBoard::LastHeard(uint32_t id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = seen_.find(id);
+  if (it == seen_.end()) return std::nullopt;
+  return it->second.at;
+}
+
+void StatusBoard::Write(RunState state, const std::string& message) {
+  msg::Status s;
+  s.id(my_id_);
+  s.role(static_cast<uint32_t>(role_));
+  s.state(static_cast<uint32_t>(state));
+  s.message(message.substr(0, 511));
+  s.run_id(identity_.run_id.substr(0, 64));
+  s.scenario_hash(identity_.scenario_hash.substr(0, 16));
+  s.scenario_file(identity_.scenario_file.substr(0, 128));
+  s.version(identity_.version.substr(0, 32));
+  status_pub_.write(s);
+}
+
+bool StatusBoard::Seen(uint32_t id, RunState at_least) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = seen_.find(id);
+  return it != seen_.end() && it->second.status.state() >= static_cast<uint32_t>(at_least) &&
+         it->second.status.state() != static_cast<uint32_t>(RunState::kFailed);
+}
+
+std::string StatusBoard::OtherFailure() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string secondary;
+  for (const auto& [id, heard] : seen_) {
+    if (id == my_id_ || heard.status.state() != static_cast<uint32_t>(RunState::kFailed)) continue;
+    const std::string message = heard.status.message().to_string();
+    if (Primary(message)) return StatusName(id) + " failed: " + message;
+    // A relay ("stopping: X failed: ...") is passed on as its cause, never
+    // nested ("stopping: leader failed: stopping: X failed: ...").
+    if (secondary.empty()) secondary = message.substr(std::string("stopping: ").size());
+  }
+  return secondary;
+}
+
+std::string StatusBoard::Mismatch() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::string me = StatusName(my_id_);
+  const auto describe = [](const std::string& who, const std::string& file, const std::string& hash,
+                           const std::string& version) {
+    return who + " loaded " + file + " (FNV-1a " + hash + ", v" + version + ")";
+  };
+  // The plant first: it is the run's reference when several differ.
+  std::vector<uint32_t> order;
+  if (seen_.count(kPlantStatusId)) order.push_back(kPlantStatusId);
+  for (const auto& [id, heard] : seen_) {
+    if (id != kPlantStatusId) order.push_back(id);
+  }
+  for (uint32_t id : order) {
+    if (id == my_id_) continue;
+    const msg::Status& st = seen_.at(id).status;
+    if (st.scenario_hash().to_string() == identity_.scenario_hash && st.version().to_string() == identity_.version) {
+      continue;
+    }
+    const bool version = st.version().to_string() != identity_.version;
+    // Short enough to travel whole in a Status message when relayed.
+    return std::string(version ? "software version" : "scenario") + " mismatch: " +
+           describe(StatusName(id), st.scenario_file().to_string(), st.scenario_hash().to_string(),
+                    st.version().to_string()) +
+           ", but " + describe(me, identity_.scenario_file, identity_.scenario_hash, identity_.version) +
+           ": refused, nothing runs";
+  }
+  return "";
+}
+
+void StatusBoard::Watch(std::vector<uint32_t> ids) {
+  std::lock_guard<std::mutex> lock(mu_);
+  watched_ = std::move(ids);
+}
+
+std::string StatusBoard::Gone(Clock::time_point now) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string gone;
+  for (uint32_t id : watched_) {
+    const auto it = seen_.find(id);
+    if (it == seen_.end() || it->second.status.state() == static_cast<uint32_t>(RunState::kDone)) continue;
+    if (now - it->second.at > kSilentLimit) {
+      gone += (gone.empty() ? "" : ", ") + std::string(id >= kLeaderStatusId ? "the " : "") + StatusName(id);
+    }
+  }
+  return gone;
+}
+
+std::string StatusBoard::Trouble() const {
+  const std::string other = OtherFailure();
+  if (!other.empty()) return "stopping: " + other;
+  const std::string mismatch = Mismatch();
+  if (!mismatch.empty()) return StatusName(my_id_) + ": " + mismatch;
+  // One fault (a host cut off, say) takes several processes, whose last beats
+  // lie up to a beat period apart: once the first has been silent for the
+  // limit, wait kGoneGrace more, so that the message names all of them.
+  const auto now = Clock::now();
+  if (Gone(now - kGoneGrace).empty()) return "";
+  const std::string gone = Gone(now);
+  const bool several = gone.find(", ") != std::string::npos;
+  return StatusName(my_id_) + ": " + gone + (several ? " are" : " is") + " gone (no status for " +
+         std::to_string(kSilentLimit.count()) + " s: killed, frozen or cut off)";
+}
+
+uint64_t StatusBoard::foreign() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return foreign_;
+}
+
+std::vector<uint32_t> StatusBoard::Agreeing() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<uint32_t> ids{my_id_};
+  for (const auto& [id, heard] : seen_) {
+    if (id != my_id_ && heard.status.scenario_hash().to_string() == identity_.scenario_hash &&
+        heard.status.version().to_string() == identity_.version) {
+      ids.push_back(id);
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+bool Silent(const StatusBoard& status, uint32_t id, Clock::time_point last_sample, Clock::time_point now) {
+  const std::optional<Clock::time_point> heard = status.LastHeard(id);
+  const Clock::time_point last = heard ? std::max(last_sample, *heard) : last_sample;
+  return now - last > kSilentLimit;
+}
+
+}  // namespace swarm::runtime

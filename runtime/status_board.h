@@ -1,0 +1,119 @@
+// The status board (swarm/status): what every process announces (its state,
+// the run id, the scenario hash, the version), heartbeats from a thread of
+// its own, and what each process learns from the others' statuses: a
+// failure, a mismatch, a process gone silent.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds/participant.h"
+#include "dds/reader.h"
+#include "dds/writer.h"
+#include "runtime/options.h"
+#include "swarm_topicsPubSubTypes.h"
+
+namespace swarm::runtime {
+
+enum class Role : uint32_t { kLeader = 0, kPlant = 1, kAgent = 2, kMonitor = 3 };
+// kStarting is sent from the status board's construction on; "ready" means
+// a process's own start-up waits are over.
+enum class RunState : uint32_t { kStarting = 0, kReady = 1, kRunning = 2, kDone = 3, kFailed = 4 };
+
+// Status instance ids: agents use their vehicle id (1..n).
+inline constexpr uint32_t kLeaderStatusId = 1000001;
+inline constexpr uint32_t kPlantStatusId = 1000002;
+inline constexpr uint32_t kMonitorStatusId = 1000003;
+std::string StatusName(uint32_t status_id);  // "agent 3", "plant", ...
+
+using Clock = std::chrono::steady_clock;
+
+// Every process sends its status as a heartbeat every kBeatPeriod, from a
+// thread of its own, from its status board's construction to its
+// destruction; one that is silent for kSilentLimit (no sample of its own, no
+// heartbeat) counts as gone: it was killed, it is frozen, or its host is cut
+// off. The limit is three beats, so one late or lost beat never names a live
+// process. A process that said "done" may leave.
+inline constexpr std::chrono::seconds kBeatPeriod{1};
+inline constexpr std::chrono::seconds kSilentLimit{3};
+// Trouble() names gone processes kGoneGrace after the first is silent for
+// kSilentLimit, so one fault that takes several is named whole: a dead
+// process is named 4.2 s (at most about 4.3 s) after its last heartbeat.
+inline constexpr std::chrono::milliseconds kGoneGrace{1200};
+
+// Publishes this process's status and follows everyone else's.
+class StatusBoard {
+ public:
+  // notify(status) runs on every status sample received (on a DDS thread).
+  // Publishes kStarting at once, then beats until destroyed.
+  StatusBoard(dds::Participant& p, uint32_t my_id, Role role, Identity identity,
+              std::function<void(const msg::Status&)> notify = {});
+  ~StatusBoard();
+  StatusBoard(const StatusBoard&) = delete;
+  StatusBoard& operator=(const StatusBoard&) = delete;
+  void Publish(RunState state, const std::string& message = "");
+  bool Seen(uint32_t id, RunState at_least) const;
+  // When a status sample of `id` last arrived, if ever.
+  std::optional<Clock::time_point> LastHeard(uint32_t id) const;
+  // A failure reported by another process, or "". A process's own failure
+  // ("plant: ...") comes before one that only stops because of another's
+  // ("stopping: ...").
+  std::string OtherFailure() const;
+  // "" or why this process must not run with another it heard: that one
+  // announced another scenario file (hash) or software version.
+  std::string Mismatch() const;
+  // The processes this one depends on (status ids); Gone() watches them.
+  void Watch(std::vector<uint32_t> ids);
+  // "the plant, the monitor": the watched processes heard at least once,
+  // not done, and silent (Silent) at `now`; "" if none.
+  std::string Gone(Clock::time_point now) const;
+  // The first reason to stop: another's failure ("stopping: ..."), a
+  // mismatch, or a watched process gone; "" if none. Fail with it.
+  std::string Trouble() const;
+  // Status samples of other runs (another run id) rejected.
+  uint64_t foreign() const;
+  // "plant, leader, agent 1..5, monitor": every process heard announcing this
+  // process's identity.
+  std::vector<uint32_t> Agreeing() const;
+  const Identity& identity() const { return identity_; }
+  std::string name() const { return StatusName(my_id_); }  // "agent 3", "plant"
+
+ private:
+  void Write(RunState state, const std::string& message);
+  void BeatLoop();
+
+  uint32_t my_id_;
+  Role role_;
+  Identity identity_;
+  mutable std::mutex mu_;
+  struct Heard {
+    msg::Status status;    // the latest status of that process
+    Clock::time_point at;  // when it arrived
+  };
+  std::map<uint32_t, Heard> seen_;
+  std::vector<uint32_t> watched_;
+  uint64_t foreign_ = 0;
+  std::mutex beat_mu_;
+  std::condition_variable beat_cv_;
+  bool stop_beat_ = false;
+  RunState last_state_ = RunState::kStarting;
+  std::string last_message_;
+  std::function<void(const msg::Status&)> notify_;
+  dds::Writer<msg::Status, msg::StatusPubSubType> status_pub_;
+  dds::Reader<msg::Status, msg::StatusPubSubType> status_sub_;
+  std::thread beat_thread_;
+};
+
+// True when process `id` has been silent for more than kSilentLimit at `now`:
+// no sample of its own since `last_sample` and no status (heartbeat) either.
+bool Silent(const StatusBoard& status, uint32_t id, Clock::time_point last_sample, Clock::time_point now);
+
+}  // namespace swarm::runtime
