@@ -28,6 +28,16 @@
 #include "swarm_topicsPubSubTypes.h"
 
 namespace {
+// A participant on `domain`, in run `run_id`'s partition (runtime::RunPartition), or
+// in the default partition for an empty id.
+swarm::dds::ParticipantConfig Config(const char* domain, const char* name, const std::string& run_id) {
+  swarm::dds::ParticipantConfig config;
+  config.domain_id = static_cast<uint32_t>(std::atoi(domain));
+  config.name = name;
+  if (!run_id.empty()) config.partition = "swarm.run." + run_id;
+  return config;
+}
+
 int Hover(int argc, char** argv) {
   if (argc != 5) {
     std::fprintf(stderr, "usage: rogue_publisher hover DOMAIN RUN_ID TOPIC\n");
@@ -35,11 +45,7 @@ int Hover(int argc, char** argv) {
   }
   namespace sd = swarm::dds;
   namespace msg = swarm::msg;
-  sd::ParticipantConfig config;
-  config.domain_id = static_cast<uint32_t>(std::atoi(argv[2]));
-  config.name = "swarm_hover";
-  config.partition = std::string("swarm.run.") + argv[3];
-  sd::Participant participant(config);
+  sd::Participant participant(Config(argv[2], "swarm_hover", argv[3]));
   sd::Writer<msg::VehicleState, msg::VehicleStatePubSubType> pub(participant, argv[4]);
   if (!pub.WaitForMatched(1, std::chrono::seconds(60))) return 1;
   for (int k = 0; k < 2000; ++k) {
@@ -65,11 +71,7 @@ int main(int argc, char** argv) {
   }
   namespace sd = swarm::dds;
   namespace msg = swarm::msg;
-  sd::ParticipantConfig config;
-  config.domain_id = static_cast<uint32_t>(std::atoi(argv[1]));
-  config.name = "swarm_rogue";
-  if (argc == 4) config.partition = std::string("swarm.run.") + argv[3];  // runtime::RunPartition
-  sd::Participant participant(config);
+  sd::Participant participant(Config(argv[1], "swarm_rogue", argc == 4 ? argv[3] : ""));
   sd::Writer<msg::Command, msg::CommandPubSubType> command_pub(participant, sd::CommandTopic(2));
   sd::Writer<msg::TrackingError, msg::TrackingErrorPubSubType> error_pub(participant, sd::ErrorTopic(1));
   sd::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType> leader_pub(participant, sd::LeaderTopic());
