@@ -15,7 +15,10 @@ namespace swarm::leader {
 using runtime::Clock;
 
 LeaderApp::LeaderApp(const engine::LoadedScenario& scenario, const runtime::Options& options)
-    : s_(scenario), o_(options), last_step_(scenario.scenario.timing.control_steps()) {
+    : s_(scenario),
+      o_(options),
+      last_step_(scenario.scenario.timing.control_steps()),
+      schedule_(static_cast<uint64_t>(last_step_), !options.follow_topic.empty(), options.realtime_factor > 0.0) {
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_leader"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kLeaderStatusId, runtime::Role::kLeader,
                                                    runtime::MakeIdentity(s_, o_),
@@ -56,28 +59,21 @@ msg::LeaderState LeaderApp::StateAt(uint64_t step) const {
 
 void LeaderApp::PublishBlock(uint64_t steps) {
   msg::LeaderBlock block;
-  for (uint64_t k = 0; k < steps && published_ <= static_cast<uint64_t>(last_step_); ++k) {
-    block.states().push_back(StateAt(published_++));
-  }
+  for (uint64_t k = 0; k < steps; ++k) block.states().push_back(StateAt(schedule_.published() + k));
   if (!block.states().empty()) leader_pub_->WriteReliably(block);
+  schedule_.Published(steps);
 }
 
 void LeaderApp::PublishDue() {
-  // The virtual leader: at least half a block beyond the clock. A following
-  // leader: one step ahead, one step at a time.
+  // What is due is LeadSchedule's (pure, unit-tested); a following leader in
+  // lockstep waits for the real vehicle's sample of the previous step.
   const double period = s_.scenario.timing.control_period_s;
-  const uint64_t lead = follow_sub_ ? 1 : dds::kLeaderMinLeadSteps;
-  while (clock_step_ >= 0 && published_ <= static_cast<uint64_t>(clock_step_) + lead &&
-         published_ <= static_cast<uint64_t>(last_step_)) {
-    if (!follow_sub_) {
-      PublishBlock(dds::kLeaderBlockSteps);
-      continue;
-    }
-    if (o_.realtime_factor <= 0.0 &&
-        !(real_ && real_->t_s() >= (static_cast<double>(published_) - 1.0) * period - 1e-9)) {
-      return;  // lockstep: wait for the real vehicle's sample of the previous step
-    }
-    PublishBlock(1);
+  for (;;) {
+    const double previous = (static_cast<double>(schedule_.published()) - 1.0) * period;
+    const bool have_previous_real = real_ && real_->t_s() >= previous - 1e-9;
+    const uint64_t n = schedule_.NextBlock(clock_step_, have_previous_real);
+    if (n == 0) return;
+    PublishBlock(n);
   }
 }
 
@@ -116,7 +112,8 @@ void LeaderApp::PublishDueOrFail() {
   try {
     PublishDue();
   } catch (const std::exception& e) {
-    failure_ = "leader: cannot compute the leader state for step " + std::to_string(published_) + ": " + e.what();
+    failure_ = "leader: cannot compute the leader state for step " + std::to_string(schedule_.published()) + ": " +
+               e.what();
     cv_.notify_all();
   }
 }
@@ -135,7 +132,7 @@ int LeaderApp::Run() {
   {
     std::lock_guard<std::mutex> lock(mu_);
     try {
-      if (published_ == 0) PublishBlock(follow_sub_ ? 1 : dds::kLeaderBlockSteps);
+      if (schedule_.published() == 0) PublishBlock(schedule_.FirstBlock());
     } catch (const std::exception& e) {
       failure_ = std::string("leader: cannot compute the leader state for step 0: ") + e.what();
     }
@@ -172,7 +169,8 @@ int LeaderApp::Run() {
   lock.unlock();
   leader_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
-  std::cout << "leader: done, " << published_ << " steps published; rejected samples " << rejected_ << std::endl;
+  std::cout << "leader: done, " << schedule_.published() << " steps published; rejected samples " << rejected_
+            << std::endl;
   if (o_.with_monitor) runtime::AwaitMonitor(*status_, "leader");
   return runtime::kExitOk;
 }

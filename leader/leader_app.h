@@ -25,6 +25,7 @@
 #include <optional>
 
 #include "core/leader.h"
+#include "leader/lead_schedule.h"
 #include "runtime/process.h"
 
 namespace swarm::leader {
@@ -37,7 +38,7 @@ class LeaderApp {
 
  private:
   msg::LeaderState StateAt(uint64_t step) const;
-  void PublishBlock(uint64_t steps);  // steps published_.. (at most the horizon), with mu_ held
+  void PublishBlock(uint64_t steps);  // the next `steps` steps (LeadSchedule caps them), with mu_ held
   void OnClock(const msg::Clock& c);
   void OnReal(const msg::VehicleState& m);
   void PublishDue();  // with mu_ held
@@ -48,7 +49,7 @@ class LeaderApp {
   long last_step_;
   std::mutex mu_;
   std::condition_variable cv_;
-  uint64_t published_ = 0;  // next step to publish
+  LeadSchedule schedule_;  // which steps are published when (pure, unit-tested)
   bool finished_ = false;
   std::string failure_;  // set in a listener, reported by Run
   uint64_t rejected_ = 0;

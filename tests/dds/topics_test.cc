@@ -22,18 +22,7 @@ TEST(TopicsTest, NamesAreStable) {
 // Batches fit the IDL's sequence bounds (64 leader states, 64 telemetry
 // records, 256 fleet states), and a fleet sample holds whole steps.
 TEST(TopicsTest, BatchesFitTheirSequenceBounds) {
-  // The leader's rule (leader_app.cc PublishDue): on clock c, blocks until
-  // step c + kLeaderMinLeadSteps is out. The agents' lockstep window must
-  // cover its farthest state, and the leader must stay ahead of the plant.
-  uint64_t published = kLeaderBlockSteps;  // the first block, before the plant starts
-  uint64_t farthest = 0;
-  for (uint64_t clock = 0; clock < 1000; ++clock) {
-    while (published <= clock + kLeaderMinLeadSteps) published += kLeaderBlockSteps;
-    EXPECT_GE(published - 1, clock + kLeaderMinLeadSteps) << clock;
-    farthest = std::max<uint64_t>(farthest, published - 1 - clock);
-  }
-  EXPECT_EQ(farthest, kLeaderLeadSteps);
-  EXPECT_GE(kLeaderMinLeadSteps, 2u);  // leader k+1 is out before the plant reaches step k+1
+  // The leader's schedule is tested on its own (tests/unit/lead_schedule_test.cc).
   EXPECT_EQ(FleetBatchSteps(5), 16u);
   EXPECT_EQ(FleetBatchSteps(20), 12u);
   EXPECT_EQ(FleetBatchSteps(50), 5u);

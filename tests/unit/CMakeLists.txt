@@ -34,10 +34,11 @@ swarm_unit_test(generate_test swarm_engine generate_test.cc)
 swarm_unit_test(runlog_test swarm_engine runlog_test.cc)
 swarm_unit_test(summary_json_test swarm_engine summary_json_test.cc)
 
-# The processes' logic: the agent's steps, the plant's command gate, the monitor's rows
+# The processes' logic: the leader's schedule, the agent's steps, the plant's command gate, the monitor's rows
 # (pure: no DDS; built with the DDS processes).
 if(SWARM_BUILD_DDS)
   swarm_unit_test(step_assembler_test swarm_step_assembler step_assembler_test.cc)
   swarm_unit_test(command_gate_test swarm_command_gate command_gate_test.cc)
   swarm_unit_test(row_assembler_test swarm_row_assembler row_assembler_test.cc)
+  swarm_unit_test(lead_schedule_test swarm_lead_schedule lead_schedule_test.cc)
 endif()
