@@ -1,0 +1,143 @@
+// Closed loops the paper does not fly, in the in-process engine: the paper
+// scenario with the WIND and BODY formation frames, a helix and a waypoint
+// leader, the boundary-layer SMC, and per-vehicle LPF cut-offs. Each must
+// converge: starting 14-26 m off (the smallest initial |e| of a vehicle in
+// these cases), every error component over the last 20% of the run stays
+// below 0.25 m (more than 50 times less; the paper's own run reaches 0.08 m),
+// and the run never leaves the plant's domain.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+#include "engine/output.h"
+#include "engine/scenario_loader.h"
+#include "engine/summary.h"
+
+namespace swarm::engine {
+namespace {
+
+std::string PaperText() {
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/scenarios/paper.pbtxt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+const std::string kPaperLeader =
+    "leader { paper { x0_m: 80 vx_mps: 45 y_amplitude_m: 20 y_omega_radps: 0.1 gamma_rad: 0.087266462599716474 "
+    "z0_m: -100 } }";
+
+struct Case {
+  const char* name;
+  std::string text;
+  const char* controller;  // "" keeps LPF_SMC
+};
+
+std::vector<Case> Cases() {
+  const std::string paper = PaperText();
+  return {
+      {"wind_frame", Replace(paper, "frame: COURSE", "frame: WIND"), ""},
+      // BODY with the leader rolling (without roll it is the WIND frame).
+      {"body_frame",
+       Replace(Replace(paper, "frame: COURSE", "frame: BODY"), kPaperLeader,
+               kPaperLeader.substr(0, kPaperLeader.size() - 1) + "roll_rad { sin { amplitude: 0.2 omega_radps: 0.1 } } }"),
+       ""},
+      {"helix_leader",
+       Replace(paper, kPaperLeader,
+               "leader { helix { center_m: [80, 600, -100] radius_m: 600 horizontal_speed_mps: 45 gamma_rad: 0.03 "
+               "direction: 1 phase_rad: -1.5707963267948966 } }"),
+       ""},
+      {"waypoint_leader",
+       Replace(paper, kPaperLeader,
+               "leader { waypoints { waypoint { t_s: 0 position_m: [80, 20, -100] } "
+               "waypoint { t_s: 40 position_m: [1880, 200, -180] } waypoint { t_s: 80 position_m: [3680, -100, -260] } "
+               "waypoint { t_s: 100 position_m: [4580, 0, -300] } } }"),
+       ""},
+      {"sat_smc", paper, "sat_smc"},
+      {"per_vehicle_zeta",
+       Replace(Replace(paper, "velocity_mps: [40, 10, 0]", "velocity_mps: [40, 10, 0] zeta: 2.0"),
+               "velocity_mps: [40, -5, 0]", "velocity_mps: [40, -5, 0] zeta: 0.5"),
+       ""},
+  };
+}
+
+class ClosedLoopTest : public ::testing::TestWithParam<size_t> {};
+
+TEST_P(ClosedLoopTest, TheFormationConverges) {
+  const Case c = Cases()[GetParam()];
+  SCOPED_TRACE(c.name);
+  LoadedScenario s = LoadScenarioText(c.text, std::string(c.name) + ".pbtxt");
+  if (*c.controller) {
+    core::ControllerType type;
+    ASSERT_TRUE(core::ParseControllerName(c.controller, &type));
+    OverrideController(&s, type);
+  }
+  std::vector<StepRecord> records;
+  Engine engine(s.scenario);
+  ASSERT_NO_THROW(engine.Run([&](const StepRecord& r) { records.push_back(r); }));
+  ASSERT_EQ(records.size(), 10001u);
+  double initial = 1e300;
+  for (const VehicleSample& v : records.front().vehicles) initial = std::min(initial, v.e.norm());
+  const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario));
+  RecordProperty("max_abs_e_tail_m", std::to_string(sum.max_abs_e_tail_m));
+  std::printf("%s: initial min |e| %.1f m, max |e| over 80-100 s %.4f m, RMS 60-100 s %.4f m, TV(tau) %.3f\n", c.name,
+              initial, sum.max_abs_e_tail_m, sum.rms_e_steady_m, sum.mean_tv_tau_per_s);
+  EXPECT_GT(initial, 10.0);
+  EXPECT_LT(sum.max_abs_e_tail_m, 0.25);
+  EXPECT_TRUE(std::isfinite(sum.mean_tv_tau_per_s));
+}
+
+INSTANTIATE_TEST_SUITE_P(BeyondThePaper, ClosedLoopTest, ::testing::Range<size_t>(0, 6),
+                         [](const ::testing::TestParamInfo<size_t>& info) { return Cases()[info.param].name; });
+
+// Remark 2: in the paper scenario the filtered robust term tau^f tends to
+// minus the disturbance as it acts on the vehicle, R_i b_i (NED). The plant
+// obeys p'' = tau + R b (Eqs. 9, 10), so R b is measured from the positions
+// alone: p'' by central differences over one control period, minus tau (the
+// method is checked: the RMS of R b it finds is the disturbance's own,
+// |b| = 0.2 sqrt(3) |cos 0.5 t|, RMS 0.2 sqrt(3/2) = 0.245 m/s^2, as R is a
+// rotation). THEN over 60-100 s the residual tau^f + R b, which is what the
+// sliding surface still sees (e^c'' + kd e^c' + kp e^c), is below a quarter
+// of R b itself, on every vehicle and axis together (measured: 0.098).
+TEST(RemarkTwoTest, TheFilteredRobustTermCancelsTheDisturbance) {
+  LoadedScenario s = LoadScenarioText(PaperText(), "paper.pbtxt");
+  std::vector<StepRecord> r;
+  Engine engine(s.scenario);
+  engine.Run([&](const StepRecord& rec) { r.push_back(rec); });
+  const double dt = s.scenario.timing.control_period_s;
+  double residual_sq = 0.0, disturbance_sq = 0.0;
+  long count = 0;
+  for (size_t k = 1; k + 1 < r.size(); ++k) {
+    if (r[k].t_s < 60.0) continue;
+    for (size_t i = 0; i < r[k].vehicles.size(); ++i) {
+      const core::Vec3 p_ddot = (r[k + 1].vehicles[i].p - 2.0 * r[k].vehicles[i].p + r[k - 1].vehicles[i].p) / (dt * dt);
+      // tau is held over [t_k, t_k+1]: the central difference sees the mean of steps k-1 and k.
+      const core::Vec3 tau = 0.5 * (r[k - 1].vehicles[i].tau + r[k].vehicles[i].tau);
+      const core::Vec3 tau_f = 0.5 * (r[k - 1].vehicles[i].tau_f + r[k].vehicles[i].tau_f);
+      const core::Vec3 rb = p_ddot - tau;
+      residual_sq += (tau_f + rb).squaredNorm();
+      disturbance_sq += rb.squaredNorm();
+      ++count;
+    }
+  }
+  const double ratio = std::sqrt(residual_sq / disturbance_sq);
+  std::printf("Remark 2: RMS(tau_f + R b) / RMS(R b) over 60-100 s = %.4f\n", ratio);
+  RecordProperty("remark2_ratio", std::to_string(ratio));
+  EXPECT_NEAR(std::sqrt(disturbance_sq / count), 0.2 * std::sqrt(1.5), 0.01);
+  EXPECT_LT(ratio, 0.25);
+}
+
+}  // namespace
+}  // namespace swarm::engine
