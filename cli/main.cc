@@ -116,18 +116,11 @@ int Sim(const std::vector<std::string>& args) {
   for (const std::string& w : core::BoundWarnings(s.scenario)) std::cerr << "warning: " << w << "\n";
 
   engine::Engine eng(s.scenario);
-  engine::TimeseriesWriter csv(out, static_cast<int>(s.scenario.vehicles.size()));
   std::vector<engine::StepRecord> records;
   records.reserve(s.scenario.timing.control_steps() + 1);
-  eng.Run([&](const engine::StepRecord& r) {
-    csv.Write(r);
-    records.push_back(r);
-  });
+  eng.Run([&](const engine::StepRecord& r) { records.push_back(r); });
   const engine::Summary sum =
-      engine::Summarize(records, s.scenario.timing.control_period_s, engine::GraphEdges(s.scenario), summary_options);
-  engine::WriteFileAtomically(out + "/summary.json",
-                              engine::SummaryJson(sum, engine::SummaryHeader(s, "in-process")));
-  csv.Commit();
+      engine::WriteRunResults(out, s, records, summary_options, engine::SummaryHeader(s, "in-process"));
   if (report) {
     engine::WriteReport(out, "Run " + s.scenario.name + " (" + core::ControllerName(s.scenario.controller.type) + ")",
                         "In-process engine, scenario `" + s.path + "`.", sum, records);

@@ -101,6 +101,16 @@ Json SummaryHeader(const LoadedScenario& ls, const std::string& mode) {
   return o;
 }
 
+Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const std::vector<StepRecord>& records,
+                        const SummaryOptions& options, const Json& header) {
+  const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario), options);
+  TimeseriesWriter csv(dir, static_cast<int>(s.scenario.vehicles.size()));
+  for (const StepRecord& r : records) csv.Write(r);
+  WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, header));
+  csv.Commit();
+  return sum;
+}
+
 std::vector<std::pair<int, int>> GraphEdges(const core::Scenario& s) {
   std::vector<std::pair<int, int>> edges;
   for (int i = 0; i < s.graph->size(); ++i) {

@@ -30,6 +30,13 @@ class TimeseriesWriter {
 // The JSON members that describe the scenario and the software.
 Json SummaryHeader(const LoadedScenario& s, const std::string& mode);
 
+// The result files of a run in `dir`, written by `swarm sim` and by the
+// monitor alike: summary.json (the members of `header` first, then the
+// figures of Summarize over `records` with `options`) and timeseries.csv,
+// each written to NAME.partial and renamed when whole. Returns the summary.
+Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const std::vector<StepRecord>& records,
+                        const SummaryOptions& options, const Json& header);
+
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 void MakeDirectories(const std::string& dir);
 

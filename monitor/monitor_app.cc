@@ -27,7 +27,11 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   agent_rejected_.assign(n_, 0);
   plant_health_.assign(n_, {0, 0, 0});
   last_state_step_.assign(n_, -1);
-  csv_ = std::make_unique<engine::TimeseriesWriter>(o_.out, static_cast<int>(n_));
+  try {
+    engine::MakeDirectories(o_.out);  // the run folder (--out) is what the user named
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("--out " + o_.out + ": " + e.what());
+  }
   runlog::Header header;
   header.set_software_version(SWARM_VERSION);
   header.set_mode(o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep");
@@ -305,8 +309,6 @@ int MonitorApp::Run() {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::lock_guard<std::mutex> relock(mu_);
-  const engine::Summary sum =
-      engine::Summarize(records, s_.scenario.timing.control_period_s, engine::GraphEdges(s_.scenario), o_.summary);
   uint64_t plant_rejected = 0, plant_late = 0, plant_missed = 0, agents_rejected = 0, monitor_rejected = 0;
   engine::Json vehicles = engine::Json::array();
   for (size_t i = 0; i < n_; ++i) {
@@ -360,9 +362,7 @@ int MonitorApp::Run() {
                       {"agents_rejected_samples", agents_rejected},
                       {"monitor_rejected_samples", monitor_rejected},
                       {"vehicles", vehicles}};
-  engine::WriteFileAtomically(o_.out + "/summary.json", engine::SummaryJson(sum, header));
-  for (const engine::StepRecord& r : records) csv_->Write(r);
-  csv_->Commit();
+  const engine::Summary sum = engine::WriteRunResults(o_.out, s_, records, o_.summary, header);
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());
   {
     std::lock_guard<std::mutex> log_lock(log_mu_);

@@ -63,7 +63,6 @@ class MonitorApp {
   std::ostringstream rolling_;  // chattering_rolling.csv, written at the end
   double next_print_s_ = 0.0;
   runtime::Clock::time_point last_progress_;
-  std::unique_ptr<engine::TimeseriesWriter> csv_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
   std::vector<std::unique_ptr<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>> telemetry_subs_;
