@@ -15,7 +15,7 @@ namespace swarm::agents {
 using runtime::Clock;
 
 AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
-                   dds::Participant& participant, LocalBus& bus)
+                   dds::Participant& participant, LocalBus& bus, runtime::StatusHub& status_hub)
     : s_(scenario),
       o_(options),
       id_(id),
@@ -37,7 +37,15 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   heard_from_.assign(neighbour_ids_.size(), Clock::now());
   status_ = std::make_unique<runtime::StatusBoard>(participant, id, runtime::Role::kAgent,
                                                    runtime::MakeIdentity(scenario, options),
-                                                   [this](const msg::Status&) { cv_.notify_all(); });
+                                                   [this](const msg::Status&) { cv_.notify_all(); }, &status_hub);
+  // While its telemetry flows (a batch every few steps) that is its heartbeat
+  // for the monitor, and its commands are for the plant: it beats only when
+  // it has sent no telemetry for a beat period (starting, waiting, stalled,
+  // done, or in slow real time).
+  status_->SetBeatWhen([this] {
+    const auto last = Clock::time_point(Clock::duration(last_telemetry_ns_.load()));
+    return Clock::now() - last >= runtime::kBeatPeriod;
+  });
   std::vector<uint32_t> watched{runtime::kPlantStatusId, runtime::kLeaderStatusId};
   if (o_.with_monitor) watched.push_back(runtime::kMonitorStatusId);
   status_->Watch(watched);
@@ -176,6 +184,7 @@ void AgentApp::Advance() {
 void AgentApp::SendTelemetry() {
   if (telemetry_.records().empty()) return;
   telemetry_pub_->write(telemetry_);
+  last_telemetry_ns_ = Clock::now().time_since_epoch().count();
   telemetry_.records().clear();
 }
 

@@ -17,6 +17,7 @@
 // inside the LocalBus call, for an error from a controller of this process).
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <optional>
@@ -34,8 +35,10 @@ class AgentApp {
   // Neighbours that `bus` hosts (controllers of this process) are heard
   // through it, the others over DDS; `bus` must outlive this too.
   // Throws std::invalid_argument for an id the scenario does not have.
+  // `status_hub`: the process's one swarm/status reader, shared by its
+  // controllers; it must outlive this too.
   AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
-           dds::Participant& participant, LocalBus& bus);
+           dds::Participant& participant, LocalBus& bus, runtime::StatusHub& status_hub);
   ~AgentApp();
   int Run();
   // Deletes the DDS readers: no callback of this controller runs after it
@@ -83,6 +86,7 @@ class AgentApp {
   std::vector<runtime::Clock::time_point> heard_from_;  // last error sample per neighbour slot
   runtime::Clock::time_point last_progress_;
   bool have_first_state_ = false;  // a state from the plant has arrived: the run has started
+  std::atomic<int64_t> last_telemetry_ns_{0};  // when telemetry was last sent (steady clock): a heartbeat
 
   std::unique_ptr<runtime::StatusBoard> status_;
   std::unique_ptr<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>> error_pub_;

@@ -19,6 +19,8 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
   swarm::dds::Participant participant(runtime::MakeParticipantConfig(o, ParticipantName(o.ids)));
   // Errors between this process's controllers go over the bus (local_bus.h).
   swarm::agents::LocalBus bus(o.ids);
+  // One swarm/status reader for all the controllers of this process.
+  runtime::StatusHub status_hub(participant);
   std::vector<std::unique_ptr<swarm::agents::AgentApp>> apps;
   // Every controller's readers closed before any controller is destroyed:
   // a callback of one reaches the others through the bus.
@@ -28,7 +30,7 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
       for (auto& a : apps) a->CloseReaders();
     }
   } close_all{apps};
-  for (uint32_t id : o.ids) apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant, bus));
+  for (uint32_t id : o.ids) apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant, bus, status_hub));
   bus.Seal();
   if (apps.size() == 1) return apps.front()->Run();
   // One thread per controller: each waits for its own parties and steps in

@@ -152,6 +152,7 @@ void MonitorApp::OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b) {
     ++rejected_batches_;  // not vehicle i's batch, or nothing in it: none of it can be attributed
     return;
   }
+  status_->Alive(static_cast<uint32_t>(i + 1));  // its telemetry is the agent's heartbeat
   for (const msg::Telemetry& m : b.records()) OnTelemetry(i, m);
   Flush();
 }

@@ -18,32 +18,70 @@ std::string StatusName(uint32_t id) {
   return "agent " + std::to_string(id);
 }
 
+StatusHub::StatusHub(dds::Participant& p) {
+  status_sub_ = std::make_unique<dds::Reader<msg::Status, msg::StatusPubSubType>>(
+      p, dds::StatusTopic(),
+      [this](const msg::Status& s) {
+        std::lock_guard<std::mutex> lock(mu_);
+        for (StatusBoard* b : boards_) b->OnStatus(s);
+      },
+      dds::kStatusReaderProfile);
+}
+
+StatusHub::~StatusHub() { status_sub_.reset(); }
+
+void StatusHub::Add(StatusBoard* board) {
+  std::lock_guard<std::mutex> lock(mu_);
+  boards_.push_back(board);
+}
+
+void StatusHub::Remove(StatusBoard* board) {
+  std::lock_guard<std::mutex> lock(mu_);
+  boards_.erase(std::remove(boards_.begin(), boards_.end(), board), boards_.end());
+}
+
 StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, Identity identity,
-                         std::function<void(const msg::Status&)> notify)
+                         std::function<void(const msg::Status&)> notify, StatusHub* hub)
     : my_id_(my_id),
       role_(role),
       identity_(std::move(identity)),
       notify_(std::move(notify)),
       status_pub_(p, dds::StatusTopic(), dds::kStatusWriterProfile),
-      status_sub_(
-          p, dds::StatusTopic(),
-          [this](const msg::Status& s) {
-            {
-              std::lock_guard<std::mutex> lock(mu_);
-              if (s.run_id().to_string() != identity_.run_id) {
-                ++foreign_;  // another run's process (a partition set up by hand?): never taken as ours
-                return;
-              }
-              seen_[s.id()] = {s, Clock::now()};
-            }
-            if (notify_) notify_(s);
-          },
-          dds::kStatusReaderProfile) {
+      own_hub_(hub == nullptr ? std::make_unique<StatusHub>(p) : nullptr),
+      hub_(hub == nullptr ? own_hub_.get() : hub) {
+  hub_->Add(this);
   Write(RunState::kStarting, "");
   beat_thread_ = std::thread([this] { BeatLoop(); });
 }
 
+void StatusBoard::OnStatus(const msg::Status& s) {
+  bool news = true;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (s.run_id().to_string() != identity_.run_id) {
+      ++foreign_;  // another run's process (a partition set up by hand?): never taken as ours
+      return;
+    }
+    const auto it = seen_.find(s.id());
+    if (it == seen_.end()) {
+      // Its identity is checked once, on first sight (it cannot change).
+      if (s.id() != my_id_ && (s.scenario_hash().to_string() != identity_.scenario_hash ||
+                               s.version().to_string() != identity_.version)) {
+        mismatched_.push_back(s.id());
+      }
+    } else {
+      // A heartbeat (same state and message) is no news: it only refreshes `at`.
+      news = it->second.status.state() != s.state() || it->second.status.message() != s.message();
+    }
+    seen_[s.id()] = {s, Clock::now()};
+  }
+  // Only news wakes the process's watch loop: with many processes, every
+  // heartbeat would wake every watcher several times a second.
+  if (notify_ && news) notify_(s);
+}
+
 StatusBoard::~StatusBoard() {
+  hub_->Remove(this);  // no sample reaches this board from here on
   {
     std::lock_guard<std::mutex> lock(beat_mu_);
     stop_beat_ = true;
@@ -56,6 +94,7 @@ void StatusBoard::BeatLoop() {
   std::unique_lock<std::mutex> lock(beat_mu_);
   for (;;) {
     if (beat_cv_.wait_for(lock, kBeatPeriod, [this] { return stop_beat_; })) return;
+    if (beat_due_ && !beat_due_()) continue;
     const RunState state = last_state_;
     const std::string message = last_message_;
     lock.unlock();
@@ -127,32 +166,37 @@ std::string StatusBoard::Mismatch() const {
                            const std::string& version) {
     return who + " loaded " + file + " (FNV-1a " + hash + ", v" + version + ")";
   };
+  if (mismatched_.empty()) return "";
   // The plant first: it is the run's reference when several differ.
-  std::vector<uint32_t> order;
-  if (seen_.count(kPlantStatusId)) order.push_back(kPlantStatusId);
-  for (const auto& [id, heard] : seen_) {
-    if (id != kPlantStatusId) order.push_back(id);
+  uint32_t id = mismatched_.front();
+  for (uint32_t m : mismatched_) {
+    if (m == kPlantStatusId) id = m;
   }
-  for (uint32_t id : order) {
-    if (id == my_id_) continue;
-    const msg::Status& st = seen_.at(id).status;
-    if (st.scenario_hash().to_string() == identity_.scenario_hash && st.version().to_string() == identity_.version) {
-      continue;
-    }
-    const bool version = st.version().to_string() != identity_.version;
-    // Short enough to travel whole in a Status message when relayed.
-    return std::string(version ? "software version" : "scenario") + " mismatch: " +
-           describe(StatusName(id), st.scenario_file().to_string(), st.scenario_hash().to_string(),
-                    st.version().to_string()) +
-           ", but " + describe(me, identity_.scenario_file, identity_.scenario_hash, identity_.version) +
-           ": refused, nothing runs";
-  }
+  const msg::Status& st = seen_.at(id).status;
+  const bool version = st.version().to_string() != identity_.version;
+  // Short enough to travel whole in a Status message when relayed.
+  return std::string(version ? "software version" : "scenario") + " mismatch: " +
+         describe(StatusName(id), st.scenario_file().to_string(), st.scenario_hash().to_string(),
+                  st.version().to_string()) +
+         ", but " + describe(me, identity_.scenario_file, identity_.scenario_hash, identity_.version) +
+         ": refused, nothing runs";
   return "";
 }
 
 void StatusBoard::Watch(std::vector<uint32_t> ids) {
   std::lock_guard<std::mutex> lock(mu_);
   watched_ = std::move(ids);
+}
+
+void StatusBoard::SetBeatWhen(std::function<bool()> due) {
+  std::lock_guard<std::mutex> lock(beat_mu_);
+  beat_due_ = std::move(due);
+}
+
+void StatusBoard::Alive(uint32_t id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = seen_.find(id);
+  if (it != seen_.end()) it->second.at = Clock::now();
 }
 
 std::string StatusBoard::Gone(Clock::time_point now) const {

@@ -49,13 +49,37 @@ inline constexpr std::chrono::seconds kSilentLimit{3};
 // process is named 4.2 s (at most about 4.3 s) after its last heartbeat.
 inline constexpr std::chrono::milliseconds kGoneGrace{1200};
 
+class StatusBoard;
+
+// One reader of swarm/status for all the status boards of a process (the
+// controllers of one agent process share it): each sample is handed to
+// every registered board on the reader's thread. Without it, every board of
+// a 25-controller process would get every heartbeat over DDS, 25 times.
+class StatusHub {
+ public:
+  explicit StatusHub(dds::Participant& p);
+  ~StatusHub();  // the reader is closed first: no sample is handed out after
+  StatusHub(const StatusHub&) = delete;
+  StatusHub& operator=(const StatusHub&) = delete;
+  void Add(StatusBoard* board);
+  void Remove(StatusBoard* board);  // waits for a hand-out in progress
+
+ private:
+  std::mutex mu_;
+  std::vector<StatusBoard*> boards_;
+  std::unique_ptr<dds::Reader<msg::Status, msg::StatusPubSubType>> status_sub_;
+};
+
 // Publishes this process's status and follows everyone else's.
 class StatusBoard {
  public:
-  // notify(status) runs on every status sample received (on a DDS thread).
+  // notify(status) runs on every status sample that is news (a new process,
+  // state or message; not a heartbeat), on a DDS thread.
   // Publishes kStarting at once, then beats until destroyed.
+  // `hub`: the process's shared status reader (it must outlive this board);
+  // null: this board reads on its own.
   StatusBoard(dds::Participant& p, uint32_t my_id, Role role, Identity identity,
-              std::function<void(const msg::Status&)> notify = {});
+              std::function<void(const msg::Status&)> notify = {}, StatusHub* hub = nullptr);
   ~StatusBoard();
   StatusBoard(const StatusBoard&) = delete;
   StatusBoard& operator=(const StatusBoard&) = delete;
@@ -70,6 +94,13 @@ class StatusBoard {
   // "" or why this process must not run with another it heard: that one
   // announced another scenario file (hash) or software version.
   std::string Mismatch() const;
+  // Heartbeats only when due() says so (default: always). An agent's
+  // telemetry is its heartbeat while it flows; with many processes, a beat
+  // from every one to every other costs more than the run itself.
+  void SetBeatWhen(std::function<bool()> due);
+  // A data sample from process `id` (its telemetry, its command): it lives,
+  // as if it had sent a status (Silent, Gone).
+  void Alive(uint32_t id);
   // The processes this one depends on (status ids); Gone() watches them.
   void Watch(std::vector<uint32_t> ids);
   // "the plant, the monitor": the watched processes heard at least once,
@@ -87,6 +118,8 @@ class StatusBoard {
   std::string name() const { return StatusName(my_id_); }  // "agent 3", "plant"
 
  private:
+  friend class StatusHub;
+  void OnStatus(const msg::Status& s);  // from the hub's reader
   void Write(RunState state, const std::string& message);
   void BeatLoop();
 
@@ -100,6 +133,7 @@ class StatusBoard {
   };
   std::map<uint32_t, Heard> seen_;
   std::vector<uint32_t> watched_;
+  std::vector<uint32_t> mismatched_;  // ids heard with another scenario hash or version, in order
   uint64_t foreign_ = 0;
   std::mutex beat_mu_;
   std::condition_variable beat_cv_;
@@ -107,8 +141,10 @@ class StatusBoard {
   RunState last_state_ = RunState::kStarting;
   std::string last_message_;
   std::function<void(const msg::Status&)> notify_;
+  std::function<bool()> beat_due_;  // guarded by beat_mu_
   dds::Writer<msg::Status, msg::StatusPubSubType> status_pub_;
-  dds::Reader<msg::Status, msg::StatusPubSubType> status_sub_;
+  std::unique_ptr<StatusHub> own_hub_;  // when no hub was given
+  StatusHub* hub_;
   std::thread beat_thread_;
 };
 
