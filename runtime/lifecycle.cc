@@ -81,6 +81,20 @@ Party ReadyParty(const StatusBoard& status, uint32_t id) {
   return [&status, id]() -> std::string { return status.Seen(id, RunState::kReady) ? "" : StatusName(id); };
 }
 
+namespace {
+// A failure during start-up: others may still be starting and not yet have
+// discovered this process, and they would never hear of it (a status lives
+// only as long as its writer) and wait out their own start-up timeout
+// instead. So the failed status stays announced for kStartupFailureLinger
+// (the beat thread repeats it) before this process leaves.
+[[noreturn]] void FailAtStartup(StatusBoard& status, const std::string& message) {
+  status.Publish(RunState::kFailed, message);
+  const auto until = Clock::now() + kStartupFailureLinger;
+  while (Clock::now() < until && !StopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  throw std::runtime_error(message);
+}
+}  // namespace
+
 bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
                     double timeout_s) {
   const auto deadline = Clock::now() + Ms(timeout_s);
@@ -93,10 +107,11 @@ bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
     // Trouble before success: a mismatch heard with the last "ready" refuses the run.
     if (StopRequested()) Stopped(status, me);
     const std::string trouble = status.Trouble();
-    if (!trouble.empty()) Fail(status, trouble);
+    if (!trouble.empty()) FailAtStartup(status, trouble);
     if (missing.empty()) return true;
     if (Clock::now() > deadline) {
-      Fail(status, me + ": timed out after " + std::to_string(static_cast<int>(timeout_s)) + " s waiting for " + missing);
+      FailAtStartup(status,
+                    me + ": timed out after " + std::to_string(static_cast<int>(timeout_s)) + " s waiting for " + missing);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

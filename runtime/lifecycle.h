@@ -42,9 +42,14 @@ Party MatchedAtLeast(std::function<int()> matched, int want, std::string who);
 // A party that is there once status instance `id` has said it is ready.
 Party ReadyParty(const StatusBoard& status, uint32_t id);
 
+// How long a process that fails during start-up keeps its failure announced
+// before it leaves, so that processes still starting hear it (WaitForParties).
+inline constexpr std::chrono::seconds kStartupFailureLinger{5};
+
 // Polls the parties every 10 ms until all are ready. Throws StopRequest on
-// SIGINT/SIGTERM; fails (Fail) on status.Trouble(); after timeout_s fails
-// with "<me>: timed out after N s waiting for <who>, ...". Returns true.
+// SIGINT/SIGTERM; fails on status.Trouble(); after timeout_s fails with
+// "<me>: timed out after N s waiting for <who>, ..."; a failure here is kept
+// announced for kStartupFailureLinger first. Returns true.
 bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
                     double timeout_s);
 
