@@ -236,7 +236,7 @@ int AgentApp::Run() {
     // One write: controllers of one process print concurrently.
     std::cout << me + ": neighbours over DDS " + heard(true) + ", on the local bus " + heard(false) + "\n" << std::flush;
   }
-  if (!runtime::WaitForParties(parties, *status_, me, o_.startup_timeout_s)) return runtime::kExitRuntime;
+  runtime::WaitForParties(parties, *status_, me, o_.startup_timeout_s);
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
@@ -246,9 +246,7 @@ int AgentApp::Run() {
   // (OnState resets last_progress_), not from this agent's own start: with a
   // slow start-up the two can lie more than a step timeout apart.
   const auto limit = [&] { return have_first_state_ ? o_.step_timeout_s : o_.startup_timeout_s; };
-  const bool finished = runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_,
-                                       [&] { return Missing(); });
-  if (!finished) return runtime::kExitRuntime;
+  runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_, [&] { return Missing(); });
   // The snapshot for the done line, while no listener can change it.
   std::ostringstream done;  // one write: controllers of one process print concurrently
   done << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1
@@ -261,7 +259,7 @@ int AgentApp::Run() {
   error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   std::cout << done.str() << std::flush;
-  if (o_.with_monitor) runtime::AwaitMonitor(*status_, me);
+  if (o_.with_monitor) runtime::AwaitMonitor(*status_);
   return runtime::kExitOk;
 }
 

@@ -114,8 +114,8 @@ std::string SignalName(int sig) {
   return std::to_string(sig) + (name != nullptr ? std::string(" (SIG") + name + ")" : "");
 }
 
-// "plant was killed by signal 9 (SIGKILL); its last line: ..." or
-// "agent 3 exited with code 1: agent 3 stalled at ...".
+// "plant was killed by signal 9 (SIGKILL) (not by swarm run): no last
+// words; its log ends: ..." or "agent 3 exited with code 1: agent 3 stalled at ...".
 std::string Describe(const Child& c) {
   const std::string words = LastWords(c.log);
   if (WIFEXITED(c.status)) {
@@ -138,6 +138,21 @@ void RemovePartials(const std::string& out) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(out, ec)) {
     if (e.path().extension() == ".partial") fs::remove(e.path(), ec);
+  }
+}
+
+// Why the monitor called the run degraded: summary.json's health reasons.
+std::string DegradedReasons(const std::string& out) {
+  try {
+    std::ifstream in(out + "/summary.json");
+    const engine::Json summary = engine::Json::parse(in);  // named: a reference into a temporary would dangle
+    std::string reasons;
+    for (const auto& r : summary.at("health").at("reasons")) {
+      reasons += (reasons.empty() ? "" : "; ") + r.get<std::string>();
+    }
+    return reasons;
+  } catch (const std::exception& e) {
+    return std::string("see summary.json health (") + e.what() + ")";
   }
 }
 
@@ -228,7 +243,6 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     };
     if (a == "--out" || a.rfind("--out=", 0) == 0) {
       out = value("--out");
-      engine::CheckOutDir("--out", out);
     } else if (a == "--domain" || a.rfind("--domain=", 0) == 0) {
       domain = static_cast<int>(engine::ParseDomain("--domain", value("--domain")));
     } else if (a == "--run-id" || a.rfind("--run-id=", 0) == 0) {
@@ -291,11 +305,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   // apart by their run ids: every entity of a run is in its own partition.
   if (domain < 0) domain = 1 + static_cast<int>(getpid() % 200);
   if (run_id.empty()) run_id = engine::NewRunId();
-  try {
-    engine::MakeDirectories(out + "/logs");
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("--out " + out + ": " + e.what());  // bad input: exit 2
-  }
+  engine::MakeRunDirectories(out, out + "/logs");
   const std::string abs_scenario = fs::absolute(scenario).string();
   const std::vector<std::string> common = [&] {
     std::vector<std::string> c{"--run-id", run_id, "--domain", std::to_string(domain)};
@@ -367,7 +377,6 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   std::vector<const Child*> failed;    // ended abnormally, in order
   std::optional<std::chrono::steady_clock::time_point> first_failure;
   bool degraded = false;
-  std::string degraded_line;           // the monitor's "DEGRADED" line
   size_t alive = children.size();
   bool pipe_open = true;
   std::optional<std::chrono::steady_clock::time_point> run_over;  // plant and monitor done
@@ -405,7 +414,6 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
               const double t = std::atof(line.c_str() + 4);
               if (wall > 0) std::printf("  (wall %.1f s, %.1fx real time)", wall, t / wall);
             }
-            if (line.rfind("monitor: DEGRADED", 0) == 0) degraded_line = line;
             std::cout << std::endl;
             std::ofstream(out + "/logs/monitor.log", std::ios::app) << line << "\n";
           }
@@ -460,12 +468,6 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       return engine::kExitRuntime;
     }
   }
-  if (!failed.empty()) {
-    close(pipe_fd[0]);
-    RemovePartials(out);
-    std::cerr << "swarm run: " << Describe(*Cause(failed)) << "\nswarm run: logs in " << out << "/logs" << std::endl;
-    return engine::kExitRuntime;
-  }
   close(pipe_fd[0]);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   {
@@ -497,9 +499,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   std::cout << "swarm run: done in " << wall << " s wall; " << out << "/timeseries.csv, " << out << "/summary.json"
             << std::endl;
   if (degraded) {
-    std::cout << "swarm run: the run is DEGRADED"
-              << (degraded_line.empty() ? std::string(" (see summary.json health)")
-                                        : ": " + degraded_line.substr(degraded_line.find(": ", 17) + 2))
+    std::cout << "swarm run: the run is DEGRADED: " << DegradedReasons(out)
               << (allow_degraded ? "; exit 0 (--allow-degraded)" : "; exit 3") << std::endl;
     return allow_degraded ? engine::kExitOk : engine::kExitDegraded;
   }

@@ -15,6 +15,14 @@ void MakeDirectories(const std::string& dir) {
   if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
 }
 
+void MakeRunDirectories(const std::string& out, const std::string& path) {
+  try {
+    MakeDirectories(path);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("--out " + out + ": " + e.what());
+  }
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& contents) {
   const std::string tmp = path + ".partial";
   {
@@ -30,12 +38,7 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
 
 TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles)
     : tmp_(dir + "/timeseries.csv.partial"), final_(dir + "/timeseries.csv") {
-  // The run folder is what the user named (--out): failing to make it is bad input.
-  try {
-    MakeDirectories(dir);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("--out " + dir + ": " + e.what());
-  }
+  MakeRunDirectories(dir, dir);
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::invalid_argument("--out " + dir + ": cannot write " + tmp_);
   WriteCsvHeader(out_, vehicles);

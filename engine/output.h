@@ -39,6 +39,10 @@ Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const s
 
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 void MakeDirectories(const std::string& dir);
+// MakeDirectories(path) for `path` in the run folder `out` that the user
+// named with --out: a failure is bad input (std::invalid_argument
+// "--out OUT: cannot create ...", exit 2).
+void MakeRunDirectories(const std::string& out, const std::string& path);
 
 // The scenario graph's edges as (id_a, id_b), ids from 1, a < b.
 std::vector<std::pair<int, int>> GraphEdges(const core::Scenario& s);

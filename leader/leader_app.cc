@@ -85,7 +85,7 @@ void LeaderApp::OnClock(const msg::Clock& c) {
   }
   last_progress_ = Clock::now();
   clock_step_ = std::max(clock_step_, static_cast<long>(c.step()));
-  PublishDueOrFail();
+  PublishOrFail([this] { PublishDue(); });
   if (c.final_step() || static_cast<long>(c.step()) >= last_step_) {
     finished_ = true;
     cv_.notify_all();
@@ -100,22 +100,29 @@ void LeaderApp::OnReal(const msg::VehicleState& m) {
   }
   real_prev_ = real_;
   real_ = m;
-  PublishDueOrFail();
+  PublishOrFail([this] { PublishDue(); });
 }
 
-void LeaderApp::PublishDueOrFail() {
+void LeaderApp::PublishOrFail(const std::function<void()>& publish) {
   // A leader state that cannot be computed (a followed vehicle with no
   // horizontal speed: its course is undefined) must stop the run with its
   // reason, not vanish in the DDS listener (which would swallow it and leave
   // the leader silently stalled).
   if (!failure_.empty()) return;
   try {
-    PublishDue();
+    publish();
   } catch (const std::exception& e) {
     failure_ = "leader: cannot compute the leader state for step " + std::to_string(schedule_.published()) + ": " +
                e.what();
     cv_.notify_all();
   }
+}
+
+void LeaderApp::FailIfFailed(std::unique_lock<std::mutex>& lock) {
+  if (failure_.empty()) return;
+  const std::string failure = failure_;
+  lock.unlock();
+  runtime::Fail(*status_, failure);
 }
 
 int LeaderApp::Run() {
@@ -128,23 +135,14 @@ int LeaderApp::Run() {
   // has not yet discovered the writer drops the sample, and on a lossy link
   // that discovery can come well after the writer's side is matched.
   for (int i = 1; i <= agents; ++i) parties.push_back(runtime::ReadyParty(*status_, static_cast<uint32_t>(i)));
-  if (!runtime::WaitForParties(parties, *status_, "leader", o_.startup_timeout_s)) return runtime::kExitRuntime;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    try {
-      if (schedule_.published() == 0) PublishBlock(schedule_.FirstBlock());
-    } catch (const std::exception& e) {
-      failure_ = std::string("leader: cannot compute the leader state for step 0: ") + e.what();
-    }
-    last_progress_ = Clock::now();
-  }
+  runtime::WaitForParties(parties, *status_, "leader", o_.startup_timeout_s);
   {
     std::unique_lock<std::mutex> lock(mu_);
-    if (!failure_.empty()) {
-      const std::string failure = failure_;
-      lock.unlock();
-      runtime::Fail(*status_, failure);
-    }
+    PublishOrFail([this] {
+      if (schedule_.published() == 0) PublishBlock(schedule_.FirstBlock());
+    });
+    last_progress_ = Clock::now();
+    FailIfFailed(lock);
   }
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
@@ -157,21 +155,14 @@ int LeaderApp::Run() {
                   limit(), clock_step_);
     return std::string(line);
   };
-  if (!runtime::Watch(lock, cv_, *status_, [&] { return finished_ || !failure_.empty(); }, limit, last_progress_,
-                      stalled)) {
-    return runtime::kExitRuntime;
-  }
-  if (!failure_.empty()) {
-    const std::string failure = failure_;
-    lock.unlock();
-    runtime::Fail(*status_, failure);
-  }
+  runtime::Watch(lock, cv_, *status_, [&] { return finished_ || !failure_.empty(); }, limit, last_progress_, stalled);
+  FailIfFailed(lock);
   lock.unlock();
   leader_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   std::cout << "leader: done, " << schedule_.published() << " steps published; rejected samples " << rejected_
             << std::endl;
-  if (o_.with_monitor) runtime::AwaitMonitor(*status_, "leader");
+  if (o_.with_monitor) runtime::AwaitMonitor(*status_);
   return runtime::kExitOk;
 }
 

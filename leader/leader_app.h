@@ -22,6 +22,7 @@
 // one step, one step ahead of the clock.
 #pragma once
 
+#include <functional>
 #include <optional>
 
 #include "core/leader.h"
@@ -42,7 +43,10 @@ class LeaderApp {
   void OnClock(const msg::Clock& c);
   void OnReal(const msg::VehicleState& m);
   void PublishDue();  // with mu_ held
-  void PublishDueOrFail();  // PublishDue; an exception becomes failure_ (listeners must not throw)
+  // Runs publish() with mu_ held; an exception becomes failure_ (listeners must not throw).
+  void PublishOrFail(const std::function<void()>& publish);
+  // With `lock` on mu_: if failure_ is set, unlocks and fails the run with it.
+  void FailIfFailed(std::unique_lock<std::mutex>& lock);
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;

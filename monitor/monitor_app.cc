@@ -27,11 +27,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   agent_rejected_.assign(n_, 0);
   plant_health_.assign(n_, {0, 0, 0});
   last_state_step_.assign(n_, -1);
-  try {
-    engine::MakeDirectories(o_.out);  // the run folder (--out) is what the user named
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("--out " + o_.out + ": " + e.what());
-  }
+  engine::MakeRunDirectories(o_.out, o_.out);
   runlog::Header header;
   header.set_software_version(SWARM_VERSION);
   header.set_mode(o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep");
@@ -276,7 +272,7 @@ int MonitorApp::Run() {
                                               "agent " + std::to_string(i + 1)));
   }
   parties.push_back(runtime::MatchedAtLeast([this] { return fleet_sub_->matched(); }, 1, "the plant (swarm/fleet)"));
-  if (!runtime::WaitForParties(parties, *status_, "monitor", o_.startup_timeout_s)) return runtime::kExitRuntime;
+  runtime::WaitForParties(parties, *status_, "monitor", o_.startup_timeout_s);
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
@@ -295,7 +291,7 @@ int MonitorApp::Run() {
     return msg.str();
   };
   const auto done = [&] { return rows_.done(); };
-  if (!runtime::Watch(lock, cv_, *status_, done, limit, last_progress_, stalled)) return runtime::kExitRuntime;
+  runtime::Watch(lock, cv_, *status_, done, limit, last_progress_, stalled);
   const std::vector<engine::StepRecord> records = records_;
   lock.unlock();
   // The plant's counts come with each vehicle's state; wait briefly for the
@@ -385,7 +381,7 @@ int MonitorApp::Run() {
   }
   status_->Publish(runtime::RunState::kDone, reasons.empty() ? "" : "degraded: " + degraded);
   if (!reasons.empty()) {
-    // One write: the launcher quotes this line.
+    // One write: it is the last word of a degraded run for whoever started the monitor.
     std::cout << ("monitor: DEGRADED run (summary.json health): " + degraded + "\n") << std::flush;
   }
   std::cout << "monitor: done; max |e| over the last 20% = " << sum.max_abs_e_tail_m

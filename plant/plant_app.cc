@@ -200,7 +200,7 @@ int PlantApp::Run() {
     });
   }
   parties.push_back(runtime::MatchedAtLeast([this] { return clock_pub_->matched(); }, 1, "the leader (swarm/clock)"));
-  if (!runtime::WaitForParties(parties, *status_, "plant", o_.startup_timeout_s)) return runtime::kExitRuntime;
+  runtime::WaitForParties(parties, *status_, "plant", o_.startup_timeout_s);
   status_->Publish(runtime::RunState::kRunning);
   const auto t0 = Clock::now();
   std::unique_lock<std::mutex> lock(mu_);
@@ -246,14 +246,7 @@ int PlantApp::Run() {
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();
   for (const auto& w : state_pubs_) retries += w->retries(), failed_writes += w->failures();
   std::cerr << "plant: write retries " << retries << ", failed writes " << failed_writes << std::endl;
-  if (stopped) {
-    try {
-      runtime::ThrowStopped("plant");
-    } catch (const runtime::StopRequest& e) {
-      status_->Publish(runtime::RunState::kFailed, e.what());
-      throw;
-    }
-  }
+  if (stopped) runtime::Stopped(*status_);
   if (!failure.empty()) runtime::Fail(*status_, failure);
   // Stay until the last states and clock are acknowledged: a lost sample can
   // only be repaired while its writer exists (matters on lossy links).
@@ -274,7 +267,7 @@ int PlantApp::Run() {
     std::cout << "plant: step time median " << at(0.5) << " us, p99 " << at(0.99) << " us, max "
               << step_us.back() << " us (step " << slowest << ") over " << step_us.size() << " steps" << std::endl;
   }
-  if (o_.with_monitor) runtime::AwaitMonitor(*status_, "plant");
+  if (o_.with_monitor) runtime::AwaitMonitor(*status_);
   return runtime::kExitOk;
 }
 

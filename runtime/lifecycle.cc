@@ -24,9 +24,12 @@ void InstallStopHandlers() {
 bool StopRequested() { return g_stop.load() != 0; }
 int StopSignal() { return g_stop.load(); }
 
-void ThrowStopped(const std::string& me) {
+void Stopped(StatusBoard& status) {
   const int sig = StopSignal();
-  throw StopRequest(me + ": stopped by " + (sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"));
+  const std::string message =
+      status.name() + ": stopped by " + (sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal");
+  status.Publish(RunState::kFailed, message);
+  throw StopRequest(message);
 }
 
 int RunMain(const std::string& name, const std::function<int()>& body) {
@@ -57,18 +60,6 @@ void Fail(StatusBoard& status, const std::string& message) {
   throw std::runtime_error(message);
 }
 
-namespace {
-// A stop was requested: say so to the others, then throw StopRequest.
-[[noreturn]] void Stopped(StatusBoard& status, const std::string& me) {
-  try {
-    ThrowStopped(me);
-  } catch (const StopRequest& e) {
-    status.Publish(RunState::kFailed, e.what());
-    throw;
-  }
-}
-}  // namespace
-
 Party MatchedAtLeast(std::function<int()> matched, int want, std::string who) {
   return [matched = std::move(matched), want, who = std::move(who)]() -> std::string {
     const int got = matched();
@@ -95,7 +86,7 @@ namespace {
 }
 }  // namespace
 
-bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
+void WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
                     double timeout_s) {
   const auto deadline = Clock::now() + Ms(timeout_s);
   for (;;) {
@@ -105,10 +96,10 @@ bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
       if (!who.empty()) missing += (missing.empty() ? "" : ", ") + who;
     }
     // Trouble before success: a mismatch heard with the last "ready" refuses the run.
-    if (StopRequested()) Stopped(status, me);
+    if (StopRequested()) Stopped(status);
     const std::string trouble = status.Trouble();
     if (!trouble.empty()) FailAtStartup(status, trouble);
-    if (missing.empty()) return true;
+    if (missing.empty()) return;
     if (Clock::now() > deadline) {
       FailAtStartup(status,
                     me + ": timed out after " + std::to_string(static_cast<int>(timeout_s)) + " s waiting for " + missing);
@@ -117,17 +108,15 @@ bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
   }
 }
 
-bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
+void Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
            const std::function<bool()>& done, const std::function<double()>& limit_s,
-           const Clock::time_point& last_progress, const std::function<std::string()>& stalled,
-           const std::function<void()>& tick) {
+           const Clock::time_point& last_progress, const std::function<std::string()>& stalled) {
   while (!done()) {
     cv.wait_for(lock, std::chrono::milliseconds(50));
     if (done()) break;
-    if (tick) tick();
     if (StopRequested()) {
       std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
-      Stopped(status, status.name());
+      Stopped(status);
     }
     const std::string trouble = status.Trouble();
     if (!trouble.empty()) {
@@ -137,13 +126,12 @@ bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, Stat
     }
     if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());
   }
-  return true;
 }
 
-void AwaitMonitor(StatusBoard& status, const std::string& me) {
+void AwaitMonitor(StatusBoard& status) {
   for (;;) {
     if (status.Seen(kMonitorStatusId, RunState::kDone)) return;
-    if (StopRequested()) Stopped(status, me);
+    if (StopRequested()) Stopped(status);
     const std::string trouble = status.Trouble();
     if (!trouble.empty()) Fail(status, trouble + "; the run's outputs are incomplete");
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

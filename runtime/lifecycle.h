@@ -22,12 +22,13 @@ bool StopRequested();
 // The signal that asked to stop (SIGINT, SIGTERM), or 0.
 int StopSignal();
 // Thrown when a stop was requested: RunMain prints "<name>: stopped by
-// SIGTERM" and returns 128 + the signal. Stopped(status, me) publishes
-// "failed: <me>: stopped by SIGTERM" first, so that the others name it.
+// SIGTERM" and returns 128 + the signal.
 struct StopRequest : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-[[noreturn]] void ThrowStopped(const std::string& me);
+// A stop was requested: publishes "failed: plant: stopped by SIGTERM" (so
+// that the others name this process), then throws it as StopRequest.
+[[noreturn]] void Stopped(StatusBoard& status);
 
 // Runs body(), mapping exceptions to exit codes with a one-line message.
 int RunMain(const std::string& name, const std::function<int()>& body);
@@ -49,24 +50,23 @@ inline constexpr std::chrono::seconds kStartupFailureLinger{5};
 // Polls the parties every 10 ms until all are ready. Throws StopRequest on
 // SIGINT/SIGTERM; fails on status.Trouble(); after timeout_s fails with
 // "<me>: timed out after N s waiting for <who>, ..."; a failure here is kept
-// announced for kStartupFailureLinger first. Returns true.
-bool WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
+// announced for kStartupFailureLinger first. Returns when all are ready.
+void WaitForParties(const std::vector<Party>& parties, StatusBoard& status, const std::string& me,
                     double timeout_s);
 
 // The run-time watchdog of a process whose work happens in DDS listeners.
 // With `lock` held on the mutex the listeners use (they notify `cv` on
 // progress and update `last_progress`), waits until done(). Throws
 // StopRequest on SIGINT/SIGTERM; fails on status.Trouble(); when nothing has
-// progressed for limit_s() seconds, fails with stalled(). Returns true.
-bool Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
+// progressed for limit_s() seconds, fails with stalled(). Returns once done().
+void Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
            const std::function<bool()>& done, const std::function<double()>& limit_s,
-           const std::chrono::steady_clock::time_point& last_progress, const std::function<std::string()>& stalled,
-           const std::function<void()>& tick = {});
+           const std::chrono::steady_clock::time_point& last_progress, const std::function<std::string()>& stalled);
 
 // After a process's own work is done: waits until the monitor says it is
 // done (its outputs are complete), so that no process exits 0 for a run
 // without outputs. Fails when the monitor fails or is gone, or on Trouble().
-void AwaitMonitor(StatusBoard& status, const std::string& me);
+void AwaitMonitor(StatusBoard& status);
 
 // main() of a DDS process: parse the options (usage = synopsis + about +
 // common options + extra), install the signal handlers, load the scenario

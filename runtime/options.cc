@@ -9,9 +9,13 @@
 namespace swarm::runtime {
 namespace {
 
-double ParseNumber(const std::string& opt, const std::string& v) {
+// f(), with its std::invalid_argument (engine/run_options.h's checks) as BadUsage.
+template <class F>
+auto AsUsage(F&& f) -> decltype(f()) {
   try {
-    return engine::ParseNumberOption(opt, v);
+    return f();
+  } catch (const BadUsage&) {
+    throw;
   } catch (const std::invalid_argument& e) {
     throw BadUsage(e.what());
   }
@@ -20,39 +24,21 @@ double ParseNumber(const std::string& opt, const std::string& v) {
 }  // namespace
 
 std::string CheckRunId(const std::string& opt, const std::string& id) {
-  try {
-    return engine::CheckRunId(opt, id);
-  } catch (const std::invalid_argument& e) {
-    throw BadUsage(e.what());
-  }
+  return AsUsage([&] { return engine::CheckRunId(opt, id); });
 }
-
-std::string NewRunId() { return engine::NewRunId(); }
 
 std::string RunPartition(const std::string& run_id) { return "swarm.run." + run_id; }
 
 double ParseRealtimeFactor(const std::string& opt, const std::string& v) {
-  try {
-    return engine::ParseRealtimeFactor(opt, v);
-  } catch (const std::invalid_argument& e) {
-    throw BadUsage(e.what());
-  }
+  return AsUsage([&] { return engine::ParseRealtimeFactor(opt, v); });
 }
 
 double ParseTimeout(const std::string& opt, const std::string& v) {
-  try {
-    return engine::ParseTimeout(opt, v);
-  } catch (const std::invalid_argument& e) {
-    throw BadUsage(e.what());
-  }
+  return AsUsage([&] { return engine::ParseTimeout(opt, v); });
 }
 
 uint32_t ParseDomain(const std::string& opt, const std::string& v) {
-  try {
-    return engine::ParseDomain(opt, v);
-  } catch (const std::invalid_argument& e) {
-    throw BadUsage(e.what());
-  }
+  return AsUsage([&] { return engine::ParseDomain(opt, v); });
 }
 
 std::vector<uint32_t> ParseIdList(const std::string& opt, const std::string& v) {
@@ -90,13 +76,9 @@ Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants
     const std::string a = argv[i];
     if (wants_out) {
       size_t k = static_cast<size_t>(i);
-      try {
-        if (engine::ParseSummaryOption(all, &k, &o.summary)) {
-          i = static_cast<int>(k);
-          continue;
-        }
-      } catch (const std::invalid_argument& e) {
-        throw BadUsage(e.what());
+      if (AsUsage([&] { return engine::ParseSummaryOption(all, &k, &o.summary); })) {
+        i = static_cast<int>(k);
+        continue;
       }
     }
     auto value = [&](const std::string& name) -> std::string {
@@ -131,11 +113,7 @@ Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants
       has_id = true;
     } else if (wants_out && is("--out")) {
       o.out = value("--out");
-      try {
-        engine::CheckOutDir("--out", o.out);
-      } catch (const std::invalid_argument& e) {
-        throw BadUsage(e.what());
-      }
+      AsUsage([&] { engine::CheckOutDir("--out", o.out); });
     } else if (wants_id && is("--inject-nan-at")) {
       // STEP (every agent of this process) or ID:STEP.
       const std::string v = value("--inject-nan-at");
@@ -145,7 +123,8 @@ Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants
         if (one.size() != 1) throw BadUsage("--inject-nan-at: expected [ID:]STEP, got " + v);
         o.inject_nan_id = one.front();
       }
-      const double k = ParseNumber("--inject-nan-at", v.substr(colon == std::string::npos ? 0 : colon + 1));
+      const std::string step = v.substr(colon == std::string::npos ? 0 : colon + 1);
+      const double k = AsUsage([&] { return engine::ParseNumberOption("--inject-nan-at", step); });
       if (k < 0 || k != static_cast<long>(k)) throw BadUsage("--inject-nan-at: expected a step >= 0, got " + v);
       o.inject_nan_step = static_cast<long>(k);
     } else if (is("--follow")) {

@@ -38,8 +38,6 @@ struct Identity {
 
 // A run id: 1..64 characters of [A-Za-z0-9._-]. Throws BadUsage.
 std::string CheckRunId(const std::string& opt, const std::string& id);
-// A new run id no other run shares: "<UTC time>-<64 random bits in hex>".
-std::string NewRunId();
 // The DDS partition of run `run_id`: every entity of a run's processes is in it.
 std::string RunPartition(const std::string& run_id);
 

@@ -55,7 +55,7 @@ TEST(OptionsTest, EveryProcessNeedsAValidRunId) {
   EXPECT_THROW(Parse({"--id", "1", "--run-id", std::string(65, 'a'), "s.pbtxt"}, false), BadUsage);
   EXPECT_EQ(Parse({"--id", "1", "--run-id=A.b_c-9", "s.pbtxt"}, false).run_id, "A.b_c-9");
   // Two new ids differ, and each is a valid id.
-  const std::string a = NewRunId(), b = NewRunId();
+  const std::string a = engine::NewRunId(), b = engine::NewRunId();
   EXPECT_NE(a, b);
   EXPECT_EQ(CheckRunId("x", a), a);
   EXPECT_EQ(RunPartition("r1"), "swarm.run.r1");
