@@ -158,15 +158,7 @@ void AgentApp::Advance() {
     tm.id(id_);
     tm.step(k);
     tm.t_s(t);
-    tm.p_m(runtime::ToMsg(state->p_m));
-    tm.pd_m(runtime::ToMsg(track.desired.p_m));
-    tm.e_m(runtime::ToMsg(track.error.e));
-    tm.ec_m(runtime::ToMsg(c.coupled.e));
-    tm.s(runtime::ToMsg(c.out.s));
-    tm.tau_mps2(runtime::ToMsg(c.out.tau_mps2));
-    tm.tau_s_mps2(runtime::ToMsg(c.out.tau_s_mps2));
-    tm.tau_f_mps2(runtime::ToMsg(c.out.tau_f_mps2));
-    tm.u_mps2(runtime::ToMsg(c.out.u_mps2));
+    runtime::SetSignals(engine::SampleOf(*state, track, c), &tm);
     tm.rejected_samples(rejected_);
     if (telemetry_.records().size() >= dds::kTelemetryBatchSteps || static_cast<long>(k) >= last_step_) SendTelemetry();
     cstate_ = c.out.next;

@@ -43,7 +43,7 @@ void BM_PaperScenario(benchmark::State& state, const std::string& controller) {
   for (auto _ : state) {
     engine::Engine eng(s.scenario);
     double sink = 0.0;
-    eng.Run([&](const engine::StepRecord& r) { sink += r.vehicles[0].e.x(); });
+    eng.Run([&](const engine::StepRecord& r) { sink += r.vehicles[0].e_m.x(); });
     benchmark::DoNotOptimize(sink);
     uav_steps += static_cast<long>(s.scenario.vehicles.size()) * s.scenario.timing.control_steps() *
                  s.scenario.timing.substeps();

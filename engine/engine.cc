@@ -56,9 +56,7 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
       nb.clear();
       for (int j : agents_[i].neighbour_indices()) nb.push_back(track[j].error);
       const core::ControlResult c = agents_[i].Control(cstate[i], track[i], nb, meas[i]);
-      VehicleSample& v = rec.vehicles[i];
-      v = {meas[i].p_m, track[i].desired.p_m, track[i].error.e, c.coupled.e, c.out.s, c.out.tau_mps2,
-           c.out.tau_s_mps2, c.out.tau_f_mps2, c.out.u_mps2};
+      rec.vehicles[i] = SampleOf(meas[i], track[i], c);
       cstate[i] = c.out.next;
       inputs[i] = c.inputs;
     }

@@ -5,22 +5,26 @@
 
 namespace swarm::engine {
 
-const std::vector<std::string>& SignalNames() {
-  static const std::vector<std::string> names{"p", "pd", "e", "ec", "s", "tau", "tau_s", "tau_f", "u"};
-  return names;
-}
-
-const core::Vec3& SignalOf(const VehicleSample& v, size_t k) {
-  const core::Vec3* all[] = {&v.p, &v.pd, &v.e, &v.ec, &v.s, &v.tau, &v.tau_s, &v.tau_f, &v.u};
-  return *all[k];
+VehicleSample SampleOf(const core::Measurement& own, const core::TrackResult& track, const core::ControlResult& c) {
+  VehicleSample v;
+  v.p_m = own.p_m;
+  v.pd_m = track.desired.p_m;
+  v.e_m = track.error.e;
+  v.ec_m = c.coupled.e;
+  v.s = c.out.s;
+  v.tau_mps2 = c.out.tau_mps2;
+  v.tau_s_mps2 = c.out.tau_s_mps2;
+  v.tau_f_mps2 = c.out.tau_f_mps2;
+  v.u_mps2 = c.out.u_mps2;
+  return v;
 }
 
 void WriteCsvHeader(std::ostream& out, int vehicles) {
   out << "t";
   const char* axes[] = {"x", "y", "z"};
   for (int i = 1; i <= vehicles; ++i) {
-    for (const std::string& s : SignalNames()) {
-      for (const char* a : axes) out << ',' << s << i << '_' << a;
+    for (const SignalInfo& s : kSignals) {
+      for (const char* a : axes) out << ',' << s.column << i << '_' << a;
     }
   }
   out << '\n';
@@ -30,13 +34,13 @@ void WriteCsvRow(std::ostream& out, const StepRecord& r) {
   // Shortest round-trip form (std::to_chars): strtod reads back the very
   // same double, in about a third of the bytes and a tenth of the time of
   // printf's %.17g.
-  std::string line(r.vehicles.size() * 27 * 25 + 32, '\0');
+  std::string line(r.vehicles.size() * kColumnsPerVehicle * 25 + 32, '\0');
   char* p = line.data();
   char* const end = line.data() + line.size();
   p = std::to_chars(p, end, r.t_s).ptr;
   for (const VehicleSample& v : r.vehicles) {
-    for (size_t k = 0; k < SignalNames().size(); ++k) {
-      const core::Vec3& x = SignalOf(v, k);
+    for (const SignalInfo& s : kSignals) {
+      const core::Vec3& x = v.*s.field;
       for (int a = 0; a < 3; ++a) {
         *p++ = ',';
         p = std::to_chars(p, end, x[a]).ptr;  // at most 24 characters

@@ -6,23 +6,55 @@
 #include <string>
 #include <vector>
 
+#include "core/agent.h"
 #include "core/types.h"
+#include "engine/signals.h"
 
 namespace swarm::engine {
 
+// One vehicle at one control step: the signals of engine/signals.h.
 struct VehicleSample {
-  core::Vec3 p, pd, e, ec, s, tau, tau_s, tau_f, u;
+#define SWARM_SIGNAL_MEMBER(member, column, unit, meaning) core::Vec3 member = core::Vec3::Zero();
+  SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_MEMBER)
+#undef SWARM_SIGNAL_MEMBER
 };
+
+// The signals by position, in column order: SignalId::e_m is e.
+enum class SignalId : size_t {
+#define SWARM_SIGNAL_ID(member, column, unit, meaning) member,
+  SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_ID)
+#undef SWARM_SIGNAL_ID
+};
+
+struct SignalInfo {
+  const char* member;   // field name in VehicleSample, Telemetry (IDL) and runlog.Telemetry
+  const char* column;   // name in timeseries.csv: "<column><i>_<axis>"
+  const char* unit;
+  const char* meaning;
+  core::Vec3 VehicleSample::*field;
+};
+
+inline constexpr SignalInfo kSignals[] = {
+#define SWARM_SIGNAL_INFO(member, column, unit, meaning) {#member, column, unit, meaning, &VehicleSample::member},
+    SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_INFO)
+#undef SWARM_SIGNAL_INFO
+};
+inline constexpr size_t kSignalCount = sizeof kSignals / sizeof kSignals[0];
+inline constexpr size_t kColumnsPerVehicle = 3 * kSignalCount;  // x, y, z of each signal
+
+inline const core::Vec3& SignalOf(const VehicleSample& v, size_t k) { return v.*kSignals[k].field; }
+inline core::Vec3& SignalOf(VehicleSample& v, size_t k) { return v.*kSignals[k].field; }
+inline constexpr size_t Index(SignalId id) { return static_cast<size_t>(id); }
+
+// The sample of one vehicle's control step, as the engine and the agent
+// processes record it.
+VehicleSample SampleOf(const core::Measurement& own, const core::TrackResult& track, const core::ControlResult& c);
 
 struct StepRecord {
   long step = 0;
   double t_s = 0.0;
   std::vector<VehicleSample> vehicles;
 };
-
-// Signal names in column order, as in "<signal><i>_<axis>".
-const std::vector<std::string>& SignalNames();
-const core::Vec3& SignalOf(const VehicleSample& v, size_t signal);
 
 void WriteCsvHeader(std::ostream& out, int vehicles);
 void WriteCsvRow(std::ostream& out, const StepRecord& r);

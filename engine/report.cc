@@ -20,8 +20,13 @@ namespace swarm::engine {
 namespace {
 
 // gnuplot column of (vehicle i from 1, signal s, axis a) in timeseries.csv.
-const char* kColumnFunction = "c(i, s, a) = 2 + (i - 1) * 27 + s * 3 + a\n";
-enum Signal { kP = 0, kPd = 1, kE = 2, kEc = 3, kS = 4, kTau = 5, kTauS = 6, kTauF = 7, kU = 8 };
+// gnuplot's column of signal s (SignalId), axis a of vehicle i in plot/full_<i>.csv.
+// Each signal's index is a gnuplot variable too: sig_p = 0, sig_pd = 1, ...
+std::string ColumnFunction() {
+  std::string f = "c(i, s, a) = 2 + s * 3 + a\n";
+  for (size_t k = 0; k < kSignalCount; ++k) f += "sig_" + std::string(kSignals[k].column) + " = " + std::to_string(k) + "\n";
+  return f;
+}
 
 std::string Num(double v, int digits = 4) {
   if (!std::isfinite(v)) return "n/a";
@@ -33,7 +38,7 @@ std::string Num(double v, int digits = 4) {
 // Three stacked panels (x, y, z) of one signal for every vehicle. `file` is
 // a gnuplot expression of i naming vehicle i's data file, `column` the
 // column function of that file's layout (vehicle 1 of it).
-std::string AxisPanels(const std::string& png, const std::string& title, int signal, const std::string& ylabel,
+std::string AxisPanels(const std::string& png, const std::string& title, size_t signal, const std::string& ylabel,
                        int n, const std::string& file, const std::string& column = "c") {
   std::ostringstream g;
   g << "set output '" << png << "'\n"
@@ -57,10 +62,11 @@ std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path) {
   std::string line;
   if (!std::getline(in, line) || line.rfind("t,", 0) != 0) throw std::runtime_error(path + ":1: expected the header t,p1_x,...");
   const size_t cols = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-  if ((cols - 1) % 27 != 0 || cols < 28) {
-    throw std::runtime_error(path + ":1: expected 1 + 27 n columns, got " + std::to_string(cols));
+  if ((cols - 1) % kColumnsPerVehicle != 0 || cols < 1 + kColumnsPerVehicle) {
+    throw std::runtime_error(path + ":1: expected 1 + " + std::to_string(kColumnsPerVehicle) + " n columns, got " +
+                             std::to_string(cols));
   }
-  const size_t n = (cols - 1) / 27;
+  const size_t n = (cols - 1) / kColumnsPerVehicle;
   std::vector<StepRecord> out;
   std::vector<double> v(cols);
   for (long lineno = 2; std::getline(in, line); ++lineno) {
@@ -79,11 +85,9 @@ std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path) {
     r.t_s = v[0];
     r.vehicles.resize(n);
     for (size_t i = 0; i < n; ++i) {
-      core::Vec3* sig[] = {&r.vehicles[i].p, &r.vehicles[i].pd, &r.vehicles[i].e, &r.vehicles[i].ec, &r.vehicles[i].s,
-                           &r.vehicles[i].tau, &r.vehicles[i].tau_s, &r.vehicles[i].tau_f, &r.vehicles[i].u};
-      for (int s = 0; s < 9; ++s) {
-        const size_t c = 1 + i * 27 + s * 3;
-        *sig[s] = core::Vec3(v[c], v[c + 1], v[c + 2]);
+      for (size_t s = 0; s < kSignalCount; ++s) {
+        const size_t c = 1 + i * kColumnsPerVehicle + s * 3;
+        SignalOf(r.vehicles[i], s) = core::Vec3(v[c], v[c + 1], v[c + 2]);
       }
     }
     out.push_back(std::move(r));
@@ -133,7 +137,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   for (int i = 0; i < n; ++i) {
     std::ostringstream full, window;
     full << "t";
-    for (const std::string& name : SignalNames()) full << "," << name << "_x," << name << "_y," << name << "_z";
+    for (const SignalInfo& sig : kSignals) full << "," << sig.column << "_x," << sig.column << "_y," << sig.column << "_z";
     full << "\n";
     window << "t,e_x,e_y,e_z,tau_x,tau_y,tau_z\n";
     for (size_t k = 0; k < records.size(); ++k) {
@@ -141,13 +145,13 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
       std::snprintf(num, sizeof num, "%.17g", records[k].t_s);
       if (k % stride == 0 || k + 1 == records.size()) {
         full << num;
-        for (size_t signal = 0; signal < SignalNames().size(); ++signal) cells(full, SignalOf(v, signal));
+        for (const SignalInfo& sig : kSignals) cells(full, v.*sig.field);
         full << "\n";
       }
       if (records[k].t_s < s.steady_from_s - 1e-9) continue;
       window << num;
-      cells(window, v.e);
-      cells(window, v.tau);
+      cells(window, v.e_m);
+      cells(window, v.tau_mps2);
       window << "\n";
     }
     WriteFileAtomically(dir + "/plot/full_" + std::to_string(i + 1) + ".csv", full.str());
@@ -160,7 +164,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << "set datafile separator ','\n"
     << "set key outside right top\n"
     << "set grid\n"
-    << kColumnFunction
+    << ColumnFunction()
     << "full(i) = sprintf('plot/full_%d.csv', i)\n"
     << "steady(i) = sprintf('plot/steady_%d.csv', i)\n"
     << "set terminal pngcairo size 1100,800 font ',10'\n";
@@ -172,25 +176,25 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
     << "set view 60, 30\n"
     << "splot for [i=1:" << n << "] full(i)"
-    << " using (column(c(1,1,0))):(column(c(1,1,1))):(-column(c(1,1,2))) with lines lc black notitle, \\\n"
+    << " using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with lines lc black notitle, \\\n"
     << "      for [i=1:" << n << "] full(i)"
-    << " using (column(c(1,0,0))):(column(c(1,0,1))):(-column(c(1,0,2))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
+    << " using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
     << "      for [i=1:" << n << "] full(i)"
-    << " every m using (column(c(1,1,0))):(column(c(1,1,1))):(-column(c(1,1,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+    << " every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
     << "      for [i=1:" << n << "] full(i)"
-    << " every m using (column(c(1,0,0))):(column(c(1,0,1))):(-column(c(1,0,2))) with points pt 3 ps 1.5 lc i notitle\n"
+    << " every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with points pt 3 ps 1.5 lc i notitle\n"
     << "set output 'fig4_trajectory_top.png'\n"
     << "set title 'Fig. 4 (top view): desired (black, squares) and achieved (colour, *)'\n"
     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\n"
-    << "plot for [i=1:" << n << "] full(i) using (column(c(1,1,0))):(column(c(1,1,1))) with lines lc black notitle, \\\n"
-    << "     for [i=1:" << n << "] full(i) using (column(c(1,0,0))):(column(c(1,0,1))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
-    << "     for [i=1:" << n << "] full(i) every m using (column(c(1,1,0))):(column(c(1,1,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-    << "     for [i=1:" << n << "] full(i) every m using (column(c(1,0,0))):(column(c(1,0,1))) with points pt 3 ps 1.5 lc i notitle\n"
+    << "plot for [i=1:" << n << "] full(i) using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with lines lc black notitle, \\\n"
+    << "     for [i=1:" << n << "] full(i) using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
+    << "     for [i=1:" << n << "] full(i) every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+    << "     for [i=1:" << n << "] full(i) every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with points pt 3 ps 1.5 lc i notitle\n"
     << "unset title\n";
-  g << AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", kE, "e [m]", n, file)
-    << AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", kEc, "e^c [m]", n, file)
-    << AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", kTau, "tau [m/s^2]", n, file)
-    << AxisPanels("sliding.png", "Sliding variable s", kS, "s", n, file)
+  g << AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", Index(SignalId::e_m), "e [m]", n, file)
+    << AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", Index(SignalId::ec_m), "e^c [m]", n, file)
+    << AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", Index(SignalId::tau_mps2), "tau [m/s^2]", n, file)
+    << AxisPanels("sliding.png", "Sliding variable s", Index(SignalId::s), "s", n, file)
     << "cs(i, s, a) = 2 + (i - 1) * 6 + s * 3 + a\n"
     << AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", n, steady, "cs")
     << AxisPanels("fig7_control_steady.png", "Controller output in the steady window (every control step)", 1,
@@ -243,28 +247,27 @@ void WriteComparison(const std::string& out, const std::vector<ComparedRun>& run
   MakeDirectories(out);
   std::ostringstream g;
   g << "# Overlay of runs, drawn from their timeseries.csv.\n"
-    << "set datafile separator ','\nset grid\nset key outside right top\n" << kColumnFunction
+    << "set datafile separator ','\nset grid\nset key outside right top\n" << ColumnFunction()
     << "set terminal pngcairo size 1100,800 font ',10'\n";
-  const auto files = [&](int signal, int axis, const std::string& what) {
+  const auto files = [&](SignalId signal, int axis) {
     std::ostringstream p;
     p << "plot ";
     for (size_t k = 0; k < runs.size(); ++k) {
       const std::string csv = std::filesystem::absolute(runs[k].dir + "/timeseries.csv").string();
-      p << (k ? ", \\\n     " : "") << "'" << csv << "' using 1:(column(c(1," << signal << "," << axis
+      p << (k ? ", \\\n     " : "") << "'" << csv << "' using 1:(column(c(1," << Index(signal) << "," << axis
         << "))) with lines lw 1.2 title '" << runs[k].label << "'";
     }
-    (void)what;
     return p.str() + "\n";
   };
   g << "set output 'compare_error.png'\nset multiplot layout 3,1 title 'UAV 1 position error e'\n";
-  for (int a = 0; a < 3; ++a) g << "set ylabel 'e " << "xyz"[a] << " [m]'\n" << files(kE, a, "e");
+  for (int a = 0; a < 3; ++a) g << "set ylabel 'e " << "xyz"[a] << " [m]'\n" << files(SignalId::e_m, a);
   g << "unset multiplot\n"
     << "set output 'compare_control.png'\nset multiplot layout 3,1 title 'UAV 1 controller output tau'\n";
-  for (int a = 0; a < 3; ++a) g << "set ylabel 'tau " << "xyz"[a] << " [m/s^2]'\n" << files(kTau, a, "tau");
+  for (int a = 0; a < 3; ++a) g << "set ylabel 'tau " << "xyz"[a] << " [m/s^2]'\n" << files(SignalId::tau_mps2, a);
   g << "unset multiplot\n"
     << "set output 'compare_control_steady.png'\nset xrange [" << runs.front().summary.steady_from_s << ":"
     << runs.front().summary.horizon_s << "]\nset multiplot layout 3,1 title 'UAV 1 tau in the steady window'\n";
-  for (int a = 0; a < 3; ++a) g << "set ylabel 'tau " << "xyz"[a] << " [m/s^2]'\n" << files(kTau, a, "tau");
+  for (int a = 0; a < 3; ++a) g << "set ylabel 'tau " << "xyz"[a] << " [m/s^2]'\n" << files(SignalId::tau_mps2, a);
   g << "unset multiplot\n";
   WriteFileAtomically(out + "/compare.gp", g.str());
   RunGnuplot(out, "compare.gp");

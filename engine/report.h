@@ -18,7 +18,7 @@ std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path);
 // Writes DIR/report.md, DIR/report.gp and DIR/fig*.png from the run's
 // records. The figures are drawn from one pair of small files per vehicle
 // (gnuplot reads a file once per curve): DIR/plot/full_<i>.csv (the whole
-// run at about 1000 rows: t and the 27 signals of vehicle i, named as in
+// run at about 1000 rows: t and the signals (engine/signals.h) of vehicle i, named as in
 // timeseries.csv without the vehicle number) and DIR/plot/steady_<i>.csv (the
 // steady window at full rate, to show chattering: t, e, tau). `description`
 // is a Markdown paragraph under the title. Throws std::runtime_error if

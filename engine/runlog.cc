@@ -94,6 +94,20 @@ void ReadRunLog(const std::string& path, runlog::Header* header,
   }
 }
 
+void ToLog(const VehicleSample& v, runlog::Telemetry* t) {
+#define SWARM_SIGNAL_TO_LOG(member, column, unit, meaning) *t->mutable_##member() = ToLog(v.member);
+  SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_TO_LOG)
+#undef SWARM_SIGNAL_TO_LOG
+}
+
+VehicleSample FromLog(const runlog::Telemetry& t) {
+  VehicleSample v;
+#define SWARM_SIGNAL_FROM_LOG(member, column, unit, meaning) v.member = FromLog(t.member());
+  SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_FROM_LOG)
+#undef SWARM_SIGNAL_FROM_LOG
+  return v;
+}
+
 std::vector<StepRecord> StepRecordsFromLog(const std::string& path, runlog::Header* header) {
   std::map<uint64_t, std::pair<StepRecord, size_t>> steps;
   uint32_t n = 0;
@@ -106,9 +120,7 @@ std::vector<StepRecord> StepRecordsFromLog(const std::string& path, runlog::Head
     if (rec.vehicles.empty()) rec.vehicles.resize(n);
     rec.step = static_cast<long>(t.step());
     rec.t_s = t.t_s();
-    rec.vehicles[t.id() - 1] = {FromLog(t.p_m()),      FromLog(t.pd_m()),       FromLog(t.e_m()),
-                                FromLog(t.ec_m()),     FromLog(t.s()),          FromLog(t.tau_mps2()),
-                                FromLog(t.tau_s_mps2()), FromLog(t.tau_f_mps2()), FromLog(t.u_mps2())};
+    rec.vehicles[t.id() - 1] = FromLog(t);
     ++count;
   });
   std::vector<StepRecord> out;

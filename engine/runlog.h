@@ -41,5 +41,8 @@ std::vector<StepRecord> StepRecordsFromLog(const std::string& path, runlog::Head
 
 runlog::Vec3 ToLog(const core::Vec3& v);
 core::Vec3 FromLog(const runlog::Vec3& v);
+// The recorded signals (engine/signals.h) into and out of a logged Telemetry.
+void ToLog(const VehicleSample& v, runlog::Telemetry* t);
+VehicleSample FromLog(const runlog::Telemetry& t);
 
 }  // namespace swarm::engine

@@ -63,18 +63,18 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     std::vector<double> tau[3], u[3];
     for (const StepRecord& r : rec) {
       const VehicleSample& v = r.vehicles[i];
-      f.peak_abs_tau_mps2 = std::max(f.peak_abs_tau_mps2, v.tau.cwiseAbs().maxCoeff());
-      if (v.e.cwiseAbs().maxCoeff() > o.band_m) {
+      f.peak_abs_tau_mps2 = std::max(f.peak_abs_tau_mps2, v.tau_mps2.cwiseAbs().maxCoeff());
+      if (v.e_m.cwiseAbs().maxCoeff() > o.band_m) {
         last_outside = r.t_s;
         ever_outside = true;
       }
-      if (r.t_s >= out.tail_from_s - eps) f.max_abs_e_tail_m = std::max(f.max_abs_e_tail_m, v.e.cwiseAbs().maxCoeff());
+      if (r.t_s >= out.tail_from_s - eps) f.max_abs_e_tail_m = std::max(f.max_abs_e_tail_m, v.e_m.cwiseAbs().maxCoeff());
       if (r.t_s >= out.steady_from_s - eps) {
-        sum_sq += v.e.squaredNorm();
+        sum_sq += v.e_m.squaredNorm();
         count += 3;
         for (int a = 0; a < 3; ++a) {
-          tau[a].push_back(v.tau[a]);
-          u[a].push_back(v.u[a]);
+          tau[a].push_back(v.tau_mps2[a]);
+          u[a].push_back(v.u_mps2[a]);
         }
       }
     }
@@ -117,7 +117,7 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     double sq = 0.0;
     long count = 0;
     for (const StepRecord& r : rec) {
-      const core::Vec3 d = r.vehicles[a - 1].e - r.vehicles[b - 1].e;  // Eq. (27)
+      const core::Vec3 d = r.vehicles[a - 1].e_m - r.vehicles[b - 1].e_m;  // Eq. (27)
       if (r.t_s >= out.tail_from_s - eps) f.max_abs_tail_m = std::max(f.max_abs_tail_m, d.cwiseAbs().maxCoeff());
       if (r.t_s >= out.steady_from_s - eps) {
         sq += d.squaredNorm();

@@ -71,21 +71,13 @@ runlog::Record* MonitorApp::NewRecord(const char* rejected) {
   return &record_;
 }
 
-void MonitorApp::LogTelemetry(const msg::Telemetry& m, const char* rejected) {
+void MonitorApp::LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected) {
   std::lock_guard<std::mutex> log_lock(log_mu_);
   runlog::Telemetry* t = NewRecord(rejected)->mutable_telemetry();
   t->set_id(m.id());
   t->set_step(m.step());
   t->set_t_s(m.t_s());
-  *t->mutable_p_m() = engine::ToLog(runtime::FromMsg(m.p_m()));
-  *t->mutable_pd_m() = engine::ToLog(runtime::FromMsg(m.pd_m()));
-  *t->mutable_e_m() = engine::ToLog(runtime::FromMsg(m.e_m()));
-  *t->mutable_ec_m() = engine::ToLog(runtime::FromMsg(m.ec_m()));
-  *t->mutable_s() = engine::ToLog(runtime::FromMsg(m.s()));
-  *t->mutable_tau_mps2() = engine::ToLog(runtime::FromMsg(m.tau_mps2()));
-  *t->mutable_tau_s_mps2() = engine::ToLog(runtime::FromMsg(m.tau_s_mps2()));
-  *t->mutable_tau_f_mps2() = engine::ToLog(runtime::FromMsg(m.tau_f_mps2()));
-  *t->mutable_u_mps2() = engine::ToLog(runtime::FromMsg(m.u_mps2()));
+  engine::ToLog(v, t);
   t->set_rejected_samples(m.rejected_samples());
   log_->Write(&record_);
 }
@@ -154,13 +146,9 @@ void MonitorApp::OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b) {
 }
 
 void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
-  const engine::VehicleSample v{runtime::FromMsg(m.p_m()),    runtime::FromMsg(m.pd_m()),
-                                runtime::FromMsg(m.e_m()),    runtime::FromMsg(m.ec_m()),
-                                runtime::FromMsg(m.s()),      runtime::FromMsg(m.tau_mps2()),
-                                runtime::FromMsg(m.tau_s_mps2()), runtime::FromMsg(m.tau_f_mps2()),
-                                runtime::FromMsg(m.u_mps2())};
+  const engine::VehicleSample v = runtime::SampleOf(m);
   const RowAssembler::Verdict verdict = rows_.Offer(i, m.id(), m.step(), runtime::Finite(m), m.t_s(), v);
-  LogTelemetry(m, RowAssembler::Why(verdict));
+  LogTelemetry(m, v, RowAssembler::Why(verdict));
   if (verdict != RowAssembler::Verdict::kAccepted) {
     ++rejected_[i];
     return;
@@ -199,8 +187,8 @@ void MonitorApp::WriteRolling(const engine::StepRecord& r) {
       x.clear();
       y.clear();
       for (size_t k = from; k < records_.size(); ++k) {
-        x.push_back(records_[k].vehicles[i].tau[a]);
-        y.push_back(records_[k].vehicles[i].u[a]);
+        x.push_back(records_[k].vehicles[i].tau_mps2[a]);
+        y.push_back(records_[k].vehicles[i].u_mps2[a]);
       }
       const core::ChatteringMetrics mt = core::ComputeChattering(x, period, 0.2);
       const core::ChatteringMetrics mu = core::ComputeChattering(y, period, 0.2);
@@ -228,8 +216,8 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
   next_print_s_ = r.t_s + 5.0;
   double worst_e = 0.0, worst_ec = 0.0;
   for (const engine::VehicleSample& v : r.vehicles) {
-    worst_e = std::max(worst_e, v.e.cwiseAbs().maxCoeff());
-    worst_ec = std::max(worst_ec, v.ec.cwiseAbs().maxCoeff());
+    worst_e = std::max(worst_e, v.e_m.cwiseAbs().maxCoeff());
+    worst_ec = std::max(worst_ec, v.ec_m.cwiseAbs().maxCoeff());
   }
   // Running chattering figures: mean total variation of tau and u over the last second.
   const size_t window = static_cast<size_t>(1.0 / s_.scenario.timing.control_period_s) + 1;
@@ -242,8 +230,8 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
         x.clear();
         y.clear();
         for (size_t k = from; k < records_.size(); ++k) {
-          x.push_back(records_[k].vehicles[i].tau[a]);
-          y.push_back(records_[k].vehicles[i].u[a]);
+          x.push_back(records_[k].vehicles[i].tau_mps2[a]);
+          y.push_back(records_[k].vehicles[i].u_mps2[a]);
         }
         tv += core::TotalVariationPerSecond(x, s_.scenario.timing.control_period_s);
         tv_u += core::TotalVariationPerSecond(y, s_.scenario.timing.control_period_s);

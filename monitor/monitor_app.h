@@ -37,7 +37,7 @@ class MonitorApp {
   void OnState(size_t i, const msg::VehicleState& m);
   void OnStatus(const msg::Status& s);
   runlog::Record* NewRecord(const char* rejected);  // with log_mu_ held
-  void LogTelemetry(const msg::Telemetry& m, const char* rejected);
+  void LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected);
   void Flush();  // complete rows in order, with mu_ held
   void PrintStatus(const engine::StepRecord& r);
   void WriteRolling(const engine::StepRecord& r);  // chattering over the last second

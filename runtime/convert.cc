@@ -129,8 +129,23 @@ bool Finite(const msg::Command& m) {
          std::isfinite(m.load_factor()) && std::isfinite(m.bank_rad()) && F(m.tau_mps2());
 }
 bool Finite(const msg::Telemetry& m) {
-  return std::isfinite(m.t_s()) && F(m.p_m()) && F(m.pd_m()) && F(m.e_m()) && F(m.ec_m()) && F(m.s()) &&
-         F(m.tau_mps2()) && F(m.tau_s_mps2()) && F(m.tau_f_mps2()) && F(m.u_mps2());
+#define SWARM_SIGNAL_FINITE(member, column, unit, meaning) &&F(m.member())
+  return std::isfinite(m.t_s()) SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_FINITE);
+#undef SWARM_SIGNAL_FINITE
+}
+
+engine::VehicleSample SampleOf(const msg::Telemetry& m) {
+  engine::VehicleSample v;
+#define SWARM_SIGNAL_FROM_MSG(member, column, unit, meaning) v.member = FromMsg(m.member());
+  SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_FROM_MSG)
+#undef SWARM_SIGNAL_FROM_MSG
+  return v;
+}
+
+void SetSignals(const engine::VehicleSample& v, msg::Telemetry* m) {
+#define SWARM_SIGNAL_TO_MSG(member, column, unit, meaning) m->member(ToMsg(v.member));
+  SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_TO_MSG)
+#undef SWARM_SIGNAL_TO_MSG
 }
 
 }  // namespace swarm::runtime

@@ -7,5 +7,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 werror=OFF
 [ "${CI:-}" = "true" ] && werror=ON
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release -DSWARM_WERROR=$werror "$@" >/dev/null
-cmake --build "$root/build" -j"$(nproc)" 2>&1 | grep -vE '^\[ *[0-9]+%\]|^-- |Generating|Consolidate|Built target|Scanning|Linking|Building|^$' || true
-test "${PIPESTATUS[0]}" -eq 0
+# The build's own exit status decides (the filter's does not).
+rc=0
+cmake --build "$root/build" -j"$(nproc)" >"$root/build/build.log" 2>&1 || rc=$?
+grep -vE '^\[ *[0-9]+%\]|^-- |Generating|Consolidate|Built target|Scanning|Linking|Building|^$' "$root/build/build.log" || true
+exit "$rc"

@@ -155,16 +155,26 @@ TEST(ConvertTest, NonFiniteFieldsAreRejected) {
   {
     msg::Telemetry valid;
     std::vector<Poke<msg::Telemetry>> p{[](msg::Telemetry& m, double v) { m.t_s(v); }};
-    AddVec(&p, &msg::Telemetry::p_m);
-    AddVec(&p, &msg::Telemetry::pd_m);
-    AddVec(&p, &msg::Telemetry::e_m);
-    AddVec(&p, &msg::Telemetry::ec_m);
-    AddVec(&p, &msg::Telemetry::s);
-    AddVec(&p, &msg::Telemetry::tau_mps2);
-    AddVec(&p, &msg::Telemetry::tau_s_mps2);
-    AddVec(&p, &msg::Telemetry::tau_f_mps2);
-    AddVec(&p, &msg::Telemetry::u_mps2);
+#define SWARM_SIGNAL_POKE(member, column, unit, meaning) AddVec(&p, &msg::Telemetry::member);
+    SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_POKE)
+#undef SWARM_SIGNAL_POKE
     ExpectEveryFieldChecked(valid, p);
+  }
+}
+
+TEST(ConvertTest, TelemetrySignalsGoToTheirOwnFields) {
+  // GIVEN a sample whose signals all differ WHEN set into a Telemetry sample
+  engine::VehicleSample v;
+  for (size_t k = 0; k < engine::kSignalCount; ++k) engine::SignalOf(v, k) = core::Vec3(k + 0.5, -double(k), 7.0 * k);
+  msg::Telemetry m;
+  SetSignals(v, &m);
+  // THEN the named fields hold their signals AND they read back the same
+  EXPECT_EQ(m.p_m().x(), 0.5);
+  EXPECT_EQ(m.tau_f_mps2().x(), engine::Index(engine::SignalId::tau_f_mps2) + 0.5);
+  EXPECT_EQ(m.u_mps2().z(), 7.0 * engine::Index(engine::SignalId::u_mps2));
+  const engine::VehicleSample back = SampleOf(m);
+  for (size_t k = 0; k < engine::kSignalCount; ++k) {
+    EXPECT_EQ(engine::SignalOf(back, k), engine::SignalOf(v, k)) << engine::kSignals[k].member;
   }
 }
 

@@ -32,6 +32,7 @@ add_dependencies(scenario_loader_test swarm)
 swarm_unit_test(paper_reproduction_test swarm_engine paper_reproduction_test.cc)
 swarm_unit_test(generate_test swarm_engine generate_test.cc)
 swarm_unit_test(runlog_test swarm_engine runlog_test.cc)
+swarm_unit_test(signals_test swarm_engine signals_test.cc)
 swarm_unit_test(summary_json_test swarm_engine summary_json_test.cc)
 swarm_unit_test(closed_loop_test swarm_engine closed_loop_test.cc)
 

@@ -89,7 +89,7 @@ TEST_P(ClosedLoopTest, TheFormationConverges) {
   ASSERT_NO_THROW(engine.Run([&](const StepRecord& r) { records.push_back(r); }));
   ASSERT_EQ(records.size(), 10001u);
   double initial = 1e300;
-  for (const VehicleSample& v : records.front().vehicles) initial = std::min(initial, v.e.norm());
+  for (const VehicleSample& v : records.front().vehicles) initial = std::min(initial, v.e_m.norm());
   const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario));
   RecordProperty("max_abs_e_tail_m", std::to_string(sum.max_abs_e_tail_m));
   std::printf("%s: initial min |e| %.1f m, max |e| over 80-100 s %.4f m, RMS 60-100 s %.4f m, TV(tau) %.3f\n", c.name,
@@ -122,10 +122,10 @@ TEST(RemarkTwoTest, TheFilteredRobustTermCancelsTheDisturbance) {
   for (size_t k = 1; k + 1 < r.size(); ++k) {
     if (r[k].t_s < 60.0) continue;
     for (size_t i = 0; i < r[k].vehicles.size(); ++i) {
-      const core::Vec3 p_ddot = (r[k + 1].vehicles[i].p - 2.0 * r[k].vehicles[i].p + r[k - 1].vehicles[i].p) / (dt * dt);
+      const core::Vec3 p_ddot = (r[k + 1].vehicles[i].p_m - 2.0 * r[k].vehicles[i].p_m + r[k - 1].vehicles[i].p_m) / (dt * dt);
       // tau is held over [t_k, t_k+1]: the central difference sees the mean of steps k-1 and k.
-      const core::Vec3 tau = 0.5 * (r[k - 1].vehicles[i].tau + r[k].vehicles[i].tau);
-      const core::Vec3 tau_f = 0.5 * (r[k - 1].vehicles[i].tau_f + r[k].vehicles[i].tau_f);
+      const core::Vec3 tau = 0.5 * (r[k - 1].vehicles[i].tau_mps2 + r[k].vehicles[i].tau_mps2);
+      const core::Vec3 tau_f = 0.5 * (r[k - 1].vehicles[i].tau_f_mps2 + r[k].vehicles[i].tau_f_mps2);
       const core::Vec3 rb = p_ddot - tau;
       residual_sq += (tau_f + rb).squaredNorm();
       disturbance_sq += rb.squaredNorm();

@@ -60,11 +60,11 @@ Figures Measure(const std::vector<StepRecord>& rec, double dt_s) {
   for (const StepRecord& r : rec) {
     for (size_t i = 0; i < n; ++i) {
       const VehicleSample& v = r.vehicles[i];
-      if (r.t_s >= 80.0 - 1e-9) f.max_abs_e_80_100_m = std::max(f.max_abs_e_80_100_m, v.e.cwiseAbs().maxCoeff());
+      if (r.t_s >= 80.0 - 1e-9) f.max_abs_e_80_100_m = std::max(f.max_abs_e_80_100_m, v.e_m.cwiseAbs().maxCoeff());
       if (r.t_s >= 60.0 - 1e-9) {
-        sum_sq += v.e.squaredNorm();
+        sum_sq += v.e_m.squaredNorm();
         count += 3;
-        for (int a = 0; a < 3; ++a) tau[3 * i + a].push_back(v.tau[a]);
+        for (int a = 0; a < 3; ++a) tau[3 * i + a].push_back(v.tau_mps2[a]);
       }
     }
   }
@@ -93,11 +93,11 @@ TEST(PaperReproductionTest, RecordsCoverTheHorizon) {
   EXPECT_NEAR(r.back().t_s, 100.0, 1e-9);
   for (const StepRecord& s : r) {
     ASSERT_EQ(s.vehicles.size(), 5u);
-    for (const VehicleSample& v : s.vehicles) ASSERT_LT((v.e - (v.p - v.pd)).norm(), 1e-9);  // Eq. (26)
+    for (const VehicleSample& v : s.vehicles) ASSERT_LT((v.e_m - (v.p_m - v.pd_m)).norm(), 1e-9);  // Eq. (26)
   }
   // The vehicles start far from their slots (Eq. 63 vs 62): tens of metres.
   double e0 = 0.0;
-  for (const VehicleSample& v : r.front().vehicles) e0 = std::max(e0, v.e.norm());
+  for (const VehicleSample& v : r.front().vehicles) e0 = std::max(e0, v.e_m.norm());
   EXPECT_GT(e0, 10.0);
 }
 
@@ -110,11 +110,11 @@ TEST(PaperReproductionTest, RecordedCoupledErrorsAreEq46) {
     for (const StepRecord& r : Records(t)) {
       for (int i = 0; i < 5; ++i) {
         core::Vec3 ec = core::Vec3::Zero();
-        for (int j = 0; j < 5; ++j) ec += h(i, j) * r.vehicles[j].e;
+        for (int j = 0; j < 5; ++j) ec += h(i, j) * r.vehicles[j].e_m;
         // |e| <= ~100 m early on: round-off of the 4-term sums ~1e-13
-        ASSERT_LT((r.vehicles[i].ec - ec).norm(), 1e-10) << "t = " << r.t_s << " vehicle " << i + 1;
+        ASSERT_LT((r.vehicles[i].ec_m - ec).norm(), 1e-10) << "t = " << r.t_s << " vehicle " << i + 1;
         const VehicleSample& v = r.vehicles[i];
-        ASSERT_LT((v.tau - (v.tau_s + v.tau_f)).norm(), 1e-12) << "t = " << r.t_s;
+        ASSERT_LT((v.tau_mps2 - (v.tau_s_mps2 + v.tau_f_mps2)).norm(), 1e-12) << "t = " << r.t_s;
       }
     }
   }
@@ -182,9 +182,9 @@ TEST(PaperReproductionTest, RunsAreDeterministic) {
     ASSERT_EQ(a[k].vehicles.size(), b[k].vehicles.size());
     for (size_t i = 0; i < a[k].vehicles.size(); ++i) {
       const VehicleSample &x = a[k].vehicles[i], &y = b[k].vehicles[i];
-      for (size_t sig = 0; sig < SignalNames().size(); ++sig) {
+      for (size_t sig = 0; sig < kSignalCount; ++sig) {
         ASSERT_TRUE(BitwiseEqual(SignalOf(x, sig), SignalOf(y, sig)))
-            << "step " << k << " vehicle " << i + 1 << " signal " << SignalNames()[sig];
+            << "step " << k << " vehicle " << i + 1 << " signal " << kSignals[sig].column;
       }
     }
   }

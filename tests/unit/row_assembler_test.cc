@@ -13,7 +13,7 @@ using V = RowAssembler::Verdict;
 
 engine::VehicleSample Sample(double e) {
   engine::VehicleSample v{};
-  v.e = core::Vec3::Constant(e);
+  v.e_m = core::Vec3::Constant(e);
   return v;
 }
 
@@ -29,8 +29,8 @@ TEST(RowAssemblerTest, CompleteRowsComeOutInStepOrderWhateverTheArrival) {
   EXPECT_EQ(out[0].step, 0);
   EXPECT_EQ(out[1].step, 1);
   EXPECT_EQ(out[1].t_s, 0.01);
-  EXPECT_EQ(out[1].vehicles[0].e.x(), 11);
-  EXPECT_EQ(out[1].vehicles[1].e.x(), 21);
+  EXPECT_EQ(out[1].vehicles[0].e_m.x(), 11);
+  EXPECT_EQ(out[1].vehicles[1].e_m.x(), 21);
   EXPECT_EQ(rows.next(), 2u);
   EXPECT_FALSE(rows.done());
   EXPECT_EQ(rows.incomplete(), 0u);

@@ -71,7 +71,7 @@ TEST(RunLogTest, RecordsReadBackInOrderWithTheHeaderAndSchema) {
   // The CSV rebuilt from the log has the 3 complete steps; the rejected record is left out.
   const std::vector<StepRecord> steps = StepRecordsFromLog(path, &back);
   ASSERT_EQ(steps.size(), 3u);
-  EXPECT_EQ(steps[2].vehicles[1].tau.y(), 2 - 2.0 / 7);
+  EXPECT_EQ(steps[2].vehicles[1].tau_mps2.y(), 2 - 2.0 / 7);
   std::filesystem::remove(path);
 }
 
@@ -111,8 +111,8 @@ TEST(TimeseriesCsvTest, RoundTripAndMalformedLines) {
   StepRecord r;
   r.t_s = 0.01;
   r.vehicles.resize(2);
-  r.vehicles[0].e = core::Vec3(1.0 / 3, -2.0 / 3, 1e-300);
-  r.vehicles[1].u = core::Vec3(-1, 0, 1);
+  r.vehicles[0].e_m = core::Vec3(1.0 / 3, -2.0 / 3, 1e-300);
+  r.vehicles[1].u_mps2 = core::Vec3(-1, 0, 1);
   std::ostringstream csv;
   WriteCsvHeader(csv, 2);
   WriteCsvRow(csv, r);
@@ -120,8 +120,8 @@ TEST(TimeseriesCsvTest, RoundTripAndMalformedLines) {
   std::ofstream(path) << csv.str();
   const std::vector<StepRecord> back = ReadTimeseriesCsv(path);
   ASSERT_EQ(back.size(), 1u);
-  EXPECT_EQ(back[0].vehicles[0].e, r.vehicles[0].e);  // the shortest form round-trips exactly
-  EXPECT_EQ(back[0].vehicles[1].u, r.vehicles[1].u);
+  EXPECT_EQ(back[0].vehicles[0].e_m, r.vehicles[0].e_m);  // the shortest form round-trips exactly
+  EXPECT_EQ(back[0].vehicles[1].u_mps2, r.vehicles[1].u_mps2);
   std::ofstream(path, std::ios::app) << "0.02,1,2\n";
   try {
     ReadTimeseriesCsv(path);
@@ -137,20 +137,19 @@ TEST(TimeseriesCsvTest, ShortestFormRoundTripsEveryDoubleBitForBit) {
   // subnormals and extreme exponents too), -0 and values with short decimals
   std::mt19937_64 rng(20261215);
   std::vector<double> values{0.0, -0.0, 0.1, 1.0 / 3, 1e-300, 5e-324, 1.7976931348623157e308, -2.5, 100.0};
-  while (values.size() < 27 * 40) {
+  while (values.size() < kColumnsPerVehicle * 40) {
     const uint64_t bits = rng();
     double d;
     std::memcpy(&d, &bits, sizeof d);
     if (std::isfinite(d)) values.push_back(d);
   }
   std::vector<StepRecord> rows;
-  for (size_t k = 0; k + 27 <= values.size(); k += 27) {
+  for (size_t k = 0; k + kColumnsPerVehicle <= values.size(); k += kColumnsPerVehicle) {
     StepRecord r;
     r.t_s = values[k];
     r.vehicles.resize(1);
-    for (size_t s = 0; s < SignalNames().size(); ++s) {
-      core::Vec3& x = const_cast<core::Vec3&>(SignalOf(r.vehicles[0], s));
-      x = core::Vec3(values[k + 3 * s], values[k + 3 * s + 1], values[k + 3 * s + 2]);
+    for (size_t s = 0; s < kSignalCount; ++s) {
+      SignalOf(r.vehicles[0], s) = core::Vec3(values[k + 3 * s], values[k + 3 * s + 1], values[k + 3 * s + 2]);
     }
     rows.push_back(r);
   }
@@ -165,7 +164,7 @@ TEST(TimeseriesCsvTest, ShortestFormRoundTripsEveryDoubleBitForBit) {
   ASSERT_EQ(back.size(), rows.size());
   for (size_t k = 0; k < rows.size(); ++k) {
     EXPECT_EQ(std::memcmp(&back[k].t_s, &rows[k].t_s, sizeof(double)), 0) << k;
-    for (size_t s = 0; s < SignalNames().size(); ++s) {
+    for (size_t s = 0; s < kSignalCount; ++s) {
       for (int a = 0; a < 3; ++a) {
         const double want = SignalOf(rows[k].vehicles[0], s)[a], got = SignalOf(back[k].vehicles[0], s)[a];
         EXPECT_EQ(std::memcmp(&want, &got, sizeof(double)), 0) << k << " " << s << " " << a << ": " << want;
