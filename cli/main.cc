@@ -14,6 +14,7 @@
 
 #include "engine/engine.h"
 #include "engine/generate.h"
+#include "engine/mcap_export.h"
 #include "engine/report.h"
 #include "engine/runlog.h"
 #include "engine/output.h"
@@ -43,6 +44,8 @@ const char* kUsage =
     "  report RUN_DIR [--scenario FILE]  (re)write RUN_DIR/report.md and its figures\n"
     "  compare --out DIR RUN_DIR...      overlay runs, side-by-side metrics and ratios\n"
     "  log RUN_LOG [--csv]               print a run log (run.swlog), or its timeseries as CSV\n"
+    "  export RUN_DIR --mcap [--out FILE]\n"
+    "                                    write the run as MCAP, with a 3-D scene (Foxglove)\n"
     "  run-id                            print a new run id (for processes started by hand)\n"
     "Run 'swarm <command> --help' for a command's options.\n"
     "Exit codes: 0 success, 1 runtime failure, 2 bad input, 3 (run) completed but degraded.\n";
@@ -296,6 +299,46 @@ int Log(const std::vector<std::string>& args) {
   return kOk;
 }
 
+int Export(const std::vector<std::string>& args) {
+  if (HasHelp(args) || args.empty()) {
+    std::cout << "usage: swarm export RUN_DIR --mcap [--out FILE] [--scene-rate HZ] [--trail S]\n"
+                 "Writes the run as MCAP (default RUN_DIR/run.mcap) with Protobuf schemas, for Foxglove:\n"
+                 "per-vehicle telemetry, states, statuses and rejected samples (from RUN_DIR/run.swlog,\n"
+                 "or the telemetry of RUN_DIR/timeseries.csv), a 3-D scene /scene at HZ per simulated\n"
+                 "second (default 10) with trails of S seconds (default 10), and /tf.\n";
+    return args.empty() ? kBadInput : kOk;
+  }
+  std::string dir, out;
+  bool mcap = false;
+  engine::McapExportOptions o;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw BadUsage(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--mcap") {
+      mcap = true;
+    } else if (a == "--out") {
+      out = value();
+    } else if (a == "--scene-rate") {
+      o.scene_rate_hz = engine::ParseNumberOption(a, value());
+    } else if (a == "--trail") {
+      o.trail_s = engine::ParseNumberOption(a, value());
+    } else if (a.rfind("--", 0) == 0 || !dir.empty()) {
+      throw BadUsage("unexpected argument " + a);
+    } else {
+      dir = a;
+    }
+  }
+  if (dir.empty() || !mcap) throw BadUsage("export needs RUN_DIR and --mcap (the one format so far)");
+  if (out.empty()) out = dir + "/run.mcap";
+  const engine::McapExportResult r = engine::ExportMcap(dir, out, o);
+  std::cout << "wrote " << out << ": " << r.messages << " messages on " << r.channels << " channels ("
+            << r.scene_messages << " scene updates) from " << r.source << "\n";
+  return kOk;
+}
+
 std::string SelfExe(const char* argv0) {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -321,6 +364,7 @@ int main(int argc, char** argv) {
     if (cmd == "report") return Report(args);
     if (cmd == "compare") return Compare(args);
     if (cmd == "log") return Log(args);
+    if (cmd == "export") return Export(args);
     if (cmd == "run") return cli::RunCommand(args, SelfExe(argv[0]));
     if (cmd == "run-id") {
       if (!args.empty() && !HasHelp(args)) throw BadUsage("run-id takes no arguments");

@@ -3,6 +3,8 @@
 add_library(swarm_engine STATIC
   engine.cc
   generate.cc
+  mcap_export.cc
+  mcap_writer.cc
   output.cc
   record.cc
   report.cc
@@ -12,6 +14,7 @@ add_library(swarm_engine STATIC
   summary.cc
 )
 target_include_directories(swarm_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_engine PUBLIC swarm_core swarm_proto nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)
+target_link_libraries(swarm_engine PUBLIC swarm_core swarm_proto nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 target_compile_definitions(swarm_engine PUBLIC SWARM_VERSION="${PROJECT_VERSION}")
 swarm_warnings(swarm_engine)

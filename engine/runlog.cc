@@ -24,6 +24,13 @@ void AddWithDependencies(const pb::FileDescriptor* file, std::set<std::string>* 
 
 }  // namespace
 
+std::string SchemaOf(const google::protobuf::FileDescriptor* file) {
+  std::set<std::string> seen;
+  pb::FileDescriptorSet set;
+  AddWithDependencies(file, &seen, &set);
+  return set.SerializeAsString();
+}
+
 runlog::Vec3 ToLog(const core::Vec3& v) {
   runlog::Vec3 m;
   m.set_x(v.x());

@@ -40,6 +40,9 @@ void ReadRunLog(const std::string& path, runlog::Header* header,
 std::vector<StepRecord> StepRecordsFromLog(const std::string& path, runlog::Header* header);
 
 runlog::Vec3 ToLog(const core::Vec3& v);
+// A file's schema with every file it imports, as a serialized
+// FileDescriptorSet (the run log's header, MCAP's protobuf schemas).
+std::string SchemaOf(const google::protobuf::FileDescriptor* file);
 core::Vec3 FromLog(const runlog::Vec3& v);
 // The recorded signals (engine/signals.h) into and out of a logged Telemetry.
 void ToLog(const VehicleSample& v, runlog::Telemetry* t);

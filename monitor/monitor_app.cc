@@ -30,6 +30,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   engine::MakeRunDirectories(o_.out, o_.out);
   runlog::Header header;
   header.set_software_version(SWARM_VERSION);
+  header.set_run_id(o_.run_id);
   header.set_mode(o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep");
   header.set_scenario_name(s_.scenario.name);
   header.set_scenario_file(s_.path);

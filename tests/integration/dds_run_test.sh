@@ -8,6 +8,7 @@
 #       same samples) and a summary showing the LPF-SMC's chattering >= 50x below
 #       the unfiltered SMC's with |e| < 0.15 m over 80-100 s; swarm compare works;
 #   2b. invalid samples from a rogue participant are rejected, counted, never used;
+#   2d. `swarm export --mcap` of a sim and a DDS run reads back (independent reader);
 #   3. each agent received error samples from exactly its graph neighbours;
 #   3a. the same, and the same result, with several controllers per process;
 #   4. a bad scenario makes every process exit 2 with a FILE:LINE message and write nothing;
@@ -182,6 +183,32 @@ if [ "${a1:-0}" -gt 0 ] && [ "${a4:-0}" -gt 0 ] && [ "${a5:-0}" -gt 0 ] && [ "${
   ok "counted: agents 1, 4, 5 rejected $a1, $a4, $a5 bad leader samples; the monitor $batches wrong-id telemetry batches, $t2 NaN records and $fleets partial fleet samples"
 else
   bad "leader/telemetry/fleet rejections not counted: agents 1, 4, 5 '$a1' '$a4' '$a5', batches '$batches', vehicle 2 records '$t2', fleet '$fleets'"
+fi
+
+# 2d. MCAP export (swarm export --mcap), read back by an independent reader
+#     (PyPI's mcap, tools/py-venv.sh): of the engine's run (from
+#     timeseries.csv) and of the rogue DDS run (from run.swlog, with its
+#     rejected samples); CRCs, channels, schemas, counts and values checked by
+#     tests/tools/mcap_check.py. A folder that is no run is refused, nothing written.
+if py=$("$src/tools/py-venv.sh" "$build/pyvenv" 2> "$tmp/pyvenv.log"); then
+  for run in sim rogue; do
+    if "$swarm" export "$tmp/$run" --mcap --out "$tmp/$run.mcap" > "$tmp/export_$run.log" 2>&1 &&
+       "$py" "$src/tests/tools/mcap_check.py" "$tmp/$run" "$tmp/$run.mcap" "$swarm" > "$tmp/mcap_$run.log" 2>&1; then
+      ok "MCAP export of the $run run: $(cut -d: -f2- < "$tmp/export_$run.log" | head -c 90); $(grep -c '^ok' "$tmp/mcap_$run.log") reader checks passed"
+    else
+      bad "MCAP export of the $run run: $(tail -n 3 "$tmp/export_$run.log" "$tmp/mcap_$run.log" | tr '\n' ' ')"
+    fi
+  done
+  mkdir -p "$tmp/norun"
+  "$swarm" export "$tmp/norun" --mcap > "$tmp/norun.log" 2>&1
+  rc=$?
+  if [ $rc -ne 0 ] && grep -q "neither run.swlog nor timeseries.csv" "$tmp/norun.log" && [ -z "$(ls -A "$tmp/norun")" ]; then
+    ok "export of a folder without a run: exit $rc, '$(head -c 100 "$tmp/norun.log")', nothing written"
+  else
+    bad "export of a folder without a run: exit $rc, $(cat "$tmp/norun.log"), left: $(ls "$tmp/norun")"
+  fi
+else
+  bad "no Python environment for the MCAP reader: $(tail -n 3 "$tmp/pyvenv.log")"
 fi
 
 # 3. Neighbour-restricted subscriptions (Fig. 3 graph).
