@@ -48,13 +48,11 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
 
 int main(int argc, char** argv) {
   return runtime::ProcessMain(
-      argc, argv, "swarm_agent", "--id LIST [options] SCENARIO",
+      argc, argv, "swarm_agent",
       "The controller of vehicle I: reads its own state, the leader and its graph neighbours'\n"
       "errors over DDS and publishes its command, its error and its telemetry.\n"
       "--id takes one vehicle (3) or several (1-5, 1,4,7-9): one controller each, in one process\n"
       "and one DDS participant, with the topics separate processes would use; errors between\n"
-      "neighbours of the same process are handed over in memory instead of through DDS.\n",
-      "  --without-monitor     do not wait for a monitor\n"
-      "  --inject-nan-at [ID:]K test hook: send a NaN command at step K (from vehicle ID only)\n",
+      "neighbours of the same process are handed over in memory instead of through DDS.",
       /*wants_id=*/true, /*wants_out=*/false, RunAgents);
 }

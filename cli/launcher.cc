@@ -18,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/command_line.h"
 #include "engine/output.h"
 #include "engine/run_options.h"
 #include "engine/scenario_loader.h"
@@ -211,87 +212,82 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   bool allow_degraded = false;           // --allow-degraded: a degraded run exits 0
   std::string follow;                    // --leader-follow TOPIC: non-virtual leader
   std::vector<std::string> monitor_args;  // summary windows, for the monitor only
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << "usage: swarm run SCENARIO [--out DIR] [--realtime[=FACTOR]] [--domain N] [--run-id ID]\n"
-                   "                 [--step-timeout S] [--startup-timeout S] [--inject-nan-at ID:STEP]\n"
-                   "                 [--leader-follow TOPIC] [--agents-per-process K] [--allow-degraded]\n"
-                   "                 [--steady-from S] [--tail-from S] [--band M]\n"
-                   "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
-                   "$SWARM_DDS_PROFILE says otherwise): swarm_leader, swarm_plant, one swarm_agent per\n"
-                   "vehicle and swarm_monitor. DIR (default runs/<scenario>-<time>/) receives logs/ with\n"
-                   "each process's output and the monitor's timeseries.csv and summary.json, in the\n"
-                   "format of `swarm sim`. Every run has its own id (--run-id, default a new random one),\n"
-                   "passed to every process and used as the DDS partition of all its topics: runs on one\n"
-                   "domain never see each other's samples. The domain defaults to one derived from this\n"
-                   "process id.\n"
-                   "--inject-nan-at ID:STEP is a test hook: agent ID sends a NaN command at STEP.\n"
-                   "--leader-follow TOPIC makes the leader forward a real vehicle's VehicleState samples.\n"
-                   "--agents-per-process K runs the controllers K to a process (swarm_agent --id 1-K, ...;\n"
-                   "same topics and results, fewer processes: faster on few cores; default 1).\n"
-                   "A run that completed but degraded (missed, late or rejected commands or samples,\n"
-                   "incomplete steps: summary.json \"health\") exits 3, or 0 with --allow-degraded.\n"
-                   "Exit: 0 success, 1 a process failed (named, with its reason), 2 bad input,\n"
-                   "3 degraded, 130 interrupted.\n";
-      return 0;
-    }
-    auto value = [&](const std::string& name) -> std::string {
-      if (a.rfind(name + "=", 0) == 0) return a.substr(name.size() + 1);
-      if (i + 1 >= args.size()) throw std::invalid_argument(name + " needs a value");
-      return args[++i];
-    };
-    if (a == "--out" || a.rfind("--out=", 0) == 0) {
-      out = value("--out");
-    } else if (a == "--domain" || a.rfind("--domain=", 0) == 0) {
-      domain = static_cast<int>(engine::ParseDomain("--domain", value("--domain")));
-    } else if (a == "--run-id" || a.rfind("--run-id=", 0) == 0) {
-      run_id = engine::CheckRunId("--run-id", value("--run-id"));
-    } else if (a == "--allow-degraded") {
-      allow_degraded = true;
-    } else if (a == "--realtime") {
-      pass.push_back(a);
-    } else if (a.rfind("--realtime=", 0) == 0) {
-      engine::ParseRealtimeFactor("--realtime", a.substr(11));  // checked here: bad input names no child
-      pass.push_back(a);
-    } else if (a == "--step-timeout" || a == "--startup-timeout" || a.rfind("--step-timeout=", 0) == 0 ||
-               a.rfind("--startup-timeout=", 0) == 0) {
-      const std::string name = a.substr(0, a.find('='));
-      pass.push_back(name);
-      pass.push_back(std::to_string(engine::ParseTimeout(name, value(name))));
-    } else if (a == "--steady-from" || a == "--tail-from" || a == "--band") {
-      engine::SummaryOptions check;
-      std::vector<std::string> one{a, value(a)};
-      size_t k = 0;
-      engine::ParseSummaryOption(one, &k, &check);  // throws on a bad value
-      monitor_args.insert(monitor_args.end(), one.begin(), one.end());
-    } else if (a == "--leader-follow" || a.rfind("--leader-follow=", 0) == 0) {
-      follow = value("--leader-follow");
-    } else if (a == "--agents-per-process" || a.rfind("--agents-per-process=", 0) == 0) {
-      const std::string v = value("--agents-per-process");
-      const double k = engine::ParseNumberOption("--agents-per-process", v);
-      if (!(k >= 1 && k <= 1e6) || k != static_cast<long>(k)) {
-        throw std::invalid_argument("--agents-per-process: expected a whole K >= 1, got '" + v + "'");
-      }
-      per_process = static_cast<long>(k);
-    } else if (a == "--inject-nan-at" || a.rfind("--inject-nan-at=", 0) == 0) {
-      const std::string v = value("--inject-nan-at");
-      const size_t colon = v.find(':');
-      try {
-        if (colon == std::string::npos) throw std::invalid_argument("");
-        nan_vehicle = static_cast<long>(engine::ParseNumberOption("--inject-nan-at", v.substr(0, colon)));
-        nan_step = static_cast<long>(engine::ParseNumberOption("--inject-nan-at", v.substr(colon + 1)));
-      } catch (const std::exception&) {
-        throw std::invalid_argument("--inject-nan-at: expected VEHICLE:STEP, got " + v);
-      }
-    } else if (a.rfind("--", 0) == 0) {
-      throw std::invalid_argument("unknown option " + a);
-    } else if (scenario.empty()) {
-      scenario = a;
-    } else {
-      throw std::invalid_argument("unexpected argument " + a);
-    }
-  }
+  CLI::App app(
+      "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
+      "$SWARM_DDS_PROFILE says otherwise): swarm_leader, swarm_plant, one swarm_agent per\n"
+      "vehicle and swarm_monitor. DIR (default runs/<scenario>-<time>/) receives logs/ with\n"
+      "each process's output and the monitor's timeseries.csv and summary.json, in the\n"
+      "format of `swarm sim`. Every run has its own id (--run-id, default a new random one),\n"
+      "passed to every process and used as the DDS partition of all its topics: runs on one\n"
+      "domain never see each other's samples. The domain defaults to one derived from this\n"
+      "process id. A run that completed but degraded (missed, late or rejected commands or\n"
+      "samples, incomplete steps: summary.json \"health\") exits 3, or 0 with --allow-degraded.",
+      "swarm run");
+  app.footer("Exit: 0 success, 1 a process failed (named, with its reason), 2 bad input, 3 degraded,\n"
+             "130 interrupted.");
+  app.add_option("SCENARIO", scenario, "scenario file")->required();
+  app.add_option("--out", out, "the run folder (default runs/<scenario>-<time>/)")->type_name("DIR");
+  app.add_option_function<std::string>(
+         "--domain", [&](const std::string& v) { domain = static_cast<int>(engine::ParseDomain("--domain", v)); },
+         "DDS domain id (default derived from this process id)")
+      ->type_name("N")
+      ->check(engine::Checked("--domain", [](const std::string& o, const std::string& v) { engine::ParseDomain(o, v); }));
+  app.add_option("--run-id", run_id, "the run's id (default a new one)")
+      ->type_name("ID")
+      ->check(engine::Checked("--run-id", [](const std::string& o, const std::string& v) { engine::CheckRunId(o, v); }));
+  app.add_flag("--allow-degraded", allow_degraded, "a degraded run exits 0");
+  // --realtime alone is 1x; --realtime=F is F x real time (checked here: bad input names no child).
+  std::string realtime;
+  app.add_flag("--realtime{1}", realtime, "real time, paced at F x real time (0.001..10000; --realtime: 1)")
+      ->type_name("[=F]")
+      ->check(engine::Checked("--realtime", [](const std::string& o, const std::string& v) {
+        engine::ParseRealtimeFactor(o, v);
+      }));
+  app.add_option_function<std::string>(
+         "--step-timeout", [&](const std::string& v) { pass.insert(pass.end(), {"--step-timeout", v}); },
+         "fail if the run makes no progress for S s (default 10)")
+      ->type_name("S")
+      ->check(engine::Checked("--step-timeout", [](const std::string& o, const std::string& v) { engine::ParseTimeout(o, v); }));
+  app.add_option_function<std::string>(
+         "--startup-timeout", [&](const std::string& v) { pass.insert(pass.end(), {"--startup-timeout", v}); },
+         "wait at most S s for the processes to start (default 60)")
+      ->type_name("S")
+      ->check(engine::Checked("--startup-timeout", [](const std::string& o, const std::string& v) { engine::ParseTimeout(o, v); }));
+  engine::SummaryOptions summary_check;
+  engine::AddSummaryOptions(app, &summary_check, &monitor_args);
+  app.add_option("--leader-follow", follow, "the leader forwards a real vehicle's VehicleState samples")
+      ->type_name("TOPIC");
+  app.add_option("--agents-per-process", per_process,
+                 "run the controllers K to a process (swarm_agent --id 1-K, ...; same topics and\n"
+                 "results, fewer processes: faster on few cores; default 1)")
+      ->type_name("K")
+      ->check(engine::Checked("--agents-per-process", [](const std::string& o, const std::string& v) {
+        const double k = engine::ParseNumberOption(o, v);
+        if (!(k >= 1 && k <= 1e6) || k != static_cast<long>(k)) {
+          throw std::invalid_argument(o + ": expected a whole K >= 1, got '" + v + "'");
+        }
+      }));
+  app.add_option_function<std::string>(
+         "--inject-nan-at",
+         [&](const std::string& v) {
+           const size_t colon = v.find(':');
+           nan_vehicle = static_cast<long>(engine::ParseNumberOption("--inject-nan-at", v.substr(0, colon)));
+           nan_step = static_cast<long>(engine::ParseNumberOption("--inject-nan-at", v.substr(colon + 1)));
+         },
+         "test hook: agent ID sends a NaN command at STEP")
+      ->type_name("ID:STEP")
+      ->check(engine::Checked("--inject-nan-at", [](const std::string& o, const std::string& v) {
+        const size_t colon = v.find(':');
+        try {
+          if (colon == std::string::npos) throw std::invalid_argument("");
+          engine::ParseNumberOption(o, v.substr(0, colon));
+          engine::ParseNumberOption(o, v.substr(colon + 1));
+        } catch (const std::invalid_argument&) {
+          throw std::invalid_argument(o + ": expected VEHICLE:STEP, got " + v);
+        }
+      }));
+  if (!engine::ParseCommandLine(app, args)) return 0;
+  if (!realtime.empty()) pass.push_back("--realtime=" + realtime);
   if (scenario.empty()) throw std::invalid_argument("run needs a SCENARIO");
   const engine::LoadedScenario s = engine::LoadScenarioFile(scenario);  // bad input: exit 2 before anything starts
   if (out.empty()) {

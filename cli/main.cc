@@ -6,12 +6,14 @@
 
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <sstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "engine/command_line.h"
 #include "engine/engine.h"
 #include "engine/generate.h"
 #include "engine/mcap_export.h"
@@ -54,66 +56,54 @@ struct BadUsage : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-bool HasHelp(const std::vector<std::string>& args) {
-  for (const auto& a : args) {
-    if (a == "--help" || a == "-h") return true;
-  }
-  return false;
+// A command's CLI11 app: its name in `swarm <name>` and its description.
+std::unique_ptr<CLI::App> Command(const std::string& name, const std::string& about) {
+  auto app = std::make_unique<CLI::App>(about, "swarm " + name);
+  app->footer(engine::ExitCodesHelp(false));
+  return app;
+}
+
+// A number option checked by ParseNumberOption's rules plus pred.
+CLI::Validator Number(const std::string& opt, const std::string& expected, std::function<bool(double)> pred) {
+  return engine::Checked(opt, [=](const std::string& o, const std::string& v) {
+    const double d = engine::ParseNumberOption(o, v);
+    if (!pred(d)) throw std::invalid_argument(o + ": expected " + expected + ", got '" + v + "'");
+  });
 }
 
 int Validate(const std::vector<std::string>& args) {
-  if (HasHelp(args)) {
-    std::cout << "usage: swarm validate SCENARIO\n"
-                 "Parses and checks SCENARIO (Protobuf text format, idl/scenario.proto) and prints\n"
-                 "its vehicles, graph, controller and the Eq. (57) bound against the configured eta.\n";
-    return kOk;
-  }
-  if (args.size() != 1) throw BadUsage("validate takes exactly one scenario file");
-  const engine::LoadedScenario s = engine::LoadScenarioFile(args[0]);
+  const auto owner = Command("validate",
+                         "Parses and checks SCENARIO (Protobuf text format, idl/scenario.proto) and prints\n"
+                         "its vehicles, graph, controller and the Eq. (57) bound against the configured eta.");
+  CLI::App& app = *owner;
+  std::string scenario;
+  app.add_option("SCENARIO", scenario, "scenario file")->required();
+  if (!engine::ParseCommandLine(app, args)) return kOk;
+  const engine::LoadedScenario s = engine::LoadScenarioFile(scenario);
   std::cout << engine::DescribeScenario(s);
   return kOk;
 }
 
 int Sim(const std::vector<std::string>& args) {
-  if (HasHelp(args)) {
-    std::cout << "usage: swarm sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc] [--report]\n"
-                 "                 [--steady-from S] [--tail-from S] [--band M]\n"
-                 "Runs SCENARIO in one process: RK4 at the physics step, controllers every control\n"
-                 "period with zero-order hold. Writes DIR/timeseries.csv (docs/output-format.md)\n"
-                 "and DIR/summary.json (--report: also report.md and figures). Summary windows:\n"
-                 "steady state from S (default 0.6 x horizon), tail for max |e| from S (0.8 x horizon),\n"
-                 "convergence band M metres (0.1).\n";
-    return kOk;
-  }
+  const auto owner = Command("sim",
+                         "Runs SCENARIO in one process: RK4 at the physics step, controllers every control\n"
+                         "period with zero-order hold. Writes DIR/timeseries.csv (docs/output-format.md)\n"
+                         "and DIR/summary.json (--report: also report.md and figures).");
+  CLI::App& app = *owner;
   std::string scenario, out, controller;
   bool report = false;
   engine::SummaryOptions summary_options;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--out" && i + 1 < args.size()) {
-      out = args[++i];
-    } else if (args[i].rfind("--out=", 0) == 0) {
-      out = args[i].substr(6);
-    } else if (args[i] == "--controller" && i + 1 < args.size()) {
-      controller = args[++i];
-    } else if (args[i] == "--report") {
-      report = true;
-    } else if (engine::ParseSummaryOption(args, &i, &summary_options)) {
-    } else if (args[i].rfind("--", 0) == 0) {
-      throw BadUsage("unknown or incomplete option " + args[i]);
-    } else if (scenario.empty()) {
-      scenario = args[i];
-    } else {
-      throw BadUsage("unexpected argument " + args[i]);
-    }
-  }
-  if (scenario.empty() || out.empty()) throw BadUsage("sim needs SCENARIO and --out DIR");
+  app.add_option("SCENARIO", scenario, "scenario file")->required();
+  engine::AddOutOption(app, &out, "the run folder to write")->required();
+  app.add_option("--controller", controller, "override the scenario's controller")
+      ->check(CLI::IsMember({"lpf_smc", "smc", "pd", "sat_smc"}));
+  app.add_flag("--report", report, "also write report.md and its figures (gnuplot)");
+  engine::AddSummaryOptions(app, &summary_options);
+  if (!engine::ParseCommandLine(app, args)) return kOk;
   engine::LoadedScenario s = engine::LoadScenarioFile(scenario);
-  engine::CheckOutDir("--out", out);
   if (!controller.empty()) {
     core::ControllerType type;
-    if (!core::ParseControllerName(controller, &type)) {
-      throw BadUsage("--controller: expected lpf_smc, smc, pd or sat_smc, got " + controller);
-    }
+    if (!core::ParseControllerName(controller, &type)) throw BadUsage("--controller: unknown " + controller);
     engine::OverrideController(&s, type);
   }
   for (const std::string& w : core::BoundWarnings(s.scenario)) std::cerr << "warning: " << w << "\n";
@@ -136,40 +126,21 @@ int Sim(const std::vector<std::string>& args) {
 }
 
 int Generate(const std::vector<std::string>& args) {
-  if (HasHelp(args)) {
-    std::cout << "usage: swarm generate [--vehicles N] [--graph ring|random] [--seed S] [--horizon S] [--out FILE]\n"
-                 "Writes a scenario (Protobuf text format) with N vehicles (default 20) in a V behind the\n"
-                 "paper's leader, with the paper's disturbance, bounds, gains and timing, on a ring or a\n"
-                 "random connected graph (seeded), horizon S seconds (default 20). Default output: stdout.\n";
-    return kOk;
-  }
+  const auto owner = Command("generate",
+                         "Writes a scenario (Protobuf text format) with N vehicles in a V behind the paper's\n"
+                         "leader, with the paper's disturbance, bounds, gains and timing, on a ring or a\n"
+                         "random connected graph (seeded). Default output: stdout.");
+  CLI::App& app = *owner;
   engine::GenerateOptions g;
   std::string out;
-  auto number = [](const std::string& opt, const std::string& v) {
-    try {
-      return engine::ParseNumberOption(opt, v);
-    } catch (const std::invalid_argument& e) {
-      throw BadUsage(e.what());
-    }
-  };
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (i + 1 >= args.size()) throw BadUsage("unknown or incomplete option " + a);
-    const std::string v = args[++i];
-    if (a == "--vehicles") {
-      g.vehicles = static_cast<int>(number(a, v));
-    } else if (a == "--graph") {
-      g.graph = v;
-    } else if (a == "--seed") {
-      g.seed = static_cast<uint64_t>(number(a, v));
-    } else if (a == "--horizon") {
-      g.horizon_s = number(a, v);
-    } else if (a == "--out") {
-      out = v;
-    } else {
-      throw BadUsage("unknown option " + a);
-    }
-  }
+  app.add_option("--vehicles", g.vehicles, "number of vehicles (default 20)")
+      ->check(Number("--vehicles", "a whole number of vehicles >= 2", [](double d) { return d >= 2 && d <= 1e6; }));
+  app.add_option("--graph", g.graph, "ring or random (default ring)")->check(CLI::IsMember({"ring", "random"}));
+  app.add_option("--seed", g.seed, "seed of the random graph (default 1)");
+  app.add_option("--horizon", g.horizon_s, "simulated seconds (default 20)")
+      ->check(Number("--horizon", "seconds > 0", [](double d) { return d > 0; }));
+  app.add_option("--out", out, "file to write (default stdout)")->type_name("FILE");
+  if (!engine::ParseCommandLine(app, args)) return kOk;
   const std::string text = engine::GenerateScenario(g);
   engine::LoadScenarioText(text, "generated");  // what we write must load
   if (out.empty()) {
@@ -220,23 +191,15 @@ engine::ComparedRun LoadRun(const std::string& dir, const std::string& scenario_
 }
 
 int Report(const std::vector<std::string>& args) {
-  if (HasHelp(args) || args.empty()) {
-    std::cout << "usage: swarm report RUN_DIR [--scenario FILE]\n"
-                 "Writes RUN_DIR/report.md with PNG figures like the paper's (Figs. 4-7, sliding variable)\n"
-                 "and the metrics table, from RUN_DIR/timeseries.csv. The scenario (for the formation\n"
-                 "error over the graph's edges) defaults to the one named in RUN_DIR/summary.json.\n";
-    return args.empty() ? kBadInput : kOk;
-  }
+  const auto owner = Command("report",
+                         "Writes RUN_DIR/report.md with PNG figures like the paper's (Figs. 4-7, sliding\n"
+                         "variable) and the metrics table, from RUN_DIR/timeseries.csv. The scenario (for the\n"
+                         "formation error over the graph's edges) defaults to the one named in summary.json.");
+  CLI::App& app = *owner;
   std::string dir, scenario;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--scenario" && i + 1 < args.size()) {
-      scenario = args[++i];
-    } else if (dir.empty() && args[i].rfind("--", 0) != 0) {
-      dir = args[i];
-    } else {
-      throw BadUsage("unexpected argument " + args[i]);
-    }
-  }
+  app.add_option("RUN_DIR", dir, "a run folder")->required();
+  app.add_option("--scenario", scenario, "the run's scenario file")->type_name("FILE");
+  if (!engine::ParseCommandLine(app, args)) return kOk;
   const engine::ComparedRun run = LoadRun(dir, scenario);
   engine::WriteReport(dir, "Run " + run.label, "Report of `" + dir + "`.", run.summary,
                       engine::ReadTimeseriesCsv(dir + "/timeseries.csv"));
@@ -245,48 +208,42 @@ int Report(const std::vector<std::string>& args) {
 }
 
 int Compare(const std::vector<std::string>& args) {
-  if (HasHelp(args)) {
-    std::cout << "usage: swarm compare --out DIR RUN_DIR [RUN_DIR...]\n"
-                 "Writes DIR/compare.md: the runs' metrics side by side with ratios to the first run,\n"
-                 "and figures overlaying their errors and control outputs (UAV 1).\n";
-    return kOk;
-  }
+  const auto owner = Command("compare",
+                         "Writes DIR/compare.md: the runs' metrics side by side with ratios to the first run,\n"
+                         "and figures overlaying their errors and control outputs (UAV 1).");
+  CLI::App& app = *owner;
   std::string out;
+  std::vector<std::string> dirs;
+  engine::AddOutOption(app, &out, "the folder to write")->required();
+  app.add_option("RUN_DIR", dirs, "run folders, the first is the reference")->required();
+  if (!engine::ParseCommandLine(app, args)) return kOk;
   std::vector<engine::ComparedRun> runs;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--out" && i + 1 < args.size()) {
-      out = args[++i];
-    } else if (args[i].rfind("--", 0) == 0) {
-      throw BadUsage("unknown option " + args[i]);
-    } else {
-      runs.push_back(LoadRun(args[i], ""));
-    }
-  }
-  if (out.empty() || runs.empty()) throw BadUsage("compare needs --out DIR and at least one RUN_DIR");
+  for (const std::string& d : dirs) runs.push_back(LoadRun(d, ""));
   engine::WriteComparison(out, runs);
   std::cout << "wrote " << out << "/compare.md\n";
   return kOk;
 }
 
 int Log(const std::vector<std::string>& args) {
-  if (HasHelp(args) || args.empty()) {
-    std::cout << "usage: swarm log RUN_LOG [--csv]\n"
-                 "Prints a run log written by the monitor (run.swlog): its header, then one line per\n"
-                 "record in Protobuf text format. With --csv, prints the timeseries rebuilt from its\n"
-                 "telemetry records instead, in the format of timeseries.csv.\n";
-    return args.empty() ? kBadInput : kOk;
-  }
-  const bool csv = args.size() == 2 && args[1] == "--csv";
-  if (args.size() > 2 || (args.size() == 2 && !csv)) throw BadUsage("log takes RUN_LOG [--csv]");
+  const auto owner = Command("log",
+                         "Prints a run log written by the monitor (run.swlog): its header, then one line per\n"
+                         "record in Protobuf text format. With --csv, prints the timeseries rebuilt from its\n"
+                         "telemetry records instead, in the format of timeseries.csv.");
+  CLI::App& app = *owner;
+  std::string path;
+  bool csv = false;
+  app.add_option("RUN_LOG", path, "a run log")->required();
+  app.add_flag("--csv", csv, "print the timeseries as CSV");
+  if (!engine::ParseCommandLine(app, args)) return kOk;
   runlog::Header header;
   if (csv) {
-    const std::vector<engine::StepRecord> rec = engine::StepRecordsFromLog(args[0], &header);
+    const std::vector<engine::StepRecord> rec = engine::StepRecordsFromLog(path, &header);
     engine::WriteCsvHeader(std::cout, static_cast<int>(header.vehicles()));
     for (const engine::StepRecord& r : rec) engine::WriteCsvRow(std::cout, r);
     return kOk;
   }
   bool first = true;
-  engine::ReadRunLog(args[0], &header, [&](const runlog::Record& r) {
+  engine::ReadRunLog(path, &header, [&](const runlog::Record& r) {
     if (first) {
       runlog::Header h = header;
       h.clear_schema();
@@ -300,42 +257,39 @@ int Log(const std::vector<std::string>& args) {
 }
 
 int Export(const std::vector<std::string>& args) {
-  if (HasHelp(args) || args.empty()) {
-    std::cout << "usage: swarm export RUN_DIR --mcap [--out FILE] [--scene-rate HZ] [--trail S]\n"
-                 "Writes the run as MCAP (default RUN_DIR/run.mcap) with Protobuf schemas, for Foxglove:\n"
-                 "per-vehicle telemetry, states, statuses and rejected samples (from RUN_DIR/run.swlog,\n"
-                 "or the telemetry of RUN_DIR/timeseries.csv), a 3-D scene /scene at HZ per simulated\n"
-                 "second (default 10) with trails of S seconds (default 10), and /tf.\n";
-    return args.empty() ? kBadInput : kOk;
-  }
+  const auto owner = Command("export",
+                         "Writes the run as MCAP (default RUN_DIR/run.mcap) with Protobuf schemas, for\n"
+                         "Foxglove: per-vehicle telemetry, states, statuses and rejected samples (from\n"
+                         "RUN_DIR/run.swlog, or the telemetry of RUN_DIR/timeseries.csv), a 3-D scene\n"
+                         "/scene and /tf (docs/output-format.md).");
+  CLI::App& app = *owner;
   std::string dir, out;
   bool mcap = false;
   engine::McapExportOptions o;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw BadUsage(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--mcap") {
-      mcap = true;
-    } else if (a == "--out") {
-      out = value();
-    } else if (a == "--scene-rate") {
-      o.scene_rate_hz = engine::ParseNumberOption(a, value());
-    } else if (a == "--trail") {
-      o.trail_s = engine::ParseNumberOption(a, value());
-    } else if (a.rfind("--", 0) == 0 || !dir.empty()) {
-      throw BadUsage("unexpected argument " + a);
-    } else {
-      dir = a;
-    }
-  }
-  if (dir.empty() || !mcap) throw BadUsage("export needs RUN_DIR and --mcap (the one format so far)");
+  app.add_option("RUN_DIR", dir, "a run folder")->required();
+  app.add_flag("--mcap", mcap, "MCAP (the one format so far)")->required();
+  app.add_option("--out", out, "file to write (default RUN_DIR/run.mcap)")->type_name("FILE");
+  app.add_option("--scene-rate", o.scene_rate_hz, "scene updates per simulated second (default 10)")
+      ->type_name("HZ")
+      ->check(Number("--scene-rate", "a rate > 0 [Hz]", [](double d) { return d > 0 && d <= 1e6; }));
+  app.add_option("--trail", o.trail_s, "length of each UAV's trail (default 10)")
+      ->type_name("S")
+      ->check(Number("--trail", "seconds >= 0", [](double d) { return d >= 0 && d <= 1e6; }));
+  if (!engine::ParseCommandLine(app, args)) return kOk;
   if (out.empty()) out = dir + "/run.mcap";
   const engine::McapExportResult r = engine::ExportMcap(dir, out, o);
   std::cout << "wrote " << out << ": " << r.messages << " messages on " << r.channels << " channels ("
             << r.scene_messages << " scene updates) from " << r.source << "\n";
+  return kOk;
+}
+
+int RunId(const std::vector<std::string>& args) {
+  const auto owner = Command("run-id",
+                         "Prints a new run id (for processes started by hand, compose or across hosts:\n"
+                         "give every process of one run the same --run-id or $SWARM_RUN_ID).");
+  CLI::App& app = *owner;
+  if (!engine::ParseCommandLine(app, args)) return kOk;
+  std::cout << engine::NewRunId() << "\n";
   return kOk;
 }
 
@@ -366,16 +320,7 @@ int main(int argc, char** argv) {
     if (cmd == "log") return Log(args);
     if (cmd == "export") return Export(args);
     if (cmd == "run") return cli::RunCommand(args, SelfExe(argv[0]));
-    if (cmd == "run-id") {
-      if (!args.empty() && !HasHelp(args)) throw BadUsage("run-id takes no arguments");
-      if (HasHelp(args)) {
-        std::cout << "usage: swarm run-id\nPrints a new run id (for processes started by hand, compose or\n"
-                     "across hosts: give every process of one run the same --run-id or $SWARM_RUN_ID).\n";
-        return kOk;
-      }
-      std::cout << engine::NewRunId() << "\n";
-      return kOk;
-    }
+    if (cmd == "run-id") return RunId(args);
     throw BadUsage("unknown command '" + cmd + "'");
   } catch (const BadUsage& e) {
     std::cerr << "swarm: " << e.what() << "\n" << kUsage;

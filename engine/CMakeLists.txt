@@ -1,6 +1,7 @@
 # The in-process engine, scenario loading, and the run outputs (CSV, summary)
 # shared by `swarm sim` and the DDS monitor.
 add_library(swarm_engine STATIC
+  command_line.cc
   engine.cc
   generate.cc
   mcap_export.cc
@@ -15,6 +16,7 @@ add_library(swarm_engine STATIC
 )
 target_include_directories(swarm_engine PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(ZLIB REQUIRED)
-target_link_libraries(swarm_engine PUBLIC swarm_core swarm_proto nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+find_package(CLI11 REQUIRED)
+target_link_libraries(swarm_engine PUBLIC swarm_core swarm_proto nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE ZLIB::ZLIB)
 target_compile_definitions(swarm_engine PUBLIC SWARM_VERSION="${PROJECT_VERSION}")
 swarm_warnings(swarm_engine)

@@ -62,17 +62,17 @@ void CheckOutDir(const std::string& opt, const std::string& dir) {
   if (dir.empty()) throw std::invalid_argument(opt + ": expected a folder, got ''");
   std::error_code ec;
   fs::path p = fs::absolute(dir, ec);
-  if (ec) throw std::invalid_argument(opt + " " + dir + ": " + ec.message());
+  if (ec) throw std::invalid_argument(opt + ": " + dir + ": " + ec.message());
   if (fs::exists(p, ec) && !fs::is_directory(p, ec)) {
-    throw std::invalid_argument(opt + " " + dir + ": exists and is not a folder");
+    throw std::invalid_argument(opt + ": " + dir + ": exists and is not a folder");
   }
   // The nearest existing ancestor must be a folder we may write into.
   while (!fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
   if (!fs::is_directory(p, ec)) {
-    throw std::invalid_argument(opt + " " + dir + ": " + p.string() + " is not a folder");
+    throw std::invalid_argument(opt + ": " + dir + ": " + p.string() + " is not a folder");
   }
   if (::access(p.c_str(), W_OK | X_OK) != 0) {
-    throw std::invalid_argument(opt + " " + dir + ": " + p.string() + " is not writable");
+    throw std::invalid_argument(opt + ": " + dir + ": " + p.string() + " is not writable");
   }
 }
 

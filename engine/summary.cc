@@ -22,23 +22,6 @@ double ParseNumberOption(const std::string& option, const std::string& value) {
   return d;
 }
 
-bool ParseSummaryOption(const std::vector<std::string>& args, size_t* i, SummaryOptions* o) {
-  const std::string& a = args[*i];
-  double* target = a == "--steady-from" ? &o->steady_from_s
-                   : a == "--tail-from" ? &o->tail_from_s
-                   : a == "--band"      ? &o->band_m
-                                        : nullptr;
-  if (target == nullptr) return false;
-  if (*i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-  const std::string& v = args[++*i];
-  const double d = ParseNumberOption(a, v);
-  if (!(d >= 0.0) || (a == "--band" && !(d > 0.0))) {
-    throw std::invalid_argument(a + ": expected a number " + (a == "--band" ? "> 0" : ">= 0") + ", got '" + v + "'");
-  }
-  *target = d;
-  return true;
-}
-
 Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::vector<std::pair<int, int>>& edges,
                   const SummaryOptions& o) {
   Summary out;

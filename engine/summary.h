@@ -40,9 +40,6 @@ struct VehicleFigures {
 // std::invalid_argument "OPTION: expected a number, got 'VALUE'" otherwise.
 double ParseNumberOption(const std::string& option, const std::string& value);
 
-// Reads --steady-from S, --tail-from S, --band M from args[i] (advancing i);
-// false if args[i] is none of them. Throws std::invalid_argument on a bad value.
-bool ParseSummaryOption(const std::vector<std::string>& args, size_t* i, SummaryOptions* o);
 
 struct EdgeFigures {
   int a = 0, b = 0;                 // vehicle ids

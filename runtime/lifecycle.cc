@@ -138,14 +138,10 @@ void AwaitMonitor(StatusBoard& status) {
   }
 }
 
-int ProcessMain(int argc, char** argv, const std::string& name, const std::string& synopsis, const std::string& about,
-                const std::string& extra, bool wants_id, bool wants_out,
-                const std::function<int(const engine::LoadedScenario&, const Options&)>& body) {
+int ProcessMain(int argc, char** argv, const std::string& name, const std::string& about, bool wants_id,
+                bool wants_out, const std::function<int(const engine::LoadedScenario&, const Options&)>& body) {
   return RunMain(name, [&] {
-    const std::string usage = "usage: " + name + " " + synopsis + "\n" + about + CommonOptionsHelp() + extra +
-                              "Exit: 0 at the end of the scenario, 1 runtime failure, 2 bad input, 3 (monitor)\n"
-                              "a degraded run, 143/130 stopped by SIGTERM/SIGINT.\n";
-    const Options o = ParseOptions(argc, argv, usage, wants_id, wants_out);
+    const Options o = ParseOptions(argc, argv, name, about, wants_id, wants_out);
     InstallStopHandlers();
     const engine::LoadedScenario s = engine::LoadScenarioFile(o.scenario);
     return body(s, o);

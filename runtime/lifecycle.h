@@ -68,18 +68,17 @@ void Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, Stat
 // without outputs. Fails when the monitor fails or is gone, or on Trouble().
 void AwaitMonitor(StatusBoard& status);
 
-// main() of a DDS process: parse the options (usage = synopsis + about +
-// common options + extra), install the signal handlers, load the scenario
+// main() of a DDS process: parse the options (ParseOptions: --help shows
+// `about` and the options), install the signal handlers, load the scenario
 // and run body(scenario, options), mapping errors to exit codes.
-int ProcessMain(int argc, char** argv, const std::string& name, const std::string& synopsis, const std::string& about,
-                const std::string& extra, bool wants_id, bool wants_out,
-                const std::function<int(const engine::LoadedScenario&, const Options&)>& body);
+int ProcessMain(int argc, char** argv, const std::string& name, const std::string& about, bool wants_id,
+                bool wants_out, const std::function<int(const engine::LoadedScenario&, const Options&)>& body);
 
 // The same for a process that is one App(scenario, options) and its Run().
 template <class App>
-int ProcessMain(int argc, char** argv, const std::string& name, const std::string& synopsis,
-                const std::string& about, const std::string& extra, bool wants_id, bool wants_out) {
-  return ProcessMain(argc, argv, name, synopsis, about, extra, wants_id, wants_out,
+int ProcessMain(int argc, char** argv, const std::string& name, const std::string& about, bool wants_id,
+                bool wants_out) {
+  return ProcessMain(argc, argv, name, about, wants_id, wants_out,
                      [](const engine::LoadedScenario& s, const Options& o) {
                        App app(s, o);
                        return app.Run();

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "engine/command_line.h"
 #include "engine/run_options.h"
 
 namespace swarm::runtime {
@@ -66,86 +67,91 @@ std::vector<uint32_t> ParseIdList(const std::string& opt, const std::string& v) 
   return ids;
 }
 
-Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants_id, bool wants_out) {
+Options ParseOptions(int argc, char** argv, const std::string& name, const std::string& about, bool wants_id,
+                     bool wants_out) {
   Options o;
   if (const char* d = std::getenv("SWARM_DDS_DOMAIN")) o.domain = ParseDomain("$SWARM_DDS_DOMAIN", d);
   if (const char* r = std::getenv("SWARM_RUN_ID")) o.run_id = CheckRunId("$SWARM_RUN_ID", r);
-  bool has_id = false;
-  const std::vector<std::string> all(argv, argv + argc);
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (wants_out) {
-      size_t k = static_cast<size_t>(i);
-      if (AsUsage([&] { return engine::ParseSummaryOption(all, &k, &o.summary); })) {
-        i = static_cast<int>(k);
-        continue;
-      }
-    }
-    auto value = [&](const std::string& name) -> std::string {
-      if (a.size() > name.size() && a.compare(0, name.size() + 1, name + "=") == 0) return a.substr(name.size() + 1);
-      if (i + 1 >= argc) throw BadUsage(name + " needs a value");
-      return argv[++i];
-    };
-    auto is = [&](const std::string& name) { return a == name || a.rfind(name + "=", 0) == 0; };
-    if (a == "--help" || a == "-h") {
-      std::cout << usage;
-      std::exit(kExitOk);
-    } else if (is("--scenario")) {
-      o.scenario = value("--scenario");
-    } else if (is("--domain")) {
-      o.domain = ParseDomain("--domain", value("--domain"));
-    } else if (is("--run-id")) {
-      o.run_id = CheckRunId("--run-id", value("--run-id"));
-    } else if (is("--profile")) {
-      o.profile = value("--profile");
-    } else if (is("--startup-timeout")) {
-      o.startup_timeout_s = ParseTimeout("--startup-timeout", value("--startup-timeout"));
-    } else if (is("--step-timeout")) {
-      o.step_timeout_s = ParseTimeout("--step-timeout", value("--step-timeout"));
-    } else if (a == "--realtime") {
-      o.realtime_factor = 1.0;
-    } else if (is("--realtime")) {
-      o.realtime_factor = ParseRealtimeFactor("--realtime", value("--realtime"));
-    } else if (wants_out && a == "--allow-degraded") {
-      o.allow_degraded = true;
-    } else if (wants_id && is("--id")) {
-      o.ids = ParseIdList("--id", value("--id"));
-      has_id = true;
-    } else if (wants_out && is("--out")) {
-      o.out = value("--out");
-      AsUsage([&] { engine::CheckOutDir("--out", o.out); });
-    } else if (wants_id && is("--inject-nan-at")) {
-      // STEP (every agent of this process) or ID:STEP.
-      const std::string v = value("--inject-nan-at");
-      const size_t colon = v.find(':');
-      if (colon != std::string::npos) {
-        const std::vector<uint32_t> one = ParseIdList("--inject-nan-at", v.substr(0, colon));
-        if (one.size() != 1) throw BadUsage("--inject-nan-at: expected [ID:]STEP, got " + v);
-        o.inject_nan_id = one.front();
-      }
-      const std::string step = v.substr(colon == std::string::npos ? 0 : colon + 1);
-      const double k = AsUsage([&] { return engine::ParseNumberOption("--inject-nan-at", step); });
-      if (k < 0 || k != static_cast<long>(k)) throw BadUsage("--inject-nan-at: expected a step >= 0, got " + v);
-      o.inject_nan_step = static_cast<long>(k);
-    } else if (is("--follow")) {
-      o.follow_topic = value("--follow");
-    } else if (a == "--without-monitor") {
-      o.with_monitor = false;
-    } else if (a.rfind("--", 0) == 0) {
-      throw BadUsage("unknown option " + a);
-    } else if (o.scenario.empty()) {
-      o.scenario = a;
-    } else {
-      throw BadUsage("unexpected argument " + a);
-    }
+  CLI::App app(about, name);
+  app.footer(engine::ExitCodesHelp(true));
+  const auto check = [](const std::string& opt, auto parse) {
+    return engine::Checked(opt, [parse](const std::string& n, const std::string& v) { parse(n, v); });
+  };
+  app.add_option("SCENARIO,--scenario", o.scenario, "scenario file (the same for every process of the run)")
+      ->required();
+  app.add_option("--run-id", o.run_id,
+                 "the run's identity, the same for all its processes (default $SWARM_RUN_ID;\n"
+                 "required; `swarm run` makes one)")
+      ->type_name("ID")
+      ->check(check("--run-id", engine::CheckRunId));
+  app.add_option_function<std::string>(
+         "--domain", [&](const std::string& v) { o.domain = ParseDomain("--domain", v); },
+         "DDS domain id (default $SWARM_DDS_DOMAIN or 0)")
+      ->type_name("N")
+      ->check(check("--domain", engine::ParseDomain));
+  app.add_option("--profile", o.profile, "DDS participant profile (default swarm_loopback)")->type_name("NAME");
+  app.add_option_function<std::string>(
+         "--startup-timeout", [&](const std::string& v) { o.startup_timeout_s = ParseTimeout("--startup-timeout", v); },
+         "wait at most S s for the other processes (default 60)")
+      ->type_name("S")
+      ->check(check("--startup-timeout", engine::ParseTimeout));
+  app.add_option_function<std::string>(
+         "--step-timeout", [&](const std::string& v) { o.step_timeout_s = ParseTimeout("--step-timeout", v); },
+         "fail if the run makes no progress for S s (default 10)")
+      ->type_name("S")
+      ->check(check("--step-timeout", engine::ParseTimeout));
+  std::string realtime;
+  app.add_flag("--realtime{1}", realtime, "real-time mode: the plant paces at F x real time (0.001..10000; 1)")
+      ->type_name("[=F]")
+      ->check(check("--realtime", engine::ParseRealtimeFactor));
+  app.add_option("--follow", o.follow_topic, "plant, leader: a leader follows this vehicle state topic")
+      ->type_name("TOPIC");
+  app.add_flag("--without-monitor", [&](std::int64_t) { o.with_monitor = false; }, "do not wait for a monitor");
+  if (wants_id) {
+    app.add_option_function<std::string>(
+           "--id", [&](const std::string& v) { o.ids = ParseIdList("--id", v); },
+           "the vehicles whose controllers this process runs: 3, 1-5 or 1,4,7-9")
+        ->type_name("LIST")
+        ->required()
+        ->check(check("--id", ParseIdList));
+    app.add_option_function<std::string>(
+           "--inject-nan-at",
+           [&](const std::string& v) {
+             // STEP (every agent of this process) or ID:STEP.
+             const size_t colon = v.find(':');
+             if (colon != std::string::npos) {
+               const std::vector<uint32_t> one = ParseIdList("--inject-nan-at", v.substr(0, colon));
+               if (one.size() != 1) throw BadUsage("--inject-nan-at: expected [ID:]STEP, got " + v);
+               o.inject_nan_id = one.front();
+             }
+             const std::string step = v.substr(colon == std::string::npos ? 0 : colon + 1);
+             const double k = AsUsage([&] { return engine::ParseNumberOption("--inject-nan-at", step); });
+             if (k < 0 || k != static_cast<long>(k)) throw BadUsage("--inject-nan-at: expected a step >= 0, got " + v);
+             o.inject_nan_step = static_cast<long>(k);
+           },
+           "test hook: send a NaN command at STEP (from vehicle ID only)")
+        ->type_name("[ID:]STEP");
   }
-  if (o.scenario.empty()) throw BadUsage("missing the scenario file");
+  if (wants_out) {
+    engine::AddOutOption(app, &o.out, "the run folder to write")->required();
+    app.add_flag("--allow-degraded", o.allow_degraded, "a degraded run exits 0, not 3");
+    engine::AddSummaryOptions(app, &o.summary);
+  }
+  std::vector<std::string> args(argv + 1, argv + argc);
+  bool run = false;
+  try {
+    run = engine::ParseCommandLine(app, args);
+  } catch (const BadUsage&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw BadUsage(e.what());
+  }
+  if (!run) std::exit(kExitOk);  // --help
+  if (!realtime.empty()) o.realtime_factor = ParseRealtimeFactor("--realtime", realtime);
   if (o.run_id.empty()) {
     throw BadUsage("missing --run-id ID (or $SWARM_RUN_ID): every process of one run takes the same id "
                    "(`swarm run` makes one; `swarm run-id` prints a new one)");
   }
-  if (wants_id && !has_id) throw BadUsage("missing --id");
-  if (wants_out && o.out.empty()) throw BadUsage("missing --out DIR");
   return o;
 }
 
@@ -165,16 +171,6 @@ Identity MakeIdentity(const engine::LoadedScenario& s, const Options& o) {
   id.scenario_file = std::filesystem::path(s.path).filename().string().substr(0, 127);
   id.version = SWARM_VERSION;
   return id;
-}
-
-std::string CommonOptionsHelp() {
-  return "  --run-id ID           the run's identity, the same for all its processes (default\n"
-         "                        $SWARM_RUN_ID; required; `swarm run` makes one)\n"
-         "  --domain N            DDS domain id (default $SWARM_DDS_DOMAIN or 0)\n"
-         "  --profile NAME        DDS participant profile (default swarm_loopback)\n"
-         "  --startup-timeout S   wait at most S s for the other processes (default 60)\n"
-         "  --step-timeout S      fail if the run makes no progress for S s (default 10)\n"
-         "  --realtime[=F]        real-time mode: the plant paces at F x real time (0.001..10000)\n";
 }
 
 }  // namespace swarm::runtime

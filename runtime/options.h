@@ -70,17 +70,18 @@ uint32_t ParseDomain(const std::string& opt, const std::string& v);
 // "3", "1-5", "1,4,7-9": ascending order, no repeats; throws BadUsage.
 std::vector<uint32_t> ParseIdList(const std::string& opt, const std::string& v);
 
-// Parses argv. Prints `usage` and exits 0 on --help; throws BadUsage otherwise.
-Options ParseOptions(int argc, char** argv, const std::string& usage, bool wants_id, bool wants_out);
+// Parses argv (CLI11: engine/command_line.h). --help prints the generated
+// help (name, about, the options) and exits 0; bad usage throws BadUsage.
+// wants_id: the agent's --id and test hook; wants_out: the monitor's --out,
+// --allow-degraded and summary windows.
+Options ParseOptions(int argc, char** argv, const std::string& name, const std::string& about, bool wants_id,
+                     bool wants_out);
 
 // Domain, profile, name and the run's partition (RunPartition(o.run_id)).
 dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string& name);
 
 // The identity a process of run `o` announces for scenario `s`.
 Identity MakeIdentity(const engine::LoadedScenario& s, const Options& o);
-
-// The options every process has, for its --help text.
-std::string CommonOptionsHelp();
 
 inline std::chrono::milliseconds Ms(double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000.0)); }
 

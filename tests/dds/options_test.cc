@@ -15,7 +15,7 @@ Options Parse(std::vector<std::string> args, bool with_run_id = true) {
   args.insert(args.begin(), "swarm_agent");
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
-  return ParseOptions(static_cast<int>(argv.size()), argv.data(), "usage", /*wants_id=*/true, /*wants_out=*/false);
+  return ParseOptions(static_cast<int>(argv.size()), argv.data(), "swarm_agent", "test", /*wants_id=*/true, /*wants_out=*/false);
 }
 
 TEST(IdListTest, OneIdRangesAndLists) {

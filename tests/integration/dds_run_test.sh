@@ -691,7 +691,7 @@ want2="tiny.pbtxt:[0-9]+: timing.physics_step_s"; expect2 "$swarm" validate "$tm
 want2="far.pbtxt:[0-9]+: vehicle\[0\].position_m\[0\]"; expect2 "$swarm" validate "$tmp/far.pbtxt"
 expect2 "$build/plant/swarm_plant" --run-id e2 "$tmp/far.pbtxt"
 want2="is a folder"; expect2 "$swarm" validate "$src/scenarios"
-want2="--out .*a-file: exists and is not a folder"; expect2 "$swarm" sim "$scenario" --out "$tmp/a-file"
+want2="--out: .*a-file: exists and is not a folder"; expect2 "$swarm" sim "$scenario" --out "$tmp/a-file"
 expect2 "$swarm" run "$scenario" --out "$tmp/a-file"
 want2="--realtime: expected"
 for v in -1 0 abc 1e9; do expect2 "$swarm" run "$scenario" --realtime=$v --out "$tmp/e2run"; done
