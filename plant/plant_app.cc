@@ -113,10 +113,10 @@ void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   if (static_cast<long>(step_) >= last_step_) {
     finished_ = true;
     gate_->Close();
-    cv_.notify_all();
-    return;
+  } else {
+    step_due_ = true;  // the main thread integrates and publishes: no work in the listener
   }
-  if (!NextStep()) cv_.notify_all();
+  cv_.notify_all();
 }
 
 bool PlantApp::NextStep() {
@@ -225,14 +225,23 @@ int PlantApp::Run() {
       }
       if (!NextStep()) break;
     } else {
-      cv_.wait_for(lock, std::chrono::milliseconds(50));
+      cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return step_due_ || finished_ || !failure_.empty(); });
       if (finished_ || !failure_.empty()) break;
-      if (Clock::now() - last_progress_ > runtime::Ms(o_.step_timeout_s)) failure_ = MissingCommands();
+      if (step_due_) {
+        step_due_ = false;
+        if (!NextStep()) break;
+      } else if (Clock::now() - last_progress_ > runtime::Ms(o_.step_timeout_s)) {
+        failure_ = MissingCommands();
+      }
     }
     if (runtime::StopRequested()) {
       stopped = true;
       break;
     }
+    // The watch over the others, every 50 ms (not at every step).
+    const auto now = Clock::now();
+    if (now < next_watch_) continue;
+    next_watch_ = now + std::chrono::milliseconds(50);
     if (failure_.empty()) failure_ = LostAgents();
     if (failure_.empty()) failure_ = status_->Trouble();
   }

@@ -7,8 +7,10 @@
 //
 // Which command a vehicle flies is CommandGate's (pure, unit-tested).
 // Lockstep (default): state k and clock k are published; when every agent's
-// command k has arrived (inside the listener of the last one) each vehicle's
-// inputs are held and RK4 advances one control period; then step k+1.
+// command k has arrived, the listener of the last one only says so, and the
+// main thread holds each vehicle's inputs, advances RK4 one control period
+// and publishes step k+1 (no integration and no blocking write in a DDS
+// listener).
 // Real-time (--realtime=F): the main thread advances at wall-clock pace; a
 // command that is not there in time is not waited for, the previous one is
 // held, and the miss is counted.
@@ -57,6 +59,8 @@ class PlantApp {
   std::condition_variable cv_;
   uint64_t step_ = 0;
   bool finished_ = false;
+  bool step_due_ = false;  // lockstep: every command of step_ is in; the main thread steps
+  runtime::Clock::time_point next_watch_;  // next look at the other processes (LostAgents, Trouble)
   std::string failure_;
   std::vector<uint64_t> missed_;  // per vehicle, published with its state (rejected, late: gate_)
   runtime::Clock::time_point last_progress_;
