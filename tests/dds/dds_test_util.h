@@ -45,14 +45,6 @@ inline ParticipantConfig LoopbackConfig(const std::string& name) {
   return config;
 }
 
-// eth0 transmitted packets, or nullopt if this host has no eth0.
-inline std::optional<uint64_t> Eth0TxPackets() {
-  std::ifstream in("/sys/class/net/eth0/statistics/tx_packets");
-  uint64_t packets = 0;
-  if (!(in >> packets)) return std::nullopt;
-  return packets;
-}
-
 // Polls `done` every millisecond until it is true or `timeout` passes.
 inline bool WaitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;

@@ -6,7 +6,11 @@
 #include <mutex>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
+#include <vector>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -228,12 +232,36 @@ TEST(ParticipantTest, ProfileFromEnvironment) {
   EXPECT_TRUE(participant.loopback_only());
 }
 
-// GIVEN this host's eth0 counter
-// WHEN two loopback participants discover each other and exchange samples
-// THEN eth0 sent nothing meanwhile (skipped where there is no eth0).
+// The local addresses of this process's own UDP sockets, as /proc/net/udp
+// and /proc/net/udp6 print them (hex, e.g. "0100007F" is 127.0.0.1), found
+// through the socket inodes of /proc/self/fd.
+std::vector<std::string> OwnUdpAddresses(bool v6) {
+  std::set<std::string> inodes;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code ec;
+    const std::string target = std::filesystem::read_symlink(fd.path(), ec).string();
+    if (!ec && target.rfind("socket:[", 0) == 0) inodes.insert(target.substr(8, target.size() - 9));
+  }
+  std::vector<std::string> out;
+  std::ifstream in(v6 ? "/proc/net/udp6" : "/proc/net/udp");
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::string sl, local, remote, st, queues, tr, retr, uid, timeout, inode;
+    f >> sl >> local >> remote >> st >> queues >> tr >> retr >> uid >> timeout >> inode;
+    if (inodes.count(inode)) out.push_back(local.substr(0, local.find(':')));
+  }
+  return out;
+}
+
+// GIVEN two loopback participants that discover each other and exchange
+// samples THEN every UDP socket of this process is bound to 127.0.0.1, and
+// none is IPv6: a packet from 127.0.0.1 cannot leave by another interface.
+// (This process's own sockets, not the host's eth0 counter: other traffic
+// on the machine cannot fail it. The integration tests count DDS packets out
+// of eth0 with nftables, tests/integration/eth0_watch.sh.)
 TEST(ParticipantTest, LoopbackProfileSendsNothingOnEth0) {
-  const auto before = Eth0TxPackets();
-  if (!before) GTEST_SKIP() << "no /sys/class/net/eth0/statistics/tx_packets";
   {
     Participant a(LoopbackConfig("eth0_a"));
     Participant b(LoopbackConfig("eth0_b"));
@@ -258,12 +286,11 @@ TEST(ParticipantTest, LoopbackProfileSendsNothingOnEth0) {
     // arrives; a slow listener may see fewer than all 100.)
     EXPECT_TRUE(WaitUntil([&] { return last.load() == 99; }, milliseconds(5000))) << received.load();
     EXPECT_GE(received.load(), 32);
-    // Cover the initial discovery announcements (10 x 50 ms) and more.
-    std::this_thread::sleep_for(milliseconds(1000));
+    const std::vector<std::string> v4 = OwnUdpAddresses(false), v6 = OwnUdpAddresses(true);
+    ASSERT_GE(v4.size(), 2u) << "the participants' UDP sockets were not found";
+    for (const std::string& a : v4) EXPECT_EQ(a, "0100007F") << "a UDP socket bound elsewhere than 127.0.0.1";
+    EXPECT_TRUE(v6.empty()) << v6.size() << " IPv6 UDP sockets";
   }
-  const auto after = Eth0TxPackets();
-  ASSERT_TRUE(after.has_value());
-  EXPECT_EQ(*after, *before) << "eth0 tx_packets moved during a loopback-only run";
 }
 
 }  // namespace

@@ -36,7 +36,10 @@ fails=0
 ok() { echo "PASS: $*"; passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
 export SWARM_RUN_ID="compose-$$"
+# shellcheck source=eth0_watch.sh
+. "$(dirname "$0")/eth0_watch.sh"
 cleanup() {
+  eth0_watch_stop
   for p in $(docker ps -aq --filter "label=com.docker.compose.project=$project"); do docker rm -f "$p" >/dev/null 2>&1; done
   for pr in "$project" "$project"k; do
     SWARM_RUN_DIR="$tmp/run" "${compose[@]}" -p "$pr" -f "$src/docker/compose.yaml" down -v --remove-orphans >/dev/null 2>&1
@@ -55,11 +58,12 @@ else
 fi
 "$build/cli/swarm" sim "$src/scenarios/paper.pbtxt" --out "$tmp/sim" >/dev/null
 mkdir -p "$tmp/run"
-tx0=$(cat /sys/class/net/eth0/statistics/tx_packets 2>/dev/null || echo none)
+eth0_watch_start
 SWARM_RUN_DIR="$tmp/run" timeout 600 "${compose[@]}" -p "$project" -f "$src/docker/compose.yaml" up \
   --exit-code-from monitor > "$tmp/up.log" 2>&1
 rc=$?
-tx1=$(cat /sys/class/net/eth0/statistics/tx_packets 2>/dev/null || echo none)
+sent=$(eth0_watch_count)
+eth0_watch_stop
 if [ $rc -eq 0 ]; then ok "compose up --exit-code-from monitor exited 0"; else bad "compose up exited $rc: $(tail -n 5 "$tmp/up.log")"; fi
 for f in report.md summary.json timeseries.csv run.swlog fig4_trajectory_3d.png; do
   [ -s "$tmp/run/$f" ] || bad "the monitor's $f did not land on the host"
@@ -69,10 +73,10 @@ if cmp -s "$tmp/run/timeseries.csv" "$tmp/sim/timeseries.csv"; then
 else
   bad "the containers' timeseries.csv differs from the in-process engine's"
 fi
-if [ "$tx0" = none ] || [ "$tx0" = "$tx1" ]; then
-  ok "eth0 sent nothing while the containers ran ($tx0)"
+if [ "$sent" = none ] || [ "$sent" = 0 ]; then
+  ok "no packet left by eth0 while the containers ran ($(eth0_watch_what))"
 else
-  bad "eth0 tx_packets moved from $tx0 to $tx1 during compose up"
+  bad "$sent $(eth0_watch_what) during compose up"
 fi
 published=$(docker ps -a --filter "label=com.docker.compose.project=$project" --format '{{.Ports}}' | tr -d '\n')
 [ -z "$published" ] && ok "no container port is published to the host" || bad "published ports: $published"

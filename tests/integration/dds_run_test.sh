@@ -36,16 +36,18 @@ passes=0
 launched=()
 cleanup() {
   for p in "${launched[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  eth0_watch_stop
   rm -rf "$tmp"
 }
 trap cleanup EXIT
 ok() { echo "PASS: $*"; passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
-tx() { cat /sys/class/net/eth0/statistics/tx_packets 2>/dev/null || echo none; }
+# shellcheck source=eth0_watch.sh
+. "$(dirname "$0")/eth0_watch.sh"
 
 scenario="$src/scenarios/paper.pbtxt"
 sed 's/horizon_s: 100/horizon_s: 3/' "$scenario" > "$tmp/short.pbtxt"
-tx0=$(tx)
+eth0_watch_start
 
 # 1-2. Complete run, equal to the in-process engine.
 "$swarm" sim "$scenario" --out "$tmp/sim" >/dev/null || bad "swarm sim failed"
@@ -705,14 +707,15 @@ else
 fi
 
 # 8. Nothing left the machine.
-tx1=$(tx)
-if [ "$tx0" = "none" ]; then
+sent=$(eth0_watch_count)
+if [ "$sent" = "none" ]; then
   echo "SKIP: no eth0 to watch"
-elif [ "$tx0" = "$tx1" ]; then
-  ok "eth0 tx_packets unchanged ($tx0)"
+elif [ "$sent" = 0 ]; then
+  ok "no packet left by eth0 during the DDS runs ($(eth0_watch_what))"
 else
-  bad "eth0 tx_packets moved from $tx0 to $tx1 during the DDS runs"
+  bad "$sent $(eth0_watch_what) during the DDS runs"
 fi
+eth0_watch_stop
 
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]
