@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "dds/topics.h"
-#include "engine/engine.h"
+#include "engine/loop/engine.h"
 #include "runtime/convert.h"
 
 namespace swarm::agents {
@@ -83,13 +83,9 @@ void AgentApp::CloseReaders() {
 
 template <class F>
 void AgentApp::Locked(F&& f) {
-  std::vector<msg::TrackingError> out;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    f();
-    out.swap(outbox_);
-  }
-  for (const msg::TrackingError& m : out) bus_.Deliver(m);
+  std::unique_lock<std::mutex> lock(mu_);
+  f();
+  Send(lock, /*patient=*/false);
 }
 
 bool AgentApp::Accepted(StepAssembler::Verdict v) {
@@ -141,8 +137,7 @@ void AgentApp::Advance() {
     if (steps_.track() == nullptr) {
       steps_.SetTrack(agent_.Track(*state, leader));
       const msg::TrackingError e = runtime::ToMsg(id_, k, leader.t_s, steps_.track()->error);
-      error_pub_->WriteReliably(e);  // neighbours in other processes
-      outbox_.push_back(e);          // neighbours in this one, once mu_ is released
+      errors_out_.push_back(e);  // neighbours in other processes (DDS) and in this one (bus), by Flush
     }
     if (!steps_.HasAllNeighbours()) return;
     const core::TrackResult& track = *steps_.track();
@@ -153,7 +148,7 @@ void AgentApp::Advance() {
         (o_.inject_nan_id == 0 || o_.inject_nan_id == id_)) {
       cmd.load_factor(std::numeric_limits<double>::quiet_NaN());  // test hook: a corrupt command
     }
-    command_pub_->WriteReliably(cmd);
+    commands_out_.push_back(cmd);
     msg::Telemetry& tm = telemetry_.records().emplace_back();
     tm.id(id_);
     tm.step(k);
@@ -175,9 +170,56 @@ void AgentApp::Advance() {
 
 void AgentApp::SendTelemetry() {
   if (telemetry_.records().empty()) return;
-  telemetry_pub_->write(telemetry_);
-  last_telemetry_ns_ = Clock::now().time_since_epoch().count();
+  telemetry_out_.push_back(telemetry_);
   telemetry_.records().clear();
+}
+
+void AgentApp::Send(std::unique_lock<std::mutex>& lock, bool patient) {
+  if (!patient && (backlog_ || (errors_out_.empty() && commands_out_.empty()))) {
+    if (backlog_ || !telemetry_out_.empty()) {
+      work_due_ = true;  // telemetry (a 5 s blocking writer) and any backlog: Run's thread
+      cv_.notify_all();
+    }
+    return;
+  }
+  std::vector<msg::TrackingError> errors;
+  std::vector<msg::Command> commands;
+  std::vector<msg::TelemetryBatch> telemetry;
+  errors.swap(errors_out_);
+  commands.swap(commands_out_);
+  if (patient) telemetry.swap(telemetry_out_);
+  const bool telemetry_left = !telemetry_out_.empty();
+  // Written with mu_ released: the listeners go on taking samples meanwhile.
+  lock.unlock();
+  size_t e = 0, c = 0;
+  for (; e < errors.size(); ++e) {
+    if (!(patient ? error_pub_->WriteReliably(errors[e]) : error_pub_->write(errors[e]))) break;
+    bus_.Deliver(errors[e]);
+  }
+  for (; c < commands.size() && e == errors.size(); ++c) {
+    if (!(patient ? command_pub_->WriteReliably(commands[c]) : command_pub_->write(commands[c]))) break;
+  }
+  for (const msg::TelemetryBatch& b : telemetry) {
+    telemetry_pub_->write(b);
+    last_telemetry_ns_ = Clock::now().time_since_epoch().count();
+  }
+  lock.lock();
+  if (patient) {
+    // WriteReliably gave up after 5 s: the step stalls and the watch names it.
+    backlog_ = false;
+    return;
+  }
+  if (e < errors.size() || c < commands.size()) {
+    // A write found no room: the rest, in order, goes to Run's thread, which
+    // retries (WriteReliably); until then every later sample queues behind.
+    errors_out_.insert(errors_out_.begin(), errors.begin() + static_cast<long>(e), errors.end());
+    commands_out_.insert(commands_out_.begin(), commands.begin() + static_cast<long>(c), commands.end());
+    backlog_ = true;
+  }
+  if (backlog_ || telemetry_left) {
+    work_due_ = true;
+    cv_.notify_all();
+  }
 }
 
 std::string AgentApp::Missing() const {
@@ -238,7 +280,22 @@ int AgentApp::Run() {
   // (OnState resets last_progress_), not from this agent's own start: with a
   // slow start-up the two can lie more than a step timeout apart.
   const auto limit = [&] { return have_first_state_ ? o_.step_timeout_s : o_.startup_timeout_s; };
-  runtime::Watch(lock, cv_, *status_, [&] { return done_; }, limit, last_progress_, [&] { return Missing(); });
+  // The listeners compute each step (pure: StepAssembler, core) and write its
+  // error and command with one try each, which never sleeps; a write that
+  // finds no room, and all telemetry (a writer that may block 5 s), is this
+  // thread's. The watch over the others every 50 ms.
+  auto next_watch = Clock::now();
+  for (;;) {
+    cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return work_due_ || done_; });
+    if (work_due_ || done_) {
+      work_due_ = false;
+      Send(lock, /*patient=*/true);
+    }
+    if (done_ && errors_out_.empty() && commands_out_.empty() && telemetry_out_.empty()) break;
+    if (Clock::now() < next_watch) continue;
+    next_watch = Clock::now() + std::chrono::milliseconds(50);
+    runtime::WatchOnce(*status_, limit, last_progress_, [&] { return Missing(); });
+  }
   // The snapshot for the done line, while no listener can change it.
   std::ostringstream done;  // one write: controllers of one process print concurrently
   done << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1

@@ -13,8 +13,11 @@
 // + every neighbour's error k -> core::Agent::Control -> command k, telemetry k.
 // Which samples a step has, and which are refused, is StepAssembler's (pure,
 // unit-tested); this class adds DDS, the lock and the core calls.
-// The work runs inside the DDS listener that completes a step's inputs (or
-// inside the LocalBus call, for an error from a controller of this process).
+// A step runs in the listener that completes its inputs (or in the LocalBus
+// call): the computation is pure and short, and its error and command are
+// written with the lock released and one try each; a write that finds no
+// room, and the telemetry (a writer that may block 5 s), are left to the
+// process's own thread, so no listener sleeps or blocks on a full history.
 #pragma once
 
 #include <atomic>
@@ -56,9 +59,14 @@ class AgentApp {
   static constexpr uint64_t kLockstepAhead = 2;
   // Counts a refused sample; true if accepted.
   bool Accepted(StepAssembler::Verdict v);
-  void Advance();  // with mu_ held
-  // Runs f with mu_ held, then hands the errors it computed to this
-  // process's other controllers, with mu_ released (LocalBus).
+  void Advance();  // with mu_ held: computes what the step's samples allow
+  // Writes what Advance computed, with mu_ released: errors (also to this
+  // process's other controllers on the LocalBus), commands, telemetry. In a
+  // listener (patient = false): one try per error and command, and whatever
+  // does not go (and the telemetry) is left to Run's thread (patient = true:
+  // WriteReliably), in order.
+  void Send(std::unique_lock<std::mutex>& lock, bool patient);
+  // Runs f (a listener's work) with mu_ held, then Send.
   template <class F>
   void Locked(F&& f);
   std::string Missing() const;
@@ -71,13 +79,18 @@ class AgentApp {
   std::vector<uint32_t> neighbour_ids_;
   LocalBus& bus_;
   size_t remote_neighbours_ = 0;  // neighbours heard over DDS (not on bus_)
-  std::vector<msg::TrackingError> outbox_;  // for bus_, filled with mu_ held
+  // Computed by Advance, written by Send (mu_ released).
+  std::vector<msg::TrackingError> errors_out_;
+  std::vector<msg::Command> commands_out_;
+  std::vector<msg::TelemetryBatch> telemetry_out_;
   long last_step_;
 
   std::mutex mu_;
   std::condition_variable cv_;
   StepAssembler steps_;  // the current step and what it has
   bool done_ = false;
+  bool work_due_ = false;  // something for Run's thread to write (Send)
+  bool backlog_ = false;   // a write failed: later samples queue behind it
   std::string failure_;
   core::ControllerState cstate_;
   uint64_t rejected_ = 0;

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "core/plant.h"
-#include "engine/engine.h"
-#include "engine/scenario_loader.h"
+#include "engine/loop/engine.h"
+#include "engine/scenario/scenario_loader.h"
 
 namespace {
 

@@ -1,3 +1,3 @@
 add_executable(swarm main.cc launcher.cc)
-target_link_libraries(swarm PRIVATE swarm_engine)
+target_link_libraries(swarm PRIVATE swarm_engine swarm_report swarm_cmdline)
 swarm_warnings(swarm)

@@ -18,11 +18,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/command_line.h"
-#include "engine/output.h"
-#include "engine/run_options.h"
-#include "engine/scenario_loader.h"
-#include "engine/summary.h"
+#include "engine/cmdline/command_line.h"
+#include "engine/outputs/output.h"
+#include "engine/cmdline/run_options.h"
+#include "engine/scenario/scenario_loader.h"
+#include "engine/outputs/summary.h"
 
 namespace swarm::cli {
 namespace {

@@ -13,16 +13,16 @@
 #include <string>
 #include <vector>
 
-#include "engine/command_line.h"
-#include "engine/engine.h"
-#include "engine/generate.h"
-#include "engine/mcap_export.h"
-#include "engine/report.h"
-#include "engine/runlog.h"
-#include "engine/output.h"
-#include "engine/run_options.h"
-#include "engine/scenario_loader.h"
-#include "engine/summary.h"
+#include "engine/cmdline/command_line.h"
+#include "engine/loop/engine.h"
+#include "engine/scenario/generate.h"
+#include "engine/outputs/mcap_export.h"
+#include "engine/report/report.h"
+#include "engine/outputs/runlog.h"
+#include "engine/outputs/output.h"
+#include "engine/cmdline/run_options.h"
+#include "engine/scenario/scenario_loader.h"
+#include "engine/outputs/summary.h"
 #include "cli/launcher.h"
 
 namespace {

@@ -2,7 +2,7 @@
 # topic names, XML QoS profiles). No process logic here.
 
 add_library(swarm_dds STATIC
-  participant.cc
+  loopback_guard.cc participant.cc
   participant.h
   reader.h
   topics.h

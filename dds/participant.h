@@ -81,12 +81,6 @@ struct ParticipantConfig {
   std::string partition;
 };
 
-// Why `qos` is not loopback-only, or "" if it is: builtin transports
-// disabled, every transport SHM or UDPv4 whitelisted to 127.0.0.0/8, every
-// configured locator SHM or 127.0.0.0/8, no multicast locator, SIMPLE
-// discovery, and ROS_DISCOVERY_SERVER unset (Fast DDS would otherwise turn
-// the participant into a client of that server).
-std::string NonLoopbackReason(const eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 class Participant {
  public:

@@ -8,6 +8,7 @@ FROM ${BASE} AS build
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       cmake g++ make libeigen3-dev libprotobuf-dev protobuf-compiler libfastrtps-dev fastddsgen nlohmann-json3-dev \
+      libcli11-dev zlib1g-dev \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DSWARM_BUILD_TESTS=OFF >/dev/null \

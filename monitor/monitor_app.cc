@@ -9,8 +9,8 @@
 
 #include "core/chattering.h"
 #include "dds/topics.h"
-#include "engine/report.h"
-#include "engine/summary.h"
+#include "engine/report/report.h"
+#include "engine/outputs/summary.h"
 #include "runtime/convert.h"
 
 namespace swarm::monitor {

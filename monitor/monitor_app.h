@@ -16,9 +16,9 @@
 #include <tuple>
 #include <vector>
 
-#include "engine/output.h"
-#include "engine/record.h"
-#include "engine/runlog.h"
+#include "engine/outputs/output.h"
+#include "engine/outputs/record.h"
+#include "engine/outputs/runlog.h"
 #include "monitor/row_assembler.h"
 #include "runtime/process.h"
 

@@ -18,7 +18,7 @@
 #include <map>
 #include <vector>
 
-#include "engine/record.h"
+#include "engine/outputs/record.h"
 
 namespace swarm::monitor {
 

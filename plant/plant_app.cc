@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "dds/topics.h"
-#include "engine/engine.h"
+#include "engine/loop/engine.h"
 #include "runtime/convert.h"
 
 namespace swarm::plant {

@@ -3,5 +3,5 @@
 # main() (lifecycle.cc).
 add_library(swarm_runtime STATIC convert.cc lifecycle.cc options.cc status_board.cc)
 target_include_directories(swarm_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_runtime PUBLIC swarm_engine swarm_dds Threads::Threads)
+target_link_libraries(swarm_runtime PUBLIC swarm_engine swarm_cmdline swarm_dds Threads::Threads)
 swarm_warnings(swarm_runtime)

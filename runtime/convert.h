@@ -9,7 +9,7 @@
 #include "core/errors.h"
 #include "core/nldi.h"
 #include "core/plant.h"
-#include "engine/record.h"
+#include "engine/outputs/record.h"
 #include "swarm_topics.h"
 
 namespace swarm::runtime {
@@ -36,7 +36,7 @@ bool Finite(const msg::TrackingError& m);
 bool Finite(const msg::Command& m);
 bool Finite(const msg::Telemetry& m);
 
-// The recorded signals (engine/signals.h) of a Telemetry sample, both ways.
+// The recorded signals (engine/outputs/signals.h) of a Telemetry sample, both ways.
 engine::VehicleSample SampleOf(const msg::Telemetry& m);
 void SetSignals(const engine::VehicleSample& v, msg::Telemetry* m);
 

@@ -108,23 +108,28 @@ void WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
   }
 }
 
+void WatchOnce(StatusBoard& status, const std::function<double()>& limit_s, const Clock::time_point& last_progress,
+               const std::function<std::string()>& stalled) {
+  if (StopRequested()) {
+    std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
+    Stopped(status);
+  }
+  const std::string trouble = status.Trouble();
+  if (!trouble.empty()) {
+    // Where this process stood, for the post-mortem: it may be the cause.
+    std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
+    Fail(status, trouble);
+  }
+  if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());
+}
+
 void Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
            const std::function<bool()>& done, const std::function<double()>& limit_s,
            const Clock::time_point& last_progress, const std::function<std::string()>& stalled) {
   while (!done()) {
     cv.wait_for(lock, std::chrono::milliseconds(50));
     if (done()) break;
-    if (StopRequested()) {
-      std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
-      Stopped(status);
-    }
-    const std::string trouble = status.Trouble();
-    if (!trouble.empty()) {
-      // Where this process stood, for the post-mortem: it may be the cause.
-      std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
-      Fail(status, trouble);
-    }
-    if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());
+    WatchOnce(status, limit_s, last_progress, stalled);
   }
 }
 

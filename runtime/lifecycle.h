@@ -59,6 +59,9 @@ void WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
 // progress and update `last_progress`), waits until done(). Throws
 // StopRequest on SIGINT/SIGTERM; fails on status.Trouble(); when nothing has
 // progressed for limit_s() seconds, fails with stalled(). Returns once done().
+// One look of Watch: stop requested, trouble, or no progress for limit_s().
+void WatchOnce(StatusBoard& status, const std::function<double()>& limit_s,
+               const std::chrono::steady_clock::time_point& last_progress, const std::function<std::string()>& stalled);
 void Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,
            const std::function<bool()>& done, const std::function<double()>& limit_s,
            const std::chrono::steady_clock::time_point& last_progress, const std::function<std::string()>& stalled);

@@ -4,13 +4,13 @@
 #include <filesystem>
 #include <iostream>
 
-#include "engine/command_line.h"
-#include "engine/run_options.h"
+#include "engine/cmdline/command_line.h"
+#include "engine/cmdline/run_options.h"
 
 namespace swarm::runtime {
 namespace {
 
-// f(), with its std::invalid_argument (engine/run_options.h's checks) as BadUsage.
+// f(), with its std::invalid_argument (engine/cmdline/run_options.h's checks) as BadUsage.
 template <class F>
 auto AsUsage(F&& f) -> decltype(f()) {
   try {

@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "dds/participant.h"
-#include "engine/run_options.h"
-#include "engine/scenario_loader.h"
-#include "engine/summary.h"
+#include "engine/cmdline/run_options.h"
+#include "engine/scenario/scenario_loader.h"
+#include "engine/outputs/summary.h"
 
 namespace swarm::runtime {
 
-// Exit codes: engine/run_options.h (0 ok, 1 failure, 2 bad input, 3 degraded,
+// Exit codes: engine/cmdline/run_options.h (0 ok, 1 failure, 2 bad input, 3 degraded,
 // 128 + N stopped by signal N).
 using engine::kExitBadInput;
 using engine::kExitDegraded;
@@ -59,7 +59,7 @@ struct Options {
   engine::SummaryOptions summary;  // monitor: --steady-from, --tail-from, --band
 };
 
-// The checks of engine/run_options.h, throwing BadUsage.
+// The checks of engine/cmdline/run_options.h, throwing BadUsage.
 // --realtime's value: a number in [kRealtimeMin, kRealtimeMax]; throws BadUsage.
 double ParseRealtimeFactor(const std::string& opt, const std::string& v);
 // A timeout in [kTimeoutMin_s, kTimeoutMax_s]; throws BadUsage.
@@ -70,7 +70,7 @@ uint32_t ParseDomain(const std::string& opt, const std::string& v);
 // "3", "1-5", "1,4,7-9": ascending order, no repeats; throws BadUsage.
 std::vector<uint32_t> ParseIdList(const std::string& opt, const std::string& v);
 
-// Parses argv (CLI11: engine/command_line.h). --help prints the generated
+// Parses argv (CLI11: engine/cmdline/command_line.h). --help prints the generated
 // help (name, about, the options) and exits 0; bad usage throws BadUsage.
 // wants_id: the agent's --id and test hook; wants_out: the monitor's --out,
 // --allow-degraded and summary windows.

@@ -22,6 +22,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/utils/IPLocator.h>
 
+#include "dds/loopback_guard.h"
 #include "dds/participant.h"
 #include "dds/reader.h"
 #include "dds/writer.h"

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/engine.h"
-#include "engine/scenario_loader.h"
+#include "engine/loop/engine.h"
+#include "engine/scenario/scenario_loader.h"
 
 namespace swarm::engine {
 namespace {

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/engine.h"
-#include "engine/output.h"
-#include "engine/scenario_loader.h"
-#include "engine/summary.h"
+#include "engine/loop/engine.h"
+#include "engine/outputs/output.h"
+#include "engine/scenario/scenario_loader.h"
+#include "engine/outputs/summary.h"
 
 namespace swarm::engine {
 namespace {

@@ -1,12 +1,12 @@
 // engine/generate: generated scenarios load, have the graph asked for, and
 // are reproducible.
-#include "engine/generate.h"
+#include "engine/scenario/generate.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include "engine/scenario_loader.h"
+#include "engine/scenario/scenario_loader.h"
 
 namespace swarm::engine {
 namespace {

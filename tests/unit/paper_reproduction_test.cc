@@ -16,9 +16,9 @@
 
 #include "core/agent.h"
 #include "core/chattering.h"
-#include "engine/engine.h"
-#include "engine/scenario_loader.h"
-#include "engine/summary.h"
+#include "engine/loop/engine.h"
+#include "engine/scenario/scenario_loader.h"
+#include "engine/outputs/summary.h"
 #include "test_util.h"
 
 namespace swarm::engine {
@@ -44,7 +44,7 @@ const std::vector<StepRecord>& Records(core::ControllerType type) {
 }
 
 // The figures of Section 4, computed here directly from the records (and
-// compared with engine/summary.h's below).
+// compared with engine/outputs/summary.h's below).
 struct Figures {
   double max_abs_e_80_100_m = 0.0;   // every component of every vehicle, t in [80, 100]
   double rms_e_60_100_m = 0.0;       // all components, t in [60, 100]
@@ -157,7 +157,7 @@ TEST(PaperReproductionTest, LpfSmcIsFarMoreAccurateThanPd) {
 }
 
 TEST(PaperReproductionTest, SummaryAgreesWithTheseFigures) {
-  // engine/summary.h's windows [0.6 H, H] and [0.8 H, H] are 60-100 s and 80-100 s here.
+  // engine/outputs/summary.h's windows [0.6 H, H] and [0.8 H, H] are 60-100 s and 80-100 s here.
   for (core::ControllerType t : {core::ControllerType::kLpfSmc, core::ControllerType::kSmc}) {
     const std::vector<StepRecord>& r = Records(t);
     const Figures f = Measure(r, kDt);

@@ -1,6 +1,6 @@
 // engine/runlog and the CSV reader: what is written reads back the same, and
 // damaged files are refused with a message naming the file.
-#include "engine/runlog.h"
+#include "engine/outputs/runlog.h"
 
 #include <cstring>
 #include <random>
@@ -14,7 +14,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/report.h"
 
 namespace swarm::engine {
 namespace {

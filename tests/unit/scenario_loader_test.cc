@@ -1,8 +1,8 @@
-// Scenario loading (engine/scenario_loader.h, idl/scenario.proto): the shipped
+// Scenario loading (engine/scenario/scenario_loader.h, idl/scenario.proto): the shipped
 // scenarios load with the values of Section 4, and every broken scenario is
 // refused with "FILE:LINE: FIELD: what was expected". Also the exit codes of
 // `swarm validate` and `swarm sim` through the built binary.
-#include "engine/scenario_loader.h"
+#include "engine/scenario/scenario_loader.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "core/scenario.h"
-#include "engine/summary.h"
+#include "engine/outputs/summary.h"
 
 namespace swarm::engine {
 namespace {

@@ -1,12 +1,12 @@
-// engine/signals.h: the one list of recorded signals agrees with the run
+// engine/outputs/signals.h: the one list of recorded signals agrees with the run
 // log's schema, and drives the CSV columns and the run-log conversions.
 #include <gtest/gtest.h>
 
 #include <sstream>
 #include <string>
 
-#include "engine/record.h"
-#include "engine/runlog.h"
+#include "engine/outputs/record.h"
+#include "engine/outputs/runlog.h"
 #include "runlog.pb.h"
 
 namespace swarm::engine {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/output.h"
-#include "engine/summary.h"
+#include "engine/outputs/output.h"
+#include "engine/outputs/summary.h"
 
 namespace swarm::engine {
 namespace {

@@ -1,4 +1,4 @@
-#include "engine/scenario_loader.h"
+#include "engine/scenario/scenario_loader.h"
 
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>

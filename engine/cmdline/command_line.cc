@@ -1,10 +1,10 @@
-#include "engine/command_line.h"
+#include "engine/cmdline/command_line.h"
 
 #include <algorithm>
 #include <iostream>
 #include <stdexcept>
 
-#include "engine/run_options.h"
+#include "engine/cmdline/run_options.h"
 
 namespace swarm::engine {
 

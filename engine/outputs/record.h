@@ -8,11 +8,11 @@
 
 #include "core/agent.h"
 #include "core/types.h"
-#include "engine/signals.h"
+#include "engine/outputs/signals.h"
 
 namespace swarm::engine {
 
-// One vehicle at one control step: the signals of engine/signals.h.
+// One vehicle at one control step: the signals of engine/outputs/signals.h.
 struct VehicleSample {
 #define SWARM_SIGNAL_MEMBER(member, column, unit, meaning) core::Vec3 member = core::Vec3::Zero();
   SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_MEMBER)
@@ -58,5 +58,9 @@ struct StepRecord {
 
 void WriteCsvHeader(std::ostream& out, int vehicles);
 void WriteCsvRow(std::ostream& out, const StepRecord& r);
+
+// Reads a timeseries.csv written by WriteCsvRow. Throws std::runtime_error
+// naming the file and line on malformed input.
+std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path);
 
 }  // namespace swarm::engine

@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "engine/record.h"
+#include "engine/outputs/record.h"
 #include "runlog.pb.h"
 
 namespace swarm::engine {
@@ -44,7 +44,7 @@ runlog::Vec3 ToLog(const core::Vec3& v);
 // FileDescriptorSet (the run log's header, MCAP's protobuf schemas).
 std::string SchemaOf(const google::protobuf::FileDescriptor* file);
 core::Vec3 FromLog(const runlog::Vec3& v);
-// The recorded signals (engine/signals.h) into and out of a logged Telemetry.
+// The recorded signals (engine/outputs/signals.h) into and out of a logged Telemetry.
 void ToLog(const VehicleSample& v, runlog::Telemetry* t);
 VehicleSample FromLog(const runlog::Telemetry& t);
 

@@ -1,4 +1,4 @@
-#include "engine/summary.h"
+#include "engine/outputs/summary.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,20 +7,6 @@
 #include <stdexcept>
 
 namespace swarm::engine {
-
-double ParseNumberOption(const std::string& option, const std::string& value) {
-  size_t used = 0;
-  double d = 0.0;
-  try {
-    d = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != value.size()) {
-    throw std::invalid_argument(option + ": expected a number, got '" + value + "'");
-  }
-  return d;
-}
 
 Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::vector<std::pair<int, int>>& edges,
                   const SummaryOptions& o) {

@@ -1,4 +1,4 @@
-#include "engine/mcap_export.h"
+#include "engine/outputs/mcap_export.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,10 +7,9 @@
 #include <map>
 #include <stdexcept>
 
-#include "engine/mcap_writer.h"
-#include "engine/record.h"
-#include "engine/report.h"
-#include "engine/runlog.h"
+#include "engine/outputs/mcap_writer.h"
+#include "engine/outputs/record.h"
+#include "engine/outputs/runlog.h"
 #include "foxglove_scene.pb.h"
 #include "runlog.pb.h"
 

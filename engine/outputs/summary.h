@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/chattering.h"
-#include "engine/record.h"
+#include "engine/outputs/record.h"
 
 namespace swarm::engine {
 
@@ -36,11 +36,6 @@ struct VehicleFigures {
 };
 
 // Formation error of one graph edge: Delta e_ij = e_i - e_j (Eq. 27).
-// The number in `value` of command-line option `option`; throws
-// std::invalid_argument "OPTION: expected a number, got 'VALUE'" otherwise.
-double ParseNumberOption(const std::string& option, const std::string& value);
-
-
 struct EdgeFigures {
   int a = 0, b = 0;                 // vehicle ids
   double max_abs_tail_m = 0.0;      // max |Delta e_l| over the tail window

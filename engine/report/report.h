@@ -6,19 +6,15 @@
 #include <string>
 #include <vector>
 
-#include "engine/record.h"
-#include "engine/summary.h"
+#include "engine/outputs/record.h"
+#include "engine/outputs/summary.h"
 
 namespace swarm::engine {
-
-// Reads a timeseries.csv written by WriteCsvRow. Throws std::runtime_error
-// naming the file and line on malformed input.
-std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path);
 
 // Writes DIR/report.md, DIR/report.gp and DIR/fig*.png from the run's
 // records. The figures are drawn from one pair of small files per vehicle
 // (gnuplot reads a file once per curve): DIR/plot/full_<i>.csv (the whole
-// run at about 1000 rows: t and the signals (engine/signals.h) of vehicle i, named as in
+// run at about 1000 rows: t and the signals (engine/outputs/signals.h) of vehicle i, named as in
 // timeseries.csv without the vehicle number) and DIR/plot/steady_<i>.csv (the
 // steady window at full rate, to show chattering: t, e, tau). `description`
 // is a Markdown paragraph under the title. Throws std::runtime_error if

@@ -1,4 +1,4 @@
-#include "engine/generate.h"
+#include "engine/scenario/generate.h"
 #include "core/constants.h"
 
 #include <cmath>

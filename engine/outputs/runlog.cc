@@ -1,4 +1,4 @@
-#include "engine/runlog.h"
+#include "engine/outputs/runlog.h"
 
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/descriptor.pb.h>

@@ -1,4 +1,4 @@
-#include "engine/output.h"
+#include "engine/outputs/output.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -112,54 +112,6 @@ Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const s
   WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, header));
   csv.Commit();
   return sum;
-}
-
-std::vector<std::pair<int, int>> GraphEdges(const core::Scenario& s) {
-  std::vector<std::pair<int, int>> edges;
-  for (int i = 0; i < s.graph->size(); ++i) {
-    for (int j : s.graph->neighbours(i)) {
-      if (j > i) edges.emplace_back(i + 1, j + 1);
-    }
-  }
-  return edges;
-}
-
-std::string DescribeScenario(const LoadedScenario& ls) {
-  const core::Scenario& s = ls.scenario;
-  std::ostringstream o;
-  o << "scenario " << s.name << " (" << ls.path << ", fnv1a64 " << ls.hash << ")\n";
-  o << "  timing: RK4 step " << s.timing.physics_step_s << " s, control period " << s.timing.control_period_s
-    << " s (" << s.timing.substeps() << " substeps), horizon " << s.timing.horizon_s << " s ("
-    << s.timing.control_steps() << " control steps)\n";
-  o << "  vehicles: " << s.vehicles.size() << "\n";
-  for (const core::VehicleSpec& v : s.vehicles) {
-    o << "    " << v.id << ": p0 = [" << v.p0_m.transpose() << "] m, v0 = [" << v.v0_mps.transpose()
-      << "] m/s, lambda = " << s.graph->lambda(v.id - 1) << ", zeta = " << v.zeta << ", neighbours {";
-    const auto& nb = s.graph->neighbours(v.id - 1);
-    for (size_t k = 0; k < nb.size(); ++k) o << (k ? ", " : "") << nb[k] + 1;
-    o << "}\n";
-  }
-  o << "  H = Lambda + L:\n" << s.graph->H() << "\n";
-  const core::ControllerSpec& c = s.controller;
-  o << "  controller: " << core::ControllerName(c.type);
-  if (c.has_pd) o << "; gains kp = " << c.kp << ", kd = " << c.kd;
-  if (c.has_lpf) o << "; lpf_smc eta = " << c.eta_lpf;
-  if (c.has_smc) o << "; smc slope = " << c.smc_slope << ", eta = " << c.smc_eta;
-  if (c.has_sat) o << "; sat_smc slope = " << c.sat_slope << ", eta = " << c.sat_eta << ", boundary " << c.sat_boundary;
-  o << "\n";
-  if (s.has_bounds) {
-    const core::ReferenceFrameBounds r = core::ToReferenceFrame(s.bounds);
-    o << "  bounds: |delta| = " << r.delta << ", Delta~ = |delta~| + Omega |delta| = " << r.delta_dot
-      << " (Eqs. 41, 44), epsilon = " << s.epsilon << "\n";
-    o << "    Eq. (57) eta >= Delta~ + zeta Delta + epsilon = "
-      << core::RequiredEtaLpfSmc(r, s.vehicles.front().zeta, s.epsilon) << " (zeta of vehicle 1); configured "
-      << c.eta_lpf << "\n";
-    o << "    first-order SMC eta >= Delta + epsilon = " << core::RequiredEtaSmc(r, s.epsilon);
-    if (c.has_smc) o << "; configured " << c.smc_eta;
-    o << "\n";
-  }
-  for (const std::string& w : core::BoundWarnings(s)) o << "  warning: " << w << "\n";
-  return o.str();
 }
 
 }  // namespace swarm::engine

@@ -13,7 +13,7 @@
 #include "core/agent.h"
 #include "core/plant.h"
 #include "core/scenario.h"
-#include "engine/record.h"
+#include "engine/outputs/record.h"
 
 namespace swarm::engine {
 

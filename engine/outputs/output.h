@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/record.h"
-#include "engine/scenario_loader.h"
-#include "engine/summary.h"
+#include "engine/outputs/record.h"
+#include "engine/scenario/describe.h"
+#include "engine/scenario/scenario_loader.h"
+#include "engine/outputs/summary.h"
 
 namespace swarm::engine {
 
@@ -44,10 +45,5 @@ void MakeDirectories(const std::string& dir);
 // "--out OUT: cannot create ...", exit 2).
 void MakeRunDirectories(const std::string& out, const std::string& path);
 
-// The scenario graph's edges as (id_a, id_b), ids from 1, a < b.
-std::vector<std::pair<int, int>> GraphEdges(const core::Scenario& s);
-
-// Human-readable description for `swarm validate`.
-std::string DescribeScenario(const LoadedScenario& s);
 
 }  // namespace swarm::engine

@@ -1,4 +1,4 @@
-#include "engine/run_options.h"
+#include "engine/cmdline/run_options.h"
 
 #include <unistd.h>
 
@@ -8,9 +8,23 @@
 #include <random>
 #include <stdexcept>
 
-#include "engine/summary.h"
 
 namespace swarm::engine {
+
+double ParseNumberOption(const std::string& option, const std::string& value) {
+  size_t used = 0;
+  double d = 0.0;
+  try {
+    d = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != value.size()) {
+    throw std::invalid_argument(option + ": expected a number, got '" + value + "'");
+  }
+  return d;
+}
+
 
 std::string CheckRunId(const std::string& opt, const std::string& id) {
   if (id.empty() || id.size() > 64 ||

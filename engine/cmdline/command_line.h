@@ -1,6 +1,6 @@
 // Command lines by CLI11 (Debian's libcli11-dev), one syntax for `swarm` and
 // every process: `--opt VALUE` or `--opt=VALUE`, generated `--help`, and the
-// project's own range checks (engine/run_options.h) as CLI11 validators, so
+// project's own range checks (engine/cmdline/run_options.h) as CLI11 validators, so
 // a bad value reads "--realtime: expected a factor in [0.001, 10000], got '0'".
 // Exit codes stay 0 (help) and 2 (bad usage).
 #pragma once
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/summary.h"
+#include "engine/outputs/summary.h"
 
 namespace swarm::engine {
 

@@ -1,4 +1,4 @@
-#include "engine/mcap_writer.h"
+#include "engine/outputs/mcap_writer.h"
 
 #include <zlib.h>
 

@@ -1,4 +1,4 @@
-#include "engine/report.h"
+#include "engine/report/report.h"
 
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -14,7 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/output.h"
+#include "engine/outputs/output.h"
 
 namespace swarm::engine {
 namespace {
@@ -55,45 +55,6 @@ std::string AxisPanels(const std::string& png, const std::string& title, size_t 
 }
 
 }  // namespace
-
-std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("t,", 0) != 0) throw std::runtime_error(path + ":1: expected the header t,p1_x,...");
-  const size_t cols = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-  if ((cols - 1) % kColumnsPerVehicle != 0 || cols < 1 + kColumnsPerVehicle) {
-    throw std::runtime_error(path + ":1: expected 1 + " + std::to_string(kColumnsPerVehicle) + " n columns, got " +
-                             std::to_string(cols));
-  }
-  const size_t n = (cols - 1) / kColumnsPerVehicle;
-  std::vector<StepRecord> out;
-  std::vector<double> v(cols);
-  for (long lineno = 2; std::getline(in, line); ++lineno) {
-    const char* p = line.c_str();
-    for (size_t k = 0; k < cols; ++k) {
-      char* end = nullptr;
-      v[k] = std::strtod(p, &end);
-      if (end == p || (k + 1 < cols && *end != ',') || (k + 1 == cols && *end != '\0')) {
-        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": column " + std::to_string(k + 1) +
-                                 ": expected a number");
-      }
-      p = end + 1;
-    }
-    StepRecord r;
-    r.step = static_cast<long>(out.size());
-    r.t_s = v[0];
-    r.vehicles.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      for (size_t s = 0; s < kSignalCount; ++s) {
-        const size_t c = 1 + i * kColumnsPerVehicle + s * 3;
-        SignalOf(r.vehicles[i], s) = core::Vec3(v[c], v[c + 1], v[c + 2]);
-      }
-    }
-    out.push_back(std::move(r));
-  }
-  return out;
-}
 
 void RunGnuplot(const std::string& dir, const std::string& script) {
   const pid_t parent = getpid();

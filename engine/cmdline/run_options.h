@@ -15,6 +15,10 @@ namespace swarm::engine {
 // docs/dds.md); 128 + N stopped by signal N (130 SIGINT, 143 SIGTERM).
 inline constexpr int kExitOk = 0, kExitRuntime = 1, kExitBadInput = 2, kExitDegraded = 3;
 
+// The number in `value` of command-line option `option`; throws
+// std::invalid_argument "OPTION: expected a number, got 'VALUE'" otherwise.
+double ParseNumberOption(const std::string& option, const std::string& value);
+
 // A run id: 1..64 characters of [A-Za-z0-9._-].
 std::string CheckRunId(const std::string& opt, const std::string& id);
 // A new run id no other run shares: "<UTC time>-<64 random bits in hex>".

@@ -1,0 +1,97 @@
+#include "engine/outputs/record.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+namespace swarm::engine {
+
+VehicleSample SampleOf(const core::Measurement& own, const core::TrackResult& track, const core::ControlResult& c) {
+  VehicleSample v;
+  v.p_m = own.p_m;
+  v.pd_m = track.desired.p_m;
+  v.e_m = track.error.e;
+  v.ec_m = c.coupled.e;
+  v.s = c.out.s;
+  v.tau_mps2 = c.out.tau_mps2;
+  v.tau_s_mps2 = c.out.tau_s_mps2;
+  v.tau_f_mps2 = c.out.tau_f_mps2;
+  v.u_mps2 = c.out.u_mps2;
+  return v;
+}
+
+void WriteCsvHeader(std::ostream& out, int vehicles) {
+  out << "t";
+  const char* axes[] = {"x", "y", "z"};
+  for (int i = 1; i <= vehicles; ++i) {
+    for (const SignalInfo& s : kSignals) {
+      for (const char* a : axes) out << ',' << s.column << i << '_' << a;
+    }
+  }
+  out << '\n';
+}
+
+void WriteCsvRow(std::ostream& out, const StepRecord& r) {
+  // Shortest round-trip form (std::to_chars): strtod reads back the very
+  // same double, in about a third of the bytes and a tenth of the time of
+  // printf's %.17g.
+  std::string line(r.vehicles.size() * kColumnsPerVehicle * 25 + 32, '\0');
+  char* p = line.data();
+  char* const end = line.data() + line.size();
+  p = std::to_chars(p, end, r.t_s).ptr;
+  for (const VehicleSample& v : r.vehicles) {
+    for (const SignalInfo& s : kSignals) {
+      const core::Vec3& x = v.*s.field;
+      for (int a = 0; a < 3; ++a) {
+        *p++ = ',';
+        p = std::to_chars(p, end, x[a]).ptr;  // at most 24 characters
+      }
+    }
+  }
+  *p++ = '\n';
+  out.write(line.data(), p - line.data());
+}
+
+std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("t,", 0) != 0) throw std::runtime_error(path + ":1: expected the header t,p1_x,...");
+  const size_t cols = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+  if ((cols - 1) % kColumnsPerVehicle != 0 || cols < 1 + kColumnsPerVehicle) {
+    throw std::runtime_error(path + ":1: expected 1 + " + std::to_string(kColumnsPerVehicle) + " n columns, got " +
+                             std::to_string(cols));
+  }
+  const size_t n = (cols - 1) / kColumnsPerVehicle;
+  std::vector<StepRecord> out;
+  std::vector<double> v(cols);
+  for (long lineno = 2; std::getline(in, line); ++lineno) {
+    const char* p = line.c_str();
+    for (size_t k = 0; k < cols; ++k) {
+      char* end = nullptr;
+      v[k] = std::strtod(p, &end);
+      if (end == p || (k + 1 < cols && *end != ',') || (k + 1 == cols && *end != '\0')) {
+        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": column " + std::to_string(k + 1) +
+                                 ": expected a number");
+      }
+      p = end + 1;
+    }
+    StepRecord r;
+    r.step = static_cast<long>(out.size());
+    r.t_s = v[0];
+    r.vehicles.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t s = 0; s < kSignalCount; ++s) {
+        const size_t c = 1 + i * kColumnsPerVehicle + s * 3;
+        SignalOf(r.vehicles[i], s) = core::Vec3(v[c], v[c + 1], v[c + 2]);
+      }
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace swarm::engine
