@@ -1,4 +1,5 @@
 #include "agents/agent_app.h"
+#include "engine/cmdline/log.h"
 
 #include <algorithm>
 #include <cmath>
@@ -267,8 +268,7 @@ int AgentApp::Run() {
       }
       return "{" + list + "}";
     };
-    // One write: controllers of one process print concurrently.
-    std::cout << me + ": neighbours over DDS " + heard(true) + ", on the local bus " + heard(false) + "\n" << std::flush;
+    engine::log::Info(me + ": neighbours over DDS " + heard(true) + ", on the local bus " + heard(false));
   }
   runtime::WaitForParties(parties, *status_, me, o_.startup_timeout_s);
   status_->Publish(runtime::RunState::kReady);
@@ -297,17 +297,16 @@ int AgentApp::Run() {
     runtime::WatchOnce(*status_, limit, last_progress_, [&] { return Missing(); });
   }
   // The snapshot for the done line, while no listener can change it.
-  std::ostringstream done;  // one write: controllers of one process print concurrently
+  std::ostringstream done;
   done << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1
        << " steps computed; rejected samples " << rejected_ << "; error samples received from neighbours:";
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) done << " " << neighbour_ids_[k] << "=" << received_from_[k];
-  done << "\n";
   lock.unlock();
   command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
-  std::cout << done.str() << std::flush;
+  engine::log::Info(done.str());
   if (o_.with_monitor) runtime::AwaitMonitor(*status_);
   return runtime::kExitOk;
 }

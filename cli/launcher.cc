@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "engine/cmdline/command_line.h"
+#include "engine/cmdline/log.h"
 #include "engine/outputs/output.h"
 #include "engine/cmdline/run_options.h"
 #include "engine/scenario/scenario_loader.h"
@@ -58,13 +59,14 @@ std::string FindBinary(const std::string& self_exe, const std::string& name, con
                            (here.parent_path() / subdir).string() + ")");
 }
 
+// The message of a log's last line (engine/cmdline/log.h: without its time and level).
 std::string LastLine(const std::string& path) {
   std::ifstream in(path);
   std::string line, last;
   while (std::getline(in, line)) {
     if (!line.empty()) last = line;
   }
-  return last;
+  return std::string(engine::log::MessageOf(last));
 }
 
 pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int stdout_fd) {
@@ -99,6 +101,7 @@ std::string LastWords(const std::string& path) {
   std::ifstream in(path);
   std::string line, last;
   while (std::getline(in, line)) {
+    line = std::string(engine::log::MessageOf(line));
     if (line.rfind("swarm_", 0) != 0) continue;
     const size_t colon = line.find(": ");
     if (colon == std::string::npos) continue;
@@ -402,7 +405,8 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
           pending.append(buf, static_cast<size_t>(got));
           size_t nl;
           while ((nl = pending.find('\n')) != std::string::npos) {
-            const std::string line = pending.substr(0, nl);
+            const std::string logged = pending.substr(0, nl);
+            const std::string line(engine::log::MessageOf(logged));
             pending.erase(0, nl + 1);
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             std::cout << "[monitor] " << line;
@@ -411,7 +415,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
               if (wall > 0) std::printf("  (wall %.1f s, %.1fx real time)", wall, t / wall);
             }
             std::cout << std::endl;
-            std::ofstream(out + "/logs/monitor.log", std::ios::app) << line << "\n";
+            std::ofstream(out + "/logs/monitor.log", std::ios::app) << logged << "\n";
           }
         }
       }

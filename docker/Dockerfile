@@ -8,7 +8,7 @@ FROM ${BASE} AS build
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       cmake g++ make libeigen3-dev libprotobuf-dev protobuf-compiler libfastrtps-dev fastddsgen nlohmann-json3-dev \
-      libcli11-dev zlib1g-dev \
+      libcli11-dev libspdlog-dev zlib1g-dev \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DSWARM_BUILD_TESTS=OFF >/dev/null \
@@ -20,7 +20,7 @@ RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DSWARM_BUILD_TESTS=OFF >
 FROM ${BASE}
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      libfastrtps2.9 libfastcdr1 libprotobuf32 libstdc++6 gnuplot-nox fastdds-tools \
+      libfastrtps2.9 libfastcdr1 libprotobuf32 libspdlog1.10 libfmt9 zlib1g libstdc++6 gnuplot-nox fastdds-tools \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /out/bin/ /usr/local/bin/
 COPY dds/profiles/swarm_profiles.xml /etc/swarm/swarm_profiles.xml

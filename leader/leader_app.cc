@@ -1,4 +1,5 @@
 #include "leader/leader_app.h"
+#include "engine/cmdline/log.h"
 
 #include <algorithm>
 #include <cmath>
@@ -160,8 +161,8 @@ int LeaderApp::Run() {
   lock.unlock();
   leader_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
-  std::cout << "leader: done, " << schedule_.published() << " steps published; rejected samples " << rejected_
-            << std::endl;
+  engine::log::Info("leader: done, " + std::to_string(schedule_.published()) + " steps published; rejected samples " +
+                    std::to_string(rejected_));
   if (o_.with_monitor) runtime::AwaitMonitor(*status_);
   return runtime::kExitOk;
 }

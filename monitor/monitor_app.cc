@@ -1,4 +1,5 @@
 #include "monitor/monitor_app.h"
+#include "engine/cmdline/log.h"
 
 #include <algorithm>
 #include <cmath>
@@ -251,7 +252,7 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
                 "rejected %llu  incomplete %llu",
                 r.t_s, worst_e, worst_ec, tv, tv_u, static_cast<unsigned long long>(rejected),
                 static_cast<unsigned long long>(rows_.incomplete()));
-  std::cout << line << std::endl;
+  engine::log::Info(line);
 }
 
 int MonitorApp::Run() {
@@ -366,16 +367,18 @@ int MonitorApp::Run() {
     engine::WriteReport(o_.out, "Run " + s_.scenario.name + " (" + core::ControllerName(s_.scenario.controller.type) + ")",
                         description.str(), sum, records);
   } catch (const std::exception& e) {
-    std::cerr << "monitor: no report: " << e.what() << std::endl;  // the data files are complete
+    engine::log::Warn(std::string("monitor: no report: ") + e.what());  // the data files are complete
   }
   status_->Publish(runtime::RunState::kDone, reasons.empty() ? "" : "degraded: " + degraded);
   if (!reasons.empty()) {
-    // One write: it is the last word of a degraded run for whoever started the monitor.
-    std::cout << ("monitor: DEGRADED run (summary.json health): " + degraded + "\n") << std::flush;
+    // It is the last word of a degraded run for whoever started the monitor.
+    engine::log::Warn("monitor: DEGRADED run (summary.json health): " + degraded);
   }
-  std::cout << "monitor: done; max |e| over the last 20% = " << sum.max_abs_e_tail_m
-            << " m, RMS e over the last 40% = " << sum.rms_e_steady_m << " m, mean TV(tau) = " << sum.mean_tv_tau_per_s
-            << "; wrote " << o_.out << "/timeseries.csv and summary.json" << std::endl;
+  std::ostringstream last;
+  last << "monitor: done; max |e| over the last 20% = " << sum.max_abs_e_tail_m
+       << " m, RMS e over the last 40% = " << sum.rms_e_steady_m << " m, mean TV(tau) = " << sum.mean_tv_tau_per_s
+       << "; wrote " << o_.out << "/timeseries.csv and summary.json";
+  engine::log::Info(last.str());
   return reasons.empty() || o_.allow_degraded ? runtime::kExitOk : runtime::kExitDegraded;
 }
 

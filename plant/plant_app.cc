@@ -1,4 +1,5 @@
 #include "plant/plant_app.h"
+#include "engine/cmdline/log.h"
 
 #include <algorithm>
 #include <iostream>
@@ -254,7 +255,8 @@ int PlantApp::Run() {
   lock.unlock();
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();
   for (const auto& w : state_pubs_) retries += w->retries(), failed_writes += w->failures();
-  std::cerr << "plant: write retries " << retries << ", failed writes " << failed_writes << std::endl;
+  (failed_writes > 0 ? engine::log::Warn : engine::log::Info)("plant: write retries " + std::to_string(retries) +
+                                                              ", failed writes " + std::to_string(failed_writes));
   if (stopped) runtime::Stopped(*status_);
   if (!failure.empty()) runtime::Fail(*status_, failure);
   // Stay until the last states and clock are acknowledged: a lost sample can
@@ -264,17 +266,20 @@ int PlantApp::Run() {
   fleet_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::cout << "plant: done, " << last_step_ + 1 << " steps in " << wall << " s wall ("
-            << s_.scenario.timing.horizon_s / wall << "x real time); rejected commands " << rejected
-            << ", late commands " << late << ", missed commands " << missed << std::endl;
+  std::ostringstream done;
+  done << "plant: done, " << last_step_ + 1 << " steps in " << wall << " s wall (" << s_.scenario.timing.horizon_s / wall
+       << "x real time); rejected commands " << rejected << ", late commands " << late << ", missed commands " << missed;
+  engine::log::Info(done.str());
   if (!step_us.empty()) {
     // Lockstep step time: from publishing step k to the last command of step k
     // (step_us[k] is step k's).
     const size_t slowest = static_cast<size_t>(std::max_element(step_us.begin(), step_us.end()) - step_us.begin());
     std::sort(step_us.begin(), step_us.end());
     const auto at = [&](double q) { return step_us[static_cast<size_t>(q * (step_us.size() - 1))]; };
-    std::cout << "plant: step time median " << at(0.5) << " us, p99 " << at(0.99) << " us, max "
-              << step_us.back() << " us (step " << slowest << ") over " << step_us.size() << " steps" << std::endl;
+    std::ostringstream times;
+    times << "plant: step time median " << at(0.5) << " us, p99 " << at(0.99) << " us, max " << step_us.back()
+          << " us (step " << slowest << ") over " << step_us.size() << " steps";
+    engine::log::Info(times.str());
   }
   if (o_.with_monitor) runtime::AwaitMonitor(*status_);
   return runtime::kExitOk;

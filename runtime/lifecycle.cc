@@ -1,4 +1,5 @@
 #include "runtime/lifecycle.h"
+#include "engine/cmdline/log.h"
 
 #include <csignal>
 #include <iostream>
@@ -33,11 +34,9 @@ void Stopped(StatusBoard& status) {
 }
 
 int RunMain(const std::string& name, const std::function<int()>& body) {
-  // The last words, one write each (the launcher appends to the same log):
+  // The last words, one log line each (the launcher appends to the same log):
   // "<name>: bad input: ...", "<name>: failed: ...", "<name>: stopped by ...".
-  const auto say = [&](const std::string& kind, const std::string& what) {
-    std::cerr << (name + ": " + kind + what + "\n") << std::flush;
-  };
+  const auto say = [&](const std::string& kind, const std::string& what) { engine::log::Error(name + ": " + kind + what); };
   try {
     return body();
   } catch (const BadUsage& e) {
@@ -111,13 +110,13 @@ void WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
 void WatchOnce(StatusBoard& status, const std::function<double()>& limit_s, const Clock::time_point& last_progress,
                const std::function<std::string()>& stalled) {
   if (StopRequested()) {
-    std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
+    engine::log::Warn("(at the stop: " + stalled() + ")");
     Stopped(status);
   }
   const std::string trouble = status.Trouble();
   if (!trouble.empty()) {
     // Where this process stood, for the post-mortem: it may be the cause.
-    std::cerr << ("(at the stop: " + stalled() + ")\n") << std::flush;
+    engine::log::Warn("(at the stop: " + stalled() + ")");
     Fail(status, trouble);
   }
   if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());

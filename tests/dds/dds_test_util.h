@@ -42,6 +42,9 @@ inline ParticipantConfig LoopbackConfig(const std::string& name) {
   config.domain_id = PrivateDomainId();
   config.profile = kLoopbackProfile;  // explicit: ignore $SWARM_DDS_PROFILE
   config.name = name;
+  // A partition of this test process's own: two test processes that share a
+  // domain id under ctest -j (swarm/status is one topic name) never meet.
+  config.partition = "swarm.test." + std::to_string(getpid());
   return config;
 }
 

@@ -137,10 +137,14 @@ TEST(WriterTest, FullKeepAllHistoryMakesWriteReturnFalse) {
   }
   cv.notify_all();
   RecordProperty("first_failure", static_cast<int>(first_failure));
-  // 400 samples fill the instance; the reader took (and acknowledged) at
-  // most the first few before its thread stopped.
+  // 400 samples fill the instance, plus what the reader took (and
+  // acknowledged) before its thread stopped: a few on an idle machine (401
+  // to 410 seen), more when the writer's thread was descheduled meanwhile;
+  // not an exact count (a flake under ctest -j). What is asserted: no write
+  // fails before the history is full, and one fails soon after (far before
+  // the 5000 of max_samples: the instance limit is the one that acts).
   EXPECT_GT(first_failure, 400u);
-  EXPECT_LT(first_failure, 420u) << "first failure at " << first_failure;
+  EXPECT_LT(first_failure, 1000u) << "first failure at " << first_failure;
   EXPECT_EQ(writer.failures(), 1u);
 }
 

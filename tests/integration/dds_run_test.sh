@@ -42,6 +42,8 @@ cleanup() {
 trap cleanup EXIT
 ok() { echo "PASS: $*"; passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# Start of a process's log line: its time and level (engine/cmdline/log.h), for grep -E.
+L='^([0-9]{4}-[0-9-]+T[0-9:.]+Z [a-z]+ )?'
 # shellcheck source=eth0_watch.sh
 . "$(dirname "$0")/eth0_watch.sh"
 
@@ -235,7 +237,7 @@ if "$swarm" run "$scenario" --agents-per-process 3 --out "$tmp/grouped" > "$tmp/
   if [ -z "$result" ]; then ok "2 agent processes (1-3, 4-5): timeseries equals the engine within 1e-9"; else bad "grouped run differs: $result"; fi
   wrong=""
   for i in 1 2 3 4 5; do
-    line=$(grep -h "^agent $i: done.*error samples received from neighbours:" "$tmp"/grouped/logs/agents*.log)
+    line=$(grep -hE "${L}agent $i: done.*error samples received from neighbours:" "$tmp"/grouped/logs/agents*.log)
     got=$(echo "${line#*neighbours:}" | tr ' ' '\n' | grep '=' | cut -d= -f1 | tr '\n' ' ' | sed 's/ $//')
     counts=$(echo "${line#*neighbours:}" | tr ' ' '\n' | grep '=' | cut -d= -f2 | sort -u | tr '\n' ' ' | sed 's/ $//')
     [ "$got" = "${expect[$i]}" ] && [ "$counts" = "10001" ] || wrong="$wrong agent $i: {$got} ($counts);"
@@ -245,7 +247,7 @@ if "$swarm" run "$scenario" --agents-per-process 3 --out "$tmp/grouped" > "$tmp/
   declare -A split=([1]="{} {2 3}" [2]="{4} {1 3}" [3]="{5} {1 2}" [4]="{2} {}" [5]="{3} {}")
   wrong=""
   for i in 1 2 3 4 5; do
-    line=$(grep -h "^agent $i: neighbours over DDS" "$tmp"/grouped/logs/agents*.log)
+    line=$(grep -hE "${L}agent $i: neighbours over DDS" "$tmp"/grouped/logs/agents*.log)
     got=$(echo "$line" | sed -n 's/.*over DDS \({[0-9 ]*}\), on the local bus \({[0-9 ]*}\)/\1 \2/p')
     [ "$got" = "${split[$i]}" ] || wrong="$wrong agent $i: '$line';"
   done
@@ -339,7 +341,7 @@ for k in 0 1 2 4 5 6 7; do
 done
 unnamed=""
 for f in plant leader monitor agent1 agent2 agent4 agent5; do
-  grep -E "^swarm_[a-z]+: failed: .*(agent 3 is gone|the agent of vehicle 3 is gone)" "$tmp/hand/$f.log" |
+  grep -E "${L}swarm_[a-z]+: failed: .*(agent 3 is gone|the agent of vehicle 3 is gone)" "$tmp/hand/$f.log" |
     grep -qvE "vehicle [0-9, ]*[1245]" || unnamed="$unnamed $f"
 done
 if [ -z "$unnamed" ] && [ "$codes" = " 1 1 1 1 1 1 1" ]; then
@@ -587,11 +589,11 @@ hand_run "$tmp/mism" "mism-$$" $(( 80 + $$ % 20 )) "$tmp/p20.pbtxt" "$tmp/p20kp.
 hand_wait -1
 unnamed=""
 for f in plant leader monitor agent1 agent2 agent3 agent4 agent5; do
-  line=$(grep -E "^swarm_[a-z]+: failed: .*scenario mismatch" "$tmp/mism/$f.log" | tail -n 1)
+  line=$(grep -E "${L}swarm_[a-z]+: failed: .*scenario mismatch" "$tmp/mism/$f.log" | tail -n 1)
   { [[ "$line" == *"agent 3"* ]] && [[ "$line" == *"$hash_ok"* ]] && [[ "$line" == *"$hash_kp"* ]]; } || unnamed="$unnamed $f"
 done
 if [ "$codes" = " 1 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && no_outputs "$tmp/mism/out" &&
-   ! grep -q "^agent 3: done" "$tmp/mism/agent3.log" && ! grep -q "plant: done" "$tmp/mism/plant.log"; then
+   ! grep -qE "${L}agent 3: done" "$tmp/mism/agent3.log" && ! grep -q "plant: done" "$tmp/mism/plant.log"; then
   ok "a process with another scenario is refused: all 8 exit 1 naming agent 3, $hash_ok and $hash_kp; nothing ran"
 else
   first=$(echo $unnamed | cut -d' ' -f1)
@@ -651,7 +653,7 @@ for role in plant leader monitor; do
   unnamed=""
   for f in plant leader monitor agent1 agent2 agent3 agent4 agent5; do
     [ $f = $role ] && continue
-    grep -qE "^swarm_[a-z]+: failed: .*the $role is gone" "$tmp/hk-$role/$f.log" || unnamed="$unnamed $f"
+    grep -qE "${L}swarm_[a-z]+: failed: .*the $role is gone" "$tmp/hk-$role/$f.log" || unnamed="$unnamed $f"
   done
   if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ $took -lt 8000 ] && no_outputs "$tmp/hk-$role/out"; then
     ok "by hand, $role killed -9: the 7 others exit 1 within $took ms, each naming the $role; no outputs"
@@ -669,7 +671,7 @@ kill -TERM "${hand_pids[0]}"
 wait "${hand_pids[0]}"
 rc_plant=$?
 hand_wait 0
-if [ $rc_plant -eq 143 ] && grep -q "^swarm_plant: plant: stopped by SIGTERM" "$tmp/term/plant.log" &&
+if [ $rc_plant -eq 143 ] && grep -qE "${L}swarm_plant: plant: stopped by SIGTERM" "$tmp/term/plant.log" &&
    [ "$codes" = " 1 1 1 1 1 1 1" ] && grep -q "plant failed: plant: stopped by SIGTERM" "$tmp/term/agent3.log"; then
   ok "SIGTERM to the plant: it exits 143 saying so; the others exit 1 naming it"
 else

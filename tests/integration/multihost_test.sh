@@ -34,6 +34,8 @@ passes=0
 pids=()
 ok() { echo "PASS: $*"; passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# Start of a process's log line: its time and level (engine/cmdline/log.h), for grep -E.
+L='^([0-9]{4}-[0-9-]+T[0-9:.]+Z [a-z]+ )?'
 cleanup() {
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
   for h in h1 h2 h3 sw; do ip netns del "$tag-$h" 2>/dev/null; done
@@ -202,7 +204,7 @@ if want kill; then
     unnamed=""
     for f in monitor plant leader agent1 agent2 agent3 agent4 agent5; do
       [ $f = $role ] && continue
-      grep -qE "^swarm_[a-z]+: failed: .*the $role is gone" "$tmp/kill-$role/logs/$f.log" || unnamed="$unnamed $f"
+      grep -qE "${L}swarm_[a-z]+: failed: .*the $role is gone" "$tmp/kill-$role/logs/$f.log" || unnamed="$unnamed $f"
     done
     want_codes=$(echo " 1 1 1 1 1 1 1 1" | awk -v k=$k '{ $(k + 1) = "137"; print " " $0 }')
     if [ "$codes" = "$want_codes" ] && [ -z "$unnamed" ] && [ ! -e "$tmp/kill-$role/summary.json" ]; then
