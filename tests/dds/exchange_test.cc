@@ -119,6 +119,7 @@ int RunWriterChild(int argc, char** argv) {
   try {
     ParticipantConfig config = LoopbackConfig("exchange_child");
     config.domain_id = static_cast<uint32_t>(std::strtoul(argv[2], nullptr, 10));
+    config.partition = "swarm.test." + std::to_string(getppid());  // the parent test process's (LoopbackConfig)
     Participant participant(config);
     StateWriter writer(participant, argv[3]);
     const uint32_t ids = static_cast<uint32_t>(std::strtoul(argv[4], nullptr, 10));
