@@ -1,26 +1,19 @@
 #include "dds/participant.h"
 
-#include "dds/loopback_guard.h"
-
 #include <arpa/inet.h>
-#include <dirent.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/Locator.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/UDPv6TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+
+#include "dds/loopback_guard.h"
 
 #ifndef SWARM_DDS_DEFAULT_PROFILES_FILE
 #error "SWARM_DDS_DEFAULT_PROFILES_FILE must be defined by dds/CMakeLists.txt"
@@ -32,9 +25,7 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 namespace frtps = eprosima::fastrtps::rtps;
-using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
 using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
-using eprosima::fastdds::rtps::UDPv6TransportDescriptor;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 std::string GetEnv(const char* name) {

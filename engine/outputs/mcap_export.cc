@@ -35,6 +35,12 @@ void Colour(foxglove::Color* c, int vehicle, double alpha) {
   c->set_a(alpha);
 }
 
+void Cube(foxglove::Vector3* size, double d) {
+  size->set_x(d);
+  size->set_y(d);
+  size->set_z(d);
+}
+
 void Place(foxglove::Pose* pose, const core::Vec3& p) {
   pose->mutable_position()->set_x(p.x());
   pose->mutable_position()->set_y(p.y());
@@ -69,15 +75,11 @@ uint64_t WriteScene(McapWriter* w, uint16_t channel, const std::vector<StepRecor
       kv->set_value(std::to_string(v.e_m.norm()));
       foxglove::SpherePrimitive* body = e->add_spheres();
       Place(body->mutable_pose(), v.p_m);
-      body->mutable_size()->set_x(2.0);
-      body->mutable_size()->set_y(2.0);
-      body->mutable_size()->set_z(2.0);
+      Cube(body->mutable_size(), 2.0);
       Colour(body->mutable_color(), id, 1.0);
       foxglove::CubePrimitive* desired = e->add_cubes();
       Place(desired->mutable_pose(), v.pd_m);
-      desired->mutable_size()->set_x(1.5);
-      desired->mutable_size()->set_y(1.5);
-      desired->mutable_size()->set_z(1.5);
+      Cube(desired->mutable_size(), 1.5);
       Colour(desired->mutable_color(), id, 0.35);
       foxglove::LinePrimitive* line = e->add_lines();
       line->set_type(foxglove::LinePrimitive::LINE_STRIP);
