@@ -131,7 +131,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << "set terminal pngcairo size 1100,800 font ',10'\n";
   // Fig. 4: desired (black) and achieved trajectories, markers every tenth of the run.
   g << "stats full(1) using 1 nooutput\n"
-    << "m = int(STATS_records / 10)\n"
+    << "m = int(STATS_records / 10)\nif (m < 1) m = 1\n"
     << "set output 'fig4_trajectory_3d.png'\n"
     << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"

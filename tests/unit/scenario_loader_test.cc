@@ -328,6 +328,28 @@ TEST(CliTest, SimWritesTheRunFolder) {
   }
 }
 
+// A run of a few steps still gets its whole report: gnuplot's marker
+// interval was int(rows / 10) = 0 below 10 rows, and the report failed,
+// leaving an empty figure.
+TEST(CliTest, AReportOfAFewStepsIsComplete) {
+  const TempDir dir;
+  std::ifstream in(kScenarios + "paper.pbtxt");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const size_t at = s.find("horizon_s: 100");
+  ASSERT_NE(at, std::string::npos);
+  s.replace(at, 14, "horizon_s: 0.03");
+  const fs::path scenario = dir.path() / "tiny.pbtxt", out = dir.path() / "tiny";
+  std::ofstream(scenario) << s;
+  ASSERT_EQ(RunCli("sim " + scenario.string() + " --out " + out.string() + " --report", dir), 0);
+  EXPECT_TRUE(fs::exists(out / "report.md"));
+  for (const char* png : {"fig4_trajectory_3d.png", "fig5_errors.png", "fig7_control_steady.png"}) {
+    ASSERT_TRUE(fs::exists(out / png)) << png;
+    EXPECT_GT(fs::file_size(out / png), 1000u) << png;
+  }
+}
+
 TEST(CliTest, SimRunsThePaperScenario) {
   // GIVEN the paper scenario WHEN `swarm sim --out=DIR` runs it
   const TempDir dir;
