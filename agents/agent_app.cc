@@ -1,13 +1,12 @@
 #include "agents/agent_app.h"
-#include "engine/cmdline/log.h"
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <limits>
 #include <sstream>
 
 #include "dds/topics.h"
+#include "engine/cmdline/log.h"
 #include "engine/loop/engine.h"
 #include "runtime/convert.h"
 
@@ -138,7 +137,7 @@ void AgentApp::Advance() {
     if (steps_.track() == nullptr) {
       steps_.SetTrack(agent_.Track(*state, leader));
       const msg::TrackingError e = runtime::ToMsg(id_, k, leader.t_s, steps_.track()->error);
-      errors_out_.push_back(e);  // neighbours in other processes (DDS) and in this one (bus), by Flush
+      errors_out_.push_back(e);  // neighbours in other processes (DDS) and in this one (bus), by Send
     }
     if (!steps_.HasAllNeighbours()) return;
     const core::TrackResult& track = *steps_.track();
@@ -192,13 +191,17 @@ void AgentApp::Send(std::unique_lock<std::mutex>& lock, bool patient) {
   const bool telemetry_left = !telemetry_out_.empty();
   // Written with mu_ released: the listeners go on taking samples meanwhile.
   lock.unlock();
+  // In a listener the first write that fails stops its writer's samples
+  // here (they are retried on Run's thread, in order); on Run's thread a
+  // sample WriteReliably gave up on (after 5 s) is lost, as before, and the
+  // others still go, errors to the bus too.
   size_t e = 0, c = 0;
   for (; e < errors.size(); ++e) {
-    if (!(patient ? error_pub_->WriteReliably(errors[e]) : error_pub_->write(errors[e]))) break;
+    if (!(patient ? error_pub_->WriteReliably(errors[e]) : error_pub_->write(errors[e])) && !patient) break;
     bus_.Deliver(errors[e]);
   }
-  for (; c < commands.size() && e == errors.size(); ++c) {
-    if (!(patient ? command_pub_->WriteReliably(commands[c]) : command_pub_->write(commands[c]))) break;
+  for (; c < commands.size(); ++c) {
+    if (!(patient ? command_pub_->WriteReliably(commands[c]) : command_pub_->write(commands[c])) && !patient) break;
   }
   for (const msg::TelemetryBatch& b : telemetry) {
     telemetry_pub_->write(b);
@@ -206,8 +209,7 @@ void AgentApp::Send(std::unique_lock<std::mutex>& lock, bool patient) {
   }
   lock.lock();
   if (patient) {
-    // WriteReliably gave up after 5 s: the step stalls and the watch names it.
-    backlog_ = false;
+    backlog_ = false;  // all written, or given up on: the step stalls and the watch names it
     return;
   }
   if (e < errors.size() || c < commands.size()) {

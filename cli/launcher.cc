@@ -20,10 +20,10 @@
 
 #include "engine/cmdline/command_line.h"
 #include "engine/cmdline/log.h"
-#include "engine/outputs/output.h"
 #include "engine/cmdline/run_options.h"
-#include "engine/scenario/scenario_loader.h"
+#include "engine/outputs/output.h"
 #include "engine/outputs/summary.h"
+#include "engine/scenario/scenario_loader.h"
 
 namespace swarm::cli {
 namespace {
@@ -234,28 +234,26 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
          "--domain", [&](const std::string& v) { domain = static_cast<int>(engine::ParseDomain("--domain", v)); },
          "DDS domain id (default derived from this process id)")
       ->type_name("N")
-      ->check(engine::Checked("--domain", [](const std::string& o, const std::string& v) { engine::ParseDomain(o, v); }));
+      ->check(engine::Checked("--domain", engine::ParseDomain));
   app.add_option("--run-id", run_id, "the run's id (default a new one)")
       ->type_name("ID")
-      ->check(engine::Checked("--run-id", [](const std::string& o, const std::string& v) { engine::CheckRunId(o, v); }));
+      ->check(engine::Checked("--run-id", engine::CheckRunId));
   app.add_flag("--allow-degraded", allow_degraded, "a degraded run exits 0");
   // --realtime alone is 1x; --realtime=F is F x real time (checked here: bad input names no child).
   std::string realtime;
   app.add_flag("--realtime{1}", realtime, "real time, paced at F x real time (0.001..10000; --realtime: 1)")
       ->type_name("[=F]")
-      ->check(engine::Checked("--realtime", [](const std::string& o, const std::string& v) {
-        engine::ParseRealtimeFactor(o, v);
-      }));
+      ->check(engine::Checked("--realtime", engine::ParseRealtimeFactor));
   app.add_option_function<std::string>(
          "--step-timeout", [&](const std::string& v) { pass.insert(pass.end(), {"--step-timeout", v}); },
          "fail if the run makes no progress for S s (default 10)")
       ->type_name("S")
-      ->check(engine::Checked("--step-timeout", [](const std::string& o, const std::string& v) { engine::ParseTimeout(o, v); }));
+      ->check(engine::Checked("--step-timeout", engine::ParseTimeout));
   app.add_option_function<std::string>(
          "--startup-timeout", [&](const std::string& v) { pass.insert(pass.end(), {"--startup-timeout", v}); },
          "wait at most S s for the processes to start (default 60)")
       ->type_name("S")
-      ->check(engine::Checked("--startup-timeout", [](const std::string& o, const std::string& v) { engine::ParseTimeout(o, v); }));
+      ->check(engine::Checked("--startup-timeout", engine::ParseTimeout));
   engine::SummaryOptions summary_check;
   engine::AddSummaryOptions(app, &summary_check, &monitor_args);
   app.add_option("--leader-follow", follow, "the leader forwards a real vehicle's VehicleState samples")
@@ -291,7 +289,6 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       }));
   if (!engine::ParseCommandLine(app, args)) return 0;
   if (!realtime.empty()) pass.push_back("--realtime=" + realtime);
-  if (scenario.empty()) throw std::invalid_argument("run needs a SCENARIO");
   const engine::LoadedScenario s = engine::LoadScenarioFile(scenario);  // bad input: exit 2 before anything starts
   if (out.empty()) {
     char stamp[32];

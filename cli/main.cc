@@ -13,17 +13,17 @@
 #include <string>
 #include <vector>
 
-#include "engine/cmdline/command_line.h"
-#include "engine/loop/engine.h"
-#include "engine/scenario/generate.h"
-#include "engine/outputs/mcap_export.h"
-#include "engine/report/report.h"
-#include "engine/outputs/runlog.h"
-#include "engine/outputs/output.h"
-#include "engine/cmdline/run_options.h"
-#include "engine/scenario/scenario_loader.h"
-#include "engine/outputs/summary.h"
 #include "cli/launcher.h"
+#include "engine/cmdline/command_line.h"
+#include "engine/cmdline/run_options.h"
+#include "engine/loop/engine.h"
+#include "engine/outputs/mcap_export.h"
+#include "engine/outputs/output.h"
+#include "engine/outputs/runlog.h"
+#include "engine/outputs/summary.h"
+#include "engine/report/report.h"
+#include "engine/scenario/generate.h"
+#include "engine/scenario/scenario_loader.h"
 
 namespace {
 

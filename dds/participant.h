@@ -81,7 +81,6 @@ struct ParticipantConfig {
   std::string partition;
 };
 
-
 class Participant {
  public:
   using Config = ParticipantConfig;

@@ -1,14 +1,13 @@
 #include "leader/leader_app.h"
-#include "engine/cmdline/log.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <thread>
 
 #include "core/agent.h"
 #include "dds/topics.h"
+#include "engine/cmdline/log.h"
 #include "runtime/convert.h"
 
 namespace swarm::leader {

@@ -1,17 +1,16 @@
 #include "monitor/monitor_app.h"
-#include "engine/cmdline/log.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <sstream>
 #include <thread>
 
 #include "core/chattering.h"
 #include "dds/topics.h"
-#include "engine/report/report.h"
+#include "engine/cmdline/log.h"
 #include "engine/outputs/summary.h"
+#include "engine/report/report.h"
 #include "runtime/convert.h"
 
 namespace swarm::monitor {

@@ -1,13 +1,12 @@
 #include "plant/plant_app.h"
-#include "engine/cmdline/log.h"
 
 #include <algorithm>
-#include <iostream>
 #include <numeric>
 #include <sstream>
 #include <thread>
 
 #include "dds/topics.h"
+#include "engine/cmdline/log.h"
 #include "engine/loop/engine.h"
 #include "runtime/convert.h"
 

@@ -1,9 +1,9 @@
 #include "runtime/lifecycle.h"
-#include "engine/cmdline/log.h"
 
 #include <csignal>
-#include <iostream>
 #include <thread>
+
+#include "engine/cmdline/log.h"
 
 namespace swarm::runtime {
 namespace {

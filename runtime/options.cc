@@ -74,36 +74,33 @@ Options ParseOptions(int argc, char** argv, const std::string& name, const std::
   if (const char* r = std::getenv("SWARM_RUN_ID")) o.run_id = CheckRunId("$SWARM_RUN_ID", r);
   CLI::App app(about, name);
   app.footer(engine::ExitCodesHelp(true));
-  const auto check = [](const std::string& opt, auto parse) {
-    return engine::Checked(opt, [parse](const std::string& n, const std::string& v) { parse(n, v); });
-  };
   app.add_option("SCENARIO,--scenario", o.scenario, "scenario file (the same for every process of the run)")
       ->required();
   app.add_option("--run-id", o.run_id,
                  "the run's identity, the same for all its processes (default $SWARM_RUN_ID;\n"
                  "required; `swarm run` makes one)")
       ->type_name("ID")
-      ->check(check("--run-id", engine::CheckRunId));
+      ->check(engine::Checked("--run-id", engine::CheckRunId));
   app.add_option_function<std::string>(
          "--domain", [&](const std::string& v) { o.domain = ParseDomain("--domain", v); },
          "DDS domain id (default $SWARM_DDS_DOMAIN or 0)")
       ->type_name("N")
-      ->check(check("--domain", engine::ParseDomain));
+      ->check(engine::Checked("--domain", engine::ParseDomain));
   app.add_option("--profile", o.profile, "DDS participant profile (default swarm_loopback)")->type_name("NAME");
   app.add_option_function<std::string>(
          "--startup-timeout", [&](const std::string& v) { o.startup_timeout_s = ParseTimeout("--startup-timeout", v); },
          "wait at most S s for the other processes (default 60)")
       ->type_name("S")
-      ->check(check("--startup-timeout", engine::ParseTimeout));
+      ->check(engine::Checked("--startup-timeout", engine::ParseTimeout));
   app.add_option_function<std::string>(
          "--step-timeout", [&](const std::string& v) { o.step_timeout_s = ParseTimeout("--step-timeout", v); },
          "fail if the run makes no progress for S s (default 10)")
       ->type_name("S")
-      ->check(check("--step-timeout", engine::ParseTimeout));
+      ->check(engine::Checked("--step-timeout", engine::ParseTimeout));
   std::string realtime;
   app.add_flag("--realtime{1}", realtime, "real-time mode: the plant paces at F x real time (0.001..10000; 1)")
       ->type_name("[=F]")
-      ->check(check("--realtime", engine::ParseRealtimeFactor));
+      ->check(engine::Checked("--realtime", engine::ParseRealtimeFactor));
   app.add_option("--follow", o.follow_topic, "plant, leader: a leader follows this vehicle state topic")
       ->type_name("TOPIC");
   app.add_flag("--without-monitor", [&](std::int64_t) { o.with_monitor = false; }, "do not wait for a monitor");
@@ -113,7 +110,7 @@ Options ParseOptions(int argc, char** argv, const std::string& name, const std::
            "the vehicles whose controllers this process runs: 3, 1-5 or 1,4,7-9")
         ->type_name("LIST")
         ->required()
-        ->check(check("--id", ParseIdList));
+        ->check(engine::Checked("--id", ParseIdList));
     app.add_option_function<std::string>(
            "--inject-nan-at",
            [&](const std::string& v) {

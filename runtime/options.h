@@ -11,8 +11,8 @@
 
 #include "dds/participant.h"
 #include "engine/cmdline/run_options.h"
-#include "engine/scenario/scenario_loader.h"
 #include "engine/outputs/summary.h"
+#include "engine/scenario/scenario_loader.h"
 
 namespace swarm::runtime {
 

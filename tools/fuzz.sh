@@ -18,12 +18,7 @@ case "${1:---short}" in
   --time) limit=(-max_total_time="${2:?--time S}") ;;
   *) echo "usage: tools/fuzz.sh [--short | --runs N | --time S]" >&2; exit 2 ;;
 esac
-"$root/tools/setup.sh"
-if ! command -v clang++-14 >/dev/null || [ ! -d /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux ]; then
-  echo "fuzz: installing clang-14 and its runtime (libFuzzer, sanitizers)"
-  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang-14 libclang-rt-14-dev >/dev/null
-fi
+"$root/tools/setup.sh"  # clang-14 and its runtime (libFuzzer, sanitizers) too
 b="$root/build-fuzz"
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$b" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWARM_FUZZ=ON \
   -DSWARM_BUILD_TESTS=OFF >/dev/null

@@ -8,7 +8,8 @@
 
 namespace swarm::engine {
 
-CLI::Validator Checked(const std::string& option, std::function<void(const std::string&, const std::string&)> check) {
+CLI::Validator detail::Checked(const std::string& option,
+                               std::function<void(const std::string&, const std::string&)> check) {
   return CLI::Validator(
       [option, check](std::string& value) -> std::string {
         try {

@@ -15,9 +15,18 @@
 
 namespace swarm::engine {
 
-// A validator running check(option, value), which throws
-// std::invalid_argument with a message that starts with the option's name.
+namespace detail {
 CLI::Validator Checked(const std::string& option, std::function<void(const std::string&, const std::string&)> check);
+}  // namespace detail
+
+// A validator running check(option, value), which throws
+// std::invalid_argument with a message that starts with the option's name;
+// what it returns is not used, so a parser serves as its own check:
+// Checked("--domain", ParseDomain).
+template <class F>
+CLI::Validator Checked(const std::string& option, F check) {
+  return detail::Checked(option, [check](const std::string& o, const std::string& v) { (void)check(o, v); });
+}
 
 // Parses args (without the program's name). Returns true if the command
 // should run; false if --help was asked for (the help is printed). Throws

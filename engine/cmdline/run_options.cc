@@ -25,7 +25,6 @@ double ParseNumberOption(const std::string& option, const std::string& value) {
   return d;
 }
 
-
 std::string CheckRunId(const std::string& opt, const std::string& id) {
   if (id.empty() || id.size() > 64 ||
       id.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") != std::string::npos) {

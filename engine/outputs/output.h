@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "engine/outputs/record.h"
+#include "engine/outputs/summary.h"
 #include "engine/scenario/describe.h"
 #include "engine/scenario/scenario_loader.h"
-#include "engine/outputs/summary.h"
 
 namespace swarm::engine {
 

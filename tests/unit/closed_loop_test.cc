@@ -15,8 +15,8 @@
 
 #include "engine/loop/engine.h"
 #include "engine/outputs/output.h"
-#include "engine/scenario/scenario_loader.h"
 #include "engine/outputs/summary.h"
+#include "engine/scenario/scenario_loader.h"
 
 namespace swarm::engine {
 namespace {

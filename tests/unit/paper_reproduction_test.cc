@@ -17,8 +17,8 @@
 #include "core/agent.h"
 #include "core/chattering.h"
 #include "engine/loop/engine.h"
-#include "engine/scenario/scenario_loader.h"
 #include "engine/outputs/summary.h"
+#include "engine/scenario/scenario_loader.h"
 #include "test_util.h"
 
 namespace swarm::engine {
