@@ -10,6 +10,7 @@ add_library(swarm_core STATIC
   formation.cc
   graph.cc
   leader.cc
+  network.cc
   nldi.cc
   plant.cc
   scenario.cc

@@ -33,9 +33,21 @@ TrackResult Agent::Track(const Measurement& own, const LeaderBroadcast& leader) 
 ControlResult Agent::Control(const ControllerState& state, const TrackResult& track,
                              const std::vector<ErrorTriple>& neighbour_errors,
                              const Measurement& own) const {
+  std::vector<const ErrorTriple*> live;
+  live.reserve(neighbour_errors.size());
+  for (const ErrorTriple& e : neighbour_errors) live.push_back(&e);
+  return Control(state, track, live, own);
+}
+
+ControlResult Agent::Control(const ControllerState& state, const TrackResult& track,
+                             const std::vector<const ErrorTriple*>& neighbour_errors,
+                             const Measurement& own) const {
   SWARM_ASSERT(neighbour_errors.size() == neighbours_.size());
-  std::vector<NeighbourError> nb = neighbours_;
-  for (size_t k = 0; k < nb.size(); ++k) nb[k].error = neighbour_errors[k];
+  std::vector<NeighbourError> nb;
+  nb.reserve(neighbours_.size());
+  for (size_t k = 0; k < neighbours_.size(); ++k) {
+    if (neighbour_errors[k] != nullptr) nb.push_back({neighbours_[k].weight, *neighbour_errors[k]});
+  }
   ControlResult r;
   r.coupled = CoupledError(lambda_, track.error, nb);
   ControllerInput in{track.desired, track.error, r.coupled};

@@ -46,6 +46,10 @@ class Agent {
   TrackResult Track(const Measurement& own, const LeaderBroadcast& leader) const;
   ControlResult Control(const ControllerState& state, const TrackResult& track,
                         const std::vector<ErrorTriple>& neighbour_errors, const Measurement& own) const;
+  // The same with some edges dropped (core/network.h): a null error leaves
+  // its neighbour out of the coupled error (Eq. 46); the others keep a_ij.
+  ControlResult Control(const ControllerState& state, const TrackResult& track,
+                        const std::vector<const ErrorTriple*>& neighbour_errors, const Measurement& own) const;
 
   const std::vector<int>& neighbour_indices() const { return neighbour_indices_; }
 

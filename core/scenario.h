@@ -12,6 +12,7 @@
 #include "core/formation.h"
 #include "core/graph.h"
 #include "core/leader.h"
+#include "core/network.h"
 
 namespace swarm::core {
 
@@ -52,6 +53,7 @@ struct Scenario {
   WindFrameBounds bounds;
   double epsilon = 0.0;
   Timing timing;
+  NetworkSpec network;  // links and faults (core/network.h); perfect by default
 };
 
 // The controller of vehicle index i. Throws std::invalid_argument when the

@@ -30,32 +30,66 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
   const double period = s_.timing.control_period_s, h = s_.timing.physics_step_s;
   const int substeps = s_.timing.substeps();
   const long steps = s_.timing.control_steps();
+  const core::NetworkSpec& net = s_.network;
 
   std::vector<core::PlantState> x(n);
   std::vector<core::AircraftInputs> inputs(n);
   std::vector<core::ControllerState> cstate(n);
+  std::vector<core::LeaderFeed> feeds;
+  std::vector<core::NeighbourLinks> links;
   for (size_t i = 0; i < n; ++i) {
     x[i] = core::StateFromPositionVelocity(s_.vehicles[i].p0_m, s_.vehicles[i].v0_mps);
     inputs[i] = core::PointMassPlant::TrimInputs(x[i]);
+    feeds.emplace_back(net, static_cast<int>(i), period);
+    links.emplace_back(net, static_cast<int>(i), agents_[i].neighbour_indices(), period);
   }
   std::vector<core::Measurement> meas(n);
   std::vector<core::TrackResult> track(n);
-  std::vector<core::ErrorTriple> nb;
+  std::vector<core::VehicleMode> mode(n);
   StepRecord rec;
   rec.vehicles.resize(n);
+  rec.links.resize(n);
   for (long k = 0; k <= steps; ++k) {
     const double t = k * period;
     const core::LeaderBroadcast leader = core::MakeBroadcast(s_.leader->Evaluate(t), s_.frame);
     for (size_t i = 0; i < n; ++i) {
+      // The order of every DDS agent (agents/agent_app.cc): the leader's
+      // link and the faults, a rejoin's fresh start, its own track.
+      mode[i] = feeds[i].Step(k, &leader);
+      if (feeds[i].restarted()) {
+        links[i].Restart(k);
+        cstate[i] = core::ControllerState{};
+      }
       meas[i] = plants_[i].Measure(t, x[i], inputs[i]);
-      track[i] = agents_[i].Track(meas[i], leader);
+      if (mode[i] == core::VehicleMode::kRunning) {
+        track[i] = agents_[i].Track(meas[i], core::ExtrapolateLeader(feeds[i].newest()->value, t));
+      }
     }
     rec.step = k;
     rec.t_s = t;
     for (size_t i = 0; i < n; ++i) {
-      nb.clear();
-      for (int j : agents_[i].neighbour_indices()) nb.push_back(track[j].error);
-      const core::ControlResult c = agents_[i].Control(cstate[i], track[i], nb, meas[i]);
+      const std::vector<int>& nb = agents_[i].neighbour_indices();
+      for (size_t slot = 0; slot < nb.size(); ++slot) {
+        const size_t j = static_cast<size_t>(nb[slot]);
+        const core::NeighbourMessage m{track[j].error, meas[j].p_m};
+        links[i].Offer(slot, k, mode[j] == core::VehicleMode::kRunning ? &m : nullptr, meas[i].p_m);
+      }
+      const std::vector<const core::ErrorTriple*> live = links[i].Live(k);
+      VehicleLinks& vl = rec.links[i];
+      vl = VehicleLinks{};
+      vl.mode = static_cast<uint8_t>(mode[i]);
+      if (mode[i] != core::VehicleMode::kRunning) {
+        rec.vehicles[i] = InactiveSample();  // the plant holds its last command
+        continue;
+      }
+      for (size_t slot = 0; slot < nb.size(); ++slot) {
+        if (live[slot] == nullptr) vl.dropped.push_back(static_cast<uint32_t>(nb[slot] + 1));
+      }
+      vl.leader_age_steps = k - feeds[i].newest()->sent;
+      vl.delivered = links[i].delivered() + feeds[i].delivered();
+      vl.lost = links[i].lost() + feeds[i].lost();
+      vl.late = links[i].late() + feeds[i].late();
+      const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, meas[i]);
       rec.vehicles[i] = SampleOf(meas[i], track[i], c);
       cstate[i] = c.out.next;
       inputs[i] = c.inputs;

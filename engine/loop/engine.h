@@ -29,6 +29,8 @@ class Engine {
 
   // Runs to the horizon, calling sink once per control step (steps 0..K).
   // Throws std::runtime_error naming the vehicle if a plant leaves its domain.
+  // The scenario's network and faults (core/network.h) apply in simulated
+  // time, call for call as the DDS processes apply them.
   void Run(const std::function<void(const StepRecord&)>& sink);
 
  private:

@@ -106,7 +106,10 @@ Json SummaryHeader(const LoadedScenario& ls, const std::string& mode) {
 
 Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const std::vector<StepRecord>& records,
                         const SummaryOptions& options, const Json& header) {
-  const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario), options);
+  SummaryOptions o = options;
+  o.network = &s.scenario.network;
+  o.leader_max_age_steps = s.scenario.network.leader_max_age_steps;
+  const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario), o);
   TimeseriesWriter csv(dir, static_cast<int>(s.scenario.vehicles.size()));
   for (const StepRecord& r : records) csv.Write(r);
   WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, header));

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -22,6 +24,15 @@ VehicleSample SampleOf(const core::Measurement& own, const core::TrackResult& tr
   v.u_mps2 = c.out.u_mps2;
   return v;
 }
+
+VehicleSample InactiveSample() {
+  VehicleSample v;
+  const core::Vec3 nan = core::Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  for (const SignalInfo& s : kSignals) v.*s.field = nan;
+  return v;
+}
+
+bool IsInactive(const VehicleSample& v) { return std::isnan(v.p_m.x()); }
 
 void WriteCsvHeader(std::ostream& out, int vehicles) {
   out << "t";

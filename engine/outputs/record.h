@@ -50,10 +50,24 @@ inline constexpr size_t Index(SignalId id) { return static_cast<size_t>(id); }
 // processes record it.
 VehicleSample SampleOf(const core::Measurement& own, const core::TrackResult& track, const core::ControlResult& c);
 
+// A sample of a vehicle that does not control at its step (failed, frozen,
+// no leader yet): every signal NaN (docs/network.md).
+VehicleSample InactiveSample();
+bool IsInactive(const VehicleSample& v);
+
+// One vehicle's links at one control step (core/network.h).
+struct VehicleLinks {
+  uint8_t mode = 0;               // core::VehicleMode: 0 running, 1 failed, 2 frozen, 3 no leader yet
+  std::vector<uint32_t> dropped;  // running: ids of the neighbours whose edge is dropped
+  int64_t leader_age_steps = -1;  // running: steps since the leader state in use was sent
+  uint64_t delivered = 0, lost = 0, late = 0;  // running: incoming messages so far, leader's included
+};
+
 struct StepRecord {
   long step = 0;
   double t_s = 0.0;
   std::vector<VehicleSample> vehicles;
+  std::vector<VehicleLinks> links;  // per vehicle
 };
 
 void WriteCsvHeader(std::ostream& out, int vehicles);

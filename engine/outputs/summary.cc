@@ -8,6 +8,115 @@
 
 namespace swarm::engine {
 
+namespace {
+
+void AddEvent(NetworkFigures* nf, double t, int vehicle, const char* what, int neighbour = 0) {
+  ++nf->events_total;
+  if (nf->events.size() < NetworkFigures::kMaxEvents) nf->events.push_back({t, vehicle, what, neighbour});
+}
+
+// The network figures from the records' links: every change of a vehicle's
+// mode, dropped edges and leader age between consecutive steps, and per
+// fault what followed.
+void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std::pair<int, int>>& edges,
+                      double band_m, const SummaryOptions& o, NetworkFigures* nf) {
+  if (rec.empty() || rec.front().links.size() != rec.front().vehicles.size()) return;
+  const size_t n = rec.front().vehicles.size();
+  std::vector<uint8_t> mode(n, 0);
+  std::vector<std::vector<uint32_t>> dropped(n);
+  std::vector<bool> leader_lost(n, false);
+  std::vector<VehicleLinks> last(n);
+  const auto mode_name = [](uint8_t m) {
+    static const char* names[] = {"running", "failed", "frozen", "no leader"};
+    return m < 4 ? names[m] : "?";
+  };
+  for (const StepRecord& r : rec) {
+    for (size_t i = 0; i < n; ++i) {
+      const VehicleLinks& l = r.links[i];
+      const int id = static_cast<int>(i + 1);
+      if (l.mode != mode[i] || (r.step == 0 && l.mode != 0)) AddEvent(nf, r.t_s, id, mode_name(l.mode));
+      mode[i] = l.mode;
+      if (l.mode != 0) continue;  // nothing is known of an inactive vehicle's links
+      last[i] = l;
+      for (uint32_t j : l.dropped) {
+        if (std::find(dropped[i].begin(), dropped[i].end(), j) == dropped[i].end()) {
+          ++nf->edge_drops;
+          AddEvent(nf, r.t_s, id, "edge dropped", static_cast<int>(j));
+        }
+      }
+      for (uint32_t j : dropped[i]) {
+        if (std::find(l.dropped.begin(), l.dropped.end(), j) == l.dropped.end()) {
+          ++nf->edge_recoveries;
+          AddEvent(nf, r.t_s, id, "edge back", static_cast<int>(j));
+        }
+      }
+      dropped[i] = l.dropped;
+      const bool lost = o.leader_max_age_steps >= 0 && l.leader_age_steps > o.leader_max_age_steps;
+      if (lost && !leader_lost[i]) {
+        ++nf->leader_losses;
+        AddEvent(nf, r.t_s, id, "leader lost");
+      }
+      if (!lost && leader_lost[i]) AddEvent(nf, r.t_s, id, "leader back");
+      leader_lost[i] = lost;
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    nf->delivered += last[i].delivered;
+    nf->lost += last[i].lost;
+    nf->late += last[i].late;
+  }
+  if (o.network == nullptr) return;
+  const double period = rec.size() > 1 ? rec[1].t_s - rec[0].t_s : 1.0;
+  const auto at = [&](long step) { return std::min<size_t>(static_cast<size_t>(step), rec.size() - 1); };
+  for (const core::Fault& f : o.network->faults) {
+    using Kind = core::Fault::Kind;
+    if (f.kind != Kind::kFail && f.kind != Kind::kFreeze && f.kind != Kind::kRejoin) continue;
+    FaultFigures ff;
+    ff.kind = f.kind == Kind::kFail ? "fail" : (f.kind == Kind::kFreeze ? "freeze" : "rejoin");
+    ff.vehicle = f.a + 1;
+    ff.t_s = static_cast<double>(f.from) * period;
+    if (f.kind != Kind::kRejoin) {
+      // Until every neighbour has dropped the edge to it.
+      double detect = 0.0;
+      bool all = true;
+      for (const auto& [a, b] : edges) {
+        if (a != ff.vehicle && b != ff.vehicle) continue;
+        const size_t other = static_cast<size_t>((a == ff.vehicle ? b : a) - 1);
+        double when = -1.0;
+        for (size_t k = at(f.from); k < rec.size() && (f.to < 0 || static_cast<long>(k) < f.to); ++k) {
+          const VehicleLinks& l = rec[k].links[other];
+          if (l.mode == 0 && std::find(l.dropped.begin(), l.dropped.end(), static_cast<uint32_t>(ff.vehicle)) != l.dropped.end()) {
+            when = rec[k].t_s - ff.t_s;
+            break;
+          }
+        }
+        if (when < 0.0) all = false;
+        detect = std::max(detect, when);
+      }
+      ff.detect_s = all ? detect : -1.0;
+    }
+    const long back = f.kind == Kind::kRejoin ? f.from : f.to;
+    if (back >= 0 && static_cast<size_t>(back) < rec.size()) {
+      // From its return until its error stays within the band.
+      double last_out = -1.0;
+      bool active = false;
+      for (size_t k = static_cast<size_t>(back); k < rec.size(); ++k) {
+        const VehicleSample& v = rec[k].vehicles[static_cast<size_t>(f.a)];
+        if (IsInactive(v) || v.e_m.cwiseAbs().maxCoeff() > band_m) {
+          last_out = rec[k].t_s;
+        } else {
+          active = true;
+        }
+      }
+      const double t_back = static_cast<double>(back) * period;
+      if (active && last_out < rec.back().t_s) ff.reconverge_s = last_out < 0.0 ? 0.0 : last_out + period - t_back;
+    }
+    nf->faults.push_back(ff);
+  }
+}
+
+}  // namespace
+
 Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::vector<std::pair<int, int>>& edges,
                   const SummaryOptions& o) {
   Summary out;
@@ -30,8 +139,15 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     double last_outside = -1.0;
     bool ever_outside = false;
     std::vector<double> tau[3], u[3];
+    bool survivor = true;
     for (const StepRecord& r : rec) {
       const VehicleSample& v = r.vehicles[i];
+      if (IsInactive(v)) {
+        last_outside = r.t_s;  // not settled while it does not control
+        ever_outside = true;
+        if (r.t_s >= out.steady_from_s - eps) survivor = false;
+        continue;
+      }
       f.peak_abs_tau_mps2 = std::max(f.peak_abs_tau_mps2, v.tau_mps2.cwiseAbs().maxCoeff());
       if (v.e_m.cwiseAbs().maxCoeff() > o.band_m) {
         last_outside = r.t_s;
@@ -58,6 +174,9 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
       sum_rip += f.tau[a].ripple_rms;
       sum_hf += f.tau[a].high_frequency_fraction;
     }
+    out.vehicles.push_back(f);
+    if (!survivor) continue;  // the fleet's figures: the survivors'
+    out.network.survivors.push_back(f.id);
     sum_sq_all += sum_sq;
     count_all += count;
     out.max_abs_e_tail_m = std::max(out.max_abs_e_tail_m, f.max_abs_e_tail_m);
@@ -67,11 +186,10 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     } else {
       out.settle_time_s = std::max(out.settle_time_s, f.settle_time_s);
     }
-    out.vehicles.push_back(f);
   }
   if (out.settle_time_s == -2.0) out.settle_time_s = -1.0;
   out.rms_e_steady_m = count_all ? std::sqrt(sum_sq_all / count_all) : 0.0;
-  const double m = 3.0 * n;
+  const double m = 3.0 * static_cast<double>(std::max<size_t>(out.network.survivors.size(), 1));
   out.mean_tv_tau_per_s = sum_tv / m;
   out.mean_tv_u_per_s = sum_tvu / m;
   out.mean_sign_changes_tau_per_s = sum_sc / m;
@@ -86,6 +204,7 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     double sq = 0.0;
     long count = 0;
     for (const StepRecord& r : rec) {
+      if (IsInactive(r.vehicles[a - 1]) || IsInactive(r.vehicles[b - 1])) continue;
       const core::Vec3 d = r.vehicles[a - 1].e_m - r.vehicles[b - 1].e_m;  // Eq. (27)
       if (r.t_s >= out.tail_from_s - eps) f.max_abs_tail_m = std::max(f.max_abs_tail_m, d.cwiseAbs().maxCoeff());
       if (r.t_s >= out.steady_from_s - eps) {
@@ -100,6 +219,8 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     out.edges.push_back(f);
   }
   out.rms_formation_error_steady_m = edge_count ? std::sqrt(edge_sq / edge_count) : 0.0;
+  out.network.impaired = o.network != nullptr && o.network->enabled();
+  SummarizeNetwork(rec, edges, o.band_m, o, &out.network);
   return out;
 }
 
@@ -154,6 +275,32 @@ Json SummaryToJson(const Summary& s) {
                         {"u", u}});
   }
   o["vehicles"] = vehicles;
+  const NetworkFigures& nf = s.network;
+  if (nf.impaired) {
+    Json events = Json::array();
+    for (const NetworkEvent& e : nf.events) {
+      Json j = {{"t_s", Num(e.t_s)}, {"vehicle", e.vehicle}, {"event", e.event}};
+      if (e.neighbour != 0) j["neighbour"] = e.neighbour;
+      events.push_back(j);
+    }
+    Json faults = Json::array();
+    for (const FaultFigures& f : nf.faults) {
+      Json j = {{"kind", f.kind}, {"vehicle", f.vehicle}, {"t_s", Num(f.t_s)}};
+      if (f.kind != "rejoin") j["detect_s"] = Settle(f.detect_s);
+      if (f.kind != "fail") j["reconverge_s"] = Settle(f.reconverge_s);
+      faults.push_back(j);
+    }
+    o["network"] = {{"messages_delivered", nf.delivered},
+                    {"messages_lost", nf.lost},
+                    {"messages_late", nf.late},
+                    {"edge_drops", nf.edge_drops},
+                    {"edge_recoveries", nf.edge_recoveries},
+                    {"leader_losses", nf.leader_losses},
+                    {"survivors", nf.survivors},
+                    {"faults", faults},
+                    {"events_total", nf.events_total},
+                    {"events", events}};
+  }
   return o;
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/chattering.h"
+#include "core/network.h"
 #include "engine/outputs/record.h"
 
 namespace swarm::engine {
@@ -23,6 +24,9 @@ struct SummaryOptions {
   double band_m = 0.1;
   double ripple_window_s = 1.0;
   double cutoff_hz = 1.0;
+  // The scenario's network and faults, for the network figures (null: none).
+  const core::NetworkSpec* network = nullptr;
+  long leader_max_age_steps = -1;  // >= 0: a leader state older than this counts as lost
 };
 
 struct VehicleFigures {
@@ -42,6 +46,35 @@ struct EdgeFigures {
   double rms_steady_m = 0.0;        // RMS of its components over the steady window
 };
 
+// A change in a vehicle's links or faults (core/network.h), from the
+// per-step VehicleLinks of the records.
+struct NetworkEvent {
+  double t_s = 0.0;
+  int vehicle = 0;        // id
+  std::string event;      // "failed", "frozen", "no leader", "running", "edge dropped", "edge back", "leader lost", "leader back"
+  int neighbour = 0;      // id, edge events only
+};
+
+// Per fault of the scenario's faults block, what followed.
+struct FaultFigures {
+  std::string kind;      // "fail", "freeze", "rejoin"
+  int vehicle = 0;
+  double t_s = 0.0;
+  double detect_s = -1.0;      // fail, freeze: until every neighbour dropped its edge; -1: not all did
+  double reconverge_s = -1.0;  // rejoin, freeze end: until its |e_l| stays within the band; -1: never
+};
+
+struct NetworkFigures {
+  bool impaired = false;  // the scenario has a network or faults block
+  uint64_t delivered = 0, lost = 0, late = 0;  // incoming messages of every vehicle, leader's included
+  uint64_t edge_drops = 0, edge_recoveries = 0, leader_losses = 0;
+  std::vector<int> survivors;  // ids of the vehicles that control at every step of the steady window
+  std::vector<NetworkEvent> events;  // at most kMaxEvents; events_total counts all
+  size_t events_total = 0;
+  std::vector<FaultFigures> faults;
+  static constexpr size_t kMaxEvents = 1000;
+};
+
 struct Summary {
   double horizon_s = 0.0, steady_from_s = 0.0, tail_from_s = 0.0, band_m = 0.0;
   std::vector<VehicleFigures> vehicles;
@@ -59,9 +92,15 @@ struct Summary {
   std::vector<EdgeFigures> edges;
   double max_formation_error_tail_m = 0.0;
   double rms_formation_error_steady_m = 0.0;
+  NetworkFigures network;
 };
 
 // edges: the communication graph's edges as (id_a, id_b), ids from 1.
+// Samples of a vehicle that does not control (IsInactive) are left out of
+// every figure; the fleet's figures are over the survivors (the vehicles
+// that control at every step of the steady window), which is every vehicle
+// when nothing fails. Records with links (the engine's, the monitor's) give
+// the network figures.
 Summary Summarize(const std::vector<StepRecord>& records, double control_period_s,
                   const std::vector<std::pair<int, int>>& edges = {},
                   const SummaryOptions& options = SummaryOptions());

@@ -109,6 +109,7 @@ constexpr double kMaxPhysicsSteps = 1e9;     // control steps x substeps, per ve
 constexpr double kMaxVehicleSteps = 2e7;     // (control steps + 1) x vehicles: the records kept in memory
 constexpr int kMaxVehicles = 10000;
 constexpr double kMaxKnotInterval_s = 1e6;
+constexpr double kMaxDelay_s = 60.0;         // link latency, jitter and age limits
 
 // v within [-max_abs, max_abs], finite.
 double Finite(const Where& w, const char* name, double v, double max_abs) {
@@ -246,6 +247,132 @@ std::shared_ptr<const core::Leader> ToLeader(const Where& w, const config::Leade
   core::Signal roll;
   if (l.has_roll_rad()) roll = ToSignal(w.Child("roll_rad", l.roll_rad()), l.roll_rad());
   return std::make_shared<core::Leader>(traj, roll);
+}
+
+// One direction of a link (docs/network.md).
+core::LinkModel ToLink(const Where& w, const config::Link& l, bool leader) {
+  core::LinkModel m;
+  m.latency_s = Within(w, "latency_s", l.latency_s(), 0.0, kMaxDelay_s);
+  m.jitter_s = Within(w, "jitter_s", l.jitter_s(), 0.0, kMaxDelay_s);
+  m.loss = Within(w, "loss", l.loss(), 0.0, 1.0);
+  if (l.has_bursty()) {
+    if (l.has_loss()) w.Fail("bursty", -1, "expected either loss or bursty, not both (bursty replaces loss)");
+    const Where wb = w.Child("bursty", l.bursty());
+    m.bursty = true;
+    if (!l.bursty().has_p_good_bad()) wb.Fail("p_good_bad", -1, "missing; expected a probability per step in [0, 1]");
+    if (!l.bursty().has_p_bad_good()) wb.Fail("p_bad_good", -1, "missing; expected a probability per step in [0, 1]");
+    m.p_good_bad = Within(wb, "p_good_bad", l.bursty().p_good_bad(), 0.0, 1.0);
+    m.p_bad_good = Within(wb, "p_bad_good", l.bursty().p_bad_good(), 0.0, 1.0);
+    m.loss_good = Within(wb, "loss_good", l.bursty().loss_good(), 0.0, 1.0);
+    m.loss_bad = Within(wb, "loss_bad", l.bursty().loss_bad(), 0.0, 1.0);
+  }
+  if (l.has_range_m() && leader) w.Fail("range_m", -1, "the leader is virtual: its links have no range");
+  if (l.has_range_m()) m.range_m = Positive(w, "range_m", true, l.range_m(), kMaxLength_m);
+  return m;
+}
+
+// The network and faults blocks, checked against the graph and the horizon.
+void ToNetwork(const Where& w, const config::Scenario& p, core::Scenario* s) {
+  core::NetworkSpec& net = s->network;
+  const int n = static_cast<int>(s->vehicles.size());
+  const double period = s->timing.control_period_s, horizon = s->timing.horizon_s;
+  const auto vehicle = [&](const Where& wf, const char* field, uint32_t id) {
+    if (id < 1 || id > static_cast<uint32_t>(n)) {
+      wf.Fail(field, -1, "expected a vehicle id in 1.." + std::to_string(n) + ", got " + std::to_string(id));
+    }
+    return static_cast<int>(id) - 1;
+  };
+  const auto is_edge = [&](int a, int b) { return s->graph->weight(a, b) > 0.0; };
+  if (p.has_network()) {
+    const config::Network& c = p.network();
+    const Where wn = w.Child("network", c);
+    net.seed = c.seed();
+    if (c.has_link()) net.link = ToLink(wn.Child("link", c.link()), c.link(), false);
+    for (int k = 0; k < c.edge_size(); ++k) {
+      const Where we = wn.Child("edge", c.edge(k), k);
+      if (!c.edge(k).has_from()) we.FailHere("missing from; expected the sending vehicle's id");
+      if (!c.edge(k).has_to()) we.FailHere("missing to; expected the receiving vehicle's id");
+      const int a = vehicle(we, "from", c.edge(k).from()), b = vehicle(we, "to", c.edge(k).to());
+      if (a == b || !is_edge(a, b)) {
+        we.FailHere("(" + std::to_string(a + 1) + " -> " + std::to_string(b + 1) + ") is not an edge of the graph");
+      }
+      if (!c.edge(k).has_link()) we.Fail("link", -1, "missing; expected link { latency_s ... }");
+      if (net.links.count({a, b}) != 0) {
+        we.FailHere("(" + std::to_string(a + 1) + " -> " + std::to_string(b + 1) + ") is listed twice");
+      }
+      net.links[{a, b}] = ToLink(we.Child("link", c.edge(k).link()), c.edge(k).link(), false);
+    }
+    if (c.has_leader()) net.leader = ToLink(wn.Child("leader", c.leader()), c.leader(), true);
+    for (int k = 0; k < c.leader_to_size(); ++k) {
+      const Where wl = wn.Child("leader_to", c.leader_to(k), k);
+      if (!c.leader_to(k).has_to()) wl.FailHere("missing to; expected the receiving vehicle's id");
+      const int b = vehicle(wl, "to", c.leader_to(k).to());
+      if (!c.leader_to(k).has_link()) wl.Fail("link", -1, "missing; expected link { latency_s ... }");
+      if (net.leader_links.count(b) != 0) wl.FailHere("the leader's link to " + std::to_string(b + 1) + " is listed twice");
+      net.leader_links[b] = ToLink(wl.Child("link", c.leader_to(k).link()), c.leader_to(k).link(), true);
+    }
+    net.max_age_steps = static_cast<long>(std::floor(Within(wn, "max_age_s", c.max_age_s(), 0.0, kMaxDelay_s) / period + 1e-9));
+    net.leader_max_age_steps =
+        static_cast<long>(std::floor(Within(wn, "leader_max_age_s", c.leader_max_age_s(), 0.0, kMaxDelay_s) / period + 1e-9));
+  }
+  if (!p.has_faults()) return;
+  const config::Faults& f = p.faults();
+  const Where wf = w.Child("faults", f);
+  const auto time = [&](const Where& wx, const char* field, bool has, double t) {
+    if (!has) wx.Fail(field, -1, "missing; expected a time in [0, " + Num(horizon) + "] s");
+    return core::StepAt(Within(wx, field, t, 0.0, horizon), period);
+  };
+  using Kind = core::Fault::Kind;
+  const auto window = [&](const Where& wx, Kind kind, int a, int b, bool has_from, double from, bool has_to, double to) {
+    core::Fault x{kind, a, b, time(wx, "from_s", has_from, from), -1};
+    if (has_to) {
+      x.to = time(wx, "to_s", true, to);
+      if (x.to <= x.from) wx.Fail("to_s", -1, "expected a time after from_s (" + Num(from) + " s) by at least one control period");
+    }
+    net.faults.push_back(x);
+  };
+  for (int k = 0; k < f.fail_size(); ++k) {
+    const Where wx = wf.Child("fail", f.fail(k), k);
+    net.faults.push_back({Kind::kFail, vehicle(wx, "vehicle", f.fail(k).vehicle()), -1,
+                          time(wx, "t_s", f.fail(k).has_t_s(), f.fail(k).t_s()), -1});
+  }
+  for (int k = 0; k < f.freeze_size(); ++k) {
+    const Where wx = wf.Child("freeze", f.freeze(k), k);
+    const auto& x = f.freeze(k);
+    if (!x.has_to_s()) wx.Fail("to_s", -1, "missing; a freeze ends (use fail for a vehicle that stops for good)");
+    window(wx, Kind::kFreeze, vehicle(wx, "vehicle", x.vehicle()), -1, x.has_from_s(), x.from_s(), true, x.to_s());
+  }
+  for (int k = 0; k < f.rejoin_size(); ++k) {
+    const Where wx = wf.Child("rejoin", f.rejoin(k), k);
+    const int a = vehicle(wx, "vehicle", f.rejoin(k).vehicle());
+    const long at = time(wx, "t_s", f.rejoin(k).has_t_s(), f.rejoin(k).t_s());
+    // A rejoin follows a failure of the same vehicle, with no rejoin between.
+    long fail_at = -1, rejoin_before = -1;
+    for (const core::Fault& x : net.faults) {
+      if (x.a == a && x.kind == Kind::kFail && x.from < at) fail_at = std::max(fail_at, x.from);
+      if (x.a == a && x.kind == Kind::kRejoin && x.from <= at) rejoin_before = std::max(rejoin_before, x.from);
+    }
+    if (fail_at < 0 || rejoin_before >= fail_at) {
+      wx.FailHere("vehicle " + std::to_string(a + 1) + " rejoins at " + Num(f.rejoin(k).t_s()) +
+                  " s; expected a fail of that vehicle before it (and no other rejoin since)");
+    }
+    net.faults.push_back({Kind::kRejoin, a, -1, at, -1});
+  }
+  for (int k = 0; k < f.cut_size(); ++k) {
+    const Where wx = wf.Child("cut", f.cut(k), k);
+    const auto& x = f.cut(k);
+    const int a = vehicle(wx, "a", x.a()), b = vehicle(wx, "b", x.b());
+    if (a == b || !is_edge(a, b)) {
+      wx.FailHere("(" + std::to_string(a + 1) + ", " + std::to_string(b + 1) + ") is not an edge of the graph");
+    }
+    window(wx, Kind::kLinkCut, a, b, x.has_from_s(), x.from_s(), x.has_to_s(), x.to_s());
+  }
+  for (int k = 0; k < f.leader_loss_size(); ++k) {
+    const Where wx = wf.Child("leader_loss", f.leader_loss(k), k);
+    const auto& x = f.leader_loss(k);
+    window(wx, Kind::kLeaderLoss, vehicle(wx, "vehicle", x.vehicle()), -1, x.has_from_s(), x.from_s(), x.has_to_s(),
+           x.to_s());
+  }
 }
 
 core::Scenario Convert(const config::Scenario& p, const Where& w) {
@@ -416,6 +543,7 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
     s.bounds.omega_radps = Within(wb, "omega_radps", p.bounds().omega_radps(), 0.0, kMaxRate_radps);
     s.epsilon = Positive(wb, "epsilon", p.bounds().has_epsilon(), p.bounds().epsilon(), kMaxGain);
   }
+  ToNetwork(w, p, &s);
   return s;
 }
 
