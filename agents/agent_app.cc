@@ -29,8 +29,11 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
       }()),
       bus_(bus),
       last_step_(scenario.scenario.timing.control_steps()),
-      steps_(agent_.neighbour_indices().size(),
-             StepAssembler::Limits{static_cast<uint64_t>(last_step_), kLockstepAhead, dds::kLeaderLeadSteps,
+      period_(scenario.scenario.timing.control_period_s),
+      steps_(scenario.scenario.network, static_cast<int>(id) - 1, agent_.neighbour_indices(),
+             scenario.scenario.timing.control_period_s,
+             StepAssembler::Limits{static_cast<uint64_t>(last_step_), LockstepAhead(scenario.scenario),
+                                   dds::kLeaderLeadSteps + LockstepAhead(scenario.scenario),
                                    options.realtime_factor > 0.0}) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
@@ -123,42 +126,92 @@ void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
     return;
   }
   heard_from_[slot] = Clock::now();
-  if (!Accepted(steps_.OfferNeighbour(slot, m.step(), runtime::Finite(m), runtime::FromMsg(m)))) return;
+  const core::NeighbourMessage nm{runtime::FromMsg(m), runtime::FromMsg(m.p_m())};
+  if (!Accepted(steps_.OfferNeighbour(slot, m.step(), runtime::Finite(m), nm))) return;
   ++received_from_[slot];
   Advance();
 }
 
+uint64_t AgentApp::LockstepAhead(const core::Scenario& s) {
+  // The plant does not wait for a vehicle that does not control: its agent
+  // may then fall behind the others by more than a step (docs/network.md).
+  return s.network.faults.empty() ? kLockstepAhead : static_cast<uint64_t>(s.timing.control_steps()) + 1;
+}
+
+void AgentApp::LogLinks(uint64_t k, const std::vector<uint32_t>& dropped) {
+  // Every drop and recovery of an edge, as the summary's events list them.
+  const std::string at = " at step " + std::to_string(k);
+  for (uint32_t j : dropped) {
+    if (std::find(dropped_.begin(), dropped_.end(), j) == dropped_.end()) {
+      engine::log::Info("agent " + std::to_string(id_) + ": edge to " + std::to_string(j) + " dropped" + at +
+                        " (no error from it within the age limit)");
+    }
+  }
+  for (uint32_t j : dropped_) {
+    if (std::find(dropped.begin(), dropped.end(), j) == dropped.end()) {
+      engine::log::Info("agent " + std::to_string(id_) + ": edge to " + std::to_string(j) + " back" + at);
+    }
+  }
+  dropped_ = dropped;
+}
+
 void AgentApp::Advance() {
   while (!steps_.finished()) {
+    if (!steps_.Begin()) return;  // its state, or a leader state its link may deliver by now, not there yet
     const uint64_t k = steps_.current();
-    const core::Measurement* state = steps_.state();
-    if (state == nullptr) return;  // its state or the leader's not there yet
-    const core::LeaderBroadcast& leader = *steps_.leader();
-    if (steps_.track() == nullptr) {
-      steps_.SetTrack(agent_.Track(*state, leader));
-      const msg::TrackingError e = runtime::ToMsg(id_, k, leader.t_s, steps_.track()->error);
-      errors_out_.push_back(e);  // neighbours in other processes (DDS) and in this one (bus), by Send
+    const core::Measurement& state = *steps_.state();
+    const core::VehicleMode mode = steps_.mode();
+    if (logged_step_ != static_cast<int64_t>(k) && (mode != mode_ || steps_.restarted())) {
+      // Faults of the scenario (core/network.h), logged as they come.
+      std::string what = steps_.restarted() ? "rejoins (a new controller: filter state zero)" : core::ModeName(mode);
+      if (mode == core::VehicleMode::kFailed) what += ": its controller stops; the plant holds its last command";
+      if (mode == core::VehicleMode::kFrozen) what += ": computes and sends nothing until it resumes";
+      engine::log::Info("agent " + std::to_string(id_) + ": " + what + " from step " + std::to_string(k));
+      if (steps_.restarted()) cstate_ = core::ControllerState{};
+      mode_ = mode;
+      logged_step_ = static_cast<int64_t>(k);
     }
-    if (!steps_.HasAllNeighbours()) return;
-    const core::TrackResult& track = *steps_.track();
-    const core::ControlResult c = agent_.Control(cstate_, track, steps_.Neighbours(), *state);
-    const double t = leader.t_s;
-    msg::Command cmd = runtime::ToMsg(id_, k, t, c.inputs, c.out.tau_mps2);
-    if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k &&
-        (o_.inject_nan_id == 0 || o_.inject_nan_id == id_)) {
-      cmd.load_factor(std::numeric_limits<double>::quiet_NaN());  // test hook: a corrupt command
+    const bool running = mode == core::VehicleMode::kRunning;
+    if (running && steps_.track() == nullptr) {
+      steps_.SetTrack(agent_.Track(state, *steps_.leader()));
+      errors_out_.push_back(runtime::ToMsg(id_, k, k * period_, steps_.track()->error, state.p_m));
     }
-    commands_out_.push_back(cmd);
-    msg::Telemetry& tm = telemetry_.records().emplace_back();
-    tm.id(id_);
-    tm.step(k);
-    tm.t_s(t);
-    runtime::SetSignals(engine::SampleOf(*state, track, c), &tm);
-    tm.rejected_samples(rejected_);
-    if (telemetry_.records().size() >= dds::kTelemetryBatchSteps || static_cast<long>(k) >= last_step_) SendTelemetry();
-    cstate_ = c.out.next;
+    if (!steps_.NeighboursReady()) return;
+    const std::vector<const core::ErrorTriple*> live = steps_.Live();
+    if (running) {
+      engine::VehicleLinks links;
+      for (size_t slot = 0; slot < live.size(); ++slot) {
+        if (live[slot] == nullptr) links.dropped.push_back(neighbour_ids_[slot]);
+      }
+      LogLinks(k, links.dropped);
+      links.leader_age_steps = steps_.leader_age_steps();
+      links.delivered = steps_.delivered();
+      links.lost = steps_.lost();
+      links.late = steps_.late();
+      const core::TrackResult& track = *steps_.track();
+      const core::ControlResult c = agent_.Control(cstate_, track, live, state);
+      const double t = k * period_;
+      msg::Command cmd = runtime::ToMsg(id_, k, t, c.inputs, c.out.tau_mps2);
+      if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k &&
+          (o_.inject_nan_id == 0 || o_.inject_nan_id == id_)) {
+        cmd.load_factor(std::numeric_limits<double>::quiet_NaN());  // test hook: a corrupt command
+      }
+      commands_out_.push_back(cmd);
+      msg::Telemetry& tm = telemetry_.records().emplace_back();
+      tm.id(id_);
+      tm.step(k);
+      tm.t_s(t);
+      runtime::SetSignals(engine::SampleOf(state, track, c), &tm);
+      runtime::SetLinks(links, &tm);
+      tm.rejected_samples(rejected_ + steps_.refused_later());
+      cstate_ = c.out.next;
+      ++completed_;
+    }
+    if (!telemetry_.records().empty() &&
+        (telemetry_.records().size() >= dds::kTelemetryBatchSteps || static_cast<long>(k) >= last_step_ || !running)) {
+      SendTelemetry();
+    }
     steps_.Complete();
-    ++completed_;
     last_progress_ = Clock::now();
     if (steps_.finished()) {
       done_ = true;
@@ -301,8 +354,12 @@ int AgentApp::Run() {
   // The snapshot for the done line, while no listener can change it.
   std::ostringstream done;
   done << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1
-       << " steps computed; rejected samples " << rejected_ << "; error samples received from neighbours:";
+       << " steps computed; rejected samples " << rejected_ + steps_.refused_later() << "; error samples received from neighbours:";
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) done << " " << neighbour_ids_[k] << "=" << received_from_[k];
+  if (s_.scenario.network.enabled()) {
+    done << "; simulated links: delivered " << steps_.delivered() << ", lost " << steps_.lost() << ", late "
+         << steps_.late();
+  }
   lock.unlock();
   command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));

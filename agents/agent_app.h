@@ -57,6 +57,8 @@ class AgentApp {
   // A state or error is at most one step ahead in lockstep (the old window, 2, kept
   // one step of slack).
   static constexpr uint64_t kLockstepAhead = 2;
+  static uint64_t LockstepAhead(const core::Scenario& s);
+  void LogLinks(uint64_t k, const std::vector<uint32_t>& dropped);  // with mu_ held
   // Counts a refused sample; true if accepted.
   bool Accepted(StepAssembler::Verdict v);
   void Advance();  // with mu_ held: computes what the step's samples allow
@@ -84,6 +86,7 @@ class AgentApp {
   std::vector<msg::Command> commands_out_;
   std::vector<msg::TelemetryBatch> telemetry_out_;
   long last_step_;
+  double period_;  // control period: t = k * period_, as the plant's clock
 
   std::mutex mu_;
   std::condition_variable cv_;
@@ -93,6 +96,9 @@ class AgentApp {
   bool backlog_ = false;   // a write failed: later samples queue behind it
   std::string failure_;
   core::ControllerState cstate_;
+  core::VehicleMode mode_ = core::VehicleMode::kRunning;  // as last logged
+  int64_t logged_step_ = -1;  // the step whose mode change was logged (a step may be worked in several calls)
+  std::vector<uint32_t> dropped_;  // neighbours whose edge is dropped, as last logged
   uint64_t rejected_ = 0;
   uint64_t completed_ = 0;  // steps whose command was sent (real time may skip some)
   std::vector<uint64_t> received_from_;  // error samples per neighbour slot

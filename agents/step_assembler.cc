@@ -1,124 +1,206 @@
 #include "agents/step_assembler.h"
 
+#include <algorithm>
+
 #include "core/types.h"
 
 namespace swarm::agents {
 
-StepAssembler::StepAssembler(size_t neighbours, Limits limits) : neighbours_(neighbours), limits_(limits) {}
+StepAssembler::StepAssembler(const core::NetworkSpec& net, int index, const std::vector<int>& neighbours,
+                             double period_s, Limits limits)
+    : net_(net),
+      period_(period_s),
+      neighbours_(neighbours),
+      limits_(limits),
+      feed_(net, index, period_s),
+      links_(net, index, neighbours, period_s),
+      mode_step_(neighbours.size(), -1),
+      mode_cache_(neighbours.size(), core::VehicleMode::kRunning),
+      errors_(neighbours.size()) {
+  for (int j : neighbours_) neighbour_modes_.emplace_back(net, j, period_s);
+}
 
 StepAssembler::Verdict StepAssembler::Check(uint64_t step, bool finite, uint64_t ahead) const {
   if (finished_) return Verdict::kFinished;
   if (!finite) return Verdict::kNotFinite;
-  if (step < current_) return Verdict::kStale;
   if (step > limits_.last_step) return Verdict::kBeyondHorizon;
   if (!limits_.realtime && step > current_ + ahead) return Verdict::kTooFarAhead;
   return Verdict::kAccepted;
 }
 
-StepAssembler::Pending& StepAssembler::At(uint64_t step) {
-  Pending& p = pending_[step];
-  if (p.neighbours.size() != neighbours_) p.neighbours.resize(neighbours_);
-  return p;
-}
-
-const StepAssembler::Pending* StepAssembler::Current() const {
-  const auto it = pending_.find(current_);
-  return it == pending_.end() ? nullptr : &it->second;
-}
-
 StepAssembler::Verdict StepAssembler::OfferState(uint64_t step, bool finite, const core::Measurement& m) {
   const Verdict v = Check(step, finite, limits_.state_ahead);
   if (v != Verdict::kAccepted) return v;
-  if (const auto it = pending_.find(step); it != pending_.end() && it->second.state) return Verdict::kDuplicate;
-  if (limits_.realtime && step > current_) {
-    // The plant moved on without this agent's steps before `step`: drop them.
-    pending_.erase(pending_.begin(), pending_.lower_bound(step));
-    current_ = step;
-  }
-  At(step).state = m;
+  if (step < current_ || (step == current_ && begun_)) return Verdict::kStale;
+  if (states_.count(step) != 0) return Verdict::kDuplicate;
+  states_.emplace(step, m);
+  if (limits_.realtime && step > current_) SkipTo(step);  // the plant moved on without this agent's steps
   return Verdict::kAccepted;
 }
 
 StepAssembler::Verdict StepAssembler::OfferLeader(uint64_t step, bool finite, const core::LeaderBroadcast& l) {
   const Verdict v = Check(step, finite, limits_.leader_ahead);
   if (v != Verdict::kAccepted) return v;
-  if (const auto it = pending_.find(step); it != pending_.end() && it->second.leader) return Verdict::kDuplicate;
-  At(step).leader = l;
+  if (static_cast<long>(step) < feed_.next_offer() || leaders_.count(step) != 0) return Verdict::kDuplicate;
+  leaders_.emplace(step, l);
+  OfferLeaders();
   return Verdict::kAccepted;
 }
 
 StepAssembler::Verdict StepAssembler::OfferNeighbour(size_t slot, uint64_t step, bool finite,
-                                                     const core::ErrorTriple& e) {
-  SWARM_ASSERT(slot < neighbours_);
+                                                     const core::NeighbourMessage& m) {
+  SWARM_ASSERT(slot < neighbours_.size());
   const Verdict v = Check(step, finite, limits_.state_ahead);
   if (v != Verdict::kAccepted) return v;
-  if (const auto it = pending_.find(step); it != pending_.end() && it->second.neighbours[slot]) {
-    return Verdict::kDuplicate;
-  }
-  At(step).neighbours[slot] = e;
+  if (static_cast<long>(step) < links_.next_offer(slot)) return Verdict::kStale;
+  if (errors_[slot].count(step) != 0) return Verdict::kDuplicate;
+  errors_[slot].emplace(step, m);
   return Verdict::kAccepted;
 }
 
-bool StepAssembler::HasState() const {
-  const Pending* p = Current();
-  return p != nullptr && p->state.has_value();
-}
-
-bool StepAssembler::HasLeader() const {
-  const Pending* p = Current();
-  return p != nullptr && p->leader.has_value();
-}
-
-const core::Measurement* StepAssembler::state() const {
-  const Pending* p = Current();
-  return p != nullptr && p->state && p->leader ? &*p->state : nullptr;
-}
-
-const core::LeaderBroadcast* StepAssembler::leader() const {
-  const Pending* p = Current();
-  return p != nullptr && p->state && p->leader ? &*p->leader : nullptr;
-}
-
-void StepAssembler::SetTrack(const core::TrackResult& track) {
-  SWARM_ASSERT(state() != nullptr);
-  At(current_).track = track;
-}
-
-const core::TrackResult* StepAssembler::track() const {
-  const Pending* p = Current();
-  return p != nullptr && p->track ? &*p->track : nullptr;
-}
-
-bool StepAssembler::HasNeighbour(size_t slot) const {
-  const Pending* p = Current();
-  return p != nullptr && slot < p->neighbours.size() && p->neighbours[slot].has_value();
-}
-
-bool StepAssembler::HasAllNeighbours() const {
-  for (size_t k = 0; k < neighbours_; ++k) {
-    if (!HasNeighbour(k)) return false;
+void StepAssembler::OfferLeaders() {
+  // In step order: each state's fate is drawn at its step (core::LeaderFeed).
+  for (auto it = leaders_.begin(); it != leaders_.end() && static_cast<long>(it->first) == feed_.next_offer();) {
+    feed_.Offer(static_cast<long>(it->first), &it->second);
+    it = leaders_.erase(it);
   }
+}
+
+bool StepAssembler::Begin() {
+  if (begun_) return true;
+  if (finished_ || states_.count(current_) == 0) return false;
+  const long k = static_cast<long>(current_);
+  if (feed_.next_offer() <= k - feed_.min_delay_steps()) return false;  // a leader state it may deliver is not here
+  mode_ = feed_.StepOffered(k);
+  restarted_ = feed_.restarted();
+  if (restarted_) links_.Restart(k);
+  own_p_[current_] = states_.at(current_).p_m;
+  leader_.reset();
+  if (mode_ == core::VehicleMode::kRunning) {
+    leader_ = core::ExtrapolateLeader(feed_.newest()->value, k - feed_.newest()->sent, period_);
+  }
+  begun_ = true;
   return true;
 }
 
-std::vector<core::ErrorTriple> StepAssembler::Neighbours() const {
-  SWARM_ASSERT(HasAllNeighbours());
-  const Pending* p = Current();
-  std::vector<core::ErrorTriple> out;
-  out.reserve(neighbours_);
-  for (const auto& e : p->neighbours) out.push_back(*e);
-  return out;
+const core::Measurement* StepAssembler::state() const {
+  if (!begun_) return nullptr;
+  return &states_.at(current_);
+}
+
+const core::LeaderBroadcast* StepAssembler::leader() const { return begun_ && leader_ ? &*leader_ : nullptr; }
+
+int64_t StepAssembler::leader_age_steps() const {
+  return begun_ && feed_.newest() != nullptr ? static_cast<int64_t>(current_) - feed_.newest()->sent : -1;
+}
+
+void StepAssembler::SetTrack(const core::TrackResult& track) {
+  SWARM_ASSERT(begun_ && mode_ == core::VehicleMode::kRunning);
+  track_ = track;
+}
+
+bool StepAssembler::OfferNeighbours(size_t slot) {
+  const long k = static_cast<long>(current_);
+  while (links_.next_offer(slot) <= k) {
+    const long s = links_.next_offer(slot);
+    if (mode_step_[slot] != s) {
+      mode_cache_[slot] = neighbour_modes_[slot].Step(s, nullptr);  // in step order, once per step
+      mode_step_[slot] = s;
+    }
+    auto it = errors_[slot].find(static_cast<uint64_t>(s));
+    if (mode_cache_[slot] == core::VehicleMode::kRunning) {
+      if (it == errors_[slot].end()) break;  // not here yet
+      links_.Offer(slot, s, &it->second, own_p_.at(static_cast<uint64_t>(s)));
+      errors_[slot].erase(it);
+    } else {
+      if (it != errors_[slot].end()) {
+        ++refused_later_;  // an error for a step its sender did not control at
+        errors_[slot].erase(it);
+      }
+      links_.Offer(slot, s, nullptr, own_p_.at(static_cast<uint64_t>(s)));
+    }
+  }
+  return links_.next_offer(slot) > k - links_.min_delay_steps(slot);
+}
+
+bool StepAssembler::NeighboursReady() {
+  if (!begun_) return false;
+  bool ready = true;
+  for (size_t slot = 0; slot < neighbours_.size(); ++slot) ready = OfferNeighbours(slot) && ready;
+  return ready;
+}
+
+std::vector<const core::ErrorTriple*> StepAssembler::Live() {
+  SWARM_ASSERT(begun_ && !live_taken_);
+  live_taken_ = true;
+  return links_.Live(static_cast<long>(current_));
 }
 
 void StepAssembler::Complete() {
-  SWARM_ASSERT(track() != nullptr && HasAllNeighbours());
-  pending_.erase(current_);
+  SWARM_ASSERT(begun_ && live_taken_);
+  states_.erase(current_);
+  // Own positions are kept while some link still has errors of theirs to offer.
+  long oldest = static_cast<long>(current_) + 1;
+  for (size_t slot = 0; slot < neighbours_.size(); ++slot) oldest = std::min(oldest, links_.next_offer(slot));
+  own_p_.erase(own_p_.begin(), own_p_.lower_bound(static_cast<uint64_t>(std::max(oldest, 0L))));
+  begun_ = false;
+  live_taken_ = false;
+  track_.reset();
+  leader_.reset();
   if (current_ >= limits_.last_step) {
     finished_ = true;
-    pending_.clear();
+    states_.clear();
+    leaders_.clear();
+    for (auto& e : errors_) e.clear();
     return;
   }
   ++current_;
+}
+
+void StepAssembler::SkipTo(uint64_t step) {
+  // Real time only: the steps before `step` go through the links with what
+  // had arrived for them (a missing leader state or error counts as not
+  // sent), so that the links' draws stay in step order.
+  while (current_ < step && !finished_) {
+    const long k = static_cast<long>(current_);
+    if (!begun_) {
+      while (feed_.next_offer() <= k) {
+        const auto it = leaders_.find(static_cast<uint64_t>(feed_.next_offer()));
+        if (it != leaders_.end()) {
+          feed_.Offer(it->first, &it->second);
+          leaders_.erase(it);
+        } else {
+          feed_.Offer(feed_.next_offer(), nullptr, /*sent=*/false);  // never came
+        }
+      }
+      if (states_.count(current_) == 0) states_.emplace(current_, states_.at(step));  // position for the range
+      Begin();
+    }
+    for (size_t slot = 0; slot < neighbours_.size(); ++slot) {
+      while (links_.next_offer(slot) <= k) {
+        const long s = links_.next_offer(slot);
+        if (mode_step_[slot] != s) {
+          mode_cache_[slot] = neighbour_modes_[slot].Step(s, nullptr);
+          mode_step_[slot] = s;
+        }
+        const auto it = errors_[slot].find(static_cast<uint64_t>(s));
+        links_.Offer(slot, s, it != errors_[slot].end() ? &it->second : nullptr, own_p_.at(static_cast<uint64_t>(s)));
+        if (it != errors_[slot].end()) errors_[slot].erase(it);
+      }
+    }
+    if (!live_taken_) Live();
+    Complete();
+  }
+}
+
+bool StepAssembler::HasState() const { return begun_ || states_.count(current_) != 0; }
+
+bool StepAssembler::HasLeader() const {
+  return begun_ || feed_.next_offer() > static_cast<long>(current_) - feed_.min_delay_steps();
+}
+
+bool StepAssembler::HasNeighbour(size_t slot) const {
+  return links_.next_offer(slot) > static_cast<long>(current_) - links_.min_delay_steps(slot);
 }
 
 }  // namespace swarm::agents

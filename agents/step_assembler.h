@@ -1,22 +1,33 @@
 // The inputs of one agent's control steps, assembled from samples that
 // arrive in any order, from any thread, early or late: per step its own
-// plant state, the leader's state and each graph neighbour's tracking error.
-// Pure logic (core types only; no DDS, no clock, no lock): AgentApp feeds it
-// under its own lock and asks what the current step has.
+// plant state, the leader's states and each graph neighbour's tracking
+// errors, passed through the scenario's simulated links (core/network.h)
+// exactly as the in-process engine passes them. Pure logic (core types
+// only; no DDS, no clock, no lock): AgentApp feeds it under its own lock and
+// asks what the current step has.
 //
-// Step k is worked in two phases (agents/agent_app.h): once its state and
-// leader state are there, the agent tracks (its own error, which it sends);
-// once every neighbour's error is there too, it computes the command and
-// Complete() moves on to k + 1.
+// Step k is worked in two phases (agents/agent_app.h):
+// 1. Begin(): once its own state k is there and the leader's link has every
+//    state it may deliver by k (all of them through k - the link's least
+//    delay), the faults and the link say the vehicle's mode at k; a running
+//    vehicle tracks (its own error, which it sends).
+// 2. NeighboursReady(): once every neighbour's link has every error it may
+//    deliver by k (a neighbour that did not control at a step sent none:
+//    core::FleetModes says which), Live() gives the errors to couple, null
+//    for a dropped edge; Complete() moves on to k + 1.
+// With perfect links (the paper) that is: state k, leader k and every
+// neighbour's error k.
 //
 // A sample is refused (and the caller counts it) when it is not finite, for
-// a step already completed (stale), for a step beyond the horizon, for a
-// step too far ahead of the current one (in lockstep nothing legitimate is
-// more than `state_ahead`, or `leader_ahead` for leader states, beyond it),
-// when it repeats what the step already has (duplicate), or once the last
-// step is done. In real time the agent may lag behind the plant: any step
-// up to the horizon is kept, and a state for a later step than the current
-// one moves the agent on to it, dropping the older steps.
+// a step already used (stale), for a step beyond the horizon, for a step
+// too far ahead of the current one (in lockstep nothing legitimate is more
+// than `state_ahead`, or `leader_ahead` for leader states, beyond it), when
+// it repeats what is already there (duplicate), or once the last step is
+// done. An error from a neighbour for a step it did not control is dropped
+// when its step comes up, and counted (refused_later()). In real time the
+// agent may lag behind the plant: any step up to the horizon is kept, and a
+// state for a later step moves the agent on to it; the skipped steps go
+// through the links with what had arrived for them.
 #pragma once
 
 #include <cstddef>
@@ -26,6 +37,7 @@
 #include <vector>
 
 #include "core/agent.h"
+#include "core/network.h"
 #include "core/plant.h"
 
 namespace swarm::agents {
@@ -40,47 +52,81 @@ class StepAssembler {
   };
   enum class Verdict { kAccepted, kNotFinite, kStale, kTooFarAhead, kBeyondHorizon, kDuplicate, kFinished };
 
-  StepAssembler(size_t neighbours, Limits limits);
+  // Vehicle `index` with `neighbours` (indices, Agent::neighbour_indices()
+  // order) of a scenario with `net` and control period `period_s`; `net`
+  // must outlive this.
+  StepAssembler(const core::NetworkSpec& net, int index, const std::vector<int>& neighbours, double period_s,
+                Limits limits);
 
   Verdict OfferState(uint64_t step, bool finite, const core::Measurement& m);
   Verdict OfferLeader(uint64_t step, bool finite, const core::LeaderBroadcast& l);
   // `slot` < neighbours (the caller maps ids to slots and refuses others).
-  Verdict OfferNeighbour(size_t slot, uint64_t step, bool finite, const core::ErrorTriple& e);
+  Verdict OfferNeighbour(size_t slot, uint64_t step, bool finite, const core::NeighbourMessage& m);
 
   uint64_t current() const { return current_; }
   bool finished() const { return finished_; }
-  // What the current step has so far (for messages).
-  bool HasState() const;
-  bool HasLeader() const;
-  // Phase 1 of the current step: its state and leader state, or null until
-  // both are there.
+
+  // Phase 1 of the current step; true once it has begun. Then mode(),
+  // restarted() (a rejoin at this step: a new controller), state() and, for
+  // a running vehicle, leader() (the newest delivered leader state,
+  // extrapolated to this step).
+  bool Begin();
+  core::VehicleMode mode() const { return mode_; }
+  bool restarted() const { return restarted_; }
   const core::Measurement* state() const;
   const core::LeaderBroadcast* leader() const;
-  // Phase 2: the agent's own tracking result, once set, and the neighbours'.
+  int64_t leader_age_steps() const;  // running: steps since the leader state in use was sent
   void SetTrack(const core::TrackResult& track);
-  const core::TrackResult* track() const;
-  bool HasNeighbour(size_t slot) const;
-  bool HasAllNeighbours() const;
-  std::vector<core::ErrorTriple> Neighbours() const;  // in slot order; all must be there
+  const core::TrackResult* track() const { return track_ ? &*track_ : nullptr; }
+
+  // Phase 2, after Begin(): true once every link has what it may deliver by
+  // the current step. Live() then gives the errors to couple (null: the
+  // edge is dropped), once per step.
+  bool NeighboursReady();
+  std::vector<const core::ErrorTriple*> Live();
   // The current step is done: on to the next one, or finished after the last.
   void Complete();
 
- private:
-  struct Pending {
-    std::optional<core::Measurement> state;
-    std::optional<core::LeaderBroadcast> leader;
-    std::vector<std::optional<core::ErrorTriple>> neighbours;
-    std::optional<core::TrackResult> track;
-  };
-  Verdict Check(uint64_t step, bool finite, uint64_t ahead) const;
-  Pending& At(uint64_t step);
-  const Pending* Current() const;
+  // What the current step still waits for (for messages).
+  bool HasState() const;
+  bool HasLeader() const;
+  bool HasNeighbour(size_t slot) const;
 
-  size_t neighbours_;
+  // Incoming messages so far, leader's included (core/network.h).
+  // As of the current step's Live(): the same whenever the samples came.
+  uint64_t delivered() const { return feed_.counts().delivered + links_.counts().delivered; }
+  uint64_t lost() const { return feed_.counts().lost + links_.counts().lost; }
+  uint64_t late() const { return feed_.counts().late + links_.counts().late; }
+  uint64_t refused_later() const { return refused_later_; }
+
+ private:
+  Verdict Check(uint64_t step, bool finite, uint64_t ahead) const;
+  void OfferLeaders();                 // the leader states that can go to the feed, in order
+  bool OfferNeighbours(size_t slot);   // the slot's errors that can go, in order; true if ready
+  void SkipTo(uint64_t step);          // real time: through the steps before `step`
+
+  const core::NetworkSpec& net_;
+  double period_;
+  std::vector<int> neighbours_;
   Limits limits_;
   uint64_t current_ = 0;
   bool finished_ = false;
-  std::map<uint64_t, Pending> pending_;
+  core::LeaderFeed feed_;
+  core::NeighbourLinks links_;
+  std::vector<core::LeaderFeed> neighbour_modes_;  // per slot: whether it controls at a step
+  std::vector<long> mode_step_;                    // per slot: the step of mode_cache_
+  std::vector<core::VehicleMode> mode_cache_;
+  std::map<uint64_t, core::Measurement> states_;
+  std::map<uint64_t, core::LeaderBroadcast> leaders_;  // received, not yet offered to feed_
+  std::vector<std::map<uint64_t, core::NeighbourMessage>> errors_;  // per slot: received, not yet offered
+  std::map<uint64_t, core::Vec3> own_p_;  // own positions of the steps still to offer errors of
+  bool begun_ = false;
+  core::VehicleMode mode_ = core::VehicleMode::kRunning;
+  bool restarted_ = false;
+  std::optional<core::LeaderBroadcast> leader_;
+  std::optional<core::TrackResult> track_;
+  bool live_taken_ = false;
+  uint64_t refused_later_ = 0;
 };
 
 }  // namespace swarm::agents

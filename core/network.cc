@@ -141,11 +141,11 @@ LinkChannel::Delivery LinkChannel::Send(long s, bool sent, bool cut, double dist
   return d;
 }
 
-LeaderBroadcast ExtrapolateLeader(const LeaderBroadcast& b, double t_s) {
-  if (t_s == b.t_s) return b;
-  const double dt = t_s - b.t_s;
+LeaderBroadcast ExtrapolateLeader(const LeaderBroadcast& b, long age_steps, double period_s) {
+  if (age_steps == 0) return b;
+  const double dt = static_cast<double>(age_steps) * period_s;
   LeaderBroadcast x = b;
-  x.t_s = t_s;
+  x.t_s = b.t_s + dt;
   x.k.p_m = b.k.p_m + b.k.v_mps * dt + 0.5 * b.k.a_mps2 * dt * dt;
   x.k.v_mps = b.k.v_mps + b.k.a_mps2 * dt;
   const double w = b.frame.omega_radps.norm();
@@ -159,26 +159,50 @@ constexpr uint64_t kNeighbourStream = 1, kLeaderStream = 2;
 LeaderFeed::LeaderFeed(const NetworkSpec& net, int i, double period_s)
     : net_(net), i_(i), channel_(net.LeaderLink(i), net.seed, kLeaderStream, 0, i, period_s) {}
 
-void LeaderFeed::Offer(long s, const LeaderBroadcast* state_s) {
+void LeaderFeed::Offer(long s, const LeaderBroadcast* state_s, bool sent) {
   SWARM_ASSERT(s == next_offer_);
-  const LinkChannel::Delivery d = channel_.Send(s, true, LeaderLost(net_, i_, s), -1.0);
+  const LinkChannel::Delivery d = channel_.Send(s, sent, LeaderLost(net_, i_, s), -1.0);
   if (d.fate == LinkChannel::Fate::kDelivered) {
-    ++delivered_;
     inbox_.Offer(s, d.step, state_s != nullptr ? *state_s : LeaderBroadcast{});
-  } else {
-    ++lost_;
+  } else if (d.fate != LinkChannel::Fate::kNotSent) {
+    inbox_.OfferLost(s + channel_.min_delay_steps());
   }
   ++next_offer_;
 }
 
 VehicleMode LeaderFeed::Step(long k, const LeaderBroadcast* state_k) {
   if (next_offer_ <= k) Offer(k, state_k);
-  SWARM_ASSERT(next_offer_ > k);
+  return StepOffered(k);
+}
+
+VehicleMode LeaderFeed::StepOffered(long k) {
+  SWARM_ASSERT(next_offer_ > k - channel_.min_delay_steps());
   const VehicleMode scheduled = ScheduledMode(net_, i_, k, &restarted_);
   if (restarted_) inbox_.Restart(k);
-  newest_ = inbox_.At(k, &late_);
+  newest_ = inbox_.At(k, &counts_);
   if (scheduled == VehicleMode::kRunning && newest_ == nullptr) return VehicleMode::kNoLeader;
   return scheduled;
+}
+
+FleetModes::FleetModes(const NetworkSpec& net, int n, double period_s) {
+  for (int i = 0; i < n; ++i) feeds_.emplace_back(net, i, period_s);
+}
+
+VehicleMode FleetModes::Mode(int i, long k) {
+  SWARM_ASSERT(k >= first_ && i >= 0 && i < static_cast<int>(feeds_.size()));
+  while (first_ + static_cast<long>(modes_.size()) <= k) {
+    const long step = first_ + static_cast<long>(modes_.size());
+    std::vector<VehicleMode>& m = modes_.emplace_back(feeds_.size());
+    for (size_t v = 0; v < feeds_.size(); ++v) m[v] = feeds_[v].Step(step, nullptr);
+  }
+  return modes_[static_cast<size_t>(k - first_)][static_cast<size_t>(i)];
+}
+
+void FleetModes::Forget(long before) {
+  while (first_ < before && !modes_.empty()) {
+    modes_.pop_front();
+    ++first_;
+  }
 }
 
 NeighbourLinks::NeighbourLinks(const NetworkSpec& net, int i, const std::vector<int>& neighbours, double period_s)
@@ -191,10 +215,9 @@ void NeighbourLinks::Offer(size_t slot, long s, const NeighbourMessage* m, const
   const double distance = m != nullptr ? (m->p_m - own_p_m).norm() : -1.0;
   const LinkChannel::Delivery d = channels_[slot].Send(s, m != nullptr, LinkCut(net_, neighbours_[slot], i_, s), distance);
   if (d.fate == LinkChannel::Fate::kDelivered) {
-    ++delivered_;
     inboxes_[slot].Offer(s, d.step, m->error);
   } else if (d.fate != LinkChannel::Fate::kNotSent) {
-    ++lost_;
+    inboxes_[slot].OfferLost(s + channels_[slot].min_delay_steps());
   }
   ++next_offer_[slot];
 }
@@ -207,7 +230,7 @@ std::vector<const ErrorTriple*> NeighbourLinks::Live(long k) {
   std::vector<const ErrorTriple*> live(inboxes_.size(), nullptr);
   for (size_t slot = 0; slot < inboxes_.size(); ++slot) {
     SWARM_ASSERT(next_offer_[slot] > k - channels_[slot].min_delay_steps());
-    const auto* e = inboxes_[slot].At(k, &late_);
+    const auto* e = inboxes_[slot].At(k, &counts_);
     if (e != nullptr && k - e->sent <= net_.max_age_steps) live[slot] = &e->value;
   }
   return live;

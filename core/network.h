@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <utility>
@@ -112,6 +113,14 @@ class LinkChannel {
   bool bad_ = false;  // Gilbert-Elliott state at step next_
 };
 
+// Counts of a receiver's incoming messages, as of a step: delivered (by
+// then), lost (their would-be delivery, at the link's least delay, by then)
+// and late (delivered but never used: a newer one was there, or came with
+// it). They depend on the steps only, not on when a process offered them.
+struct LinkCounts {
+  uint64_t delivered = 0, lost = 0, late = 0;
+};
+
 // What one receiver holds of one sender's messages: in flight, and the
 // newest delivered. Deliveries are offered in any order; At(k) must be
 // called for k = 0, 1, ... once all messages with a delivery step <= k are in.
@@ -123,39 +132,45 @@ class Inbox {
     T value{};
   };
   void Offer(long sent, long deliver, const T& value) { pending_.emplace(deliver, Entry{sent, value}); }
+  void OfferLost(long due) { ++lost_[due]; }
   // A new receiver at step r: what was delivered before is gone.
   void Restart(long r) {
     newest_.reset();
     pending_.erase(pending_.begin(), pending_.lower_bound(r));
+    lost_.erase(lost_.begin(), lost_.lower_bound(r));
   }
-  // The newest message delivered by step k, or null; counts in *late those
-  // delivered but never used (a newer one was already there, or came with it).
-  const Entry* At(long k, uint64_t* late) {
+  // The newest message delivered by step k, or null.
+  const Entry* At(long k, LinkCounts* counts) {
     const auto end = pending_.upper_bound(k);
     for (auto it = pending_.begin(); it != end; ++it) {
+      ++counts->delivered;
       if (newest_ && it->second.sent <= newest_->sent) {
-        ++*late;  // a newer one is already there
+        ++counts->late;  // a newer one is already there
         continue;
       }
-      if (newest_ && !used_) ++*late;  // superseded within this step
+      if (newest_ && !used_) ++counts->late;  // superseded within this step
       newest_ = it->second;
       used_ = false;
     }
     pending_.erase(pending_.begin(), end);
+    const auto lost_end = lost_.upper_bound(k);
+    for (auto it = lost_.begin(); it != lost_end; ++it) counts->lost += it->second;
+    lost_.erase(lost_.begin(), lost_end);
     used_ = true;
     return newest_ ? &*newest_ : nullptr;
   }
 
  private:
   std::multimap<long, Entry> pending_;  // by delivery step
+  std::map<long, uint64_t> lost_;       // lost messages by would-be delivery step
   std::optional<Entry> newest_;
   bool used_ = false;
 };
 
-// The leader's state extrapolated from its last received sample to t_s:
-// constant acceleration for the point, the frame turned at its angular rate
-// (omega held). At t_s == b.t_s it returns b unchanged.
-LeaderBroadcast ExtrapolateLeader(const LeaderBroadcast& b, double t_s);
+// The leader's state extrapolated from a sample `age_steps` control periods
+// old to now: constant acceleration for the point, the frame turned at its
+// angular rate (omega held). At age 0 it returns b unchanged.
+LeaderBroadcast ExtrapolateLeader(const LeaderBroadcast& b, long age_steps, double period_s);
 
 // Whether vehicle i controls, step by step: its faults and its leader link
 // (a vehicle with no leader state since its (re)start cannot track). Every
@@ -166,19 +181,22 @@ class LeaderFeed {
  public:
   LeaderFeed(const NetworkSpec& net, int i, double period_s);
   // Step k: the leader's state of step k goes out (offered, with k's
-  // decisions), then the mode at k. Call for k = 0, 1, ... in order.
-  // `state` may be null for a replica that only needs the mode.
+  // decisions) unless Offer() sent it already, then the mode at k. Call
+  // for k = 0, 1, ... in order. `state_k` may be null for a replica that
+  // only needs the mode.
   VehicleMode Step(long k, const LeaderBroadcast* state_k);
+  // Step k when the states through at least k - min_delay_steps() were
+  // offered (Offer) and the later ones may not be known yet.
+  VehicleMode StepOffered(long k);
   // Messages may be offered ahead (the leader sends its states early):
-  // Offer(s) for s in order; Step(k) then offers only what is not yet.
-  void Offer(long s, const LeaderBroadcast* state_s);
+  // Offer(s) for s = next_offer() in order. sent = false: nothing went
+  // out at s (the draws still move on).
+  void Offer(long s, const LeaderBroadcast* state_s, bool sent = true);
   long next_offer() const { return next_offer_; }
   long min_delay_steps() const { return channel_.min_delay_steps(); }
   bool restarted() const { return restarted_; }  // at the last Step
   const Inbox<LeaderBroadcast>::Entry* newest() const { return newest_; }
-  uint64_t delivered() const { return delivered_; }
-  uint64_t lost() const { return lost_; }
-  uint64_t late() const { return late_; }
+  const LinkCounts& counts() const { return counts_; }  // as of the last Step
 
  private:
   const NetworkSpec& net_;
@@ -188,7 +206,24 @@ class LeaderFeed {
   const Inbox<LeaderBroadcast>::Entry* newest_ = nullptr;
   long next_offer_ = 0;
   bool restarted_ = false;
-  uint64_t delivered_ = 0, lost_ = 0, late_ = 0;
+  LinkCounts counts_;
+};
+
+// Every vehicle's mode, step by step, for the processes that must know who
+// controls at a step without running its controller (the plant waits only
+// for their commands, the monitor only for their telemetry, a neighbour only
+// for their errors). Modes are kept from step `from` on.
+class FleetModes {
+ public:
+  FleetModes(const NetworkSpec& net, int n, double period_s);
+  VehicleMode Mode(int i, long k);  // k >= the oldest kept step
+  bool Running(int i, long k) { return Mode(i, k) == VehicleMode::kRunning; }
+  void Forget(long before);  // steps before `before` are no longer asked for
+
+ private:
+  std::vector<LeaderFeed> feeds_;
+  long first_ = 0;                              // step of modes_.front()
+  std::deque<std::vector<VehicleMode>> modes_;  // per step kept, per vehicle
 };
 
 // A neighbour's message as it travels: the error and where the sender was.
@@ -212,9 +247,7 @@ class NeighbourLinks {
   void Restart(long k);
   // The errors to couple at step k: null for a dropped edge.
   std::vector<const ErrorTriple*> Live(long k);
-  uint64_t delivered() const { return delivered_; }
-  uint64_t lost() const { return lost_; }
-  uint64_t late() const { return late_; }
+  const LinkCounts& counts() const { return counts_; }  // as of the last Live
 
  private:
   const NetworkSpec& net_;
@@ -223,7 +256,7 @@ class NeighbourLinks {
   std::vector<LinkChannel> channels_;
   std::vector<Inbox<ErrorTriple>> inboxes_;
   std::vector<long> next_offer_;
-  uint64_t delivered_ = 0, lost_ = 0, late_ = 0;
+  LinkCounts counts_;
 };
 
 }  // namespace swarm::core

@@ -22,7 +22,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
       o_(options),
       n_(scenario.scenario.vehicles.size()),
       last_step_(scenario.scenario.timing.control_steps()),
-      rows_(n_, static_cast<uint64_t>(last_step_)) {
+      rows_(n_, static_cast<uint64_t>(last_step_), scenario.scenario.network, scenario.scenario.timing.control_period_s) {
   rejected_.assign(n_, 0);
   agent_rejected_.assign(n_, 0);
   plant_health_.assign(n_, {0, 0, 0});
@@ -80,6 +80,11 @@ void MonitorApp::LogTelemetry(const msg::Telemetry& m, const engine::VehicleSamp
   t->set_t_s(m.t_s());
   engine::ToLog(v, t);
   t->set_rejected_samples(m.rejected_samples());
+  for (uint32_t j : m.dropped_neighbours()) t->add_dropped_neighbours(j);
+  t->set_leader_age_steps(m.leader_age_steps());
+  t->set_messages_delivered(m.messages_delivered());
+  t->set_messages_lost(m.messages_lost());
+  t->set_messages_late(m.messages_late());
   log_->Write(&record_);
 }
 
@@ -91,6 +96,9 @@ void MonitorApp::OnFleet(const msg::FleetState& m) {
     return;
   }
   for (size_t k = 0; k < m.vehicles().size(); ++k) OnState(k % n_, m.vehicles()[k]);
+  // Steps at which no vehicle controls have no telemetry to finish them.
+  std::lock_guard<std::mutex> lock(mu_);
+  Flush();
 }
 
 void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
@@ -148,7 +156,8 @@ void MonitorApp::OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b) {
 
 void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
   const engine::VehicleSample v = runtime::SampleOf(m);
-  const RowAssembler::Verdict verdict = rows_.Offer(i, m.id(), m.step(), runtime::Finite(m), m.t_s(), v);
+  const RowAssembler::Verdict verdict =
+      rows_.Offer(i, m.id(), m.step(), runtime::Finite(m), m.t_s(), v, runtime::LinksOf(m));
   LogTelemetry(m, v, RowAssembler::Why(verdict));
   if (verdict != RowAssembler::Verdict::kAccepted) {
     ++rejected_[i];
@@ -275,7 +284,7 @@ int MonitorApp::Run() {
     std::ostringstream msg;
     msg << "monitor: no complete telemetry for step " << rows_.next() << " within " << limit() << " s; missing vehicle";
     for (size_t i = 0; i < n_; ++i) {
-      if (!rows_.Has(rows_.next(), i)) msg << " " << i + 1;
+      if (rows_.Expected(rows_.next(), i) && !rows_.Has(rows_.next(), i)) msg << " " << i + 1;
     }
     return msg.str();
   };

@@ -14,12 +14,23 @@ const char* RowAssembler::Why(Verdict v) {
     case Verdict::kStale: return "stale";
     case Verdict::kBeyondHorizon: return "beyond the horizon";
     case Verdict::kDuplicate: return "duplicate";
+    case Verdict::kNotControlling: return "not controlling at that step";
   }
   return "refused";
 }
 
-RowAssembler::RowAssembler(size_t vehicles, uint64_t last_step)
-    : n_(vehicles), last_step_(last_step), latest_(vehicles, -1), received_(vehicles, 0), missing_(vehicles, 0) {}
+RowAssembler::RowAssembler(size_t vehicles, uint64_t last_step, const core::NetworkSpec& net, double period_s)
+    : n_(vehicles),
+      last_step_(last_step),
+      period_(period_s),
+      modes_(net, static_cast<int>(vehicles), period_s),
+      latest_(vehicles, -1),
+      received_(vehicles, 0),
+      missing_(vehicles, 0) {}
+
+bool RowAssembler::Expected(uint64_t step, size_t index) {
+  return modes_.Running(static_cast<int>(index), static_cast<long>(step));
+}
 
 bool RowAssembler::Has(uint64_t step, size_t index) const {
   const auto it = rows_.find(step);
@@ -27,17 +38,19 @@ bool RowAssembler::Has(uint64_t step, size_t index) const {
 }
 
 RowAssembler::Verdict RowAssembler::Offer(size_t index, uint32_t id, uint64_t step, bool finite, double t_s,
-                                          const engine::VehicleSample& v) {
+                                          const engine::VehicleSample& v, const engine::VehicleLinks& links) {
   SWARM_ASSERT(index < n_);
   if (id != index + 1) return Verdict::kUnknownId;
   if (!finite) return Verdict::kNotFinite;
   if (step < next_) return Verdict::kStale;
   if (step > last_step_) return Verdict::kBeyondHorizon;
   if (Has(step, index)) return Verdict::kDuplicate;
+  if (!Expected(step, index)) return Verdict::kNotControlling;
   Row& row = rows_[step];
   if (row.have.empty()) {
     row.have.assign(n_, 0);
     row.rec.vehicles.resize(n_);
+    row.rec.links.resize(n_);
     row.rec.step = static_cast<long>(step);
   }
   ++received_[index];
@@ -46,30 +59,53 @@ RowAssembler::Verdict RowAssembler::Offer(size_t index, uint32_t id, uint64_t st
   ++row.count;
   row.rec.t_s = t_s;
   row.rec.vehicles[index] = v;
+  row.rec.links[index] = links;
+  row.rec.links[index].mode = 0;
   return Verdict::kAccepted;
 }
 
 std::vector<engine::StepRecord> RowAssembler::TakeFinal() {
   std::vector<engine::StepRecord> out;
-  for (;;) {
-    auto it = rows_.begin();
-    if (it == rows_.end()) return out;
+  std::vector<char> expected(n_);
+  while (next_ <= last_step_) {
+    const uint64_t k = next_;
+    size_t count = 0;
+    for (size_t i = 0; i < n_; ++i) count += (expected[i] = Expected(k, i) ? 1 : 0);
+    const auto it = rows_.find(k);
+    const Row* row = it == rows_.end() ? nullptr : &it->second;
     bool final_row = true;
     for (size_t i = 0; i < n_ && final_row; ++i) {
-      final_row = it->second.have[i] || (latest_[i] >= 0 && static_cast<uint64_t>(latest_[i]) > it->first);
+      final_row = !expected[i] || (row != nullptr && row->have[i]) ||
+                  (latest_[i] >= 0 && static_cast<uint64_t>(latest_[i]) > k);
     }
-    if (!final_row) return out;
-    incomplete_ += it->first - next_;  // steps of which nothing arrived at all
-    for (size_t i = 0; i < n_; ++i) missing_[i] += it->first - next_;
-    if (it->second.count == n_) {
-      out.push_back(std::move(it->second.rec));
+    if (!final_row) break;
+    if ((row != nullptr ? row->count : 0) == count) {
+      // Complete: the vehicles that do not control at k are inactive samples.
+      engine::StepRecord rec;
+      if (row != nullptr) {
+        rec = std::move(it->second.rec);
+      } else {
+        rec.step = static_cast<long>(k);
+        rec.t_s = static_cast<double>(k) * period_;  // as the plant's clock: nobody sent one
+        rec.vehicles.resize(n_);
+        rec.links.resize(n_);
+      }
+      for (size_t i = 0; i < n_; ++i) {
+        if (expected[i]) continue;
+        rec.vehicles[i] = engine::InactiveSample();
+        rec.links[i] = engine::VehicleLinks{};
+        rec.links[i].mode = static_cast<uint8_t>(modes_.Mode(static_cast<int>(i), static_cast<long>(k)));
+      }
+      out.push_back(std::move(rec));
     } else {
-      for (size_t i = 0; i < n_; ++i) missing_[i] += it->second.have[i] ? 0 : 1;
+      for (size_t i = 0; i < n_; ++i) missing_[i] += expected[i] && !(row != nullptr && row->have[i]) ? 1 : 0;
       ++incomplete_;
     }
-    next_ = it->first + 1;
-    rows_.erase(it);
+    if (row != nullptr) rows_.erase(it);
+    ++next_;
+    modes_.Forget(static_cast<long>(next_));
   }
+  return out;
 }
 
 }  // namespace swarm::monitor

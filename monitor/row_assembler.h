@@ -3,14 +3,19 @@
 // any order. Pure logic (engine records only; no DDS, no clock, no lock):
 // MonitorApp feeds it under its own lock and logs what it refuses.
 //
+// A row waits only for the vehicles that control at its step
+// (core::FleetModes: the scenario's faults and leader links); the others'
+// samples are InactiveSample() and their links say their mode.
+//
 // A record is refused when its id is not its topic's vehicle, it is not
 // finite, its step is before the next row to finish (stale) or beyond the
-// horizon, or the row already has that vehicle (duplicate). A row is final
-// when it is complete, or when every vehicle it lacks has already sent a
-// later step (agents work their steps in order, so it can never complete:
-// real time skips steps; lockstep never does). Final rows come out in step
-// order: complete ones as records for timeseries.csv, the others counted as
-// incomplete, as are steps of which nothing arrived at all.
+// horizon, its vehicle does not control at that step, or the row already
+// has that vehicle (duplicate). A row is final when it is complete, or when
+// every vehicle it lacks has already sent a later step (agents work their
+// steps in order, so it can never complete: real time skips steps; lockstep
+// never does). Final rows come out in step order: complete ones as records
+// for timeseries.csv, the others counted as incomplete, as are steps of
+// which nothing arrived at all.
 #pragma once
 
 #include <cstddef>
@@ -18,20 +23,23 @@
 #include <map>
 #include <vector>
 
+#include "core/network.h"
 #include "engine/outputs/record.h"
 
 namespace swarm::monitor {
 
 class RowAssembler {
  public:
-  enum class Verdict { kAccepted, kUnknownId, kNotFinite, kStale, kBeyondHorizon, kDuplicate };
+  enum class Verdict { kAccepted, kUnknownId, kNotFinite, kStale, kBeyondHorizon, kDuplicate, kNotControlling };
   // The run log's word for a refused record ("unknown id", "not finite", ...); null if accepted.
   static const char* Why(Verdict v);
 
-  RowAssembler(size_t vehicles, uint64_t last_step);
+  // `net` (the scenario's) must outlive this.
+  RowAssembler(size_t vehicles, uint64_t last_step, const core::NetworkSpec& net, double period_s);
 
-  // Vehicle `index`'s telemetry record: its id (1-based), step, time, values.
-  Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, double t_s, const engine::VehicleSample& v);
+  // Vehicle `index`'s telemetry record: its id (1-based), step, time, values, links.
+  Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, double t_s, const engine::VehicleSample& v,
+                const engine::VehicleLinks& links = {});
 
   // The rows that became final since the last call, complete ones only, in
   // step order (incomplete ones are counted, not returned).
@@ -43,6 +51,7 @@ class RowAssembler {
   uint64_t received(size_t index) const { return received_[index]; }
   uint64_t missing(size_t index) const { return missing_[index]; }  // steps without this vehicle
   bool Has(uint64_t step, size_t index) const;
+  bool Expected(uint64_t step, size_t index);  // it controls at that step
 
  private:
   struct Row {
@@ -52,6 +61,8 @@ class RowAssembler {
   };
   size_t n_;
   uint64_t last_step_;
+  double period_;
+  core::FleetModes modes_;
   uint64_t next_ = 0;
   uint64_t incomplete_ = 0;
   std::map<uint64_t, Row> rows_;

@@ -7,7 +7,18 @@
 namespace swarm::plant {
 
 CommandGate::CommandGate(const std::vector<core::AircraftInputs>& initial)
-    : inputs_(initial), have_(initial.size(), 0), rejected_(initial.size(), 0), late_(initial.size(), 0) {}
+    : inputs_(initial),
+      have_(initial.size(), 0),
+      expected_(initial.size(), 1),
+      expected_count_(initial.size()),
+      rejected_(initial.size(), 0),
+      late_(initial.size(), 0) {}
+
+void CommandGate::Expect(const std::vector<char>& controlling) {
+  SWARM_ASSERT(controlling.size() == expected_.size() && answered_ == 0);
+  expected_ = controlling;
+  expected_count_ = static_cast<size_t>(std::count(expected_.begin(), expected_.end(), 1));
+}
 
 CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step, bool finite,
                                         const core::AircraftInputs& inputs) {
@@ -25,8 +36,8 @@ CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step
     ++rejected_[index];
     return Verdict::kRejected;
   }
-  if (have_[index]) {
-    ++rejected_[index];  // duplicate
+  if (have_[index] || !expected_[index]) {
+    ++rejected_[index];  // duplicate, or from a vehicle that does not control at this step
     return Verdict::kRejected;
   }
   have_[index] = 1;

@@ -33,14 +33,20 @@ class CommandGate {
   // id), its step, whether every field is finite, and the inputs it carries.
   Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, const core::AircraftInputs& inputs);
 
+  // Which vehicles control at the current step (core::FleetModes): a
+  // command from any other is refused, and none is waited for; their
+  // inputs stay held (the failure policy, docs/network.md). All by default.
+  void Expect(const std::vector<char>& controlling);
+  bool expected(size_t index) const { return expected_[index] != 0; }
+
   // The current step and how many vehicles have answered it.
   uint64_t step() const { return step_; }
   size_t answered() const { return answered_; }
-  bool all_answered() const { return answered_ == inputs_.size(); }
+  bool all_answered() const { return answered_ == expected_count_; }
   bool answered(size_t index) const { return have_[index] != 0; }
   // On to step `next` (> step()): every vehicle unanswered again; the held
   // inputs stay. In real time, the vehicles that did not answer step() are
-  // counted as missed by the caller (answered()).
+  // counted as missed by the caller (answered()). Call Expect() after it.
   void Advance(uint64_t next);
 
   const core::AircraftInputs& inputs(size_t index) const { return inputs_[index]; }
@@ -53,6 +59,8 @@ class CommandGate {
   size_t answered_ = 0;
   std::vector<core::AircraftInputs> inputs_;
   std::vector<char> have_;
+  std::vector<char> expected_;
+  size_t expected_count_ = 0;
   std::vector<uint64_t> rejected_, late_;
 };
 

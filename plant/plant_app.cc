@@ -19,7 +19,9 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
       o_(options),
       n_(scenario.scenario.vehicles.size()),
       fleet_batch_states_(n_ * dds::FleetBatchSteps(static_cast<uint32_t>(n_))),
-      last_step_(scenario.scenario.timing.control_steps()) {
+      last_step_(scenario.scenario.timing.control_steps()),
+      modes_(scenario.scenario.network, static_cast<int>(scenario.scenario.vehicles.size()),
+             scenario.scenario.timing.control_period_s) {
   if (n_ > dds::kFleetStatesMax) {
     throw std::invalid_argument(s_.path + ": vehicle: the DDS processes take at most " +
                                 std::to_string(dds::kFleetStatesMax) + " vehicles (one swarm/fleet sample holds " +
@@ -32,6 +34,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
     trim.push_back(core::PointMassPlant::TrimInputs(x_.back()));
   }
   gate_ = std::make_unique<CommandGate>(trim);
+  ExpectStep();
   missed_.assign(n_, 0);
   heard_from_.assign(n_, Clock::now());
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
@@ -106,7 +109,12 @@ void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   const CommandGate::Verdict v = gate_->Offer(i, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m));
   if (v == CommandGate::Verdict::kRejected || v == CommandGate::Verdict::kLate) return;
   if (o_.realtime_factor > 0.0 || !gate_->all_answered()) return;
-  // Lockstep: the last command of this step has arrived.
+  Answered();
+}
+
+void PlantApp::Answered() {
+  // Lockstep: the last command of this step has arrived (or none is due:
+  // no vehicle controls at it).
   last_progress_ = Clock::now();
   step_us_.push_back(static_cast<float>(
       std::chrono::duration<double, std::micro>(last_progress_ - step_started_).count()));
@@ -119,11 +127,20 @@ void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   cv_.notify_all();
 }
 
+void PlantApp::ExpectStep() {
+  std::vector<char> controlling(n_);
+  for (size_t i = 0; i < n_; ++i) controlling[i] = modes_.Running(static_cast<int>(i), static_cast<long>(step_)) ? 1 : 0;
+  modes_.Forget(static_cast<long>(step_));
+  gate_->Expect(controlling);
+}
+
 bool PlantApp::NextStep() {
   if (!StepPhysics()) return false;
   ++step_;
   gate_->Advance(step_);
+  ExpectStep();
   PublishStep();
+  if (o_.realtime_factor <= 0.0 && gate_->all_answered()) Answered();  // nobody controls at this step
   return true;
 }
 
@@ -132,7 +149,7 @@ std::string PlantApp::MissingCommands() const {
   o << "plant: no command for step " << step_ << " within " << o_.step_timeout_s << " s from vehicle";
   bool first = true;
   for (size_t i = 0; i < n_; ++i) {
-    if (!gate_->answered(i)) {
+    if (gate_->expected(i) && !gate_->answered(i)) {
       o << (first ? " " : ", ") << i + 1;
       first = false;
     }
@@ -208,6 +225,7 @@ int PlantApp::Run() {
   last_progress_ = Clock::now();
   std::fill(heard_from_.begin(), heard_from_.end(), last_progress_);
   PublishStep();
+  if (o_.realtime_factor <= 0.0 && gate_->all_answered()) Answered();  // nobody controls at step 0
   const double period = s_.scenario.timing.control_period_s;
   bool stopped = false;
   while (!finished_ && failure_.empty()) {
@@ -217,7 +235,7 @@ int PlantApp::Run() {
                                   std::chrono::duration<double>((step_ + 1) * period / o_.realtime_factor));
       cv_.wait_until(lock, until, [&] { return !failure_.empty(); });
       if (Clock::now() < until) continue;
-      for (size_t i = 0; i < n_; ++i) missed_[i] += gate_->answered(i) ? 0 : 1;
+      for (size_t i = 0; i < n_; ++i) missed_[i] += !gate_->expected(i) || gate_->answered(i) ? 0 : 1;
       if (static_cast<long>(step_) >= last_step_) {
         finished_ = true;
         gate_->Close();

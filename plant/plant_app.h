@@ -19,6 +19,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/network.h"
 #include "core/plant.h"
 #include "plant/command_gate.h"
 #include "runtime/process.h"
@@ -54,6 +55,9 @@ class PlantApp {
   std::vector<core::PointMassPlant> plants_;
   std::vector<core::PlantState> x_;
   std::unique_ptr<CommandGate> gate_;  // which command each vehicle flies (pure, unit-tested)
+  core::FleetModes modes_;  // who controls at a step: only their commands are waited for
+  void ExpectStep();        // gate_ told who controls at step_, with mu_ held
+  void Answered();          // lockstep: every command due at step_ is in, with mu_ held
 
   std::mutex mu_;
   std::condition_variable cv_;

@@ -75,7 +75,7 @@ core::Measurement FromMsg(const msg::VehicleState& m) {
   return x;
 }
 
-msg::TrackingError ToMsg(uint32_t id, uint64_t step, double t_s, const core::ErrorTriple& e) {
+msg::TrackingError ToMsg(uint32_t id, uint64_t step, double t_s, const core::ErrorTriple& e, const core::Vec3& p_m) {
   msg::TrackingError m;
   m.id(id);
   m.step(step);
@@ -83,6 +83,7 @@ msg::TrackingError ToMsg(uint32_t id, uint64_t step, double t_s, const core::Err
   m.e_m(ToMsg(e.e));
   m.e_dot_mps(ToMsg(e.e_dot));
   m.e_ddot_mps2(ToMsg(e.e_ddot));
+  m.p_m(ToMsg(p_m));
   return m;
 }
 
@@ -122,7 +123,7 @@ bool Finite(const msg::VehicleState& m) {
          std::isfinite(m.chi_rad()) && std::isfinite(m.gamma_rad());
 }
 bool Finite(const msg::TrackingError& m) {
-  return std::isfinite(m.t_s()) && F(m.e_m()) && F(m.e_dot_mps()) && F(m.e_ddot_mps2());
+  return std::isfinite(m.t_s()) && F(m.e_m()) && F(m.e_dot_mps()) && F(m.e_ddot_mps2()) && F(m.p_m());
 }
 bool Finite(const msg::Command& m) {
   return std::isfinite(m.t_s()) && std::isfinite(m.thrust_minus_drag_per_mass_mps2()) &&
@@ -146,6 +147,24 @@ void SetSignals(const engine::VehicleSample& v, msg::Telemetry* m) {
 #define SWARM_SIGNAL_TO_MSG(member, column, unit, meaning) m->member(ToMsg(v.member));
   SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_TO_MSG)
 #undef SWARM_SIGNAL_TO_MSG
+}
+
+engine::VehicleLinks LinksOf(const msg::Telemetry& m) {
+  engine::VehicleLinks l;
+  l.dropped.assign(m.dropped_neighbours().begin(), m.dropped_neighbours().end());
+  l.leader_age_steps = m.leader_age_steps();
+  l.delivered = m.messages_delivered();
+  l.lost = m.messages_lost();
+  l.late = m.messages_late();
+  return l;
+}
+
+void SetLinks(const engine::VehicleLinks& l, msg::Telemetry* m) {
+  m->dropped_neighbours(std::vector<uint32_t>(l.dropped.begin(), l.dropped.end()));
+  m->leader_age_steps(l.leader_age_steps);
+  m->messages_delivered(l.delivered);
+  m->messages_lost(l.lost);
+  m->messages_late(l.late);
 }
 
 }  // namespace swarm::runtime

@@ -23,7 +23,7 @@ core::LeaderBroadcast FromMsg(const msg::LeaderState& m);
 msg::VehicleState ToMsg(uint32_t id, uint64_t step, double t_s, const core::Measurement& m);
 core::Measurement FromMsg(const msg::VehicleState& m);
 
-msg::TrackingError ToMsg(uint32_t id, uint64_t step, double t_s, const core::ErrorTriple& e);
+msg::TrackingError ToMsg(uint32_t id, uint64_t step, double t_s, const core::ErrorTriple& e, const core::Vec3& p_m);
 core::ErrorTriple FromMsg(const msg::TrackingError& m);
 
 msg::Command ToMsg(uint32_t id, uint64_t step, double t_s, const core::AircraftInputs& in, const core::Vec3& tau);
@@ -39,5 +39,8 @@ bool Finite(const msg::Telemetry& m);
 // The recorded signals (engine/outputs/signals.h) of a Telemetry sample, both ways.
 engine::VehicleSample SampleOf(const msg::Telemetry& m);
 void SetSignals(const engine::VehicleSample& v, msg::Telemetry* m);
+// The links of a Telemetry sample (a running vehicle's), both ways.
+engine::VehicleLinks LinksOf(const msg::Telemetry& m);
+void SetLinks(const engine::VehicleLinks& l, msg::Telemetry* m);
 
 }  // namespace swarm::runtime

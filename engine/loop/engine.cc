@@ -62,7 +62,8 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
       }
       meas[i] = plants_[i].Measure(t, x[i], inputs[i]);
       if (mode[i] == core::VehicleMode::kRunning) {
-        track[i] = agents_[i].Track(meas[i], core::ExtrapolateLeader(feeds[i].newest()->value, t));
+        const core::Inbox<core::LeaderBroadcast>::Entry& l = *feeds[i].newest();
+        track[i] = agents_[i].Track(meas[i], core::ExtrapolateLeader(l.value, k - l.sent, period));
       }
     }
     rec.step = k;
@@ -86,9 +87,9 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
         if (live[slot] == nullptr) vl.dropped.push_back(static_cast<uint32_t>(nb[slot] + 1));
       }
       vl.leader_age_steps = k - feeds[i].newest()->sent;
-      vl.delivered = links[i].delivered() + feeds[i].delivered();
-      vl.lost = links[i].lost() + feeds[i].lost();
-      vl.late = links[i].late() + feeds[i].late();
+      vl.delivered = links[i].counts().delivered + feeds[i].counts().delivered;
+      vl.lost = links[i].counts().lost + feeds[i].counts().lost;
+      vl.late = links[i].counts().late + feeds[i].counts().late;
       const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, meas[i]);
       rec.vehicles[i] = SampleOf(meas[i], track[i], c);
       cstate[i] = c.out.next;

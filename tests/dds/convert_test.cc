@@ -69,7 +69,9 @@ TEST(ConvertTest, StateErrorAndCommandRoundTripsAreExact) {
   EXPECT_EQ(xb.gamma_rad, x.gamma_rad);
 
   const core::ErrorTriple e{core::Vec3(0.1, 0.2, 0.3) / 3, core::Vec3(-1, 2, -3) / 7, core::Vec3(5, 6, 7) / 11};
-  const core::ErrorTriple eb = FromMsg(ToMsg(2, 9, 0.09, e));
+  const msg::TrackingError em = ToMsg(2, 9, 0.09, e, core::Vec3(1, 2, 3) / 7);
+  const core::ErrorTriple eb = FromMsg(em);
+  ExpectSame(FromMsg(em.p_m()), core::Vec3(1, 2, 3) / 7);
   ExpectSame(eb.e, e.e);
   ExpectSame(eb.e_dot, e.e_dot);
   ExpectSame(eb.e_ddot, e.e_ddot);
@@ -136,9 +138,10 @@ TEST(ConvertTest, NonFiniteFieldsAreRejected) {
     ExpectEveryFieldChecked(valid, p);
   }
   {
-    const msg::TrackingError valid = ToMsg(1, 0, 0.0, core::ErrorTriple{});
+    const msg::TrackingError valid = ToMsg(1, 0, 0.0, core::ErrorTriple{}, core::Vec3::Zero());
     std::vector<Poke<msg::TrackingError>> p{[](msg::TrackingError& m, double v) { m.t_s(v); }};
     AddVec(&p, &msg::TrackingError::e_m);
+    AddVec(&p, &msg::TrackingError::p_m);
     AddVec(&p, &msg::TrackingError::e_dot_mps);
     AddVec(&p, &msg::TrackingError::e_ddot_mps2);
     ExpectEveryFieldChecked(valid, p);

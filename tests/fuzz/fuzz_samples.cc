@@ -38,8 +38,31 @@ bool Decode(const uint8_t* data, size_t size, T* out) {
   }
 }
 
+// An impaired network, so that the link code sees the samples too: 20 ms
+// latency and some loss, neighbour 2 frozen for a while.
+const core::NetworkSpec& Net() {
+  static const core::NetworkSpec net = [] {
+    core::NetworkSpec n;
+    n.link.latency_s = 0.02;
+    n.link.loss = 0.3;
+    n.faults.push_back({core::Fault::Kind::kFreeze, 2, -1, 3, 6});
+    return n;
+  }();
+  return net;
+}
+
 agents::StepAssembler Assembler(bool realtime) {
-  return agents::StepAssembler(2, agents::StepAssembler::Limits{100, 2, 24, realtime});
+  return agents::StepAssembler(Net(), 0, {1, 2}, 0.01, agents::StepAssembler::Limits{100, 2, 24, realtime});
+}
+
+// What the agent does with what it took: both phases, as far as they go.
+void Work(agents::StepAssembler& steps) {
+  for (int k = 0; k < 4 && steps.Begin(); ++k) {
+    if (steps.mode() == core::VehicleMode::kRunning) steps.SetTrack(core::TrackResult{});
+    if (!steps.NeighboursReady()) return;
+    steps.Live();
+    steps.Complete();
+  }
 }
 
 }  // namespace
@@ -56,6 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!Decode<msg::VehicleStatePubSubType>(data, size, &m)) return 0;
       agents::StepAssembler steps = Assembler(realtime);
       steps.OfferState(m.step(), runtime::Finite(m), runtime::FromMsg(m));
+      Work(steps);
       break;
     }
     case SampleKind::kLeader: {
@@ -63,13 +87,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!Decode<msg::LeaderBlockPubSubType>(data, size, &m)) return 0;
       agents::StepAssembler steps = Assembler(realtime);
       for (const msg::LeaderState& s : m.states()) steps.OfferLeader(s.step(), runtime::Finite(s), runtime::FromMsg(s));
+      Work(steps);
       break;
     }
     case SampleKind::kError: {
       msg::TrackingError m;
       if (!Decode<msg::TrackingErrorPubSubType>(data, size, &m)) return 0;
       agents::StepAssembler steps = Assembler(realtime);
-      steps.OfferNeighbour(m.id() % 2, m.step(), runtime::Finite(m), runtime::FromMsg(m));
+      steps.OfferNeighbour(m.id() % 2, m.step(), runtime::Finite(m),
+                           core::NeighbourMessage{runtime::FromMsg(m), runtime::FromMsg(m.p_m())});
+      Work(steps);
       break;
     }
     case SampleKind::kCommand: {
@@ -83,9 +110,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case SampleKind::kTelemetry: {
       msg::TelemetryBatch m;
       if (!Decode<msg::TelemetryBatchPubSubType>(data, size, &m)) return 0;
-      monitor::RowAssembler rows(3, 100);
+      monitor::RowAssembler rows(3, 100, Net(), 0.01);
       for (const msg::Telemetry& t : m.records()) {
-        rows.Offer(m.id() % 3, t.id(), t.step(), runtime::Finite(t), t.t_s(), runtime::SampleOf(t));
+        rows.Offer(m.id() % 3, t.id(), t.step(), runtime::Finite(t), t.t_s(), runtime::SampleOf(t), runtime::LinksOf(t));
       }
       (void)rows.TakeFinal();
       break;
@@ -95,6 +122,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!Decode<msg::FleetStatePubSubType>(data, size, &m)) return 0;
       agents::StepAssembler steps = Assembler(realtime);
       for (const msg::VehicleState& s : m.vehicles()) steps.OfferState(s.step(), runtime::Finite(s), runtime::FromMsg(s));
+      Work(steps);
       break;
     }
     case SampleKind::kCount:

@@ -10,6 +10,7 @@ namespace swarm::monitor {
 namespace {
 
 using V = RowAssembler::Verdict;
+const core::NetworkSpec kPerfect;
 
 engine::VehicleSample Sample(double e) {
   engine::VehicleSample v{};
@@ -18,7 +19,7 @@ engine::VehicleSample Sample(double e) {
 }
 
 TEST(RowAssemblerTest, CompleteRowsComeOutInStepOrderWhateverTheArrival) {
-  RowAssembler rows(2, /*last_step=*/3);
+  RowAssembler rows(2, /*last_step=*/3, kPerfect, 0.01);
   // Vehicle 2's batch of steps 0-2 comes first: nothing is complete.
   for (uint64_t k = 0; k <= 2; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
   EXPECT_TRUE(rows.TakeFinal().empty());
@@ -37,7 +38,7 @@ TEST(RowAssemblerTest, CompleteRowsComeOutInStepOrderWhateverTheArrival) {
 }
 
 TEST(RowAssemblerTest, RefusedRecordsAndWhy) {
-  RowAssembler rows(2, 3);
+  RowAssembler rows(2, 3, kPerfect, 0.01);
   EXPECT_EQ(rows.Offer(0, 2, 0, true, 0, Sample(0)), V::kUnknownId);  // vehicle 2's id on vehicle 1's topic
   EXPECT_EQ(rows.Offer(0, 1, 0, false, 0, Sample(0)), V::kNotFinite);
   EXPECT_EQ(rows.Offer(0, 1, 4, true, 0, Sample(0)), V::kBeyondHorizon);
@@ -55,7 +56,7 @@ TEST(RowAssemblerTest, RefusedRecordsAndWhy) {
 TEST(RowAssemblerTest, ARowThatCanNoLongerCompleteIsFinalAndCounted) {
   // Real time: vehicle 1 skipped step 1 (its next record is step 2), and
   // nobody sent step 3 at all.
-  RowAssembler rows(2, 4);
+  RowAssembler rows(2, 4, kPerfect, 0.01);
   for (uint64_t k : {0, 1, 2, 4}) ASSERT_EQ(rows.Offer(1, 2, k, true, k, Sample(k)), V::kAccepted);
   for (uint64_t k : {0, 2, 4}) ASSERT_EQ(rows.Offer(0, 1, k, true, k, Sample(k)), V::kAccepted);
   const std::vector<engine::StepRecord> out = rows.TakeFinal();
@@ -69,13 +70,52 @@ TEST(RowAssemblerTest, ARowThatCanNoLongerCompleteIsFinalAndCounted) {
 }
 
 TEST(RowAssemblerTest, ARowLackingAVehicleThatMaySendItLaterWaits) {
-  RowAssembler rows(2, 4);
+  RowAssembler rows(2, 4, kPerfect, 0.01);
   ASSERT_EQ(rows.Offer(1, 2, 0, true, 0, Sample(0)), V::kAccepted);
   ASSERT_EQ(rows.Offer(1, 2, 1, true, 1, Sample(1)), V::kAccepted);
   // Vehicle 1 has sent nothing yet: row 0 may still complete.
   EXPECT_TRUE(rows.TakeFinal().empty());
   EXPECT_EQ(rows.incomplete(), 0u);
   EXPECT_EQ(rows.next(), 0u);
+}
+
+TEST(RowAssemblerTest, ARowWaitsOnlyForTheVehiclesThatControlAndMarksTheOthersInactive) {
+  // GIVEN vehicle 2 failing at step 1 and rejoining at step 3
+  core::NetworkSpec net;
+  net.faults.push_back({core::Fault::Kind::kFail, 1, -1, 1, -1});
+  net.faults.push_back({core::Fault::Kind::kRejoin, 1, -1, 3, -1});
+  RowAssembler rows(2, 3, net, 0.01);
+  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0.0, Sample(20)), V::kAccepted);
+  // WHEN it sends for a step it does not control at, THEN that is refused
+  EXPECT_EQ(rows.Offer(1, 2, 1, true, 0.01, Sample(21)), V::kNotControlling);
+  EXPECT_STREQ(RowAssembler::Why(V::kNotControlling), "not controlling at that step");
+  // WHEN vehicle 1 sends steps 0-2, THEN rows 0-2 are complete, 1 and 2 with vehicle 2 inactive
+  for (uint64_t k = 0; k <= 2; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(10 + k)), V::kAccepted);
+  const std::vector<engine::StepRecord> out = rows.TakeFinal();
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_FALSE(engine::IsInactive(out[0].vehicles[1]));
+  EXPECT_TRUE(engine::IsInactive(out[1].vehicles[1]));
+  EXPECT_TRUE(engine::IsInactive(out[2].vehicles[1]));
+  EXPECT_EQ(out[2].links[1].mode, static_cast<uint8_t>(core::VehicleMode::kFailed));
+  EXPECT_EQ(out[2].links[0].mode, 0);
+  // AND row 3 waits for it again
+  ASSERT_EQ(rows.Offer(0, 1, 3, true, 0.03, Sample(13)), V::kAccepted);
+  EXPECT_TRUE(rows.TakeFinal().empty());
+  ASSERT_EQ(rows.Offer(1, 2, 3, true, 0.03, Sample(23)), V::kAccepted);
+  EXPECT_EQ(rows.TakeFinal().size(), 1u);
+  EXPECT_TRUE(rows.done());
+  EXPECT_EQ(rows.incomplete(), 0u);
+}
+
+TEST(RowAssemblerTest, AStepAtWhichNobodyControlsIsARowOfInactiveSamples) {
+  core::NetworkSpec net;
+  net.faults.push_back({core::Fault::Kind::kFreeze, 0, -1, 1, 3});
+  RowAssembler rows(1, 3, net, 0.01);
+  ASSERT_EQ(rows.Offer(0, 1, 0, true, 0.0, Sample(1)), V::kAccepted);
+  const std::vector<engine::StepRecord> out = rows.TakeFinal();
+  ASSERT_EQ(out.size(), 3u);  // steps 0, 1, 2: 1 and 2 frozen
+  EXPECT_EQ(out[2].t_s, 0.02);
+  EXPECT_EQ(out[2].links[0].mode, static_cast<uint8_t>(core::VehicleMode::kFrozen));
 }
 
 }  // namespace
