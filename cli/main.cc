@@ -122,6 +122,12 @@ int Sim(const std::vector<std::string>& args) {
             << "): max |e| over the last 20% = " << sum.max_abs_e_tail_m
             << " m, RMS e over the last 40% = " << sum.rms_e_steady_m
             << " m, mean TV(tau) = " << sum.mean_tv_tau_per_s << " m/s^2/s -> " << out << "\n";
+  if (sum.network.impaired) {
+    std::cout << "network: messages delivered " << sum.network.delivered << ", lost " << sum.network.lost << ", late "
+              << sum.network.late << "; edge drops " << sum.network.edge_drops << "; survivors " << sum.network.survivors.size()
+              << " of " << sum.vehicles.size() << " (summary.json, network.csv)\n";
+    for (const std::string& w : sum.network.warnings) std::cerr << "warning: " << w << "\n";
+  }
   return kOk;
 }
 

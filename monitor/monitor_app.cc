@@ -358,6 +358,7 @@ int MonitorApp::Run() {
                       {"monitor_rejected_samples", monitor_rejected},
                       {"vehicles", vehicles}};
   const engine::Summary sum = engine::WriteRunResults(o_.out, s_, records, o_.summary, header);
+  for (const std::string& w : sum.network.warnings) engine::log::Warn("monitor: " + w);
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());
   {
     std::lock_guard<std::mutex> log_lock(log_mu_);

@@ -109,10 +109,12 @@ Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const s
   SummaryOptions o = options;
   o.network = &s.scenario.network;
   o.leader_max_age_steps = s.scenario.network.leader_max_age_steps;
+  o.graph = s.scenario.graph.get();
   const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario), o);
   TimeseriesWriter csv(dir, static_cast<int>(s.scenario.vehicles.size()));
   for (const StepRecord& r : records) csv.Write(r);
   WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, header));
+  if (sum.network.impaired) WriteFileAtomically(dir + "/network.csv", NetworkCsv(sum.network));
   csv.Commit();
   return sum;
 }

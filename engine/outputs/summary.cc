@@ -12,7 +12,67 @@ namespace {
 
 void AddEvent(NetworkFigures* nf, double t, int vehicle, const char* what, int neighbour = 0) {
   ++nf->events_total;
-  if (nf->events.size() < NetworkFigures::kMaxEvents) nf->events.push_back({t, vehicle, what, neighbour});
+  nf->events.push_back({t, vehicle, what, neighbour});
+}
+
+std::string Seconds(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", t);
+  return b;
+}
+
+// The live graph at every step whose links changed: its connectivity, H's
+// definiteness and who is cut off from the leader, with warnings.
+void LiveGraphFigures(const std::vector<StepRecord>& rec, const core::Graph& g, const SummaryOptions& o,
+                      NetworkFigures* nf) {
+  const size_t n = rec.front().vehicles.size();
+  const double period = rec.size() > 1 ? rec[1].t_s - rec[0].t_s : 0.0;
+  std::vector<char> controls(n), fresh(n);
+  std::vector<std::vector<int>> dropped(n);
+  std::string key, last_key;
+  core::LiveGraph live;
+  double first_split = -1, first_cut = -1, first_not_pd = -1;
+  bool first = true;
+  for (const StepRecord& r : rec) {
+    key.clear();
+    for (size_t i = 0; i < n; ++i) {
+      const VehicleLinks& l = r.links[i];
+      controls[i] = l.mode == 0;
+      fresh[i] = controls[i] && (o.leader_max_age_steps < 0 || l.leader_age_steps <= o.leader_max_age_steps);
+      dropped[i].clear();
+      for (uint32_t j : l.dropped) dropped[i].push_back(static_cast<int>(j) - 1);
+      key += static_cast<char>('0' + controls[i] + 2 * fresh[i]);
+      for (uint32_t j : l.dropped) key += "," + std::to_string(j);
+      key += ';';
+    }
+    if (first || key != last_key) {
+      live = core::AnalyzeLiveGraph(g, controls, dropped, fresh);
+      nf->live_graph.push_back({r.t_s, live.vehicles, live.live_edges, static_cast<int>(live.cut_off.size()),
+                                live.algebraic_connectivity, live.min_eig_h_sym});
+      if (first || live.algebraic_connectivity < nf->min_algebraic_connectivity) {
+        nf->min_algebraic_connectivity = live.algebraic_connectivity;
+      }
+      if (first || live.min_eig_h_sym < nf->min_eig_h_sym) nf->min_eig_h_sym = live.min_eig_h_sym;
+      last_key = key;
+      first = false;
+    }
+    const bool split = live.vehicles >= 2 && live.algebraic_connectivity <= 1e-9;
+    if (split) nf->split_s += period, first_split = first_split < 0 ? r.t_s : first_split;
+    if (!live.cut_off.empty()) nf->cut_off_s += period, first_cut = first_cut < 0 ? r.t_s : first_cut;
+    if (live.vehicles > 0 && live.min_eig_h_sym <= 1e-9) nf->not_pd_s += period, first_not_pd = first_not_pd < 0 ? r.t_s : first_not_pd;
+  }
+  if (first_split >= 0) {
+    nf->warnings.push_back("the live graph was split (algebraic connectivity 0) for " + Seconds(nf->split_s) +
+                           " s, first at t = " + Seconds(first_split) + " s");
+  }
+  if (first_cut >= 0) {
+    nf->warnings.push_back("a controlling vehicle was cut off from the leader (no fresh leader state, nor a live path to one) for " +
+                           Seconds(nf->cut_off_s) + " s, first at t = " + Seconds(first_cut) + " s");
+  }
+  if (first_not_pd >= 0) {
+    nf->warnings.push_back("H of the live graph lost positive definiteness (symmetric part) for " + Seconds(nf->not_pd_s) +
+                           " s, first at t = " + Seconds(first_not_pd) + " s: the convergence condition of Section 3 does not hold then");
+  }
 }
 
 // The network figures from the records' links: every change of a vehicle's
@@ -60,6 +120,7 @@ void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std:
       leader_lost[i] = lost;
     }
   }
+  if (o.graph != nullptr && static_cast<size_t>(o.graph->size()) == n) LiveGraphFigures(rec, *o.graph, o, nf);
   for (size_t i = 0; i < n; ++i) {
     nf->delivered += last[i].delivered;
     nf->lost += last[i].lost;
@@ -278,7 +339,8 @@ Json SummaryToJson(const Summary& s) {
   const NetworkFigures& nf = s.network;
   if (nf.impaired) {
     Json events = Json::array();
-    for (const NetworkEvent& e : nf.events) {
+    for (size_t k = 0; k < nf.events.size() && k < NetworkFigures::kMaxEvents; ++k) {
+      const NetworkEvent& e = nf.events[k];
       Json j = {{"t_s", Num(e.t_s)}, {"vehicle", e.vehicle}, {"event", e.event}};
       if (e.neighbour != 0) j["neighbour"] = e.neighbour;
       events.push_back(j);
@@ -290,18 +352,45 @@ Json SummaryToJson(const Summary& s) {
       if (f.kind != "fail") j["reconverge_s"] = Settle(f.reconverge_s);
       faults.push_back(j);
     }
-    o["network"] = {{"messages_delivered", nf.delivered},
+    o["network"] = {{"warnings", nf.warnings},
+                    {"messages_delivered", nf.delivered},
                     {"messages_lost", nf.lost},
                     {"messages_late", nf.late},
                     {"edge_drops", nf.edge_drops},
                     {"edge_recoveries", nf.edge_recoveries},
                     {"leader_losses", nf.leader_losses},
                     {"survivors", nf.survivors},
+                    {"live_graph", {{"min_algebraic_connectivity", Num(nf.min_algebraic_connectivity)},
+                                    {"min_eig_h_sym", Num(nf.min_eig_h_sym)},
+                                    {"split_s", Num(nf.split_s)},
+                                    {"cut_off_from_leader_s", Num(nf.cut_off_s)},
+                                    {"h_not_positive_definite_s", Num(nf.not_pd_s)},
+                                    {"changes", nf.live_graph.size()}}},
                     {"faults", faults},
                     {"events_total", nf.events_total},
                     {"events", events}};
   }
   return o;
+}
+
+std::string NetworkCsv(const NetworkFigures& nf) {
+  std::ostringstream o;
+  o << "t_s,kind,vehicle,neighbour,vehicles,live_edges,algebraic_connectivity,min_eig_h_sym,cut_off\n";
+  o.precision(17);
+  // Events and live-graph changes in time order (events first at equal times).
+  size_t e = 0, g = 0;
+  while (e < nf.events.size() || g < nf.live_graph.size()) {
+    const bool event = g >= nf.live_graph.size() || (e < nf.events.size() && nf.events[e].t_s <= nf.live_graph[g].t_s);
+    if (event) {
+      const NetworkEvent& x = nf.events[e++];
+      o << x.t_s << "," << x.event << "," << x.vehicle << "," << (x.neighbour ? std::to_string(x.neighbour) : "") << ",,,,,\n";
+    } else {
+      const LiveGraphPoint& x = nf.live_graph[g++];
+      o << x.t_s << ",live graph,,," << x.vehicles << "," << x.live_edges << "," << x.algebraic_connectivity << ","
+        << x.min_eig_h_sym << "," << x.cut_off << "\n";
+    }
+  }
+  return o.str();
 }
 
 std::string SummaryJson(const Summary& s, const Json& header) {

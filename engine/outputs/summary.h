@@ -26,6 +26,7 @@ struct SummaryOptions {
   double cutoff_hz = 1.0;
   // The scenario's network and faults, for the network figures (null: none).
   const core::NetworkSpec* network = nullptr;
+  const core::Graph* graph = nullptr;  // for the live graph
   long leader_max_age_steps = -1;  // >= 0: a leader state older than this counts as lost
 };
 
@@ -64,14 +65,27 @@ struct FaultFigures {
   double reconverge_s = -1.0;  // rejoin, freeze end: until its |e_l| stays within the band; -1: never
 };
 
+// The live graph (core::AnalyzeLiveGraph) from one step on, until the next point.
+struct LiveGraphPoint {
+  double t_s = 0.0;
+  int vehicles = 0, live_edges = 0, cut_off = 0;
+  double algebraic_connectivity = 0.0, min_eig_h_sym = 0.0;
+};
+
 struct NetworkFigures {
   bool impaired = false;  // the scenario has a network or faults block
   uint64_t delivered = 0, lost = 0, late = 0;  // incoming messages of every vehicle, leader's included
   uint64_t edge_drops = 0, edge_recoveries = 0, leader_losses = 0;
   std::vector<int> survivors;  // ids of the vehicles that control at every step of the steady window
-  std::vector<NetworkEvent> events;  // at most kMaxEvents; events_total counts all
+  std::vector<NetworkEvent> events;  // all of them (network.csv); summary.json lists the first kMaxEvents
   size_t events_total = 0;
   std::vector<FaultFigures> faults;
+  std::vector<LiveGraphPoint> live_graph;  // at every change (network.csv)
+  double min_algebraic_connectivity = 0.0, min_eig_h_sym = 0.0;
+  double split_s = 0.0;     // time the live graph among controlling vehicles was split
+  double cut_off_s = 0.0;   // time some controlling vehicle was cut off from the leader
+  double not_pd_s = 0.0;    // time H_live's symmetric part was not positive definite
+  std::vector<std::string> warnings;
   static constexpr size_t kMaxEvents = 1000;
 };
 
@@ -117,5 +131,9 @@ Json SummaryToJson(const Summary& s);
 // controller, and for DDS runs run_id, processes_agreed, health) first, then
 // SummaryToJson(s); two-space indented, ending in a newline.
 std::string SummaryJson(const Summary& s, const Json& header);
+
+// network.csv (docs/output-format.md): the events and every change of the
+// live graph, in time order, one row each.
+std::string NetworkCsv(const NetworkFigures& nf);
 
 }  // namespace swarm::engine

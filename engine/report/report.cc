@@ -160,6 +160,43 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", n, steady, "cs")
     << AxisPanels("fig7_control_steady.png", "Controller output in the steady window (every control step)", 1,
                   "tau [m/s^2]", n, steady, "cs");
+  const NetworkFigures& nf = s.network;
+  if (nf.impaired) {
+    // The live graph over time (step lines) and the timeline of events.
+    std::ostringstream graph, events;
+    graph << "t,vehicles,live_edges,algebraic_connectivity,min_eig_h_sym,cut_off\n";
+    for (const LiveGraphPoint& p : nf.live_graph) {
+      graph << p.t_s << "," << p.vehicles << "," << p.live_edges << "," << p.algebraic_connectivity << ","
+            << p.min_eig_h_sym << "," << p.cut_off << "\n";
+    }
+    graph << horizon << "," << nf.live_graph.back().vehicles << "," << nf.live_graph.back().live_edges << ","
+          << nf.live_graph.back().algebraic_connectivity << "," << nf.live_graph.back().min_eig_h_sym << ","
+          << nf.live_graph.back().cut_off << "\n";
+    // Event codes: 1 failed, 2 frozen, 3 no leader, 4 running again, 5 edge dropped, 6 edge back, 7 leader lost, 8 leader back.
+    const std::vector<std::string> kinds = {"failed", "frozen", "no leader", "running", "edge dropped", "edge back", "leader lost", "leader back"};
+    events << "t,vehicle,code\n";
+    for (const NetworkEvent& e : nf.events) {
+      const auto it = std::find(kinds.begin(), kinds.end(), e.event);
+      events << e.t_s << "," << e.vehicle << "," << (it - kinds.begin()) + 1 << "\n";
+    }
+    WriteFileAtomically(dir + "/plot/network_graph.csv", graph.str());
+    WriteFileAtomically(dir + "/plot/network_events.csv", events.str());
+    g << "stats 'plot/network_events.csv' using 1 nooutput\nevents = STATS_records\n"
+      << "set output 'fig8_network.png'\n"
+      << "set multiplot layout 3,1 title 'Network and faults (docs/network.md)'\n"
+      << "set xrange [0:" << horizon << "]\nset yrange [*:*]\nset autoscale y\nset key outside right top\n"
+      << "set ylabel 'connectivity'\n"
+      << "plot 'plot/network_graph.csv' using 1:4 with steps lw 1.5 title 'lambda_2 (edges heard both ways)', \\\n"
+      << "     '' using 1:5 with steps lw 1.5 title 'min eig (H_{live}+H_{live}^T)/2'\n"
+      << "set ylabel 'count'\n"
+      << "plot 'plot/network_graph.csv' using 1:3 with steps lw 1.5 title 'live edges (directed)', \\\n"
+      << "     '' using 1:2 with steps lw 1.5 title 'vehicles controlling', '' using 1:6 with steps lw 1.5 title 'cut off from the leader'\n"
+      << "set ylabel 'vehicle'\nset xlabel 't [s]'\nset yrange [0.5:" << n + 0.5 << "]\nset ytics 1\n"
+      << "if (events > 0) { plot for [c=1:8] 'plot/network_events.csv' using 1:(column(3) == c ? column(2) : NaN) "
+         "with points pt c ps 1.2 title word('failed frozen no-leader running edge-dropped edge-back leader-lost leader-back', c) } "
+         "else { plot NaN notitle }\n"
+      << "unset multiplot\nset yrange [*:*]\nset ytics autofreq\nset xrange [*:*]\n";
+  }
   WriteFileAtomically(dir + "/report.gp", g.str());
   RunGnuplot(dir, "report.gp");
 
@@ -170,6 +207,25 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
      << "![Fig. 5](fig5_errors.png)\n\n![Fig. 5, steady window](fig5_errors_steady.png)\n\n"
      << "![Fig. 6](fig6_coupled_errors.png)\n\n![Fig. 7](fig7_control.png)\n\n"
      << "![Fig. 7, steady window](fig7_control_steady.png)\n\n![Sliding variable](sliding.png)\n\n";
+  if (nf.impaired) {
+    md << "![Network and faults](fig8_network.png)\n\n## Network and faults\n\n"
+       << "Messages delivered " << nf.delivered << ", lost " << nf.lost << ", late " << nf.late << "; edges dropped "
+       << nf.edge_drops << " times (back " << nf.edge_recoveries << "), leader lost " << nf.leader_losses
+       << " times. The fleet's figures below are those of the survivors (vehicles that control throughout the steady window):";
+    for (int id : nf.survivors) md << " " << id;
+    md << (nf.survivors.empty() ? " none" : "") << ". Live graph: smallest algebraic connectivity "
+       << Num(nf.min_algebraic_connectivity) << ", smallest eigenvalue of H's symmetric part " << Num(nf.min_eig_h_sym) << ".\n\n";
+    for (const std::string& w : nf.warnings) md << "- **Warning:** " << w << "\n";
+    if (!nf.faults.empty()) {
+      md << "\n| fault | vehicle | t [s] | all neighbours dropped it after [s] | back within the band after [s] |\n|---|---|---|---|---|\n";
+      for (const FaultFigures& f : nf.faults) {
+        md << "| " << f.kind << " | " << f.vehicle << " | " << Num(f.t_s) << " | "
+           << (f.kind == "rejoin" ? "" : (f.detect_s < 0 ? "not all" : Num(f.detect_s))) << " | "
+           << (f.kind == "fail" ? "" : (f.reconverge_s < 0 ? "not by the end" : Num(f.reconverge_s))) << " |\n";
+      }
+    }
+    md << "\nEvery event and live-graph change: network.csv.\n\n";
+  }
   md << "## Metrics\n\nSteady window " << Num(s.steady_from_s) << "-" << Num(horizon) << " s, tail window "
      << Num(s.tail_from_s) << "-" << Num(horizon) << " s, band " << Num(s.band_m) << " m.\n\n";
   md << "| | max \\|e\\| tail [m] | RMS e steady [m] | settles at [s] | peak \\|tau\\| [m/s^2] | TV(tau) [m/s^2/s] | sign changes/s | ripple RMS | HF fraction |\n"
