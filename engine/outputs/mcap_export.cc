@@ -63,6 +63,15 @@ uint64_t WriteScene(McapWriter* w, uint16_t channel, const std::vector<StepRecor
     for (size_t i = 0; i < n; ++i) {
       const VehicleSample& v = r.vehicles[i];
       const int id = static_cast<int>(i + 1);
+      if (IsInactive(v)) {
+        // Not controlling at this step (docs/network.md): out of the scene, trail restarted.
+        foxglove::SceneEntityDeletion* d = update.add_deletions();
+        Stamp(d->mutable_timestamp(), ns);
+        d->set_type(foxglove::SceneEntityDeletion::MATCHING_ID);
+        d->set_id("uav" + std::to_string(id));
+        trails[i].clear();
+        continue;
+      }
       std::deque<core::Vec3>& trail = trails[i];
       trail.push_back(v.p_m);
       if (trail.size() > trail_points) trail.pop_front();

@@ -1,5 +1,8 @@
 #include "engine/outputs/runlog.h"
 
+#include "core/network.h"
+#include "engine/scenario/scenario_loader.h"
+
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/descriptor.pb.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
@@ -7,7 +10,9 @@
 
 #include <cstring>
 #include <filesystem>
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -116,23 +121,79 @@ VehicleSample FromLog(const runlog::Telemetry& t) {
 }
 
 std::vector<StepRecord> StepRecordsFromLog(const std::string& path, runlog::Header* header) {
-  std::map<uint64_t, std::pair<StepRecord, size_t>> steps;
+  struct Row {
+    StepRecord rec;
+    std::vector<char> have;
+  };
+  std::map<uint64_t, Row> steps;
   uint32_t n = 0;
   ReadRunLog(path, header, [&](const runlog::Record& r) {
     if (n == 0) n = header->vehicles();
     if (!r.has_telemetry() || r.has_rejected()) return;
     const runlog::Telemetry& t = r.telemetry();
     if (t.id() < 1 || t.id() > n) return;
-    auto& [rec, count] = steps[t.step()];
-    if (rec.vehicles.empty()) rec.vehicles.resize(n);
-    rec.step = static_cast<long>(t.step());
-    rec.t_s = t.t_s();
-    rec.vehicles[t.id() - 1] = FromLog(t);
-    ++count;
+    Row& row = steps[t.step()];
+    if (row.rec.vehicles.empty()) {
+      row.rec.vehicles.resize(n);
+      row.rec.links.resize(n);
+      row.have.assign(n, 0);
+    }
+    row.rec.step = static_cast<long>(t.step());
+    row.rec.t_s = t.t_s();
+    row.rec.vehicles[t.id() - 1] = FromLog(t);
+    VehicleLinks& l = row.rec.links[t.id() - 1];
+    l.dropped.assign(t.dropped_neighbours().begin(), t.dropped_neighbours().end());
+    l.leader_age_steps = t.leader_age_steps();
+    l.delivered = t.messages_delivered();
+    l.lost = t.messages_lost();
+    l.late = t.messages_late();
+    row.have[t.id() - 1] = 1;
   });
+  // Who controls at each step is the scenario's (its faults and leader
+  // links, core::FleetModes): the others have no telemetry, and are
+  // inactive samples in the rows, as in timeseries.csv.
+  std::optional<LoadedScenario> s;
+  if (header->has_scenario_text()) {
+    try {
+      s = LoadScenarioText(header->scenario_text(), header->scenario_file());
+    } catch (const ScenarioError&) {
+      s.reset();  // not this software's scenario: every vehicle is expected
+    }
+  }
   std::vector<StepRecord> out;
-  for (auto& [step, rc] : steps) {
-    if (rc.second == n) out.push_back(std::move(rc.first));
+  if (s && s->scenario.vehicles.size() == n) {
+    const double period = s->scenario.timing.control_period_s;
+    core::FleetModes modes(s->scenario.network, static_cast<int>(n), period);
+    const long last = s->scenario.timing.control_steps();
+    for (long k = 0; k <= last; ++k) {
+      auto it = steps.find(static_cast<uint64_t>(k));
+      Row* row = it == steps.end() ? nullptr : &it->second;
+      bool complete = true;
+      for (uint32_t i = 0; i < n && complete; ++i) complete = !modes.Running(static_cast<int>(i), k) || (row && row->have[i]);
+      if (!complete) continue;
+      StepRecord rec;
+      if (row != nullptr) {
+        rec = std::move(row->rec);
+      } else {
+        rec.step = k;
+        rec.t_s = static_cast<double>(k) * period;
+        rec.vehicles.resize(n);
+        rec.links.resize(n);
+      }
+      for (uint32_t i = 0; i < n; ++i) {
+        const core::VehicleMode m = modes.Mode(static_cast<int>(i), k);
+        if (m == core::VehicleMode::kRunning) continue;
+        rec.vehicles[i] = InactiveSample();
+        rec.links[i] = VehicleLinks{};
+        rec.links[i].mode = static_cast<uint8_t>(m);
+      }
+      out.push_back(std::move(rec));  // a step of which nothing was logged: nobody controlled at it
+      modes.Forget(k + 1);
+    }
+    return out;
+  }
+  for (auto& [step, row] : steps) {
+    if (std::count(row.have.begin(), row.have.end(), 1) == static_cast<long>(n)) out.push_back(std::move(row.rec));
   }
   return out;
 }

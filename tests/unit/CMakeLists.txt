@@ -23,6 +23,7 @@ swarm_unit_test(bounds_test swarm_core bounds_test.cc)
 swarm_unit_test(rk4_test swarm_core rk4_test.cc)
 swarm_unit_test(disturbance_test swarm_core disturbance_test.cc)
 swarm_unit_test(chattering_test swarm_core chattering_test.cc)
+swarm_unit_test(network_test swarm_core network_test.cc)
 swarm_unit_test(core_purity_test swarm_core core_purity_test.cc)
 
 # Engine, scenario loader and CLI.

@@ -139,5 +139,65 @@ TEST(RemarkTwoTest, TheFilteredRobustTermCancelsTheDisturbance) {
   EXPECT_LT(ratio, 0.25);
 }
 
+// ---- Imperfect networks and lost vehicles (docs/network.md) ------------------
+
+Summary RunShipped(const std::string& name, std::vector<StepRecord>* out = nullptr) {
+  const LoadedScenario s = LoadScenarioFile(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name);
+  std::vector<StepRecord> records;
+  Engine(s.scenario).Run([&](const StepRecord& r) { records.push_back(r); });
+  SummaryOptions o;
+  o.network = &s.scenario.network;
+  o.graph = s.scenario.graph.get();
+  o.leader_max_age_steps = s.scenario.network.leader_max_age_steps;
+  const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario), o);
+  if (out != nullptr) *out = std::move(records);
+  return sum;
+}
+
+TEST(NetworkClosedLoopTest, TheFormationFliesOnAcrossA50MsLinkLosingOneMessageInFive) {
+  // paper_lossy: every vehicle link 50 ms late, 20% loss. The paper's
+  // figures (RMS e 60-100 s 3.5 cm, max |e| 80-100 s 8 cm) hold within a
+  // few millimetres: the delay is 5 of the controller's 4 s time constant.
+  const Summary sum = RunShipped("paper_lossy.pbtxt");
+  std::printf("paper_lossy: RMS %.4f m, max tail %.4f m, delivered %llu, lost %llu, edge drops %llu\n",
+              sum.rms_e_steady_m, sum.max_abs_e_tail_m, static_cast<unsigned long long>(sum.network.delivered),
+              static_cast<unsigned long long>(sum.network.lost), static_cast<unsigned long long>(sum.network.edge_drops));
+  EXPECT_TRUE(sum.network.impaired);
+  EXPECT_EQ(sum.network.survivors.size(), 5u);
+  EXPECT_LT(sum.rms_e_steady_m, 0.05);
+  EXPECT_LT(sum.max_abs_e_tail_m, 0.12);
+  // 10 directed links x 10001 steps, one in five lost (binomial: +-1%), plus 5 perfect leader links.
+  const double vehicle_links = static_cast<double>(sum.network.lost) / (10.0 * 10001.0);
+  EXPECT_NEAR(vehicle_links, 0.2, 0.01);
+  EXPECT_EQ(sum.network.late, 0u);  // no jitter: never out of order
+}
+
+TEST(NetworkClosedLoopTest, SurvivorsHoldFormationWhileVehicle3IsLostAndItRejoins) {
+  std::vector<StepRecord> rec;
+  const Summary sum = RunShipped("paper_vehicle_loss.pbtxt", &rec);
+  // Vehicles 1, 2, 4 and 5 fly on: their RMS error over 60-100 s stays at the paper's 3.5 cm.
+  EXPECT_EQ(sum.network.survivors, (std::vector<int>{1, 2, 4, 5}));
+  EXPECT_LT(sum.rms_e_steady_m, 0.05);
+  EXPECT_LT(sum.max_abs_e_tail_m, 0.12);
+  // Its neighbours 1, 2 and 5 drop its edge one age limit (0.1 s) after it fails.
+  ASSERT_EQ(sum.network.faults.size(), 2u);
+  EXPECT_EQ(sum.network.faults[0].kind, "fail");
+  EXPECT_NEAR(sum.network.faults[0].detect_s, 0.1, 1e-9);
+  EXPECT_EQ(sum.network.edge_drops, 3u);
+  EXPECT_EQ(sum.network.edge_recoveries, 3u);
+  // Failed from 40 s to 70 s: no samples; it rejoins 250 m behind (the plant
+  // held its last command for 30 s) and closes to under 2 m by 100 s.
+  EXPECT_TRUE(IsInactive(rec[4000].vehicles[2]));
+  EXPECT_TRUE(IsInactive(rec[6999].vehicles[2]));
+  EXPECT_FALSE(IsInactive(rec[7000].vehicles[2]));
+  EXPECT_EQ(rec[5000].links[2].mode, static_cast<uint8_t>(core::VehicleMode::kFailed));
+  EXPECT_GT(rec[7000].vehicles[2].e_m.norm(), 100.0);
+  EXPECT_LT(rec.back().vehicles[2].e_m.norm(), 2.0);
+  // Without 3 the graph splits (5's only neighbour is 3): warned.
+  ASSERT_EQ(sum.network.warnings.size(), 1u);
+  EXPECT_NE(sum.network.warnings[0].find("split"), std::string::npos);
+  EXPECT_NEAR(sum.network.split_s, 30.0, 0.02);
+}
+
 }  // namespace
 }  // namespace swarm::engine

@@ -5,6 +5,8 @@
 #include "engine/scenario/scenario_loader.h"
 
 #include <gtest/gtest.h>
+
+#include <array>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,7 +32,8 @@ const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/scenarios/";
 // ---- Shipped scenarios -------------------------------------------------------
 
 TEST(ScenarioLoaderTest, ShippedScenariosLoad) {
-  for (const char* name : {"paper.pbtxt", "paper_smc.pbtxt", "paper_printed_gains.pbtxt"}) {
+  for (const char* name : {"paper.pbtxt", "paper_smc.pbtxt", "paper_printed_gains.pbtxt", "paper_lossy.pbtxt",
+                           "paper_vehicle_loss.pbtxt"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(LoadScenarioFile(kScenarios + name));
   }
@@ -214,6 +217,75 @@ TEST(ScenarioLoaderTest, GraphErrorsNameTheEdge) {
       const std::string msg = e.what();
       EXPECT_EQ(msg.rfind("broken.pbtxt:21:", 0), 0u) << msg;
       EXPECT_NE(msg.find("edge"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(problem), std::string::npos) << msg;
+    }
+  }
+}
+
+// ---- Network and faults (docs/network.md) -------------------------------------
+
+TEST(ScenarioLoaderTest, NetworkAndFaultsBlocksLoadInSteps) {
+  const LoadedScenario s = LoadScenarioText(
+      WithLine(0, "") +
+          "network { seed: 9 link { latency_s: 0.05 jitter_s: 0.01 loss: 0.2 range_m: 500 }\n"
+          "  edge { from: 2 to: 1 link { bursty { p_good_bad: 0.01 p_bad_good: 0.2 } } }\n"
+          "  leader { latency_s: 0.02 } leader_to { to: 3 link { loss: 0.5 } } max_age_s: 0.2 leader_max_age_s: 0.5 }\n"
+          "faults { fail { vehicle: 2 t_s: 0.4 } rejoin { vehicle: 2 t_s: 0.7 } freeze { vehicle: 3 from_s: 0.1 to_s: 0.2 }\n"
+          "  cut { a: 1 b: 3 from_s: 0.5 } leader_loss { vehicle: 1 from_s: 0.3 to_s: 0.35 } }\n",
+      "net.pbtxt");
+  const core::NetworkSpec& n = s.scenario.network;
+  EXPECT_TRUE(n.enabled());
+  EXPECT_EQ(n.seed, 9u);
+  EXPECT_EQ(n.link.latency_s, 0.05);
+  EXPECT_EQ(n.link.range_m, 500);
+  EXPECT_TRUE(n.Link(1, 0).bursty);   // 2 -> 1, by index
+  EXPECT_FALSE(n.Link(0, 1).bursty);  // the other direction keeps the default
+  EXPECT_EQ(n.Link(0, 1).loss, 0.2);
+  EXPECT_EQ(n.LeaderLink(2).loss, 0.5);
+  EXPECT_EQ(n.LeaderLink(0).latency_s, 0.02);
+  EXPECT_EQ(n.max_age_steps, 20);
+  EXPECT_EQ(n.leader_max_age_steps, 50);
+  ASSERT_EQ(n.faults.size(), 5u);
+  EXPECT_EQ(core::ScheduledMode(n, 1, 39), core::VehicleMode::kRunning);
+  EXPECT_EQ(core::ScheduledMode(n, 1, 40), core::VehicleMode::kFailed);
+  EXPECT_EQ(core::ScheduledMode(n, 1, 70), core::VehicleMode::kRunning);
+  EXPECT_EQ(core::ScheduledMode(n, 2, 15), core::VehicleMode::kFrozen);
+  EXPECT_TRUE(core::LinkCut(n, 2, 0, 100));
+  EXPECT_TRUE(core::LeaderLost(n, 0, 34));
+  EXPECT_FALSE(core::LeaderLost(n, 0, 35));
+  // Without the blocks: perfect.
+  EXPECT_FALSE(LoadScenarioText(WithLine(0, ""), "p.pbtxt").scenario.network.enabled());
+}
+
+TEST(ScenarioLoaderTest, BrokenNetworkAndFaultsNameFileLineAndField) {
+  const std::vector<std::array<std::string, 3>> cases{
+      {"network { link { loss: 1.5 } }", "network.link.loss", "in [0, 1]"},
+      {"network { link { latency_s: -0.01 } }", "network.link.latency_s", "in [0, 60]"},
+      {"network { link { loss: 0.1 bursty { p_good_bad: 0.1 p_bad_good: 0.1 } } }", "network.link.bursty", "not both"},
+      {"network { link { bursty { p_good_bad: 0.1 } } }", "network.link.bursty.p_bad_good", "missing"},
+      {"network { leader { range_m: 100 } }", "network.leader.range_m", "virtual"},
+      {"network { edge { from: 2 to: 3 link { loss: 0.1 } } }", "network.edge[0]", "not an edge"},
+      {"network { edge { from: 1 to: 2 } }", "network.edge[0].link", "missing"},
+      {"network { edge { from: 1 to: 7 link {} } }", "network.edge[0].to", "1..3"},
+      {"network { leader_to { to: 2 link {} } leader_to { to: 2 link {} } }", "network.leader_to[1]", "twice"},
+      {"faults { fail { vehicle: 4 t_s: 0.5 } }", "faults.fail[0].vehicle", "1..3"},
+      {"faults { fail { vehicle: 1 t_s: 2 } }", "faults.fail[0].t_s", "in [0, 1]"},
+      {"faults { fail { vehicle: 1 } }", "faults.fail[0].t_s", "missing"},
+      {"faults { rejoin { vehicle: 1 t_s: 0.5 } }", "faults.rejoin[0]", "expected a fail"},
+      {"faults { fail { vehicle: 1 t_s: 0.6 } rejoin { vehicle: 1 t_s: 0.5 } }", "faults.rejoin[0]", "expected a fail"},
+      {"faults { freeze { vehicle: 1 from_s: 0.5 } }", "faults.freeze[0].to_s", "missing"},
+      {"faults { freeze { vehicle: 1 from_s: 0.5 to_s: 0.5 } }", "faults.freeze[0].to_s", "after from_s"},
+      {"faults { cut { a: 2 b: 3 from_s: 0.1 } }", "faults.cut[0]", "not an edge"},
+  };
+  for (const auto& [block, field, problem] : cases) {
+    SCOPED_TRACE(block);
+    try {
+      LoadScenarioText(WithLine(0, "") + block + "\n", "broken.pbtxt");
+      ADD_FAILURE() << "loaded without error";
+    } catch (const ScenarioError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("broken.pbtxt:35:", 0), 0u) << msg;
+      EXPECT_NE(msg.find(field), std::string::npos) << msg;
       EXPECT_NE(msg.find(problem), std::string::npos) << msg;
     }
   }
