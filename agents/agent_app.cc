@@ -32,8 +32,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
       period_(scenario.scenario.timing.control_period_s),
       steps_(scenario.scenario.network, static_cast<int>(id) - 1, agent_.neighbour_indices(),
              scenario.scenario.timing.control_period_s,
-             StepAssembler::Limits{static_cast<uint64_t>(last_step_), LockstepAhead(scenario.scenario),
-                                   dds::kLeaderLeadSteps + LockstepAhead(scenario.scenario),
+             StepAssembler::Limits{static_cast<uint64_t>(last_step_), kLockstepAhead, dds::kLeaderLeadSteps,
                                    options.realtime_factor > 0.0}) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
@@ -132,12 +131,6 @@ void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
   Advance();
 }
 
-uint64_t AgentApp::LockstepAhead(const core::Scenario& s) {
-  // The plant does not wait for a vehicle that does not control: its agent
-  // may then fall behind the others by more than a step (docs/network.md).
-  return s.network.faults.empty() ? kLockstepAhead : static_cast<uint64_t>(s.timing.control_steps()) + 1;
-}
-
 void AgentApp::LogLinks(uint64_t k, const std::vector<uint32_t>& dropped) {
   // Every drop and recovery of an edge, as the summary's events list them.
   const std::string at = " at step " + std::to_string(k);
@@ -161,15 +154,15 @@ void AgentApp::Advance() {
     const uint64_t k = steps_.current();
     const core::Measurement& state = *steps_.state();
     const core::VehicleMode mode = steps_.mode();
-    if (logged_step_ != static_cast<int64_t>(k) && (mode != mode_ || steps_.restarted())) {
+    const bool restarted = steps_.TakeRestart();  // once per rejoin, even across steps real time skipped
+    if (restarted) cstate_ = core::ControllerState{};
+    if (restarted || mode != mode_) {
       // Faults of the scenario (core/network.h), logged as they come.
-      std::string what = steps_.restarted() ? "rejoins (a new controller: filter state zero)" : core::ModeName(mode);
+      std::string what = restarted ? "rejoins (a new controller: filter state zero)" : core::ModeName(mode);
       if (mode == core::VehicleMode::kFailed) what += ": its controller stops; the plant holds its last command";
       if (mode == core::VehicleMode::kFrozen) what += ": computes and sends nothing until it resumes";
       engine::log::Info("agent " + std::to_string(id_) + ": " + what + " from step " + std::to_string(k));
-      if (steps_.restarted()) cstate_ = core::ControllerState{};
       mode_ = mode;
-      logged_step_ = static_cast<int64_t>(k);
     }
     const bool running = mode == core::VehicleMode::kRunning;
     if (running && steps_.track() == nullptr) {
@@ -206,6 +199,11 @@ void AgentApp::Advance() {
       tm.rejected_samples(rejected_ + steps_.refused_later());
       cstate_ = c.out.next;
       ++completed_;
+    }
+    if (!running) {
+      // A vehicle that does not control (a fault of the scenario) answers the
+      // plant with a hold, so that the lockstep stays a lockstep.
+      commands_out_.push_back(runtime::HoldMsg(id_, k, k * period_));
     }
     if (!telemetry_.records().empty() &&
         (telemetry_.records().size() >= dds::kTelemetryBatchSteps || static_cast<long>(k) >= last_step_ || !running)) {

@@ -57,7 +57,6 @@ class AgentApp {
   // A state or error is at most one step ahead in lockstep (the old window, 2, kept
   // one step of slack).
   static constexpr uint64_t kLockstepAhead = 2;
-  static uint64_t LockstepAhead(const core::Scenario& s);
   void LogLinks(uint64_t k, const std::vector<uint32_t>& dropped);  // with mu_ held
   // Counts a refused sample; true if accepted.
   bool Accepted(StepAssembler::Verdict v);
@@ -97,7 +96,6 @@ class AgentApp {
   std::string failure_;
   core::ControllerState cstate_;
   core::VehicleMode mode_ = core::VehicleMode::kRunning;  // as last logged
-  int64_t logged_step_ = -1;  // the step whose mode change was logged (a step may be worked in several calls)
   std::vector<uint32_t> dropped_;  // neighbours whose edge is dropped, as last logged
   uint64_t rejected_ = 0;
   uint64_t completed_ = 0;  // steps whose command was sent (real time may skip some)

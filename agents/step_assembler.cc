@@ -73,6 +73,7 @@ bool StepAssembler::Begin() {
   if (feed_.next_offer() <= k - feed_.min_delay_steps()) return false;  // a leader state it may deliver is not here
   mode_ = feed_.StepOffered(k);
   restarted_ = feed_.restarted();
+  restart_pending_ = restart_pending_ || restarted_;
   if (restarted_) links_.Restart(k);
   own_p_[current_] = states_.at(current_).p_m;
   leader_.reset();
@@ -184,7 +185,9 @@ void StepAssembler::SkipTo(uint64_t step) {
           mode_step_[slot] = s;
         }
         const auto it = errors_[slot].find(static_cast<uint64_t>(s));
-        links_.Offer(slot, s, it != errors_[slot].end() ? &it->second : nullptr, own_p_.at(static_cast<uint64_t>(s)));
+        const bool sent = it != errors_[slot].end() && mode_cache_[slot] == core::VehicleMode::kRunning;
+        if (it != errors_[slot].end() && !sent) ++refused_later_;  // from a neighbour that did not control then
+        links_.Offer(slot, s, sent ? &it->second : nullptr, own_p_.at(static_cast<uint64_t>(s)));
         if (it != errors_[slot].end()) errors_[slot].erase(it);
       }
     }

@@ -73,6 +73,13 @@ class StepAssembler {
   bool Begin();
   core::VehicleMode mode() const { return mode_; }
   bool restarted() const { return restarted_; }
+  // True once after a rejoin, at its step or (real time) at the first step
+  // worked after it: the caller starts a new controller.
+  bool TakeRestart() {
+    const bool r = restart_pending_;
+    restart_pending_ = false;
+    return r;
+  }
   const core::Measurement* state() const;
   const core::LeaderBroadcast* leader() const;
   int64_t leader_age_steps() const;  // running: steps since the leader state in use was sent
@@ -123,6 +130,7 @@ class StepAssembler {
   bool begun_ = false;
   core::VehicleMode mode_ = core::VehicleMode::kRunning;
   bool restarted_ = false;
+  bool restart_pending_ = false;
   std::optional<core::LeaderBroadcast> leader_;
   std::optional<core::TrackResult> track_;
   bool live_taken_ = false;

@@ -10,18 +10,16 @@ CommandGate::CommandGate(const std::vector<core::AircraftInputs>& initial)
     : inputs_(initial),
       have_(initial.size(), 0),
       expected_(initial.size(), 1),
-      expected_count_(initial.size()),
       rejected_(initial.size(), 0),
       late_(initial.size(), 0) {}
 
 void CommandGate::Expect(const std::vector<char>& controlling) {
   SWARM_ASSERT(controlling.size() == expected_.size() && answered_ == 0);
   expected_ = controlling;
-  expected_count_ = static_cast<size_t>(std::count(expected_.begin(), expected_.end(), 1));
 }
 
 CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step, bool finite,
-                                        const core::AircraftInputs& inputs) {
+                                        const core::AircraftInputs& inputs, bool holds) {
   SWARM_ASSERT(index < inputs_.size());
   if (id != index + 1) {
     ++rejected_[index];  // not this vehicle's command (unknown id on its topic)
@@ -36,12 +34,18 @@ CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step
     ++rejected_[index];
     return Verdict::kRejected;
   }
-  if (have_[index] || !expected_[index]) {
-    ++rejected_[index];  // duplicate, or from a vehicle that does not control at this step
+  if (have_[index]) {
+    ++rejected_[index];  // duplicate
     return Verdict::kRejected;
   }
   have_[index] = 1;
   ++answered_;
+  if (holds || !expected_[index]) {
+    // A hold from a vehicle that does not control is its answer; a hold from
+    // one that does, or inputs from one that does not, is wrong: rejected.
+    if (holds != !expected_[index]) ++rejected_[index];
+    return Verdict::kHeld;
+  }
   if (!finite || !(inputs.load_factor >= 0.0)) {
     ++rejected_[index];  // NaN/Inf or a negative load factor: the previous inputs stay held
     return Verdict::kHeld;

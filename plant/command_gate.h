@@ -30,19 +30,24 @@ class CommandGate {
   void Close() { open_ = false; }
 
   // A command sample on vehicle `index`'s topic: its id (1-based vehicle
-  // id), its step, whether every field is finite, and the inputs it carries.
-  Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, const core::AircraftInputs& inputs);
+  // id), its step, whether every field is finite, the inputs it carries and
+  // whether it says the vehicle does not control at the step (holds: its
+  // inputs stay). A vehicle that controls must send inputs, one that does
+  // not must hold (Expect()): anything else is rejected, counted, and taken
+  // as its answer (held).
+  Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, const core::AircraftInputs& inputs,
+                bool holds = false);
 
-  // Which vehicles control at the current step (core::FleetModes): a
-  // command from any other is refused, and none is waited for; their
-  // inputs stay held (the failure policy, docs/network.md). All by default.
+  // Which vehicles control at the current step (core::FleetModes); the
+  // others' inputs stay held (the failure policy, docs/network.md) and
+  // their agents answer with a hold. All by default.
   void Expect(const std::vector<char>& controlling);
   bool expected(size_t index) const { return expected_[index] != 0; }
 
   // The current step and how many vehicles have answered it.
   uint64_t step() const { return step_; }
   size_t answered() const { return answered_; }
-  bool all_answered() const { return answered_ == expected_count_; }
+  bool all_answered() const { return answered_ == inputs_.size(); }
   bool answered(size_t index) const { return have_[index] != 0; }
   // On to step `next` (> step()): every vehicle unanswered again; the held
   // inputs stay. In real time, the vehicles that did not answer step() are
@@ -60,7 +65,6 @@ class CommandGate {
   std::vector<core::AircraftInputs> inputs_;
   std::vector<char> have_;
   std::vector<char> expected_;
-  size_t expected_count_ = 0;
   std::vector<uint64_t> rejected_, late_;
 };
 

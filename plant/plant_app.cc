@@ -106,15 +106,15 @@ bool PlantApp::StepPhysics() {
 void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   std::lock_guard<std::mutex> lock(mu_);
   heard_from_[i] = Clock::now();  // even a rejected sample says its writer lives
-  const CommandGate::Verdict v = gate_->Offer(i, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m));
+  const CommandGate::Verdict v =
+      gate_->Offer(i, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m), m.holds());
   if (v == CommandGate::Verdict::kRejected || v == CommandGate::Verdict::kLate) return;
   if (o_.realtime_factor > 0.0 || !gate_->all_answered()) return;
   Answered();
 }
 
 void PlantApp::Answered() {
-  // Lockstep: the last command of this step has arrived (or none is due:
-  // no vehicle controls at it).
+  // Lockstep: the last command (or hold) of this step has arrived.
   last_progress_ = Clock::now();
   step_us_.push_back(static_cast<float>(
       std::chrono::duration<double, std::micro>(last_progress_ - step_started_).count()));
@@ -140,7 +140,6 @@ bool PlantApp::NextStep() {
   gate_->Advance(step_);
   ExpectStep();
   PublishStep();
-  if (o_.realtime_factor <= 0.0 && gate_->all_answered()) Answered();  // nobody controls at this step
   return true;
 }
 
@@ -225,7 +224,6 @@ int PlantApp::Run() {
   last_progress_ = Clock::now();
   std::fill(heard_from_.begin(), heard_from_.end(), last_progress_);
   PublishStep();
-  if (o_.realtime_factor <= 0.0 && gate_->all_answered()) Answered();  // nobody controls at step 0
   const double period = s_.scenario.timing.control_period_s;
   bool stopped = false;
   while (!finished_ && failure_.empty()) {

@@ -57,7 +57,7 @@ class PlantApp {
   std::unique_ptr<CommandGate> gate_;  // which command each vehicle flies (pure, unit-tested)
   core::FleetModes modes_;  // who controls at a step: only their commands are waited for
   void ExpectStep();        // gate_ told who controls at step_, with mu_ held
-  void Answered();          // lockstep: every command due at step_ is in, with mu_ held
+  void Answered();          // lockstep: every command or hold of step_ is in, with mu_ held
 
   std::mutex mu_;
   std::condition_variable cv_;

@@ -103,6 +103,15 @@ msg::Command ToMsg(uint32_t id, uint64_t step, double t_s, const core::AircraftI
   return m;
 }
 
+msg::Command HoldMsg(uint32_t id, uint64_t step, double t_s) {
+  msg::Command m;
+  m.id(id);
+  m.step(step);
+  m.t_s(t_s);
+  m.holds(true);
+  return m;
+}
+
 core::AircraftInputs InputsFromMsg(const msg::Command& m) {
   core::AircraftInputs in;
   in.thrust_minus_drag_per_mass_mps2 = m.thrust_minus_drag_per_mass_mps2();

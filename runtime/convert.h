@@ -28,6 +28,8 @@ core::ErrorTriple FromMsg(const msg::TrackingError& m);
 
 msg::Command ToMsg(uint32_t id, uint64_t step, double t_s, const core::AircraftInputs& in, const core::Vec3& tau);
 core::AircraftInputs InputsFromMsg(const msg::Command& m);
+// The answer of a vehicle that does not control at `step`: hold my inputs.
+msg::Command HoldMsg(uint32_t id, uint64_t step, double t_s);
 
 // True when every floating-point field is finite.
 bool Finite(const msg::LeaderState& m);

@@ -23,10 +23,9 @@ std::string Seconds(double t) {
 
 // The live graph at every step whose links changed: its connectivity, H's
 // definiteness and who is cut off from the leader, with warnings.
-void LiveGraphFigures(const std::vector<StepRecord>& rec, const core::Graph& g, const SummaryOptions& o,
+void LiveGraphFigures(const std::vector<StepRecord>& rec, const core::Graph& g, double period, const SummaryOptions& o,
                       NetworkFigures* nf) {
   const size_t n = rec.front().vehicles.size();
-  const double period = rec.size() > 1 ? rec[1].t_s - rec[0].t_s : 0.0;
   std::vector<char> controls(n), fresh(n);
   std::vector<std::vector<int>> dropped(n);
   std::string key, last_key;
@@ -79,7 +78,7 @@ void LiveGraphFigures(const std::vector<StepRecord>& rec, const core::Graph& g, 
 // mode, dropped edges and leader age between consecutive steps, and per
 // fault what followed.
 void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std::pair<int, int>>& edges,
-                      double band_m, const SummaryOptions& o, NetworkFigures* nf) {
+                      double period, double band_m, const SummaryOptions& o, NetworkFigures* nf) {
   if (rec.empty() || rec.front().links.size() != rec.front().vehicles.size()) return;
   const size_t n = rec.front().vehicles.size();
   std::vector<uint8_t> mode(n, 0);
@@ -120,15 +119,19 @@ void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std:
       leader_lost[i] = lost;
     }
   }
-  if (o.graph != nullptr && static_cast<size_t>(o.graph->size()) == n) LiveGraphFigures(rec, *o.graph, o, nf);
+  if (o.graph != nullptr && static_cast<size_t>(o.graph->size()) == n) LiveGraphFigures(rec, *o.graph, period, o, nf);
   for (size_t i = 0; i < n; ++i) {
     nf->delivered += last[i].delivered;
     nf->lost += last[i].lost;
     nf->late += last[i].late;
   }
   if (o.network == nullptr) return;
-  const double period = rec.size() > 1 ? rec[1].t_s - rec[0].t_s : 1.0;
-  const auto at = [&](long step) { return std::min<size_t>(static_cast<size_t>(step), rec.size() - 1); };
+  // The first record at or after a step (records may lack steps: real time).
+  const auto at = [&](long step) {
+    return static_cast<size_t>(
+        std::lower_bound(rec.begin(), rec.end(), step, [](const StepRecord& r, long s) { return r.step < s; }) -
+        rec.begin());
+  };
   for (const core::Fault& f : o.network->faults) {
     using Kind = core::Fault::Kind;
     if (f.kind != Kind::kFail && f.kind != Kind::kFreeze && f.kind != Kind::kRejoin) continue;
@@ -144,7 +147,7 @@ void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std:
         if (a != ff.vehicle && b != ff.vehicle) continue;
         const size_t other = static_cast<size_t>((a == ff.vehicle ? b : a) - 1);
         double when = -1.0;
-        for (size_t k = at(f.from); k < rec.size() && (f.to < 0 || static_cast<long>(k) < f.to); ++k) {
+        for (size_t k = at(f.from); k < rec.size() && (f.to < 0 || rec[k].step < f.to); ++k) {
           const VehicleLinks& l = rec[k].links[other];
           if (l.mode == 0 && std::find(l.dropped.begin(), l.dropped.end(), static_cast<uint32_t>(ff.vehicle)) != l.dropped.end()) {
             when = rec[k].t_s - ff.t_s;
@@ -157,11 +160,11 @@ void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std:
       ff.detect_s = all ? detect : -1.0;
     }
     const long back = f.kind == Kind::kRejoin ? f.from : f.to;
-    if (back >= 0 && static_cast<size_t>(back) < rec.size()) {
+    if (back >= 0 && at(back) < rec.size()) {
       // From its return until its error stays within the band.
       double last_out = -1.0;
       bool active = false;
-      for (size_t k = static_cast<size_t>(back); k < rec.size(); ++k) {
+      for (size_t k = at(back); k < rec.size(); ++k) {
         const VehicleSample& v = rec[k].vehicles[static_cast<size_t>(f.a)];
         if (IsInactive(v) || v.e_m.cwiseAbs().maxCoeff() > band_m) {
           last_out = rec[k].t_s;
@@ -229,15 +232,17 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     for (int a = 0; a < 3; ++a) {
       f.tau[a] = core::ComputeChattering(tau[a], period, o.ripple_window_s, o.cutoff_hz);
       f.u[a] = core::ComputeChattering(u[a], period, o.ripple_window_s, o.cutoff_hz);
+    }
+    out.vehicles.push_back(f);
+    if (!survivor) continue;  // the fleet's figures: the survivors'
+    out.network.survivors.push_back(f.id);
+    for (int a = 0; a < 3; ++a) {
       sum_tv += f.tau[a].total_variation_per_s;
       sum_tvu += f.u[a].total_variation_per_s;
       sum_sc += f.tau[a].sign_changes_per_s;
       sum_rip += f.tau[a].ripple_rms;
       sum_hf += f.tau[a].high_frequency_fraction;
     }
-    out.vehicles.push_back(f);
-    if (!survivor) continue;  // the fleet's figures: the survivors'
-    out.network.survivors.push_back(f.id);
     sum_sq_all += sum_sq;
     count_all += count;
     out.max_abs_e_tail_m = std::max(out.max_abs_e_tail_m, f.max_abs_e_tail_m);
@@ -281,7 +286,7 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
   }
   out.rms_formation_error_steady_m = edge_count ? std::sqrt(edge_sq / edge_count) : 0.0;
   out.network.impaired = o.network != nullptr && o.network->enabled();
-  SummarizeNetwork(rec, edges, o.band_m, o, &out.network);
+  SummarizeNetwork(rec, edges, period, o.band_m, o, &out.network);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -110,6 +111,7 @@ constexpr double kMaxVehicleSteps = 2e7;     // (control steps + 1) x vehicles: 
 constexpr int kMaxVehicles = 10000;
 constexpr double kMaxKnotInterval_s = 1e6;
 constexpr double kMaxDelay_s = 60.0;         // link latency, jitter and age limits
+constexpr int kMaxFaults = 10000;            // entries of the faults block
 
 // v within [-max_abs, max_abs], finite.
 double Finite(const Where& w, const char* name, double v, double max_abs) {
@@ -283,6 +285,10 @@ void ToNetwork(const Where& w, const config::Scenario& p, core::Scenario* s) {
     return static_cast<int>(id) - 1;
   };
   const auto is_edge = [&](int a, int b) { return s->graph->weight(a, b) > 0.0; };
+  // The age limits in steps, from the defaults when there is no network block.
+  const auto age_steps = [&](double age_s) { return static_cast<long>(std::floor(age_s / period + 1e-9)); };
+  net.max_age_steps = age_steps(config::Network::default_instance().max_age_s());
+  net.leader_max_age_steps = age_steps(config::Network::default_instance().leader_max_age_s());
   if (p.has_network()) {
     const config::Network& c = p.network();
     const Where wn = w.Child("network", c);
@@ -311,13 +317,16 @@ void ToNetwork(const Where& w, const config::Scenario& p, core::Scenario* s) {
       if (net.leader_links.count(b) != 0) wl.FailHere("the leader's link to " + std::to_string(b + 1) + " is listed twice");
       net.leader_links[b] = ToLink(wl.Child("link", c.leader_to(k).link()), c.leader_to(k).link(), true);
     }
-    net.max_age_steps = static_cast<long>(std::floor(Within(wn, "max_age_s", c.max_age_s(), 0.0, kMaxDelay_s) / period + 1e-9));
-    net.leader_max_age_steps =
-        static_cast<long>(std::floor(Within(wn, "leader_max_age_s", c.leader_max_age_s(), 0.0, kMaxDelay_s) / period + 1e-9));
+    net.max_age_steps = age_steps(Within(wn, "max_age_s", c.max_age_s(), 0.0, kMaxDelay_s));
+    net.leader_max_age_steps = age_steps(Within(wn, "leader_max_age_s", c.leader_max_age_s(), 0.0, kMaxDelay_s));
   }
   if (!p.has_faults()) return;
   const config::Faults& f = p.faults();
   const Where wf = w.Child("faults", f);
+  const int total = f.fail_size() + f.freeze_size() + f.rejoin_size() + f.cut_size() + f.leader_loss_size();
+  if (total > kMaxFaults) {
+    wf.FailHere("expected at most " + std::to_string(kMaxFaults) + " faults, got " + std::to_string(total));
+  }
   const auto time = [&](const Where& wx, const char* field, bool has, double t) {
     if (!has) wx.Fail(field, -1, "missing; expected a time in [0, " + Num(horizon) + "] s");
     return core::StepAt(Within(wx, field, t, 0.0, horizon), period);
@@ -344,19 +353,41 @@ void ToNetwork(const Where& w, const config::Scenario& p, core::Scenario* s) {
   }
   for (int k = 0; k < f.rejoin_size(); ++k) {
     const Where wx = wf.Child("rejoin", f.rejoin(k), k);
-    const int a = vehicle(wx, "vehicle", f.rejoin(k).vehicle());
-    const long at = time(wx, "t_s", f.rejoin(k).has_t_s(), f.rejoin(k).t_s());
-    // A rejoin follows a failure of the same vehicle, with no rejoin between.
-    long fail_at = -1, rejoin_before = -1;
-    for (const core::Fault& x : net.faults) {
-      if (x.a == a && x.kind == Kind::kFail && x.from < at) fail_at = std::max(fail_at, x.from);
-      if (x.a == a && x.kind == Kind::kRejoin && x.from <= at) rejoin_before = std::max(rejoin_before, x.from);
+    net.faults.push_back({Kind::kRejoin, vehicle(wx, "vehicle", f.rejoin(k).vehicle()), -1,
+                          time(wx, "t_s", f.rejoin(k).has_t_s(), f.rejoin(k).t_s()), -1});
+  }
+  // Per vehicle, in time order, fails and rejoins alternate, starting with a
+  // fail: a rejoin restarts a failed vehicle, a fail stops a running one.
+  for (int v = 0; v < n; ++v) {
+    std::vector<std::pair<long, int>> events;  // (step, +1 fail / -(k + 1) rejoin k)
+    for (int k = 0; k < f.fail_size(); ++k) {
+      if (static_cast<int>(f.fail(k).vehicle()) - 1 == v) events.push_back({core::StepAt(f.fail(k).t_s(), period), k + 1});
     }
-    if (fail_at < 0 || rejoin_before >= fail_at) {
-      wx.FailHere("vehicle " + std::to_string(a + 1) + " rejoins at " + Num(f.rejoin(k).t_s()) +
-                  " s; expected a fail of that vehicle before it (and no other rejoin since)");
+    for (int k = 0; k < f.rejoin_size(); ++k) {
+      if (static_cast<int>(f.rejoin(k).vehicle()) - 1 == v) events.push_back({core::StepAt(f.rejoin(k).t_s(), period), -(k + 1)});
     }
-    net.faults.push_back({Kind::kRejoin, a, -1, at, -1});
+    std::sort(events.begin(), events.end());
+    bool failed = false;
+    long last = -1;
+    for (const auto& [step, e] : events) {
+      const bool is_fail = e > 0;
+      const int k = std::abs(e) - 1;
+      const Where wx = is_fail ? wf.Child("fail", f.fail(k), k) : wf.Child("rejoin", f.rejoin(k), k);
+      if (step == last) {
+        wx.FailHere("vehicle " + std::to_string(v + 1) + " fails or rejoins twice at step " + std::to_string(step) +
+                    "; expected one change per control step");
+      }
+      if (is_fail && failed) {
+        wx.FailHere("vehicle " + std::to_string(v + 1) + " fails at " + Num(f.fail(k).t_s()) +
+                    " s while already failed; expected a rejoin before it");
+      }
+      if (!is_fail && !failed) {
+        wx.FailHere("vehicle " + std::to_string(v + 1) + " rejoins at " + Num(f.rejoin(k).t_s()) +
+                    " s; expected a fail of that vehicle before it (and no other rejoin since)");
+      }
+      failed = is_fail;
+      last = step;
+    }
   }
   for (int k = 0; k < f.cut_size(); ++k) {
     const Where wx = wf.Child("cut", f.cut(k), k);

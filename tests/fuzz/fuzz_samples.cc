@@ -104,7 +104,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!Decode<msg::CommandPubSubType>(data, size, &m)) return 0;
       plant::CommandGate gate(std::vector<core::AircraftInputs>(3));
       gate.Open();
-      gate.Offer(m.id() % 3, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m));
+      gate.Offer(m.id() % 3, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m), m.holds());
       break;
     }
     case SampleKind::kTelemetry: {

@@ -25,7 +25,11 @@
 #      another scenario is refused (9b); a frozen agent in real time makes the
 #      run degraded, exit 3 (9c); kill -9 of the plant, leader or monitor is
 #      named, by the launcher and by hand (9d, 9e); SIGTERM is said (9f);
-#      out-of-range input is exit 2 (9g).
+#      out-of-range input is exit 2 (9g);
+#  10. imperfect networks and lost vehicles in lockstep (docs/network.md):
+#      paper_lossy and paper_vehicle_loss over DDS equal the engine bit for
+#      bit (timeseries, network figures, network.csv), with one agent per
+#      process and with all five in one; the faults are logged as they happen.
 set -u
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -706,6 +710,63 @@ if [ -z "$wrong" ] && [ ! -e "$tmp/e2sim" ] && [ ! -e "$tmp/e2run" ]; then
   ok "out-of-range numbers, bad flags and bad --out are bad input: exit 2 with the file, line and field, nothing written"
 else
   bad "bad input not refused as expected:$wrong"
+fi
+
+# 10. Impaired scenarios in lockstep: the DDS run equals the engine. Besides
+#     the two shipped ones, 20 s of the paper with every impairment at once:
+#     jitter (messages overtake), loss, a range shorter than the 2-3 spacing,
+#     a bursty link, leader latency (nobody controls at first) and loss, a
+#     freeze, a fail and rejoin, a cut and a leader loss.
+sed 's/horizon_s: 100/horizon_s: 20/; s/name: "paper"/name: "impaired"/' "$scenario" > "$tmp/impaired.pbtxt"
+cat >> "$tmp/impaired.pbtxt" <<'EOF'
+network {
+  seed: 7
+  link { latency_s: 0.03 jitter_s: 0.02 loss: 0.1 range_m: 70 }
+  edge { from: 2 to: 4 link { bursty { p_good_bad: 0.05 p_bad_good: 0.3 loss_bad: 0.9 } } }
+  leader { latency_s: 0.02 loss: 0.05 }
+  leader_to { to: 5 link { latency_s: 0.04 jitter_s: 0.03 } }
+  max_age_s: 0.15
+}
+faults {
+  freeze { vehicle: 2 from_s: 3 to_s: 5 }
+  fail { vehicle: 4 t_s: 6 }
+  rejoin { vehicle: 4 t_s: 9 }
+  cut { a: 1 b: 3 from_s: 10 to_s: 12 }
+  leader_loss { vehicle: 5 from_s: 13 to_s: 15 }
+}
+EOF
+for sc in paper_lossy paper_vehicle_loss impaired; do
+  file="$src/scenarios/$sc.pbtxt"
+  [ "$sc" = impaired ] && file="$tmp/impaired.pbtxt"
+  "$swarm" sim "$file" --out "$tmp/$sc-sim" > /dev/null 2>&1 || bad "swarm sim $sc failed"
+  for layout in 1 5; do
+    out="$tmp/$sc-dds$layout"
+    "$swarm" run "$file" --agents-per-process $layout --out "$out" > "$out.log" 2>&1
+    rc=$?
+    same=$(python3 - "$tmp/$sc-sim/summary.json" "$out/summary.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("yes" if a["network"] == b["network"] and a["fleet"] == b["fleet"] else "no")
+PY
+)
+    if [ $rc -eq 0 ] && cmp -s "$tmp/$sc-sim/timeseries.csv" "$out/timeseries.csv" &&
+       cmp -s "$tmp/$sc-sim/network.csv" "$out/network.csv" && [ "$same" = yes ]; then
+      ok "$sc over DDS ($layout agent(s) per process): exit 0, timeseries.csv, network.csv and the network figures equal swarm sim's"
+    else
+      bad "$sc over DDS ($layout per process): exit $rc, network figures equal: $same; $(tail -n 2 "$out.log")"
+    fi
+  done
+done
+vl="$tmp/paper_vehicle_loss-dds1/logs"
+if grep -qE "${L}agent 3: failed: .* from step 4000$" "$vl/agent3.log" &&
+   grep -qE "${L}agent 3: rejoins .* from step 7000$" "$vl/agent3.log" &&
+   grep -qE "${L}agent 1: edge to 3 dropped at step 4010" "$vl/agent1.log" &&
+   grep -qE "${L}agent 5: edge to 3 back at step 7000" "$vl/agent5.log" &&
+   grep -qE "${L}monitor: the live graph was split" "$vl/monitor.log" &&
+   [ "$(grep -c 'rejoins' "$vl/agent3.log")" = 1 ]; then
+  ok "paper_vehicle_loss: agent 3's failure and rejoin, its neighbours' edge drops and recoveries and the split graph are logged once each"
+else
+  bad "paper_vehicle_loss logs: $(grep -hE 'failed|rejoins|edge to 3|split' "$vl"/*.log | head -n 6)"
 fi
 
 # 8. Nothing left the machine.

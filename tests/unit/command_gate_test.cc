@@ -94,5 +94,28 @@ TEST(CommandGateDeathTest, MisuseIsAnInvariantViolation) {
   EXPECT_DEATH(gate.Advance(3), "");  // steps only go forward
 }
 
+TEST(CommandGateHoldTest, AVehicleThatDoesNotControlAnswersWithAHoldAndAnythingElseIsRejected) {
+  // GIVEN vehicle 2 not controlling at step 0 (a fault of the scenario)
+  CommandGate gate({In(1.0), In(1.0), In(1.0)});
+  gate.Open();
+  gate.Expect({1, 0, 1});
+  // WHEN it holds, THEN that is its answer and its inputs stay
+  EXPECT_EQ(gate.Offer(1, 2, 0, true, core::AircraftInputs{}, /*holds=*/true), V::kHeld);
+  EXPECT_EQ(gate.rejected(1), 0u);
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
+  // WHEN a controlling vehicle holds, THEN it is rejected (and answered: held)
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, core::AircraftInputs{}, /*holds=*/true), V::kHeld);
+  EXPECT_EQ(gate.rejected(0), 1u);
+  EXPECT_FALSE(gate.all_answered());
+  EXPECT_EQ(gate.Offer(2, 3, 0, true, In(1.5)), V::kFlown);
+  EXPECT_TRUE(gate.all_answered());
+  // AND at the next step inputs from a vehicle that does not control are rejected, not flown
+  gate.Advance(1);
+  gate.Expect({1, 0, 1});
+  EXPECT_EQ(gate.Offer(1, 2, 1, true, In(2.0)), V::kHeld);
+  EXPECT_EQ(gate.rejected(1), 1u);
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
+}
+
 }  // namespace
 }  // namespace swarm::plant

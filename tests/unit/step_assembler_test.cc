@@ -230,6 +230,27 @@ TEST(StepAssemblerTest, ARejoiningVehicleStartsAfreshAndAFrozenOneKeepsWhatItHea
   EXPECT_EQ(restarts, (std::vector<bool>{false, false, false, true, false}));
 }
 
+TEST(StepAssemblerTest, InRealTimeARejoinInSkippedStepsStillStartsANewController) {
+  core::NetworkSpec net;
+  net.faults.push_back({core::Fault::Kind::kFail, 0, -1, 1, -1});
+  net.faults.push_back({core::Fault::Kind::kRejoin, 0, -1, 3, -1});
+  StepAssembler a = Make(0, {100, 2, 24, /*realtime=*/true}, net);
+  for (uint64_t k = 0; k <= 6; ++k) ASSERT_EQ(a.OfferLeader(k, true, Leader(k * kT)), V::kAccepted);
+  ASSERT_EQ(a.OfferState(0, true, State(0)), V::kAccepted);
+  ASSERT_TRUE(a.Begin());
+  EXPECT_FALSE(a.TakeRestart());
+  ASSERT_TRUE(a.NeighboursReady());
+  a.Live();
+  a.Complete();
+  // The plant moves on to step 5: steps 1-4, the rejoin at 3 among them, are skipped.
+  ASSERT_EQ(a.OfferState(5, true, State(5)), V::kAccepted);
+  ASSERT_TRUE(a.Begin());
+  EXPECT_EQ(a.current(), 5u);
+  EXPECT_EQ(a.mode(), core::VehicleMode::kRunning);
+  EXPECT_TRUE(a.TakeRestart());   // once
+  EXPECT_FALSE(a.TakeRestart());
+}
+
 TEST(StepAssemblerTest, AnErrorFromANeighbourThatDoesNotControlIsDroppedAndCounted) {
   core::NetworkSpec net;
   net.faults.push_back({core::Fault::Kind::kFreeze, 1, -1, 0, 2});  // the neighbour is frozen at steps 0, 1
