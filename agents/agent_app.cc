@@ -36,6 +36,8 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
                                    options.realtime_factor > 0.0}) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
+  neighbour_silence_s_ = runtime::NeighbourSilenceS(o_, s_.scenario.timing.control_period_s);
+  patience_ = runtime::WritePatience(o_, s_.scenario.timing.control_period_s);
   heard_from_.assign(neighbour_ids_.size(), Clock::now());
   status_ = std::make_unique<runtime::StatusBoard>(participant, id, runtime::Role::kAgent,
                                                    runtime::MakeIdentity(scenario, options),
@@ -105,6 +107,7 @@ void AgentApp::OnState(const msg::VehicleState& m) {
   if (!have_first_state_) {
     have_first_state_ = true;  // the run has started: the step timeout counts from here
     last_progress_ = Clock::now();
+    std::fill(heard_from_.begin(), heard_from_.end(), last_progress_);  // and a neighbour's silence
   }
   Advance();
 }
@@ -248,11 +251,11 @@ void AgentApp::Send(std::unique_lock<std::mutex>& lock, bool patient) {
   // others still go, errors to the bus too.
   size_t e = 0, c = 0;
   for (; e < errors.size(); ++e) {
-    if (!(patient ? error_pub_->WriteReliably(errors[e]) : error_pub_->write(errors[e])) && !patient) break;
+    if (!(patient ? error_pub_->WriteReliably(errors[e], patience_) : error_pub_->write(errors[e])) && !patient) break;
     bus_.Deliver(errors[e]);
   }
   for (; c < commands.size(); ++c) {
-    if (!(patient ? command_pub_->WriteReliably(commands[c]) : command_pub_->write(commands[c])) && !patient) break;
+    if (!(patient ? command_pub_->WriteReliably(commands[c], patience_) : command_pub_->write(commands[c])) && !patient) break;
   }
   for (const msg::TelemetryBatch& b : telemetry) {
     telemetry_pub_->write(b);
@@ -273,6 +276,28 @@ void AgentApp::Send(std::unique_lock<std::mutex>& lock, bool patient) {
   if (backlog_ || telemetry_left) {
     work_due_ = true;
     cv_.notify_all();
+  }
+}
+
+void AgentApp::WaiveSilentNeighbours() {
+  // Real time: a neighbour heard over DDS that has gone silent (killed,
+  // frozen, cut off) is not waited for; its edge then drops by the age limit.
+  const auto now = Clock::now();
+  bool changed = false;
+  for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
+    if (!error_subs_[k]) continue;  // on the bus: in this process, not lost alone
+    const double silent = std::chrono::duration<double>(now - heard_from_[k]).count();
+    const bool waive = error_subs_[k]->gone() || silent > neighbour_silence_s_;
+    if (waive == steps_.waived(k)) continue;
+    steps_.Waive(k, waive);
+    changed = true;
+    engine::log::Info("agent " + std::to_string(id_) + ": neighbour " + std::to_string(neighbour_ids_[k]) +
+                      (waive ? " silent for " + std::to_string(silent) + " s: not waited for" : " heard again") +
+                      " at step " + std::to_string(steps_.current()));
+  }
+  if (changed) {
+    Advance();
+    work_due_ = true;
   }
 }
 
@@ -347,6 +372,7 @@ int AgentApp::Run() {
     if (done_ && errors_out_.empty() && commands_out_.empty() && telemetry_out_.empty()) break;
     if (Clock::now() < next_watch) continue;
     next_watch = Clock::now() + std::chrono::milliseconds(50);
+    if (o_.realtime_factor > 0.0 && have_first_state_ && !done_) WaiveSilentNeighbours();
     runtime::WatchOnce(*status_, limit, last_progress_, [&] { return Missing(); });
   }
   // The snapshot for the done line, while no listener can change it.
@@ -361,7 +387,13 @@ int AgentApp::Run() {
   lock.unlock();
   command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
-  error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  // Not when a neighbour went silent (real time): its reader may be dead and never answer.
+  bool silent_neighbour = false;
+  {
+    std::lock_guard<std::mutex> relock(mu_);
+    for (size_t k = 0; k < neighbour_ids_.size(); ++k) silent_neighbour = silent_neighbour || steps_.waived(k);
+  }
+  if (!silent_neighbour) error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   engine::log::Info(done.str());
   if (o_.with_monitor) runtime::AwaitMonitor(*status_);

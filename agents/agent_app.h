@@ -71,6 +71,9 @@ class AgentApp {
   template <class F>
   void Locked(F&& f);
   std::string Missing() const;
+  void WaiveSilentNeighbours();  // real time, with mu_ held
+  double neighbour_silence_s_ = 0.0;
+  std::chrono::milliseconds patience_{5000};  // runtime::WritePatience
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;

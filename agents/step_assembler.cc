@@ -16,7 +16,8 @@ StepAssembler::StepAssembler(const core::NetworkSpec& net, int index, const std:
       links_(net, index, neighbours, period_s),
       mode_step_(neighbours.size(), -1),
       mode_cache_(neighbours.size(), core::VehicleMode::kRunning),
-      errors_(neighbours.size()) {
+      errors_(neighbours.size()),
+      waived_(neighbours.size(), 0) {
   for (int j : neighbours_) neighbour_modes_.emplace_back(net, j, period_s);
 }
 
@@ -110,7 +111,11 @@ bool StepAssembler::OfferNeighbours(size_t slot) {
     }
     auto it = errors_[slot].find(static_cast<uint64_t>(s));
     if (mode_cache_[slot] == core::VehicleMode::kRunning) {
-      if (it == errors_[slot].end()) break;  // not here yet
+      if (it == errors_[slot].end()) {
+        if (!(limits_.realtime && waived_[slot])) break;  // not here yet
+        links_.Offer(slot, s, nullptr, own_p_.at(static_cast<uint64_t>(s)));  // a silent neighbour: not waited for
+        continue;
+      }
       links_.Offer(slot, s, &it->second, own_p_.at(static_cast<uint64_t>(s)));
       errors_[slot].erase(it);
     } else {

@@ -94,6 +94,11 @@ class StepAssembler {
   // The current step is done: on to the next one, or finished after the last.
   void Complete();
 
+  // Real time: a neighbour silent too long is not waited for (its errors
+  // that have not come count as not sent) until it is heard again.
+  void Waive(size_t slot, bool waived) { waived_[slot] = waived ? 1 : 0; }
+  bool waived(size_t slot) const { return waived_[slot] != 0; }
+
   // What the current step still waits for (for messages).
   bool HasState() const;
   bool HasLeader() const;
@@ -127,6 +132,7 @@ class StepAssembler {
   std::map<uint64_t, core::LeaderBroadcast> leaders_;  // received, not yet offered to feed_
   std::vector<std::map<uint64_t, core::NeighbourMessage>> errors_;  // per slot: received, not yet offered
   std::map<uint64_t, core::Vec3> own_p_;  // own positions of the steps still to offer errors of
+  std::vector<char> waived_;              // per slot: real time, not waited for
   bool begun_ = false;
   core::VehicleMode mode_ = core::VehicleMode::kRunning;
   bool restarted_ = false;

@@ -213,6 +213,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   long per_process = 1;                  // --agents-per-process K
   std::string run_id;                    // --run-id, else a new one
   bool allow_degraded = false;           // --allow-degraded: a degraded run exits 0
+  bool fatal_loss = false;               // --fatal-loss: in real time a lost agent ends the run
   std::string follow;                    // --leader-follow TOPIC: non-virtual leader
   std::vector<std::string> monitor_args;  // summary windows, for the monitor only
   CLI::App app(
@@ -239,6 +240,9 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       ->type_name("ID")
       ->check(engine::Checked("--run-id", engine::CheckRunId));
   app.add_flag("--allow-degraded", allow_degraded, "a degraded run exits 0");
+  app.add_flag("--fatal-loss", fatal_loss,
+               "real time: an agent process that dies ends the run (default: the run goes on without it, degraded; "
+               "in lockstep it always ends the run)");
   // --realtime alone is 1x; --realtime=F is F x real time (checked here: bad input names no child).
   std::string realtime;
   app.add_flag("--realtime{1}", realtime, "real time, paced at F x real time (0.001..10000; --realtime: 1)")
@@ -289,6 +293,10 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       }));
   if (!engine::ParseCommandLine(app, args)) return 0;
   if (!realtime.empty()) pass.push_back("--realtime=" + realtime);
+  if (fatal_loss) pass.push_back("--fatal-loss");
+  // Real time without --fatal-loss: an agent process that dies is a lost
+  // vehicle, not a failed run (docs/network.md).
+  const bool survive_loss = !realtime.empty() && !fatal_loss;
   const engine::LoadedScenario s = engine::LoadScenarioFile(scenario);  // bad input: exit 2 before anything starts
   if (out.empty()) {
     char stamp[32];
@@ -428,7 +436,10 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
         c.max_rss_kb = ru.ru_maxrss;
         c.cpu_s = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
         --alive;
-        if (!exited_ok(c)) {
+        if (!exited_ok(c) && survive_loss && c.name.rfind("agent", 0) == 0) {
+          std::cerr << "swarm run: " << Describe(c) << "; the run goes on without it (the plant holds its last "
+                    << "command; --fatal-loss ends the run instead)" << std::endl;
+        } else if (!exited_ok(c)) {
           failed.push_back(&c);
           if (!first_failure) first_failure = now;
         } else if (c.name == "monitor" && WEXITSTATUS(c.status) == engine::kExitDegraded) {

@@ -56,6 +56,7 @@ const char* ModeName(VehicleMode m) {
     case VehicleMode::kFailed: return "failed";
     case VehicleMode::kFrozen: return "frozen";
     case VehicleMode::kNoLeader: return "no leader";
+    case VehicleMode::kLost: return "lost";
   }
   return "?";
 }

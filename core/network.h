@@ -74,7 +74,9 @@ struct NetworkSpec {
 // Step of a time in the faults: the first step at or after t.
 long StepAt(double t_s, double period_s);
 
-enum class VehicleMode : uint8_t { kRunning = 0, kFailed = 1, kFrozen = 2, kNoLeader = 3 };
+// kLost: real time only, not from the scenario: the plant counted its agent
+// as lost (killed, frozen, cut off) and held its inputs.
+enum class VehicleMode : uint8_t { kRunning = 0, kFailed = 1, kFrozen = 2, kNoLeader = 3, kLost = 4 };
 const char* ModeName(VehicleMode m);
 
 // The faults' word on vehicle `i` at step k (kRunning, kFailed or kFrozen);

@@ -48,7 +48,11 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
                                                    runtime::MakeIdentity(s_, o_),
                                                    [this](const msg::Status& st) { OnStatus(st); });
   std::vector<uint32_t> watched{runtime::kPlantStatusId, runtime::kLeaderStatusId};
-  for (size_t i = 0; i < n_; ++i) watched.push_back(static_cast<uint32_t>(i + 1));
+  // In real time a lost agent is the plant's to judge (its states' lost
+  // flag), unless --fatal-loss; in lockstep one gone agent ends the run.
+  if (o_.realtime_factor <= 0.0 || o_.fatal_loss) {
+    for (size_t i = 0; i < n_; ++i) watched.push_back(static_cast<uint32_t>(i + 1));
+  }
   status_->Watch(watched);
   for (size_t i = 0; i < n_; ++i) {
     telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(
@@ -125,6 +129,7 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
     return;
   }
   last_state_step_[i] = std::max(last_state_step_[i], static_cast<long>(m.step()));
+  rows_.SetLost(i, m.step(), m.lost());
   plant_health_[i] = {m.rejected_commands(), m.late_commands(), m.missed_commands()};
 }
 
@@ -192,7 +197,11 @@ void MonitorApp::WriteRolling(const engine::StepRecord& r) {
   const size_t from = records_.size() > window ? records_.size() - window : 0;
   core::ChatteringMetrics tau{}, u{};
   std::vector<double> x, y;
+  double m = 0.0;  // vehicle-axes counted: a vehicle that did not control in the window is left out
   for (size_t i = 0; i < n_; ++i) {
+    bool active = true;
+    for (size_t k = from; k < records_.size() && active; ++k) active = !engine::IsInactive(records_[k].vehicles[i]);
+    if (!active) continue;
     for (int a = 0; a < 3; ++a) {
       x.clear();
       y.clear();
@@ -200,6 +209,7 @@ void MonitorApp::WriteRolling(const engine::StepRecord& r) {
         x.push_back(records_[k].vehicles[i].tau_mps2[a]);
         y.push_back(records_[k].vehicles[i].u_mps2[a]);
       }
+      m += 1.0;
       const core::ChatteringMetrics mt = core::ComputeChattering(x, period, 0.2);
       const core::ChatteringMetrics mu = core::ComputeChattering(y, period, 0.2);
       tau.total_variation_per_s += mt.total_variation_per_s;
@@ -212,7 +222,7 @@ void MonitorApp::WriteRolling(const engine::StepRecord& r) {
       u.high_frequency_fraction += mu.high_frequency_fraction;
     }
   }
-  const double m = 3.0 * n_;
+  if (m == 0.0) m = 1.0;
   char line[512];
   std::snprintf(line, sizeof line, "%.17g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.t_s,
                 tau.total_variation_per_s / m, tau.sign_changes_per_s / m, tau.ripple_rms / m,
@@ -235,7 +245,11 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
   if (records_.size() >= 2) {
     const size_t from = records_.size() > window ? records_.size() - window : 0;
     std::vector<double> x, y;
+    double m = 0.0;
     for (size_t i = 0; i < n_; ++i) {
+      bool active = true;
+      for (size_t k = from; k < records_.size() && active; ++k) active = !engine::IsInactive(records_[k].vehicles[i]);
+      if (!active) continue;  // not controlling in the last second
       for (int a = 0; a < 3; ++a) {
         x.clear();
         y.clear();
@@ -245,10 +259,11 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
         }
         tv += core::TotalVariationPerSecond(x, s_.scenario.timing.control_period_s);
         tv_u += core::TotalVariationPerSecond(y, s_.scenario.timing.control_period_s);
+        m += 1.0;
       }
     }
-    tv /= 3.0 * n_;
-    tv_u /= 3.0 * n_;
+    tv /= std::max(m, 1.0);
+    tv_u /= std::max(m, 1.0);
   }
   uint64_t rejected = 0;
   for (size_t i = 0; i < n_; ++i) {
@@ -336,6 +351,14 @@ int MonitorApp::Run() {
   reason(plant_rejected, "commands rejected by the plant (NaN/Inf, wrong id, duplicate, future step)");
   reason(agents_rejected, "input samples rejected by the agents");
   reason(monitor_rejected, "samples rejected by the monitor");
+  for (const RowAssembler::Loss& l : rows_.losses()) {
+    // An unplanned loss (real time) is a degradation; a planned fault is the experiment.
+    const double period = s_.scenario.timing.control_period_s;
+    std::ostringstream r;
+    r << "vehicle " << l.index + 1 << " lost from t = " << l.from * period << " s (its agent silent; the plant held its last command)";
+    if (l.back >= 0) r << ", back at t = " << l.back * period << " s";
+    reasons.push_back(r.str());
+  }
   std::string degraded;
   for (const std::string& r : reasons) degraded += (degraded.empty() ? "" : "; ") + r;
   const std::string mode = o_.realtime_factor > 0 ? "dds-realtime" : "dds-lockstep";

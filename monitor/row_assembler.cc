@@ -25,11 +25,40 @@ RowAssembler::RowAssembler(size_t vehicles, uint64_t last_step, const core::Netw
       period_(period_s),
       modes_(net, static_cast<int>(vehicles), period_s),
       latest_(vehicles, -1),
+      lost_(vehicles),
+      lost_now_(vehicles, 0),
       received_(vehicles, 0),
       missing_(vehicles, 0) {}
 
 bool RowAssembler::Expected(uint64_t step, size_t index) {
-  return modes_.Running(static_cast<int>(index), static_cast<long>(step));
+  return modes_.Running(static_cast<int>(index), static_cast<long>(step)) && !LostAt(index, step);
+}
+
+bool RowAssembler::LostAt(size_t index, uint64_t step) const {
+  const auto& m = lost_[index];
+  auto it = m.upper_bound(step);
+  if (it == m.begin()) return false;
+  return std::prev(it)->second;
+}
+
+void RowAssembler::SetLost(size_t index, uint64_t step, bool lost) {
+  SWARM_ASSERT(index < n_);
+  if ((lost_now_[index] != 0) == lost) return;
+  lost_now_[index] = lost ? 1 : 0;
+  if (lost) {
+    // Gone since its last sign of life: the rows after its last telemetry.
+    const uint64_t from = std::max<uint64_t>(std::min<uint64_t>(step, static_cast<uint64_t>(latest_[index] + 1)), next_);
+    lost_[index][from] = true;
+    losses_.push_back({index, from, -1});
+  } else {
+    lost_[index][std::max<uint64_t>(step, next_)] = false;
+    for (auto it = losses_.rbegin(); it != losses_.rend(); ++it) {
+      if (it->index == index && it->back < 0) {
+        it->back = static_cast<long>(std::max<uint64_t>(step, next_));
+        break;
+      }
+    }
+  }
 }
 
 bool RowAssembler::Has(uint64_t step, size_t index) const {
@@ -94,7 +123,8 @@ std::vector<engine::StepRecord> RowAssembler::TakeFinal() {
         if (expected[i]) continue;
         rec.vehicles[i] = engine::InactiveSample();
         rec.links[i] = engine::VehicleLinks{};
-        rec.links[i].mode = static_cast<uint8_t>(modes_.Mode(static_cast<int>(i), static_cast<long>(k)));
+        rec.links[i].mode = LostAt(i, k) ? static_cast<uint8_t>(core::VehicleMode::kLost)
+                                         : static_cast<uint8_t>(modes_.Mode(static_cast<int>(i), static_cast<long>(k)));
       }
       out.push_back(std::move(rec));
     } else {

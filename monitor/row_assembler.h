@@ -51,7 +51,17 @@ class RowAssembler {
   uint64_t received(size_t index) const { return received_[index]; }
   uint64_t missing(size_t index) const { return missing_[index]; }  // steps without this vehicle
   bool Has(uint64_t step, size_t index) const;
-  bool Expected(uint64_t step, size_t index);  // it controls at that step
+  bool Expected(uint64_t step, size_t index);  // it controls at that step (and is not lost)
+  // Real time: the plant's word on vehicle `index` at `step` (its lost
+  // flag). Lost: not expected from its last telemetry on; back: expected
+  // again from `step`. Calls in step order per vehicle.
+  void SetLost(size_t index, uint64_t step, bool lost);
+  struct Loss {
+    size_t index;
+    uint64_t from;   // first step without it
+    long back = -1;  // step it is back from, -1: never
+  };
+  const std::vector<Loss>& losses() const { return losses_; }
 
  private:
   struct Row {
@@ -67,6 +77,10 @@ class RowAssembler {
   uint64_t incomplete_ = 0;
   std::map<uint64_t, Row> rows_;
   std::vector<long> latest_;  // newest step received per vehicle, -1: none
+  std::vector<std::map<uint64_t, bool>> lost_;  // per vehicle: lost from step (true) / back from step (false)
+  std::vector<char> lost_now_;
+  std::vector<Loss> losses_;
+  bool LostAt(size_t index, uint64_t step) const;
   std::vector<uint64_t> received_, missing_;
 };
 

@@ -36,6 +36,9 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   gate_ = std::make_unique<CommandGate>(trim);
   ExpectStep();
   missed_.assign(n_, 0);
+  lost_.assign(n_, 0);
+  loss_silence_s_ = runtime::LossSilenceS(o_, s_.scenario.timing.control_period_s);
+  patience_ = runtime::WritePatience(o_, s_.scenario.timing.control_period_s);
   heard_from_.assign(n_, Clock::now());
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
@@ -73,7 +76,14 @@ void PlantApp::PublishStep() {
     s.rejected_commands(gate_->rejected(i));
     s.late_commands(gate_->late(i));
     s.missed_commands(missed_[i]);
-    state_pubs_[i]->WriteReliably(s);
+    s.lost(lost_[i] != 0);
+    if (!lost_[i]) {
+      state_pubs_[i]->WriteReliably(s, patience_);
+    } else if (step_ % 10 == 0) {
+      // Lost (real time): its reader may be dead, holding a buffer; one try
+      // every 10 steps, so that a restarted agent still hears where it is.
+      state_pubs_[i]->write(s);
+    }
     if (o_.with_monitor) fleet_.vehicles().push_back(std::move(s));
   }
   step_started_ = Clock::now();
@@ -82,7 +92,7 @@ void PlantApp::PublishStep() {
   c.step(step_);
   c.t_s(t);
   c.final_step(static_cast<long>(step_) >= last_step_);
-  clock_pub_->WriteReliably(c);
+  clock_pub_->WriteReliably(c, patience_);
 }
 
 void PlantApp::SendFleet() {
@@ -106,6 +116,12 @@ bool PlantApp::StepPhysics() {
 void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   std::lock_guard<std::mutex> lock(mu_);
   heard_from_[i] = Clock::now();  // even a rejected sample says its writer lives
+  if (lost_[i]) {
+    // Real time: its agent is back (restarted, or thawed after a freeze).
+    lost_[i] = 0;
+    engine::log::Info("plant: vehicle " + std::to_string(i + 1) + " back at step " + std::to_string(step_) +
+                      ": its commands are flown again");
+  }
   const CommandGate::Verdict v =
       gate_->Offer(i, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m), m.holds());
   if (v == CommandGate::Verdict::kRejected || v == CommandGate::Verdict::kLate) return;
@@ -176,6 +192,22 @@ std::string PlantApp::GoneMessage(const std::string& vehicles) {
          std::to_string(runtime::kSilentLimit.count()) + " s)";
 }
 
+void PlantApp::NoteLosses(Clock::time_point now) {
+  for (size_t i = 0; i < n_; ++i) {
+    const auto id = static_cast<uint32_t>(i + 1);
+    if (lost_[i] || status_->Seen(id, runtime::RunState::kDone)) continue;
+    const double silent = std::chrono::duration<double>(now - heard_from_[i]).count();
+    if (!command_subs_[i]->gone() && silent <= loss_silence_s_) continue;
+    lost_[i] = 1;
+    ++losses_;
+    std::ostringstream o;
+    o << "plant: vehicle " << id << " lost at step " << step_ << " (t = " << step_ * s_.scenario.timing.control_period_s
+      << " s): " << (command_subs_[i]->gone() ? "its command writer left" : "no command for " + std::to_string(silent) + " s")
+      << "; its last command is held and the run goes on (--fatal-loss: ends it)";
+    engine::log::Warn(o.str());
+  }
+}
+
 std::string PlantApp::LostAgents() {
   // An agent that said it is done may leave (real time: before the last step).
   const auto now = Clock::now();
@@ -233,7 +265,7 @@ int PlantApp::Run() {
                                   std::chrono::duration<double>((step_ + 1) * period / o_.realtime_factor));
       cv_.wait_until(lock, until, [&] { return !failure_.empty(); });
       if (Clock::now() < until) continue;
-      for (size_t i = 0; i < n_; ++i) missed_[i] += !gate_->expected(i) || gate_->answered(i) ? 0 : 1;
+      for (size_t i = 0; i < n_; ++i) missed_[i] += !gate_->expected(i) || gate_->answered(i) || lost_[i] ? 0 : 1;
       if (static_cast<long>(step_) >= last_step_) {
         finished_ = true;
         gate_->Close();
@@ -258,7 +290,13 @@ int PlantApp::Run() {
     const auto now = Clock::now();
     if (now < next_watch_) continue;
     next_watch_ = now + std::chrono::milliseconds(50);
-    if (failure_.empty()) failure_ = LostAgents();
+    if (failure_.empty()) {
+      if (o_.realtime_factor > 0.0 && !o_.fatal_loss) {
+        NoteLosses(now);  // real time: a lost agent is survived (docs/network.md)
+      } else {
+        failure_ = LostAgents();
+      }
+    }
     if (failure_.empty()) failure_ = status_->Trouble();
   }
   const std::string failure = failure_;
@@ -266,6 +304,7 @@ int PlantApp::Run() {
   uint64_t rejected = 0, late = 0;
   for (size_t i = 0; i < n_; ++i) rejected += gate_->rejected(i), late += gate_->late(i);
   const uint64_t missed = total(missed_);
+  const uint64_t losses = losses_;
   std::vector<float> step_us = step_us_;
   lock.unlock();
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();
@@ -276,7 +315,15 @@ int PlantApp::Run() {
   if (!failure.empty()) runtime::Fail(*status_, failure);
   // Stay until the last states and clock are acknowledged: a lost sample can
   // only be repaired while its writer exists (matters on lossy links).
-  for (auto& w : state_pubs_) w->WaitForAcknowledgments(std::chrono::seconds(2));
+  // (not from a lost vehicle's reader: it may be dead and never answer)
+  std::vector<char> lost;
+  {
+    std::lock_guard<std::mutex> relock(mu_);
+    lost = lost_;
+  }
+  for (size_t i = 0; i < n_; ++i) {
+    if (!lost[i]) state_pubs_[i]->WaitForAcknowledgments(std::chrono::seconds(2));
+  }
   clock_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   fleet_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
@@ -284,6 +331,7 @@ int PlantApp::Run() {
   std::ostringstream done;
   done << "plant: done, " << last_step_ + 1 << " steps in " << wall << " s wall (" << s_.scenario.timing.horizon_s / wall
        << "x real time); rejected commands " << rejected << ", late commands " << late << ", missed commands " << missed;
+  if (losses > 0) done << "; vehicles lost " << losses << " times";
   engine::log::Info(done.str());
   if (!step_us.empty()) {
     // Lockstep step time: from publishing step k to the last command of step k

@@ -41,6 +41,9 @@ class PlantApp {
   std::string MissingCommands() const;
   // Empty, or the failure to report once an agent has been gone a moment.
   std::string LostAgents();
+  // Real time, losses survived: marks the vehicles whose agent is gone or
+  // silent for LossSilenceS as lost (their inputs stay held), with mu_ held.
+  void NoteLosses(runtime::Clock::time_point now);
   // "2, 5": the vehicles whose agent is gone: its command writer left, or it
   // has been silent (runtime::Silent) at `now`; optionally not counting
   // agents that said they are done.
@@ -67,6 +70,10 @@ class PlantApp {
   runtime::Clock::time_point next_watch_;  // next look at the other processes (LostAgents, Trouble)
   std::string failure_;
   std::vector<uint64_t> missed_;  // per vehicle, published with its state (rejected, late: gate_)
+  std::vector<char> lost_;        // real time: its agent counts as lost (published with its state)
+  uint64_t losses_ = 0;
+  double loss_silence_s_ = 0.0;
+  std::chrono::milliseconds patience_{5000};  // runtime::WritePatience
   runtime::Clock::time_point last_progress_;
   std::vector<runtime::Clock::time_point> heard_from_;  // last command sample per vehicle
   // When an agent was first seen gone (see LostAgents).

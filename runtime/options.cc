@@ -1,5 +1,6 @@
 #include "runtime/options.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -104,6 +105,8 @@ Options ParseOptions(int argc, char** argv, const std::string& name, const std::
   app.add_option("--follow", o.follow_topic, "plant, leader: a leader follows this vehicle state topic")
       ->type_name("TOPIC");
   app.add_flag("--without-monitor", [&](std::int64_t) { o.with_monitor = false; }, "do not wait for a monitor");
+  app.add_flag("--fatal-loss", o.fatal_loss,
+               "real time: a lost agent ends the run (default: the plant holds its last command, the run goes on, degraded)");
   if (wants_id) {
     app.add_option_function<std::string>(
            "--id", [&](const std::string& v) { o.ids = ParseIdList("--id", v); },
@@ -168,6 +171,19 @@ Identity MakeIdentity(const engine::LoadedScenario& s, const Options& o) {
   id.scenario_file = std::filesystem::path(s.path).filename().string().substr(0, 127);
   id.version = SWARM_VERSION;
   return id;
+}
+
+double LossSilenceS(const Options& o, double period_s) {
+  return o.realtime_factor > 0.0 ? std::max(0.3, 5.0 * period_s / o.realtime_factor) : 0.0;
+}
+
+std::chrono::milliseconds WritePatience(const Options& o, double period_s) {
+  if (o.realtime_factor <= 0.0) return std::chrono::seconds(5);
+  return std::chrono::milliseconds(std::max<long>(2, static_cast<long>(1000.0 * period_s / o.realtime_factor)));
+}
+
+double NeighbourSilenceS(const Options& o, double period_s) {
+  return o.realtime_factor > 0.0 ? std::max(0.05, 3.0 * period_s / o.realtime_factor) : 0.0;
 }
 
 }  // namespace swarm::runtime

@@ -55,6 +55,7 @@ struct Options {
   long inject_nan_step = -1;       // agent, for tests: send a NaN command at this step
   uint32_t inject_nan_id = 0;      // ...from this vehicle only (0: every agent of the process)
   bool with_monitor = true;        // plant/agents wait for the monitor
+  bool fatal_loss = false;         // real time: a lost agent ends the run (docs/network.md)
   std::string follow_topic;        // leader: forward a real vehicle's VehicleState topic
   engine::SummaryOptions summary;  // monitor: --steady-from, --tail-from, --band
 };
@@ -84,5 +85,18 @@ dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string
 Identity MakeIdentity(const engine::LoadedScenario& s, const Options& o);
 
 inline std::chrono::milliseconds Ms(double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000.0)); }
+
+// Real time (docs/network.md): the plant counts a vehicle's agent as lost
+// when no command of it has come for this long, and holds its inputs; it is
+// back with its next command. 0.3 s, or 5 control periods at a slow pace.
+double LossSilenceS(const Options& o, double period_s);
+// An agent stops waiting for a neighbour's errors after this long without
+// one: 50 ms, or 3 control periods at a slow pace.
+double NeighbourSilenceS(const Options& o, double period_s);
+// How long a write may be retried (Writer::WriteReliably): in lockstep 5 s (a
+// lost sample stalls the step); in real time one control period of wall
+// time, at least 2 ms (a reader that died may hold a shared-memory buffer
+// until it is found gone: the pace must not wait for it).
+std::chrono::milliseconds WritePatience(const Options& o, double period_s);
 
 }  // namespace swarm::runtime

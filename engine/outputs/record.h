@@ -57,7 +57,7 @@ bool IsInactive(const VehicleSample& v);
 
 // One vehicle's links at one control step (core/network.h).
 struct VehicleLinks {
-  uint8_t mode = 0;               // core::VehicleMode: 0 running, 1 failed, 2 frozen, 3 no leader yet
+  uint8_t mode = 0;               // core::VehicleMode: 0 running, 1 failed, 2 frozen, 3 no leader yet, 4 lost (real time)
   std::vector<uint32_t> dropped;  // running: ids of the neighbours whose edge is dropped
   int64_t leader_age_steps = -1;  // running: steps since the leader state in use was sent
   uint64_t delivered = 0, lost = 0, late = 0;  // running: incoming messages so far, leader's included

@@ -86,8 +86,8 @@ void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std:
   std::vector<bool> leader_lost(n, false);
   std::vector<VehicleLinks> last(n);
   const auto mode_name = [](uint8_t m) {
-    static const char* names[] = {"running", "failed", "frozen", "no leader"};
-    return m < 4 ? names[m] : "?";
+    static const char* names[] = {"running", "failed", "frozen", "no leader", "lost"};
+    return m < 5 ? names[m] : "?";
   };
   for (const StepRecord& r : rec) {
     for (size_t i = 0; i < n; ++i) {
@@ -286,6 +286,9 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
   }
   out.rms_formation_error_steady_m = edge_count ? std::sqrt(edge_sq / edge_count) : 0.0;
   out.network.impaired = o.network != nullptr && o.network->enabled();
+  for (size_t k = 0; k < rec.size() && !out.network.impaired; ++k) {
+    for (const VehicleLinks& l : rec[k].links) out.network.impaired = out.network.impaired || l.mode != 0;  // a real-time loss
+  }
   SummarizeNetwork(rec, edges, period, o.band_m, o, &out.network);
   return out;
 }

@@ -173,7 +173,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
           << nf.live_graph.back().algebraic_connectivity << "," << nf.live_graph.back().min_eig_h_sym << ","
           << nf.live_graph.back().cut_off << "\n";
     // Event codes: 1 failed, 2 frozen, 3 no leader, 4 running again, 5 edge dropped, 6 edge back, 7 leader lost, 8 leader back.
-    const std::vector<std::string> kinds = {"failed", "frozen", "no leader", "running", "edge dropped", "edge back", "leader lost", "leader back"};
+    const std::vector<std::string> kinds = {"failed", "frozen", "no leader", "running", "edge dropped", "edge back", "leader lost", "leader back", "lost"};
     events << "t,vehicle,code\n";
     for (const NetworkEvent& e : nf.events) {
       const auto it = std::find(kinds.begin(), kinds.end(), e.event);
@@ -192,8 +192,8 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
       << "plot 'plot/network_graph.csv' using 1:3 with steps lw 1.5 title 'live edges (directed)', \\\n"
       << "     '' using 1:2 with steps lw 1.5 title 'vehicles controlling', '' using 1:6 with steps lw 1.5 title 'cut off from the leader'\n"
       << "set ylabel 'vehicle'\nset xlabel 't [s]'\nset yrange [0.5:" << n + 0.5 << "]\nset ytics 1\n"
-      << "if (events > 0) { plot for [c=1:8] 'plot/network_events.csv' using 1:(column(3) == c ? column(2) : NaN) "
-         "with points pt c ps 1.2 title word('failed frozen no-leader running edge-dropped edge-back leader-lost leader-back', c) } "
+      << "if (events > 0) { plot for [c=1:9] 'plot/network_events.csv' using 1:(column(3) == c ? column(2) : NaN) "
+         "with points pt c ps 1.2 title word('failed frozen no-leader running edge-dropped edge-back leader-lost leader-back lost', c) } "
          "else { plot NaN notitle }\n"
       << "unset multiplot\nset yrange [*:*]\nset ytics autofreq\nset xrange [*:*]\n";
   }

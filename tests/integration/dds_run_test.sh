@@ -25,7 +25,8 @@
 #      another scenario is refused (9b); a frozen agent in real time makes the
 #      run degraded, exit 3 (9c); kill -9 of the plant, leader or monitor is
 #      named, by the launcher and by hand (9d, 9e); SIGTERM is said (9f);
-#      out-of-range input is exit 2 (9g);
+#      out-of-range input is exit 2 (9g); in real time a killed agent is a
+#      lost vehicle, the run goes on degraded (9h);
 #  10. imperfect networks and lost vehicles in lockstep (docs/network.md):
 #      paper_lossy and paper_vehicle_loss over DDS equal the engine bit for
 #      bit (timeseries, network figures, network.csv), with one agent per
@@ -622,6 +623,49 @@ else
   bad "frozen agent: exit $rc, missed '$missed', $(grep -E 'DEGRADED|swarm run:' "$tmp/frozen.log" | tail -n 2)"
 fi
 
+# 9h. Real time: kill -9 of agent 3 mid-run. The run goes on without it (the
+#     plant holds its last command), its neighbours stop waiting for it within
+#     50 ms and drop its edge, the plant counts it lost after 0.3 s without a
+#     command; the run ends at the horizon, degraded (exit 3), naming vehicle
+#     3 and when it was lost; the survivors are 1, 2, 4, 5; no process is left.
+#     With --fatal-loss the same kill ends the run (exit 1) naming agent 3.
+"$swarm" run "$tmp/p20.pbtxt" --realtime=2 --out "$tmp/rtkill" > "$tmp/rtkill.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+wait_for_t "$tmp/rtkill.log" "t =    5"
+children=$(pgrep -P "$launcher" | tr '\n' ' ')
+victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
+kill -KILL "$victim"
+wait "$launcher"
+rc=$?
+sleep 0.5
+left=""
+for p in $children; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
+survivors=$(python3 -c "import json; print(json.load(open('$tmp/rtkill/summary.json'))['network']['survivors'])" 2>/dev/null)
+if [ $rc -eq 3 ] && [ -z "$left" ] && [ "$survivors" = "[1, 2, 4, 5]" ] &&
+   grep -q "swarm run: agent 3 was killed by signal 9 .*the run goes on without it" "$tmp/rtkill.log" &&
+   grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = " "$tmp/rtkill.log" &&
+   grep -qE "${L}plant: vehicle 3 lost at step [0-9]+ .* the run goes on" "$tmp/rtkill/logs/plant.log" &&
+   grep -qE "${L}agent 1: edge to 3 dropped at step" "$tmp/rtkill/logs/agent1.log" &&
+   [ "$(wc -l < "$tmp/rtkill/timeseries.csv")" -gt 1500 ]; then
+  ok "real time, agent 3 killed -9: the run goes on to the horizon, exit 3 naming vehicle 3 lost ($(grep -o 'vehicle 3 lost from t = [0-9.]* s' "$tmp/rtkill.log")), survivors $survivors, no process left"
+else
+  bad "real time, agent 3 killed -9: exit $rc, left '$left', survivors '$survivors'; $(grep -E '^swarm run:' "$tmp/rtkill.log" | tail -n 3)"
+fi
+"$swarm" run "$tmp/p20.pbtxt" --realtime=2 --fatal-loss --out "$tmp/rtfatal" > "$tmp/rtfatal.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+wait_for_t "$tmp/rtfatal.log" "t =    5"
+victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
+kill -KILL "$victim"
+wait "$launcher"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "swarm run: agent 3 was killed by signal 9" "$tmp/rtfatal.log" && [ ! -e "$tmp/rtfatal/timeseries.csv" ]; then
+  ok "real time with --fatal-loss, agent 3 killed -9: exit 1 naming agent 3, no outputs"
+else
+  bad "--fatal-loss: exit $rc; $(grep -E '^swarm run:' "$tmp/rtfatal.log" | tail -n 2)"
+fi
+
 # 9d. kill -9 of the plant, the leader and the monitor under the launcher:
 #     exit 1 naming the killed process, no process left, no outputs.
 for role in plant leader monitor; do
@@ -757,6 +801,18 @@ PY
     fi
   done
 done
+if python3 - "$src/docs/summary.schema.json" "$tmp/impaired-dds1/summary.json" "$tmp/paper_vehicle_loss-dds5/summary.json" <<'PY'
+import json, sys
+import jsonschema
+schema = json.load(open(sys.argv[1]))
+for f in sys.argv[2:]:
+    jsonschema.validate(json.load(open(f)), schema)
+PY
+then
+  ok "the network sections of impaired runs' summary.json are valid against docs/summary.schema.json"
+else
+  bad "an impaired run's summary.json is not valid against docs/summary.schema.json"
+fi
 vl="$tmp/paper_vehicle_loss-dds1/logs"
 if grep -qE "${L}agent 3: failed: .* from step 4000$" "$vl/agent3.log" &&
    grep -qE "${L}agent 3: rejoins .* from step 7000$" "$vl/agent3.log" &&
