@@ -43,6 +43,8 @@ struct Child {
   int status = 0;
   long max_rss_kb = 0;  // peak resident set size, from wait4
   double cpu_s = 0.0;   // user + system CPU time, from wait4
+  std::vector<std::string> argv;  // to start it again (--restart-agents)
+  int restarts = 0;
 };
 
 std::string FindBinary(const std::string& self_exe, const std::string& name, const std::string& subdir) {
@@ -69,7 +71,7 @@ std::string LastLine(const std::string& path) {
   return std::string(engine::log::MessageOf(last));
 }
 
-pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int stdout_fd) {
+pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int stdout_fd, bool append = false) {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
@@ -79,7 +81,7 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int st
     if (getppid() != parent) _exit(127);
     // O_APPEND: the launcher appends the monitor's stdout lines to the same
     // file, and every write of either lands at the end, none over another.
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0644);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | (append ? 0 : O_TRUNC) | O_APPEND, 0644);
     if (fd < 0) _exit(127);
     dup2(stdout_fd >= 0 ? stdout_fd : fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
@@ -139,9 +141,16 @@ std::string Describe(const Child& c) {
 // After a failed run: the files a killed monitor left half-written
 // (*.partial) go, so that nothing half-written is left behind; logs/ stays.
 void RemovePartials(const std::string& out) {
+  // Half-written outputs go; the run log of what happened before the failure
+  // stays, as run.swlog.incomplete (swarm log reads it).
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(out, ec)) {
-    if (e.path().extension() == ".partial") fs::remove(e.path(), ec);
+    if (e.path().extension() != ".partial") continue;
+    if (e.path().filename() == "run.swlog.partial") {
+      fs::rename(e.path(), out + "/run.swlog.incomplete", ec);
+      if (!ec) continue;
+    }
+    fs::remove(e.path(), ec);
   }
 }
 
@@ -214,6 +223,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   std::string run_id;                    // --run-id, else a new one
   bool allow_degraded = false;           // --allow-degraded: a degraded run exits 0
   bool fatal_loss = false;               // --fatal-loss: in real time a lost agent ends the run
+  bool restart_agents = false;           // --restart-agents: in real time a dead agent is started again
   std::string follow;                    // --leader-follow TOPIC: non-virtual leader
   std::vector<std::string> monitor_args;  // summary windows, for the monitor only
   CLI::App app(
@@ -240,6 +250,9 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       ->type_name("ID")
       ->check(engine::Checked("--run-id", engine::CheckRunId));
   app.add_flag("--allow-degraded", allow_degraded, "a degraded run exits 0");
+  app.add_flag("--restart-agents", restart_agents,
+               "real time: an agent process that dies is started again; it rejoins the running simulation "
+               "(a new controller; the plant flies its commands again from its first one)");
   app.add_flag("--fatal-loss", fatal_loss,
                "real time: an agent process that dies ends the run (default: the run goes on without it, degraded; "
                "in lockstep it always ends the run)");
@@ -294,6 +307,10 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   if (!engine::ParseCommandLine(app, args)) return 0;
   if (!realtime.empty()) pass.push_back("--realtime=" + realtime);
   if (fatal_loss) pass.push_back("--fatal-loss");
+  if (restart_agents && (realtime.empty() || fatal_loss)) {
+    throw std::invalid_argument("--restart-agents: takes --realtime and not --fatal-loss (in lockstep, or with "
+                                "--fatal-loss, a dead agent ends the run)");
+  }
   // Real time without --fatal-loss: an agent process that dies is a lost
   // vehicle, not a failed run (docs/network.md).
   const bool survive_loss = !realtime.empty() && !fatal_loss;
@@ -333,6 +350,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   auto start = [&](const std::string& name, const std::string& log, std::vector<std::string> argv, int fd) {
     argv.insert(argv.end(), common.begin(), common.end());
     Child c{name, out + "/logs/" + log, -1, true, 0};
+    c.argv = argv;
     c.pid = Spawn(argv, c.log, fd);
     children.push_back(c);
   };
@@ -393,6 +411,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   // themselves (they stop within a second of a failure they hear of), so that
   // the cause can be told from what followed it (Cause).
   const auto kCauseWindow = std::chrono::milliseconds(1500);
+  constexpr int kMaxRestarts = 3;  // per agent process: one that keeps dying is not restarted for ever
   while (alive > 0 || pipe_open) {
     if (g_interrupted) {
       StopAll(children);
@@ -439,6 +458,17 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
         if (!exited_ok(c) && survive_loss && c.name.rfind("agent", 0) == 0) {
           std::cerr << "swarm run: " << Describe(c) << "; the run goes on without it (the plant holds its last "
                     << "command; --fatal-loss ends the run instead)" << std::endl;
+          if (restart_agents && !run_over && c.restarts < kMaxRestarts) {
+            // Started again, same command line, its log continued: it rejoins
+            // the running simulation (docs/network.md).
+            std::ofstream(c.log, std::ios::app) << "--- swarm run: restarted after: " << Describe(c) << " ---\n";
+            c.pid = Spawn(c.argv, c.log, -1, /*append=*/true);
+            c.running = true;
+            ++c.restarts;
+            ++alive;
+            std::cerr << "swarm run: " << c.name << " restarted (pid " << c.pid << ", restart " << c.restarts << " of at most "
+                      << kMaxRestarts << ")" << std::endl;
+          }
         } else if (!exited_ok(c)) {
           failed.push_back(&c);
           if (!first_failure) first_failure = now;
@@ -472,6 +502,9 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       const std::string failure = stuck.empty() ? Describe(*Cause(failed)) : stuck;
       RemovePartials(out);
       std::cerr << "swarm run: " << failure << "\nswarm run: stopped every process; logs in " << out << "/logs"
+                << (fs::exists(out + "/run.swlog.incomplete")
+                        ? "; what the monitor logged before the failure: " + out + "/run.swlog.incomplete (swarm log reads it)"
+                        : "")
                 << std::endl;
       return engine::kExitRuntime;
     }

@@ -77,8 +77,10 @@ void RunLogWriter::Commit() {
 void RunLogWriter::Abort() {
   if (done_) return;
   out_.close();
+  // What was logged before the failure is kept, under a name that says so.
   std::error_code ec;
-  std::filesystem::remove(tmp_, ec);
+  std::filesystem::rename(tmp_, path_ + ".incomplete", ec);
+  if (ec) std::filesystem::remove(tmp_, ec);
   done_ = true;
 }
 
@@ -91,6 +93,8 @@ void ReadRunLog(const std::string& path, runlog::Header* header,
     throw std::runtime_error(path + ": not a swarm run log (expected the bytes SWARMLOG at the start)");
   }
   pb::io::IstreamInputStream stream(&in);
+  const std::string suffix = ".incomplete";
+  const bool incomplete = path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
   bool eof = false;
   if (!pb::util::ParseDelimitedFromZeroCopyStream(header, &stream, &eof) || header->format() != "swarm-runlog") {
     throw std::runtime_error(path + ": cannot read the run log's header");
@@ -100,6 +104,8 @@ void ReadRunLog(const std::string& path, runlog::Header* header,
     r.Clear();
     if (!pb::util::ParseDelimitedFromZeroCopyStream(&r, &stream, &eof)) {
       if (eof) return;
+      // The log of a failed run (*.incomplete) may end in the middle of a record.
+      if (incomplete && in.eof()) return;
       throw std::runtime_error(path + ": record " + std::to_string(k) + " cannot be read (truncated or corrupt)");
     }
     each(r);

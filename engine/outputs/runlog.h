@@ -20,6 +20,7 @@ class RunLogWriter {
   ~RunLogWriter();
   void Write(runlog::Record* record);  // assigns record->seq
   void Commit();
+  // A failed run: what was written so far is kept as PATH.incomplete.
   void Abort();
   uint64_t written() const { return seq_; }
 
@@ -31,7 +32,8 @@ class RunLogWriter {
 };
 
 // Reads a run log: the header, then each record in order. Throws
-// std::runtime_error naming the file and the record that cannot be read.
+// std::runtime_error naming the file and the record that cannot be read; a
+// log of a failed run (*.incomplete) may end in a cut record, which is not read.
 void ReadRunLog(const std::string& path, runlog::Header* header,
                 const std::function<void(const runlog::Record&)>& each);
 

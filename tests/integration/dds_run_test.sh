@@ -26,7 +26,8 @@
 #      run degraded, exit 3 (9c); kill -9 of the plant, leader or monitor is
 #      named, by the launcher and by hand (9d, 9e); SIGTERM is said (9f);
 #      out-of-range input is exit 2 (9g); in real time a killed agent is a
-#      lost vehicle, the run goes on degraded (9h);
+#      lost vehicle, the run goes on degraded (9h), and with --restart-agents
+#      a new agent process rejoins it (9i);
 #  10. imperfect networks and lost vehicles in lockstep (docs/network.md):
 #      paper_lossy and paper_vehicle_loss over DDS equal the engine bit for
 #      bit (timeseries, network figures, network.csv), with one agent per
@@ -606,7 +607,8 @@ else
 fi
 
 # 9c. A frozen agent in real time (SIGSTOP for 1.5 s at 5x): the run completes,
-#     says it is degraded on the console and in summary.json, and exits 3.
+#     says it is degraded on the console and in summary.json, and exits 3; the
+#     plant counts vehicle 3 lost while frozen and takes it back after SIGCONT.
 "$swarm" run "$tmp/p20.pbtxt" --realtime=5 --out "$tmp/frozen" > "$tmp/frozen.log" 2>&1 &
 launcher=$!
 launched+=("$launcher")
@@ -617,8 +619,10 @@ wait "$launcher"
 rc=$?
 missed=$(jq_of "$tmp/frozen/summary.json" .health.plant_missed_commands)
 if [ $rc -eq 3 ] && grep -q '"status": "degraded"' "$tmp/frozen/summary.json" && [ "${missed:-0}" -gt 0 ] &&
-   grep -q "swarm run: the run is DEGRADED: .*commands missed by the plant" "$tmp/frozen.log"; then
-  ok "an agent frozen 1.5 s at 5x real time: exit 3, degraded ($missed missed commands) on the console and in summary.json"
+   grep -q "swarm run: the run is DEGRADED: .*commands missed by the plant" "$tmp/frozen.log" &&
+   grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/frozen.log" &&
+   grep -qE "${L}plant: vehicle 3 back at step" "$tmp/frozen/logs/plant.log"; then
+  ok "an agent frozen 1.5 s at 5x real time: exit 3, degraded ($missed missed commands; $(grep -o 'vehicle 3 lost from t = [0-9.]* s[^;]*back at t = [0-9.]* s' "$tmp/frozen.log")) on the console and in summary.json"
 else
   bad "frozen agent: exit $rc, missed '$missed', $(grep -E 'DEGRADED|swarm run:' "$tmp/frozen.log" | tail -n 2)"
 fi
@@ -666,8 +670,37 @@ else
   bad "--fatal-loss: exit $rc; $(grep -E '^swarm run:' "$tmp/rtfatal.log" | tail -n 2)"
 fi
 
+# 9i. Real time with --restart-agents: agent 3 killed -9 is started again by
+#     swarm run and rejoins the running simulation (a new controller); the
+#     plant takes it back at its first command; exit 3 naming the loss and the
+#     return; vehicle 3 controls again to the horizon.
+"$swarm" run "$tmp/p20.pbtxt" --realtime=2 --restart-agents --out "$tmp/rtre" > "$tmp/rtre.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+wait_for_t "$tmp/rtre.log" "t =    5"
+victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
+kill -KILL "$victim"
+wait "$launcher"
+rc=$?
+tail_ok=$(python3 - "$tmp/rtre/timeseries.csv" <<'PY'
+import csv, math, sys
+rows = list(csv.reader(open(sys.argv[1])))
+i = rows[0].index("e3_x")
+last = rows[-1]
+print("yes" if not math.isnan(float(last[i])) else "no")
+PY
+)
+if [ $rc -eq 3 ] && grep -q "swarm run: agent 3 restarted" "$tmp/rtre.log" &&
+   grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/rtre.log" &&
+   grep -qE "${L}plant: vehicle 3 back at step" "$tmp/rtre/logs/plant.log" && [ "$tail_ok" = yes ]; then
+  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(grep -o 'vehicle 3 lost from t = [0-9.]* s[^;]*back at t = [0-9.]* s' "$tmp/rtre.log")), controlling at the horizon; exit 3"
+else
+  bad "--restart-agents: exit $rc, vehicle 3 at the end: $tail_ok; $(grep -E '^swarm run:' "$tmp/rtre.log" | tail -n 3)"
+fi
+
 # 9d. kill -9 of the plant, the leader and the monitor under the launcher:
-#     exit 1 naming the killed process, no process left, no outputs.
+#     exit 1 naming the killed process, no process left, no outputs; what the
+#     monitor logged before the failure is kept (run.swlog.incomplete) and reads.
 for role in plant leader monitor; do
   "$swarm" run "$tmp/p20.pbtxt" --out "$tmp/k-$role" > "$tmp/k-$role.log" 2>&1 &
   launcher=$!
@@ -680,9 +713,10 @@ for role in plant leader monitor; do
   sleep 0.3
   left=""
   for p in $children; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
+  kept=$("$swarm" log "$tmp/k-$role/run.swlog.incomplete" 2>/dev/null | grep -c telemetry)
   if [ $rc -eq 1 ] && grep -q "^swarm run: $role was killed by signal 9 (SIGKILL)" "$tmp/k-$role.log" && [ -z "$left" ] &&
-     no_outputs "$tmp/k-$role" && no_partials "$tmp/k-$role"; then
-    ok "swarm run, $role killed -9: exit 1, '$(grep "^swarm run: $role" "$tmp/k-$role.log" | cut -c1-90)...', no process left, no outputs"
+     no_outputs "$tmp/k-$role" && no_partials "$tmp/k-$role" && [ "${kept:-0}" -gt 100 ]; then
+    ok "swarm run, $role killed -9: exit 1, '$(grep "^swarm run: $role" "$tmp/k-$role.log" | cut -c1-90)...', no process left, no outputs, $kept telemetry records kept in run.swlog.incomplete"
   else
     bad "swarm run, $role killed -9: exit $rc, left '$left', $(grep '^swarm run:' "$tmp/k-$role.log" | tail -n 2)"
   fi
