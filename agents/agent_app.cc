@@ -181,6 +181,16 @@ void AgentApp::Advance() {
       }
       LogLinks(k, links.dropped);
       links.leader_age_steps = steps_.leader_age_steps();
+      const bool leader_lost = links.leader_age_steps > s_.scenario.network.leader_max_age_steps;
+      if (leader_lost != leader_lost_) {
+        // The fallback (docs/network.md): the last leader state, extrapolated.
+        engine::log::Info("agent " + std::to_string(id_) +
+                          (leader_lost ? ": leader lost at step " + std::to_string(k) + " (its newest state is " +
+                                             std::to_string(links.leader_age_steps) +
+                                             " steps old): extrapolating it"
+                                       : ": leader back at step " + std::to_string(k)));
+        leader_lost_ = leader_lost;
+      }
       links.delivered = steps_.delivered();
       links.lost = steps_.lost();
       links.late = steps_.late();

@@ -100,6 +100,7 @@ class AgentApp {
   core::ControllerState cstate_;
   core::VehicleMode mode_ = core::VehicleMode::kRunning;  // as last logged
   std::vector<uint32_t> dropped_;  // neighbours whose edge is dropped, as last logged
+  bool leader_lost_ = false;       // as last logged
   uint64_t rejected_ = 0;
   uint64_t completed_ = 0;  // steps whose command was sent (real time may skip some)
   std::vector<uint64_t> received_from_;  // error samples per neighbour slot
