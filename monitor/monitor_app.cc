@@ -181,10 +181,51 @@ void MonitorApp::Flush() {
     records_.push_back(std::move(r));
     PrintStatus(records_.back());
     WriteRolling(records_.back());
+    WatchLiveGraph(records_.back());
   }
   flushed_next_ = rows_.next();
   last_progress_ = Clock::now();
   cv_.notify_all();
+}
+
+void MonitorApp::WatchLiveGraph(const engine::StepRecord& r) {
+  // As the run goes (docs/network.md): the live graph of this row, when its
+  // links differ from the last row's; a warning when it splits, leaves a
+  // vehicle cut off from the leader or H_live loses definiteness, a note
+  // when that ends. The summary has the totals.
+  const size_t n = r.links.size();
+  std::string key;
+  std::vector<char> controls(n), fresh(n);
+  std::vector<std::vector<int>> dropped(n);
+  for (size_t i = 0; i < n; ++i) {
+    const engine::VehicleLinks& l = r.links[i];
+    controls[i] = l.mode == 0;
+    fresh[i] = controls[i] && l.leader_age_steps <= s_.scenario.network.leader_max_age_steps;
+    key += static_cast<char>('0' + l.mode) + std::string(fresh[i] ? "f" : "s");
+    for (uint32_t j : l.dropped) {
+      dropped[i].push_back(static_cast<int>(j) - 1);
+      key += "," + std::to_string(j);
+    }
+    key += ";";
+  }
+  if (key == live_key_) return;
+  live_key_ = key;
+  const core::LiveGraph g = core::AnalyzeLiveGraph(*s_.scenario.graph, controls, dropped, fresh);
+  const bool split = g.vehicles >= 2 && g.algebraic_connectivity <= 1e-9;
+  const bool cut = !g.cut_off.empty();
+  const bool not_pd = g.vehicles > 0 && g.min_eig_h_sym <= 1e-9;
+  char at[64];
+  std::snprintf(at, sizeof at, " at t = %.2f s", r.t_s);
+  const auto say = [&](bool now, bool& was, const std::string& what) {
+    if (now == was) return;
+    was = now;
+    (now ? engine::log::Warn : engine::log::Info)("monitor: " + std::string(now ? "" : "no longer: ") + what + at);
+  };
+  say(split, live_split_, "the live graph is split (algebraic connectivity 0)");
+  std::string who;
+  for (int i : g.cut_off) who += " " + std::to_string(i + 1);
+  say(cut, live_cut_, "vehicles cut off from the leader (no fresh leader state, nor a live path to one):" + who);
+  say(not_pd, live_not_pd_, "H of the live graph is not positive definite (symmetric part)");
 }
 
 void MonitorApp::WriteRolling(const engine::StepRecord& r) {

@@ -51,6 +51,9 @@ class MonitorApp {
   RowAssembler rows_;  // the telemetry of each step (pure, unit-tested)
   uint64_t flushed_next_ = 0;  // rows_.next() at the last Flush
   std::vector<engine::StepRecord> records_;
+  void WatchLiveGraph(const engine::StepRecord& r);  // warns as the live graph changes, with mu_ held
+  std::string live_key_;
+  bool live_split_ = false, live_cut_ = false, live_not_pd_ = false;
   std::vector<uint64_t> rejected_, agent_rejected_;
   uint64_t rejected_fleet_ = 0;  // fleet samples that are not whole steps of n vehicles
   uint64_t rejected_batches_ = 0;  // telemetry batches with a wrong id or no records
