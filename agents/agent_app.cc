@@ -208,7 +208,7 @@ void AgentApp::Advance() {
       tm.step(k);
       tm.t_s(t);
       runtime::SetSignals(engine::SampleOf(state, track, c), &tm);
-      runtime::SetLinks(links, &tm);
+      runtime::SetLinks(links, neighbour_ids_, &tm);
       tm.rejected_samples(rejected_ + steps_.refused_later());
       cstate_ = c.out.next;
       ++completed_;

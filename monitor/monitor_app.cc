@@ -24,6 +24,10 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
       last_step_(scenario.scenario.timing.control_steps()),
       rows_(n_, static_cast<uint64_t>(last_step_), scenario.scenario.network, scenario.scenario.timing.control_period_s) {
   rejected_.assign(n_, 0);
+  for (size_t i = 0; i < n_; ++i) {
+    std::vector<uint32_t>& ids = neighbour_ids_.emplace_back();
+    for (int j : s_.scenario.graph->neighbours(static_cast<int>(i))) ids.push_back(static_cast<uint32_t>(j + 1));
+  }
   agent_rejected_.assign(n_, 0);
   plant_health_.assign(n_, {0, 0, 0});
   last_state_step_.assign(n_, -1);
@@ -84,7 +88,9 @@ void MonitorApp::LogTelemetry(const msg::Telemetry& m, const engine::VehicleSamp
   t->set_t_s(m.t_s());
   engine::ToLog(v, t);
   t->set_rejected_samples(m.rejected_samples());
-  for (uint32_t j : m.dropped_neighbours()) t->add_dropped_neighbours(j);
+  for (uint32_t j : runtime::LinksOf(m, neighbour_ids_[m.id() >= 1 && m.id() <= n_ ? m.id() - 1 : 0]).dropped) {
+    t->add_dropped_neighbours(j);
+  }
   t->set_leader_age_steps(m.leader_age_steps());
   t->set_messages_delivered(m.messages_delivered());
   t->set_messages_lost(m.messages_lost());
@@ -162,7 +168,7 @@ void MonitorApp::OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b) {
 void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
   const engine::VehicleSample v = runtime::SampleOf(m);
   const RowAssembler::Verdict verdict =
-      rows_.Offer(i, m.id(), m.step(), runtime::Finite(m), m.t_s(), v, runtime::LinksOf(m));
+      rows_.Offer(i, m.id(), m.step(), runtime::Finite(m), m.t_s(), v, runtime::LinksOf(m, neighbour_ids_[i]));
   LogTelemetry(m, v, RowAssembler::Why(verdict));
   if (verdict != RowAssembler::Verdict::kAccepted) {
     ++rejected_[i];

@@ -51,6 +51,7 @@ class MonitorApp {
   RowAssembler rows_;  // the telemetry of each step (pure, unit-tested)
   uint64_t flushed_next_ = 0;  // rows_.next() at the last Flush
   std::vector<engine::StepRecord> records_;
+  std::vector<std::vector<uint32_t>> neighbour_ids_;  // per vehicle, ascending: the telemetry's dropped mask
   void WatchLiveGraph(const engine::StepRecord& r);  // warns as the live graph changes, with mu_ held
   std::string live_key_;
   bool live_split_ = false, live_cut_ = false, live_not_pd_ = false;

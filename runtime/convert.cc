@@ -1,5 +1,7 @@
 #include "runtime/convert.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace swarm::runtime {
@@ -158,9 +160,12 @@ void SetSignals(const engine::VehicleSample& v, msg::Telemetry* m) {
 #undef SWARM_SIGNAL_TO_MSG
 }
 
-engine::VehicleLinks LinksOf(const msg::Telemetry& m) {
+engine::VehicleLinks LinksOf(const msg::Telemetry& m, const std::vector<uint32_t>& neighbours) {
   engine::VehicleLinks l;
-  l.dropped.assign(m.dropped_neighbours().begin(), m.dropped_neighbours().end());
+  const auto& mask = m.dropped_mask();
+  for (size_t k = 0; k < neighbours.size() && k / 64 < mask.size(); ++k) {
+    if ((mask[k / 64] >> (k % 64)) & 1u) l.dropped.push_back(neighbours[k]);
+  }
   l.leader_age_steps = m.leader_age_steps();
   l.delivered = m.messages_delivered();
   l.lost = m.messages_lost();
@@ -168,8 +173,17 @@ engine::VehicleLinks LinksOf(const msg::Telemetry& m) {
   return l;
 }
 
-void SetLinks(const engine::VehicleLinks& l, msg::Telemetry* m) {
-  m->dropped_neighbours(std::vector<uint32_t>(l.dropped.begin(), l.dropped.end()));
+void SetLinks(const engine::VehicleLinks& l, const std::vector<uint32_t>& neighbours, msg::Telemetry* m) {
+  std::vector<uint64_t> mask;
+  for (uint32_t id : l.dropped) {
+    const auto it = std::find(neighbours.begin(), neighbours.end(), id);
+    SWARM_ASSERT(it != neighbours.end());
+    const size_t k = static_cast<size_t>(it - neighbours.begin());
+    SWARM_ASSERT(k < 256);
+    if (mask.size() <= k / 64) mask.resize(k / 64 + 1, 0);
+    mask[k / 64] |= uint64_t{1} << (k % 64);
+  }
+  m->dropped_mask(mask);
   m->leader_age_steps(l.leader_age_steps);
   m->messages_delivered(l.delivered);
   m->messages_lost(l.lost);

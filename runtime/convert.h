@@ -41,8 +41,11 @@ bool Finite(const msg::Telemetry& m);
 // The recorded signals (engine/outputs/signals.h) of a Telemetry sample, both ways.
 engine::VehicleSample SampleOf(const msg::Telemetry& m);
 void SetSignals(const engine::VehicleSample& v, msg::Telemetry* m);
-// The links of a Telemetry sample (a running vehicle's), both ways.
-engine::VehicleLinks LinksOf(const msg::Telemetry& m);
-void SetLinks(const engine::VehicleLinks& l, msg::Telemetry* m);
+// The links of a Telemetry sample (a running vehicle's), both ways;
+// `neighbours`: the vehicle's neighbour ids, ascending (the mask's order).
+// LinksOf ignores bits past the last neighbour; SetLinks takes only ids of
+// `neighbours` (at most 256).
+engine::VehicleLinks LinksOf(const msg::Telemetry& m, const std::vector<uint32_t>& neighbours);
+void SetLinks(const engine::VehicleLinks& l, const std::vector<uint32_t>& neighbours, msg::Telemetry* m);
 
 }  // namespace swarm::runtime

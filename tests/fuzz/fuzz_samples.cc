@@ -112,7 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!Decode<msg::TelemetryBatchPubSubType>(data, size, &m)) return 0;
       monitor::RowAssembler rows(3, 100, Net(), 0.01);
       for (const msg::Telemetry& t : m.records()) {
-        rows.Offer(m.id() % 3, t.id(), t.step(), runtime::Finite(t), t.t_s(), runtime::SampleOf(t), runtime::LinksOf(t));
+        rows.Offer(m.id() % 3, t.id(), t.step(), runtime::Finite(t), t.t_s(), runtime::SampleOf(t), runtime::LinksOf(t, {2, 3}));
       }
       (void)rows.TakeFinal();
       break;

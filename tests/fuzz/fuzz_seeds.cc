@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   msg::Telemetry r;
   r.id(1);
   r.p_m(V(60, 0, -100));
-  r.dropped_neighbours({2, 3});
+  r.dropped_mask({3});
   r.leader_age_steps(4);
   r.messages_delivered(10);
   t.records({r});
