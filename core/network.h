@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <utility>
@@ -134,38 +135,56 @@ class Inbox {
     long sent = -1;
     T value{};
   };
-  void Offer(long sent, long deliver, const T& value) { pending_.emplace(deliver, Entry{sent, value}); }
-  void OfferLost(long due) { ++lost_[due]; }
+  // Kept in delivery order; without jitter each new one goes at the end, and
+  // the vectors keep their room: no allocation per message.
+  void Offer(long sent, long deliver, const T& value) {
+    auto it = pending_.end();
+    while (it != pending_.begin() && std::prev(it)->first > deliver) --it;
+    pending_.insert(it, {deliver, Entry{sent, value}});
+  }
+  void OfferLost(long due) {
+    auto it = lost_.end();
+    while (it != lost_.begin() && *std::prev(it) > due) --it;
+    lost_.insert(it, due);
+  }
   // A new receiver at step r: what was delivered before is gone.
   void Restart(long r) {
     newest_.reset();
-    pending_.erase(pending_.begin(), pending_.lower_bound(r));
-    lost_.erase(lost_.begin(), lost_.lower_bound(r));
+    EraseUpTo(&pending_, r - 1, [](const auto& p) { return p.first; });
+    EraseUpTo(&lost_, r - 1, [](long d) { return d; });
   }
   // The newest message delivered by step k, or null.
   const Entry* At(long k, LinkCounts* counts) {
-    const auto end = pending_.upper_bound(k);
-    for (auto it = pending_.begin(); it != end; ++it) {
+    size_t used = 0;
+    for (; used < pending_.size() && pending_[used].first <= k; ++used) {
+      const Entry& e = pending_[used].second;
       ++counts->delivered;
-      if (newest_ && it->second.sent <= newest_->sent) {
+      if (newest_ && e.sent <= newest_->sent) {
         ++counts->late;  // a newer one is already there
         continue;
       }
       if (newest_ && !used_) ++counts->late;  // superseded within this step
-      newest_ = it->second;
+      newest_ = e;
       used_ = false;
     }
-    pending_.erase(pending_.begin(), end);
-    const auto lost_end = lost_.upper_bound(k);
-    for (auto it = lost_.begin(); it != lost_end; ++it) counts->lost += it->second;
-    lost_.erase(lost_.begin(), lost_end);
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(used));
+    size_t lost = 0;
+    while (lost < lost_.size() && lost_[lost] <= k) ++lost;
+    counts->lost += lost;
+    lost_.erase(lost_.begin(), lost_.begin() + static_cast<long>(lost));
     used_ = true;
     return newest_ ? &*newest_ : nullptr;
   }
 
  private:
-  std::multimap<long, Entry> pending_;  // by delivery step
-  std::map<long, uint64_t> lost_;       // lost messages by would-be delivery step
+  template <class V, class Key>
+  static void EraseUpTo(V* v, long last, Key key) {
+    size_t n = 0;
+    while (n < v->size() && key((*v)[n]) <= last) ++n;
+    v->erase(v->begin(), v->begin() + static_cast<long>(n));
+  }
+  std::vector<std::pair<long, Entry>> pending_;  // by delivery step, in order
+  std::vector<long> lost_;                       // would-be delivery steps of lost messages, in order
   std::optional<Entry> newest_;
   bool used_ = false;
 };
