@@ -349,7 +349,10 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   fcntl(pipe_fd[1], F_SETFD, FD_CLOEXEC);
   auto start = [&](const std::string& name, const std::string& log, std::vector<std::string> argv, int fd) {
     argv.insert(argv.end(), common.begin(), common.end());
-    Child c{name, out + "/logs/" + log, -1, true, 0};
+    Child c;
+    c.name = name;
+    c.log = out + "/logs/" + log;
+    c.running = true;
     c.argv = argv;
     c.pid = Spawn(argv, c.log, fd);
     children.push_back(c);

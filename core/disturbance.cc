@@ -5,16 +5,6 @@
 #include <string>
 
 namespace swarm::core {
-namespace {
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
 
 Vec3 SinusoidalDisturbance::Evaluate(double t_s) const {
   if (common_) return a_ * std::cos(w_.x() * t_s + phi_.x());

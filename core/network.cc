@@ -8,13 +8,6 @@ namespace swarm::core {
 
 namespace {
 
-uint64_t SplitMix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 // Draw streams: each decision of a link has its own.
 constexpr uint64_t kLossDraw = 1, kJitterDraw = 2, kStateDraw = 3;
 
@@ -94,11 +87,11 @@ bool LeaderLost(const NetworkSpec& net, int i, long k) {
 }
 
 double Draw(uint64_t seed, uint64_t stream, uint64_t a, uint64_t b, uint64_t step) {
-  uint64_t h = SplitMix(seed);
-  h = SplitMix(h ^ stream);
-  h = SplitMix(h ^ a);
-  h = SplitMix(h ^ b);
-  h = SplitMix(h ^ step);
+  uint64_t h = SplitMix64(seed);
+  h = SplitMix64(h ^ stream);
+  h = SplitMix64(h ^ a);
+  h = SplitMix64(h ^ b);
+  h = SplitMix64(h ^ step);
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
@@ -13,6 +14,16 @@ using Mat3 = Eigen::Matrix3d;
 
 // Standard gravity [m/s^2]; NED frame, so gravity points along +z.
 inline constexpr double kGravity_mps2 = 9.80665;
+
+// SplitMix64 (Steele, Lea, Flood 2014): a 64-bit mix, the hash behind every
+// seeded draw of core (disturbances, links), so that a draw depends on its
+// inputs only, never on an order of calls.
+inline uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
 
 // Broken internal invariant: abort with file and line. Not for bad user input
 // (that is std::invalid_argument, raised where the input is checked).
