@@ -84,26 +84,22 @@ echo "sweep: done in $(( $(date +%s) - start )) s"
   echo "set output 'sweep.png'"
   echo "set multiplot layout 2,3 title 'Paper scenario over lossy, late links (every vehicle link; leader perfect)'"
   echo "set grid; set key top left; set logscale y; set format y '%g'"
-  for c in $controllers; do
-    echo "set title '$c' noenhanced; set xlabel 'latency [ms]'; set ylabel 'RMS e, steady window [m]'"
-    printf "plot"
-    sep=""
-    for p in $losses; do
-      printf "%s 'sweep.csv' using (\$2*1000):(strcol(1) eq '%s' && \$3 == %s && strcol(4) eq 'ok' ? \$5 : NaN) with linespoints title 'loss %s'" "$sep" "$c" "$p" "$p"
-      sep=","
+  # One row of panels: column $1 of sweep.csv against latency, per controller.
+  panels() {
+    local column=$1 ylabel=$2 c p sep
+    for c in $controllers; do
+      echo "set title '$c' noenhanced; set xlabel 'latency [ms]'; set ylabel '$ylabel'"
+      printf "plot"
+      sep=""
+      for p in $losses; do
+        printf "%s 'sweep.csv' using (\$2*1000):(strcol(1) eq '%s' && \$3 == %s && strcol(4) eq 'ok' ? \$%s : NaN) with linespoints title 'loss %s'" "$sep" "$c" "$p" "$column" "$p"
+        sep=","
+      done
+      echo
     done
-    echo
-  done
-  for c in $controllers; do
-    echo "set title '$c' noenhanced; set xlabel 'latency [ms]'; set ylabel 'TV(tau) [m/s^2/s]'"
-    printf "plot"
-    sep=""
-    for p in $losses; do
-      printf "%s 'sweep.csv' using (\$2*1000):(strcol(1) eq '%s' && \$3 == %s && strcol(4) eq 'ok' ? \$7 : NaN) with linespoints title 'loss %s'" "$sep" "$c" "$p" "$p"
-      sep=","
-    done
-    echo
-  done
+  }
+  panels 5 "RMS e, steady window [m]"
+  panels 7 "TV(tau) [m/s^2/s]"
   echo "unset multiplot"
 } > "$out/sweep.gp"
 (cd "$out" && gnuplot sweep.gp)
