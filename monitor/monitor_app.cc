@@ -24,6 +24,8 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
       last_step_(scenario.scenario.timing.control_steps()),
       rows_(n_, static_cast<uint64_t>(last_step_), scenario.scenario.network, scenario.scenario.timing.control_period_s) {
   rejected_.assign(n_, 0);
+  agent_rejected_now_.assign(n_, 0);
+  agent_rejected_base_.assign(n_, 0);
   for (size_t i = 0; i < n_; ++i) {
     std::vector<uint32_t>& ids = neighbour_ids_.emplace_back();
     for (int j : s_.scenario.graph->neighbours(static_cast<int>(i))) ids.push_back(static_cast<uint32_t>(j + 1));
@@ -174,7 +176,10 @@ void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
     ++rejected_[i];
     return;
   }
-  agent_rejected_[i] = m.rejected_samples();
+  // A restarted agent counts from zero again: add what the earlier process counted.
+  if (m.rejected_samples() < agent_rejected_now_[i]) agent_rejected_base_[i] += agent_rejected_now_[i];
+  agent_rejected_now_[i] = m.rejected_samples();
+  agent_rejected_[i] = agent_rejected_base_[i] + agent_rejected_now_[i];
 }
 
 void MonitorApp::Flush() {

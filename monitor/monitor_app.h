@@ -56,6 +56,7 @@ class MonitorApp {
   std::string live_key_;
   bool live_split_ = false, live_cut_ = false, live_not_pd_ = false;
   std::vector<uint64_t> rejected_, agent_rejected_;
+  std::vector<uint64_t> agent_rejected_now_, agent_rejected_base_;  // per agent process incarnation (a restart counts from 0)
   uint64_t rejected_fleet_ = 0;  // fleet samples that are not whole steps of n vehicles
   uint64_t rejected_batches_ = 0;  // telemetry batches with a wrong id or no records
   std::vector<long> last_state_step_;       // newest step of each vehicle's valid state, -1 before the first

@@ -79,9 +79,10 @@ void PlantApp::PublishStep() {
     s.lost(lost_[i] != 0);
     if (!lost_[i]) {
       state_pubs_[i]->WriteReliably(s, patience_);
-    } else if (step_ % 10 == 0) {
+    } else if (step_ % 10 == 0 || static_cast<long>(step_) >= last_step_) {
       // Lost (real time): its reader may be dead, holding a buffer; one try
-      // every 10 steps, so that a restarted agent still hears where it is.
+      // every 10 steps (and at the last), so that a restarted agent still
+      // hears where it is, and when the run ends.
       state_pubs_[i]->write(s);
     }
     if (o_.with_monitor) fleet_.vehicles().push_back(std::move(s));
