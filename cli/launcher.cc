@@ -490,8 +490,16 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     if (over && failed.empty()) {
       if (!run_over) run_over = now;
       if (now - *run_over > std::chrono::seconds(kShutdownGraceS)) {
-        for (const Child& c : children) {
-          if (c.running && stuck.empty()) {
+        for (Child& c : children) {
+          if (c.running && c.restarts > 0) {
+            // A restarted agent that had not rejoined by the end (still
+            // starting up): the run is over without it; stopped, not stuck.
+            kill(c.pid, SIGTERM);
+            std::cerr << "swarm run: " << c.name << " (restarted) had not rejoined when the run ended: stopped" << std::endl;
+            c.restarts = -1;  // said once
+            continue;
+          }
+          if (c.running && c.restarts == 0 && stuck.empty()) {
             stuck = c.name + " did not exit within " + std::to_string(kShutdownGraceS) +
                     " s after the run ended (stuck in its shutdown): " + LastLine(c.log);
           }

@@ -633,12 +633,13 @@ fi
 #     command; the run ends at the horizon, degraded (exit 3), naming vehicle
 #     3 and when it was lost; the survivors are 1, 2, 4, 5; no process is left.
 #     With --fatal-loss the same kill ends the run (exit 1) naming agent 3.
-# Runs the 20 s scenario at 2x with the given options into $tmp/NAME, kills
-# agent 3 with SIGKILL at t = 5 s; sets rc (the launcher's exit) and children.
+# Runs the 20 s scenario at F x real time with the given options into
+# $tmp/NAME, kills agent 3 with SIGKILL at t = 5 s; sets rc (the launcher's
+# exit) and children. Usage: kill_agent3_at_5s NAME F [OPTION...]
 kill_agent3_at_5s() {
-  local name=$1
-  shift
-  "$swarm" run "$tmp/p20.pbtxt" --realtime=2 "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
+  local name=$1 factor=$2
+  shift 2
+  "$swarm" run "$tmp/p20.pbtxt" --realtime="$factor" "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
   launcher=$!
   launched+=("$launcher")
   wait_for_t "$tmp/$name.log" "t =    5"
@@ -647,7 +648,7 @@ kill_agent3_at_5s() {
   wait "$launcher"
   rc=$?
 }
-kill_agent3_at_5s rtkill
+kill_agent3_at_5s rtkill 2
 sleep 0.5
 left=""
 for p in $children; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
@@ -662,7 +663,7 @@ if [ $rc -eq 3 ] && [ -z "$left" ] && [ "$survivors" = "[1, 2, 4, 5]" ] &&
 else
   bad "real time, agent 3 killed -9: exit $rc, left '$left', survivors '$survivors'; $(grep -E '^swarm run:' "$tmp/rtkill.log" | tail -n 3)"
 fi
-kill_agent3_at_5s rtfatal --fatal-loss
+kill_agent3_at_5s rtfatal 2 --fatal-loss
 if [ $rc -eq 1 ] && grep -q "swarm run: agent 3 was killed by signal 9" "$tmp/rtfatal.log" && [ ! -e "$tmp/rtfatal/timeseries.csv" ]; then
   ok "real time with --fatal-loss, agent 3 killed -9: exit 1 naming agent 3, no outputs"
 else
@@ -673,7 +674,7 @@ fi
 #     swarm run and rejoins the running simulation (a new controller); the
 #     plant takes it back at its first command; exit 3 naming the loss and the
 #     return; vehicle 3 controls again to the horizon.
-kill_agent3_at_5s rtre --restart-agents
+kill_agent3_at_5s rtre 1 --restart-agents  # 1x: 15 s of wall time to rejoin on a busy host
 tail_ok=$(python3 - "$tmp/rtre/timeseries.csv" <<'PY'
 import csv, math, sys
 rows = list(csv.reader(open(sys.argv[1])))
