@@ -204,27 +204,11 @@ void MonitorApp::WatchLiveGraph(const engine::StepRecord& r) {
   // links differ from the last row's; a warning when it splits, leaves a
   // vehicle cut off from the leader or H_live loses definiteness, a note
   // when that ends. The summary has the totals.
-  const size_t n = r.links.size();
-  std::string key;
-  std::vector<char> controls(n), fresh(n);
-  std::vector<std::vector<int>> dropped(n);
-  for (size_t i = 0; i < n; ++i) {
-    const engine::VehicleLinks& l = r.links[i];
-    controls[i] = l.mode == 0;
-    fresh[i] = controls[i] && l.leader_age_steps <= s_.scenario.network.leader_max_age_steps;
-    key += static_cast<char>('0' + l.mode) + std::string(fresh[i] ? "f" : "s");
-    for (uint32_t j : l.dropped) {
-      dropped[i].push_back(static_cast<int>(j) - 1);
-      key += "," + std::to_string(j);
-    }
-    key += ";";
-  }
-  if (key == live_key_) return;
-  live_key_ = key;
-  const core::LiveGraph g = core::AnalyzeLiveGraph(*s_.scenario.graph, controls, dropped, fresh);
-  const bool split = g.vehicles >= 2 && g.algebraic_connectivity <= 1e-9;
-  const bool cut = !g.cut_off.empty();
-  const bool not_pd = g.vehicles > 0 && g.min_eig_h_sym <= 1e-9;
+  const engine::LiveGraphInputs in = engine::LiveGraphInputsOf(r, s_.scenario.network.leader_max_age_steps);
+  if (in.key == live_key_) return;
+  live_key_ = in.key;
+  const core::LiveGraph g = core::AnalyzeLiveGraph(*s_.scenario.graph, in.controls, in.dropped, in.fresh);
+  const bool split = engine::IsSplit(g), cut = engine::IsCutOff(g), not_pd = engine::IsNotPositiveDefinite(g);
   char at[64];
   std::snprintf(at, sizeof at, " at t = %.2f s", r.t_s);
   const auto say = [&](bool now, bool& was, const std::string& what) {

@@ -25,40 +25,26 @@ std::string Seconds(double t) {
 // definiteness and who is cut off from the leader, with warnings.
 void LiveGraphFigures(const std::vector<StepRecord>& rec, const core::Graph& g, double period, const SummaryOptions& o,
                       NetworkFigures* nf) {
-  const size_t n = rec.front().vehicles.size();
-  std::vector<char> controls(n), fresh(n);
-  std::vector<std::vector<int>> dropped(n);
-  std::string key, last_key;
+  std::string last_key;
   core::LiveGraph live;
   double first_split = -1, first_cut = -1, first_not_pd = -1;
   bool first = true;
   for (const StepRecord& r : rec) {
-    key.clear();
-    for (size_t i = 0; i < n; ++i) {
-      const VehicleLinks& l = r.links[i];
-      controls[i] = l.mode == 0;
-      fresh[i] = controls[i] && (o.leader_max_age_steps < 0 || l.leader_age_steps <= o.leader_max_age_steps);
-      dropped[i].clear();
-      for (uint32_t j : l.dropped) dropped[i].push_back(static_cast<int>(j) - 1);
-      key += static_cast<char>('0' + controls[i] + 2 * fresh[i]);
-      for (uint32_t j : l.dropped) key += "," + std::to_string(j);
-      key += ';';
-    }
-    if (first || key != last_key) {
-      live = core::AnalyzeLiveGraph(g, controls, dropped, fresh);
+    const LiveGraphInputs in = LiveGraphInputsOf(r, o.leader_max_age_steps);
+    if (first || in.key != last_key) {
+      live = core::AnalyzeLiveGraph(g, in.controls, in.dropped, in.fresh);
       nf->live_graph.push_back({r.t_s, live.vehicles, live.live_edges, static_cast<int>(live.cut_off.size()),
                                 live.algebraic_connectivity, live.min_eig_h_sym});
       if (first || live.algebraic_connectivity < nf->min_algebraic_connectivity) {
         nf->min_algebraic_connectivity = live.algebraic_connectivity;
       }
       if (first || live.min_eig_h_sym < nf->min_eig_h_sym) nf->min_eig_h_sym = live.min_eig_h_sym;
-      last_key = key;
+      last_key = in.key;
       first = false;
     }
-    const bool split = live.vehicles >= 2 && live.algebraic_connectivity <= 1e-9;
-    if (split) nf->split_s += period, first_split = first_split < 0 ? r.t_s : first_split;
-    if (!live.cut_off.empty()) nf->cut_off_s += period, first_cut = first_cut < 0 ? r.t_s : first_cut;
-    if (live.vehicles > 0 && live.min_eig_h_sym <= 1e-9) nf->not_pd_s += period, first_not_pd = first_not_pd < 0 ? r.t_s : first_not_pd;
+    if (IsSplit(live)) nf->split_s += period, first_split = first_split < 0 ? r.t_s : first_split;
+    if (IsCutOff(live)) nf->cut_off_s += period, first_cut = first_cut < 0 ? r.t_s : first_cut;
+    if (IsNotPositiveDefinite(live)) nf->not_pd_s += period, first_not_pd = first_not_pd < 0 ? r.t_s : first_not_pd;
   }
   if (first_split >= 0) {
     nf->warnings.push_back("the live graph was split (algebraic connectivity 0) for " + Seconds(nf->split_s) +
@@ -180,6 +166,26 @@ void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std:
 }
 
 }  // namespace
+
+LiveGraphInputs LiveGraphInputsOf(const StepRecord& r, long leader_max_age_steps) {
+  const size_t n = r.links.size();
+  LiveGraphInputs in;
+  in.controls.resize(n);
+  in.fresh.resize(n);
+  in.dropped.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const VehicleLinks& l = r.links[i];
+    in.controls[i] = l.mode == 0;
+    in.fresh[i] = in.controls[i] && (leader_max_age_steps < 0 || l.leader_age_steps <= leader_max_age_steps);
+    in.key += static_cast<char>('0' + in.controls[i] + 2 * in.fresh[i]);
+    for (uint32_t j : l.dropped) {
+      in.dropped[i].push_back(static_cast<int>(j) - 1);
+      in.key += "," + std::to_string(j);
+    }
+    in.key += ';';
+  }
+  return in;
+}
 
 Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::vector<std::pair<int, int>>& edges,
                   const SummaryOptions& o) {

@@ -65,6 +65,20 @@ struct FaultFigures {
   double reconverge_s = -1.0;  // rejoin, freeze end: until its |e_l| stays within the band; -1: never
 };
 
+// What core::AnalyzeLiveGraph takes, from one step's links; `key` spells it
+// out, the same for two steps with the same live graph. A leader state older
+// than `leader_max_age_steps` (< 0: none) is not fresh.
+struct LiveGraphInputs {
+  std::vector<char> controls, fresh;
+  std::vector<std::vector<int>> dropped;  // indices
+  std::string key;
+};
+LiveGraphInputs LiveGraphInputsOf(const StepRecord& r, long leader_max_age_steps);
+// The three conditions the summary and the monitor warn of.
+inline bool IsSplit(const core::LiveGraph& g) { return g.vehicles >= 2 && g.algebraic_connectivity <= 1e-9; }
+inline bool IsNotPositiveDefinite(const core::LiveGraph& g) { return g.vehicles > 0 && g.min_eig_h_sym <= 1e-9; }
+inline bool IsCutOff(const core::LiveGraph& g) { return !g.cut_off.empty(); }
+
 // The live graph (core::AnalyzeLiveGraph) from one step on, until the next point.
 struct LiveGraphPoint {
   double t_s = 0.0;
