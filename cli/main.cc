@@ -184,6 +184,12 @@ engine::ComparedRun LoadRun(const std::string& dir, const std::string& scenario_
     };
     controller = text("controller", "type");
     scenario_file = text("scenario", "file");
+    const auto every = summary.find("timeseries_every");
+    if (every != summary.end() && every->is_number_integer() && every->get<long>() > 1) {
+      // Rates and totals (TV per second, ripple) then come from the thinned series.
+      std::cerr << "warning: " << dir << "/timeseries.csv keeps every " << every->get<long>()
+                << "-th step (--csv-every): its figures are of those rows only; summary.json has the exact ones\n";
+    }
   }
   std::string scenario = scenario_override.empty() ? scenario_file : scenario_override;
   std::vector<std::pair<int, int>> edges;

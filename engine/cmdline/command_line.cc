@@ -65,6 +65,23 @@ void AddSummaryOptions(CLI::App& app, SummaryOptions* o, std::vector<std::string
   add("--steady-from", &o->steady_from_s, false, "steady-state window from S s (default 0.6 x horizon)");
   add("--tail-from", &o->tail_from_s, false, "tail window for max |e| from S s (default 0.8 x horizon)");
   add("--band", &o->band_m, true, "convergence band [m] (default 0.1)");
+  app.add_option_function<std::string>(
+         "--csv-every",
+         [=](const std::string& v) {
+           o->csv_every = static_cast<long>(ParseNumberOption("--csv-every", v));
+           if (raw != nullptr) {
+             raw->push_back("--csv-every");
+             raw->push_back(v);
+           }
+         },
+         "timeseries.csv keeps every N-th step and the last (default 1: all); summary.json still uses every step")
+      ->type_name("N")
+      ->check(Checked("--csv-every", [](const std::string& opt, const std::string& v) {
+        const double d = ParseNumberOption(opt, v);
+        if (!(d >= 1.0 && d <= 1e6) || d != static_cast<double>(static_cast<long>(d))) {
+          throw std::invalid_argument(opt + ": expected a whole N in 1..1000000, got '" + v + "'");
+        }
+      }));
 }
 
 CLI::Option* AddOutOption(CLI::App& app, std::string* dir, const std::string& what) {

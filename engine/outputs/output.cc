@@ -1,5 +1,6 @@
 #include "engine/outputs/output.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -112,8 +113,13 @@ Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const s
   o.graph = s.scenario.graph.get();
   const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario), o);
   TimeseriesWriter csv(dir, static_cast<int>(s.scenario.vehicles.size()));
-  for (const StepRecord& r : records) csv.Write(r);
-  WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, header));
+  const long every = std::max(1L, o.csv_every);
+  for (size_t k = 0; k < records.size(); ++k) {
+    if (records[k].step % every == 0 || k + 1 == records.size()) csv.Write(records[k]);
+  }
+  Json h = header;
+  h["timeseries_every"] = every;  // timeseries.csv's rows: every N-th step and the last
+  WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, h));
   if (sum.network.impaired) WriteFileAtomically(dir + "/network.csv", NetworkCsv(sum.network));
   csv.Commit();
   return sum;

@@ -28,6 +28,9 @@ struct SummaryOptions {
   const core::NetworkSpec* network = nullptr;
   const core::Graph* graph = nullptr;  // for the live graph
   long leader_max_age_steps = -1;  // >= 0: a leader state older than this counts as lost
+  // timeseries.csv keeps every csv_every-th step (and the last): large runs.
+  // The figures of summary.json always use every step.
+  long csv_every = 1;
 };
 
 struct VehicleFigures {

@@ -22,6 +22,8 @@ namespace {
 // gnuplot column of (vehicle i from 1, signal s, axis a) in timeseries.csv.
 // gnuplot's column of signal s (SignalId), axis a of vehicle i in plot/full_<i>.csv.
 // Each signal's index is a gnuplot variable too: sig_p = 0, sig_pd = 1, ...
+constexpr int kMaxPlotted = 16;
+
 std::string ColumnFunction() {
   std::string f = "c(i, s, a) = 2 + s * 3 + a\n";
   for (size_t k = 0; k < kSignalCount; ++k) f += "sig_" + std::string(kSignals[k].column) + " = " + std::to_string(k) + "\n";
@@ -48,10 +50,33 @@ std::string AxisPanels(const std::string& png, const std::string& title, size_t 
     g << "set ylabel '" << ylabel << " " << axes[a] << "'\n"
       << (a == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n")
       << "plot for [i=1:" << n << "] " << file << " using 1:(column(" << column << "(1," << signal << "," << a
-      << "))) with lines lw 1.2 title (" << a << " == 0 ? sprintf('UAV %d', i) : '')\n";
+      << "))) with lines lw 1.2 title (" << a << " == 0 ? sprintf('UAV %d', ids[i]) : '')\n";
   }
   g << "unset multiplot\n";
   return g.str();
+}
+
+// Indices (0-based) of the vehicles the per-vehicle figures draw.
+std::vector<int> PlottedVehicles(const Summary& s, int n) {
+  std::vector<int> shown;
+  if (n <= kMaxPlotted) {
+    for (int i = 0; i < n; ++i) shown.push_back(i);
+    return shown;
+  }
+  for (int k = 0; k < kMaxPlotted; ++k) shown.push_back(static_cast<int>(std::lround(k * (n - 1.0) / (kMaxPlotted - 1))));
+  int worst = -1;
+  double worst_e = -1.0;
+  for (const VehicleFigures& v : s.vehicles) {
+    if (v.max_abs_e_tail_m > worst_e) {
+      worst_e = v.max_abs_e_tail_m;
+      worst = v.id - 1;
+    }
+  }
+  if (worst >= 0 && std::find(shown.begin(), shown.end(), worst) == shown.end()) {
+    shown[static_cast<size_t>(kMaxPlotted / 2)] = worst;  // in place of a middle one
+    std::sort(shown.begin(), shown.end());
+  }
+  return shown;
 }
 
 }  // namespace
@@ -86,6 +111,12 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   // signals of timeseries.csv) and plot/steady_<i>.csv (the steady window at
   // every control step: t, e, tau), at 9 significant digits.
   MakeDirectories(dir + "/plot");
+  // A figure with a hundred curves shows nothing and takes gnuplot seconds
+  // per figure: the per-vehicle figures draw at most kMaxPlotted vehicles,
+  // evenly spread over the ids, the one with the largest tail error always
+  // among them (the metrics table below has every vehicle).
+  const std::vector<int> shown = PlottedVehicles(s, n);
+  const int m = static_cast<int>(shown.size());
   const size_t stride = std::max<size_t>(1, records.size() / 1000);
   const auto cells = [](std::ostringstream& out, const core::Vec3& x) {
     char cell[24];
@@ -95,40 +126,45 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     }
   };
   char num[32];
-  for (int i = 0; i < n; ++i) {
+  for (int k = 0; k < m; ++k) {
+    const size_t i = static_cast<size_t>(shown[static_cast<size_t>(k)]);
     std::ostringstream full, window;
     full << "t";
     for (const SignalInfo& sig : kSignals) full << "," << sig.column << "_x," << sig.column << "_y," << sig.column << "_z";
     full << "\n";
     window << "t,e_x,e_y,e_z,tau_x,tau_y,tau_z\n";
-    for (size_t k = 0; k < records.size(); ++k) {
-      const VehicleSample& v = records[k].vehicles[static_cast<size_t>(i)];
-      std::snprintf(num, sizeof num, "%.17g", records[k].t_s);
-      if (k % stride == 0 || k + 1 == records.size()) {
+    for (size_t r = 0; r < records.size(); ++r) {
+      const VehicleSample& v = records[r].vehicles[i];
+      std::snprintf(num, sizeof num, "%.17g", records[r].t_s);
+      if (r % stride == 0 || r + 1 == records.size()) {
         full << num;
         for (const SignalInfo& sig : kSignals) cells(full, v.*sig.field);
         full << "\n";
       }
-      if (records[k].t_s < s.steady_from_s - 1e-9) continue;
+      if (records[r].t_s < s.steady_from_s - 1e-9) continue;
       window << num;
       cells(window, v.e_m);
       cells(window, v.tau_mps2);
       window << "\n";
     }
-    WriteFileAtomically(dir + "/plot/full_" + std::to_string(i + 1) + ".csv", full.str());
-    WriteFileAtomically(dir + "/plot/steady_" + std::to_string(i + 1) + ".csv", window.str());
+    WriteFileAtomically(dir + "/plot/full_" + std::to_string(k + 1) + ".csv", full.str());
+    WriteFileAtomically(dir + "/plot/steady_" + std::to_string(k + 1) + ".csv", window.str());
   }
   const std::string file = "full(i)", steady = "steady(i)";
   const double horizon = s.horizon_s;
   std::ostringstream g;
-  g << "# Figures of the run, from plot/full_<i>.csv and plot/steady_<i>.csv (columns: docs/output-format.md).\n"
+  g << "# Figures of the run, from plot/full_<k>.csv and plot/steady_<k>.csv of the k-th plotted vehicle,\n"
+    << "# vehicle ids[k] (columns: docs/output-format.md).\n"
     << "set datafile separator ','\n"
     << "set key outside right top\n"
     << "set grid\n"
     << ColumnFunction()
     << "full(i) = sprintf('plot/full_%d.csv', i)\n"
     << "steady(i) = sprintf('plot/steady_%d.csv', i)\n"
-    << "set terminal pngcairo size 1100,800 font ',10'\n";
+    << "set terminal pngcairo size 1100,800 font ',10'\n"
+    << "array ids[" << m << "] = [";
+  for (int k = 0; k < m; ++k) g << (k ? "," : "") << shown[static_cast<size_t>(k)] + 1;
+  g << "]\n";
   // Fig. 4: desired (black) and achieved trajectories, markers every tenth of the run.
   g << "stats full(1) using 1 nooutput\n"
     << "m = int(STATS_records / 10)\nif (m < 1) m = 1\n"
@@ -136,30 +172,30 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
     << "set view 60, 30\n"
-    << "splot for [i=1:" << n << "] full(i)"
+    << "splot for [i=1:" << m << "] full(i)"
     << " using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with lines lc black notitle, \\\n"
-    << "      for [i=1:" << n << "] full(i)"
-    << " using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
-    << "      for [i=1:" << n << "] full(i)"
+    << "      for [i=1:" << m << "] full(i)"
+    << " using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
+    << "      for [i=1:" << m << "] full(i)"
     << " every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-    << "      for [i=1:" << n << "] full(i)"
+    << "      for [i=1:" << m << "] full(i)"
     << " every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with points pt 3 ps 1.5 lc i notitle\n"
     << "set output 'fig4_trajectory_top.png'\n"
     << "set title 'Fig. 4 (top view): desired (black, squares) and achieved (colour, *)'\n"
     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\n"
-    << "plot for [i=1:" << n << "] full(i) using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with lines lc black notitle, \\\n"
-    << "     for [i=1:" << n << "] full(i) using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with lines lw 1.5 lc i title sprintf('UAV %d', i), \\\n"
-    << "     for [i=1:" << n << "] full(i) every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-    << "     for [i=1:" << n << "] full(i) every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with points pt 3 ps 1.5 lc i notitle\n"
+    << "plot for [i=1:" << m << "] full(i) using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with lines lc black notitle, \\\n"
+    << "     for [i=1:" << m << "] full(i) using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
+    << "     for [i=1:" << m << "] full(i) every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+    << "     for [i=1:" << m << "] full(i) every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with points pt 3 ps 1.5 lc i notitle\n"
     << "unset title\n";
-  g << AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", Index(SignalId::e_m), "e [m]", n, file)
-    << AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", Index(SignalId::ec_m), "e^c [m]", n, file)
-    << AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", Index(SignalId::tau_mps2), "tau [m/s^2]", n, file)
-    << AxisPanels("sliding.png", "Sliding variable s", Index(SignalId::s), "s", n, file)
+  g << AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", Index(SignalId::e_m), "e [m]", m, file)
+    << AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", Index(SignalId::ec_m), "e^c [m]", m, file)
+    << AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", Index(SignalId::tau_mps2), "tau [m/s^2]", m, file)
+    << AxisPanels("sliding.png", "Sliding variable s", Index(SignalId::s), "s", m, file)
     << "cs(i, s, a) = 2 + (i - 1) * 6 + s * 3 + a\n"
-    << AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", n, steady, "cs")
+    << AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", m, steady, "cs")
     << AxisPanels("fig7_control_steady.png", "Controller output in the steady window (every control step)", 1,
-                  "tau [m/s^2]", n, steady, "cs");
+                  "tau [m/s^2]", m, steady, "cs");
   const NetworkFigures& nf = s.network;
   if (nf.impaired) {
     // The live graph over time (step lines) and the timeline of events.
@@ -202,7 +238,13 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
 
   std::ostringstream md;
   md << "# " << title << "\n\n" << description << "\n\n";
-  md << "## Figures\n\n"
+  md << "## Figures\n\n";
+  if (m < n) {
+    md << "The per-vehicle figures show " << m << " of the " << n << " vehicles (UAV";
+    for (int k = 0; k < m; ++k) md << (k ? ", " : " ") << shown[static_cast<size_t>(k)] + 1;
+    md << "): evenly spread over the ids, with the one of the largest tail error; the table below has all.\n\n";
+  }
+  md
      << "![Fig. 4, 3D](fig4_trajectory_3d.png)\n\n![Fig. 4, top view](fig4_trajectory_top.png)\n\n"
      << "![Fig. 5](fig5_errors.png)\n\n![Fig. 5, steady window](fig5_errors_steady.png)\n\n"
      << "![Fig. 6](fig6_coupled_errors.png)\n\n![Fig. 7](fig7_control.png)\n\n"

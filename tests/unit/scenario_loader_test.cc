@@ -404,6 +404,64 @@ TEST(CliTest, SimWritesTheRunFolder) {
   }
 }
 
+// --csv-every N thins timeseries.csv for large runs: every N-th step and the
+// last, each row the same bytes as in the full file; summary.json's figures
+// are those of every step and say how the CSV was thinned.
+TEST(CliTest, CsvEveryKeepsEveryNthRowAndTheLastWithTheSameFigures) {
+  const TempDir dir;
+  const std::string scenario = dir.Write("ok.pbtxt", WithLine(0, ""));  // 1 s, 101 rows
+  const fs::path all = dir.path() / "all", thin = dir.path() / "thin";
+  ASSERT_EQ(RunCli("sim " + scenario + " --out " + all.string(), dir), 0);
+  ASSERT_EQ(RunCli("sim " + scenario + " --out " + thin.string() + " --csv-every 7", dir), 0);
+  const auto lines = [](const fs::path& f) {
+    std::ifstream in(f);
+    std::vector<std::string> v;
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  const std::vector<std::string> a = lines(all / "timeseries.csv"), t = lines(thin / "timeseries.csv");
+  ASSERT_EQ(a.size(), 1u + 101u);
+  std::vector<std::string> expected{a[0]};
+  for (size_t k = 0; k <= 100; ++k) {
+    if (k % 7 == 0 || k == 100) expected.push_back(a[1 + k]);
+  }
+  EXPECT_EQ(t, expected);  // steps 0, 7, ..., 98 and 100
+  const auto summary = [](const fs::path& f) {
+    std::ifstream in(f);
+    std::stringstream b;
+    b << in.rdbuf();
+    return b.str();
+  };
+  const std::string sa = summary(all / "summary.json"), st = summary(thin / "summary.json");
+  EXPECT_NE(sa.find("\"timeseries_every\": 1,"), std::string::npos);
+  EXPECT_NE(st.find("\"timeseries_every\": 7,"), std::string::npos);
+  const auto figures = [](const std::string& j) { return j.substr(j.find("\"windows\"")); };
+  EXPECT_EQ(figures(sa), figures(st));  // every figure from every step
+  EXPECT_EQ(RunCli("sim " + scenario + " --out " + (dir.path() / "x").string() + " --csv-every 0", dir), 2);
+  EXPECT_EQ(RunCli("sim " + scenario + " --out " + (dir.path() / "x").string() + " --csv-every 2.5", dir), 2);
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+}
+
+// A large fleet's report draws 16 vehicles in its per-vehicle figures, evenly
+// spread and with the worst tail error among them, and says which.
+TEST(CliTest, ALargeFleetsReportDrawsSixteenVehiclesAndNamesThem) {
+  const TempDir dir;
+  const fs::path scenario = dir.path() / "g40.pbtxt", out = dir.path() / "g40";
+  ASSERT_EQ(RunCli("generate --vehicles 40 --graph ring --horizon 0.5 --out " + scenario.string(), dir), 0);
+  ASSERT_EQ(RunCli("sim " + scenario.string() + " --out " + out.string() + " --report", dir), 0);
+  size_t plotted = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(out / "plot")) {
+    plotted += e.path().filename().string().rfind("full_", 0) == 0;
+  }
+  EXPECT_EQ(plotted, 16u);
+  std::ifstream md(out / "report.md");
+  std::stringstream b;
+  b << md.rdbuf();
+  EXPECT_NE(b.str().find("show 16 of the 40 vehicles (UAV 1, "), std::string::npos);
+  EXPECT_NE(b.str().find("| UAV 40 |"), std::string::npos);  // the table has all
+  EXPECT_GT(fs::file_size(out / "fig5_errors.png"), 1000u);
+}
+
 // A run of a few steps still gets its whole report: gnuplot's marker
 // interval was int(rows / 10) = 0 below 10 rows, and the report failed,
 // leaving an empty figure.
