@@ -8,6 +8,6 @@ target_include_directories(swarm_step_assembler PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_step_assembler PUBLIC swarm_core)
 swarm_warnings(swarm_step_assembler)
 
-add_executable(swarm_agent main.cc agent_app.cc)
+add_executable(swarm_agent main.cc agent_app.cc group_link.cc)
 target_link_libraries(swarm_agent PRIVATE swarm_runtime swarm_local_bus swarm_step_assembler)
 swarm_warnings(swarm_agent)

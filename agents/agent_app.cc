@@ -15,7 +15,7 @@ namespace swarm::agents {
 using runtime::Clock;
 
 AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
-                   dds::Participant& participant, LocalBus& bus, runtime::StatusHub& status_hub)
+                   dds::Participant& participant, LocalBus& bus, runtime::StatusHub& status_hub, GroupLink& link)
     : s_(scenario),
       o_(options),
       id_(id),
@@ -28,6 +28,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
         return engine::MakeAgent(scenario.scenario, static_cast<int>(id) - 1);
       }()),
       bus_(bus),
+      link_(link),
       last_step_(scenario.scenario.timing.control_steps()),
       period_(scenario.scenario.timing.control_period_s),
       steps_(scenario.scenario.network, static_cast<int>(id) - 1, agent_.neighbour_indices(),
@@ -53,43 +54,32 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   std::vector<uint32_t> watched{runtime::kPlantStatusId, runtime::kLeaderStatusId};
   if (o_.with_monitor) watched.push_back(runtime::kMonitorStatusId);
   status_->Watch(watched);
-  error_pub_ = std::make_unique<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>>(participant, dds::ErrorTopic(id));
-  command_pub_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(participant, dds::CommandTopic(id));
-  telemetry_pub_ = std::make_unique<dds::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(participant, dds::TelemetryTopic(id), dds::kLogWriterProfile);
   telemetry_.id(id);
-  // Neighbour-restricted subscriptions: one reader per neighbour's topic, none other;
-  // a neighbour whose controller runs in this process is heard on the bus instead.
+  // Neighbour-restricted: this controller hears each neighbour's errors and
+  // nothing else; a neighbour whose controller runs in this process on the
+  // bus, the others through the GroupLink's reader of their process.
   for (size_t slot = 0; slot < neighbour_ids_.size(); ++slot) {
     const auto on_error = [this, slot](const msg::TrackingError& m) { Locked([&] { OnError(slot, m); }); };
     if (bus_.Hosts(neighbour_ids_[slot])) {
       bus_.Subscribe(neighbour_ids_[slot], on_error);
-      error_subs_.push_back(nullptr);
+      remote_.push_back(0);
     } else {
-      error_subs_.push_back(std::make_unique<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>(
-          participant, dds::ErrorTopic(neighbour_ids_[slot]), on_error));
-      ++remote_neighbours_;
+      link_.OnError(neighbour_ids_[slot], on_error);
+      remote_.push_back(1);
     }
   }
-  leader_sub_ = std::make_unique<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>>(
-      participant, dds::LeaderTopic(), [this](const msg::LeaderBlock& m) { Locked([&] { OnLeader(m); }); });
-  state_sub_ = std::make_unique<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>>(
-      participant, dds::StateTopic(id), [this](const msg::VehicleState& m) { Locked([&] { OnState(m); }); });
+  link_.OnLeader([this](const msg::LeaderBlock& m) { Locked([&] { OnLeader(m); }); });
+  link_.OnState(id, [this](const msg::VehicleState& m) { Locked([&] { OnState(m); }); });
+  (void)participant;
 }
 
-AgentApp::~AgentApp() { CloseReaders(); }
-
-void AgentApp::CloseReaders() {
-  // Readers first: no callback may run while the rest is destroyed.
-  state_sub_.reset();
-  leader_sub_.reset();
-  error_subs_.clear();
-}
+AgentApp::~AgentApp() = default;
 
 template <class F>
 void AgentApp::Locked(F&& f) {
   std::unique_lock<std::mutex> lock(mu_);
   f();
-  Send(lock, /*patient=*/false);
+  Send(lock);
 }
 
 bool AgentApp::Accepted(StepAssembler::Verdict v) {
@@ -209,7 +199,7 @@ void AgentApp::Advance() {
       tm.t_s(t);
       runtime::SetSignals(engine::SampleOf(state, track, c), &tm);
       runtime::SetLinks(links, neighbour_ids_, &tm);
-      tm.rejected_samples(rejected_ + steps_.refused_later());
+      tm.rejected_samples(Rejected());
       cstate_ = c.out.next;
       ++completed_;
     }
@@ -232,61 +222,35 @@ void AgentApp::Advance() {
   }
 }
 
+uint64_t AgentApp::Rejected() const {
+  // What the process's readers refused (foreign vehicles, empty batches)
+  // counts with its first controller.
+  return rejected_ + steps_.refused_later() + (id_ == link_.name() ? link_.rejected() : 0);
+}
+
 void AgentApp::SendTelemetry() {
   if (telemetry_.records().empty()) return;
   telemetry_out_.push_back(telemetry_);
   telemetry_.records().clear();
 }
 
-void AgentApp::Send(std::unique_lock<std::mutex>& lock, bool patient) {
-  if (!patient && (backlog_ || (errors_out_.empty() && commands_out_.empty()))) {
-    if (backlog_ || !telemetry_out_.empty()) {
-      work_due_ = true;  // telemetry (a 5 s blocking writer) and any backlog: Run's thread
-      cv_.notify_all();
-    }
-    return;
-  }
+void AgentApp::Send(std::unique_lock<std::mutex>& lock) {
+  if (errors_out_.empty() && commands_out_.empty() && telemetry_out_.empty()) return;
   std::vector<msg::TrackingError> errors;
   std::vector<msg::Command> commands;
   std::vector<msg::TelemetryBatch> telemetry;
   errors.swap(errors_out_);
   commands.swap(commands_out_);
-  if (patient) telemetry.swap(telemetry_out_);
-  const bool telemetry_left = !telemetry_out_.empty();
-  // Written with mu_ released: the listeners go on taking samples meanwhile.
+  telemetry.swap(telemetry_out_);
+  // Handed over with mu_ released: the listeners go on taking samples meanwhile.
   lock.unlock();
-  // In a listener the first write that fails stops its writer's samples
-  // here (they are retried on Run's thread, in order); on Run's thread a
-  // sample WriteReliably gave up on (after 5 s) is lost, as before, and the
-  // others still go, errors to the bus too.
-  size_t e = 0, c = 0;
-  for (; e < errors.size(); ++e) {
-    if (!(patient ? error_pub_->WriteReliably(errors[e], patience_) : error_pub_->write(errors[e])) && !patient) break;
-    bus_.Deliver(errors[e]);
-  }
-  for (; c < commands.size(); ++c) {
-    if (!(patient ? command_pub_->WriteReliably(commands[c], patience_) : command_pub_->write(commands[c])) && !patient) break;
-  }
-  for (const msg::TelemetryBatch& b : telemetry) {
-    telemetry_pub_->write(b);
-    last_telemetry_ns_ = Clock::now().time_since_epoch().count();
-  }
+  // The process's other controllers first (the bus), then the GroupLink,
+  // which writes what goes over DDS when the listener callback that runs
+  // this ends (one sample per topic), or at once outside one.
+  for (const msg::TrackingError& e : errors) bus_.Deliver(e);
+  if (!telemetry.empty()) last_telemetry_ns_ = Clock::now().time_since_epoch().count();
+  link_.Post(std::move(errors), std::move(commands), std::move(telemetry));
   lock.lock();
-  if (patient) {
-    backlog_ = false;  // all written, or given up on: the step stalls and the watch names it
-    return;
-  }
-  if (e < errors.size() || c < commands.size()) {
-    // A write found no room: the rest, in order, goes to Run's thread, which
-    // retries (WriteReliably); until then every later sample queues behind.
-    errors_out_.insert(errors_out_.begin(), errors.begin() + static_cast<long>(e), errors.end());
-    commands_out_.insert(commands_out_.begin(), commands.begin() + static_cast<long>(c), commands.end());
-    backlog_ = true;
-  }
-  if (backlog_ || telemetry_left) {
-    work_due_ = true;
-    cv_.notify_all();
-  }
 }
 
 void AgentApp::WaiveSilentNeighbours() {
@@ -295,9 +259,9 @@ void AgentApp::WaiveSilentNeighbours() {
   const auto now = Clock::now();
   bool changed = false;
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
-    if (!error_subs_[k]) continue;  // on the bus: in this process, not lost alone
+    if (!remote_[k]) continue;  // on the bus: in this process, not lost alone
     const double silent = std::chrono::duration<double>(now - heard_from_[k]).count();
-    const bool waive = error_subs_[k]->gone() || silent > neighbour_silence_s_;
+    const bool waive = link_.Gone(neighbour_ids_[k]) || silent > neighbour_silence_s_;
     if (waive == steps_.waived(k)) continue;
     steps_.Waive(k, waive);
     changed = true;
@@ -320,8 +284,8 @@ std::string AgentApp::Missing() const {
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
     if (!steps_.HasNeighbour(k)) {
       o << (any ? "," : "") << " the error of neighbour " << neighbour_ids_[k];
-      if (error_subs_[k] &&  // a controller of this process cannot be gone alone
-          (error_subs_[k]->gone() || runtime::Silent(*status_, neighbour_ids_[k], heard_from_[k], Clock::now()))) {
+      if (remote_[k] &&  // a controller of this process cannot be gone alone
+          (link_.Gone(neighbour_ids_[k]) || runtime::Silent(*status_, neighbour_ids_[k], heard_from_[k], Clock::now()))) {
         o << " (agent " << neighbour_ids_[k] << " is gone)";
       }
       any = true;
@@ -335,30 +299,18 @@ int AgentApp::Run() {
   // undirected: the neighbours that read swarm/error/<i> over DDS are the
   // ones this agent hears over DDS.
   const std::string me = "agent " + std::to_string(id_);
-  std::vector<runtime::Party> parties{
-      runtime::MatchedAtLeast([&] { return state_sub_->matched(); }, 1, "the plant (swarm/state/" + std::to_string(id_) + ")"),
-      runtime::MatchedAtLeast([&] { return leader_sub_->matched(); }, 1, "the leader"),
-      runtime::MatchedAtLeast([&] { return command_pub_->matched(); }, 1, "the plant (swarm/command)"),
-      runtime::MatchedAtLeast([&] { return error_pub_->matched(); }, static_cast<int>(remote_neighbours_),
-                              "the neighbours' readers of swarm/error/" + std::to_string(id_))};
-  if (o_.with_monitor) parties.push_back(runtime::MatchedAtLeast([&] { return telemetry_pub_->matched(); }, 1, "the monitor"));
-  for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
-    if (!error_subs_[k]) continue;  // on the bus: built with this process
-    parties.push_back(runtime::MatchedAtLeast([&, k] { return error_subs_[k]->matched(); }, 1,
-                                              "agent " + std::to_string(neighbour_ids_[k])));
-  }
   {
     // Who is heard how: the integration test checks the split.
     const auto heard = [&](bool over_dds) {
       std::string list;
       for (size_t k = 0; k < neighbour_ids_.size(); ++k) {
-        if ((error_subs_[k] != nullptr) == over_dds) list += (list.empty() ? "" : " ") + std::to_string(neighbour_ids_[k]);
+        if ((remote_[k] != 0) == over_dds) list += (list.empty() ? "" : " ") + std::to_string(neighbour_ids_[k]);
       }
       return "{" + list + "}";
     };
     engine::log::Info(me + ": neighbours over DDS " + heard(true) + ", on the local bus " + heard(false));
   }
-  runtime::WaitForParties(parties, *status_, me, o_.startup_timeout_s);
+  link_.AwaitParties(*status_, me, o_.startup_timeout_s);  // the process's endpoints, once for all its controllers
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
@@ -377,7 +329,7 @@ int AgentApp::Run() {
     cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return work_due_ || done_; });
     if (work_due_ || done_) {
       work_due_ = false;
-      Send(lock, /*patient=*/true);
+      Send(lock);
     }
     if (done_ && errors_out_.empty() && commands_out_.empty() && telemetry_out_.empty()) break;
     if (Clock::now() < next_watch) continue;
@@ -388,22 +340,17 @@ int AgentApp::Run() {
   // The snapshot for the done line, while no listener can change it.
   std::ostringstream done;
   done << "agent " << id_ << ": done, " << completed_ << " of " << last_step_ + 1
-       << " steps computed; rejected samples " << rejected_ + steps_.refused_later() << "; error samples received from neighbours:";
+       << " steps computed; rejected samples " << Rejected() << "; error samples received from neighbours:";
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) done << " " << neighbour_ids_[k] << "=" << received_from_[k];
   if (s_.scenario.network.enabled()) {
     done << "; simulated links: delivered " << steps_.delivered() << ", lost " << steps_.lost() << ", late "
          << steps_.late();
   }
-  lock.unlock();
-  command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
-  telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   // Not when a neighbour went silent (real time): its reader may be dead and never answer.
   bool silent_neighbour = false;
-  {
-    std::lock_guard<std::mutex> relock(mu_);
-    for (size_t k = 0; k < neighbour_ids_.size(); ++k) silent_neighbour = silent_neighbour || steps_.waived(k);
-  }
-  if (!silent_neighbour) error_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
+  for (size_t k = 0; k < neighbour_ids_.size(); ++k) silent_neighbour = silent_neighbour || steps_.waived(k);
+  lock.unlock();
+  link_.Finish(patience_ + std::chrono::seconds(1), !silent_neighbour);
   status_->Publish(runtime::RunState::kDone);
   engine::log::Info(done.str());
   if (o_.with_monitor) runtime::AwaitMonitor(*status_);

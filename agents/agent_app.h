@@ -1,13 +1,14 @@
 // agent --id i: the controller of one UAV. A process may run several
-// (--id 1-5): one AgentApp each, on one shared participant (agents/main.cc).
+// (--id 1-5): one AgentApp each, sharing the process's GroupLink (its DDS
+// endpoints, batched per process: group_link.h) and LocalBus.
 //
-// Subscribes: swarm/state/<i> (own plant state), swarm/leader,
-//             swarm/error/<j> for each neighbour j in N_i only (a neighbour
-//             whose controller runs in this process: on the LocalBus instead,
-//             no DDS reader), swarm/status.
-// Publishes:  swarm/error/<i> (to its neighbours), swarm/command/<i> (plant),
-//             swarm/telemetry/<i> (monitor, dds::kTelemetryBatchSteps steps per
-//             sample), swarm/status.
+// Hears: its own state and the leader (through the GroupLink), the error of
+//        each neighbour j in N_i only: through the LocalBus if j runs in this
+//        process, else through the GroupLink's reader of j's process;
+//        swarm/status.
+// Sends: its error (to its neighbours), its command (plant), its telemetry
+//        (monitor, handed over every dds::kTelemetryBatchSteps steps), all
+//        posted to the GroupLink; swarm/status.
 //
 // Step k: own state k + leader k -> core::Agent::Track -> publish error k;
 // + every neighbour's error k -> core::Agent::Control -> command k, telemetry k.
@@ -25,6 +26,7 @@
 #include <memory>
 #include <optional>
 
+#include "agents/group_link.h"
 #include "agents/local_bus.h"
 #include "agents/step_assembler.h"
 #include "core/agent.h"
@@ -40,19 +42,18 @@ class AgentApp {
   // Throws std::invalid_argument for an id the scenario does not have.
   // `status_hub`: the process's one swarm/status reader, shared by its
   // controllers; it must outlive this too.
+  // `link`: the process's DDS endpoints (its handlers are registered here,
+  // before link.Open()); it must outlive this.
   AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
-           dds::Participant& participant, LocalBus& bus, runtime::StatusHub& status_hub);
+           dds::Participant& participant, LocalBus& bus, runtime::StatusHub& status_hub, GroupLink& link);
   ~AgentApp();
   int Run();
-  // Deletes the DDS readers: no callback of this controller runs after it
-  // returns. Called by the destructor; call it on every controller of a
-  // process before destroying any (their callbacks reach each other).
-  void CloseReaders();
 
  private:
   void OnState(const msg::VehicleState& m);
   void OnLeader(const msg::LeaderBlock& block);
   void SendTelemetry();  // the batch so far, with mu_ held
+  uint64_t Rejected() const;  // samples refused so far, with mu_ held
   void OnError(size_t slot, const msg::TrackingError& m);
   // A state or error is at most one step ahead in lockstep (the old window, 2, kept
   // one step of slack).
@@ -61,12 +62,10 @@ class AgentApp {
   // Counts a refused sample; true if accepted.
   bool Accepted(StepAssembler::Verdict v);
   void Advance();  // with mu_ held: computes what the step's samples allow
-  // Writes what Advance computed, with mu_ released: errors (also to this
-  // process's other controllers on the LocalBus), commands, telemetry. In a
-  // listener (patient = false): one try per error and command, and whatever
-  // does not go (and the telemetry) is left to Run's thread (patient = true:
-  // WriteReliably), in order.
-  void Send(std::unique_lock<std::mutex>& lock, bool patient);
+  // Hands over what Advance computed, with mu_ released: errors to this
+  // process's other controllers on the LocalBus, then errors, commands and
+  // telemetry to the GroupLink (which writes them, see group_link.h).
+  void Send(std::unique_lock<std::mutex>& lock);
   // Runs f (a listener's work) with mu_ held, then Send.
   template <class F>
   void Locked(F&& f);
@@ -82,7 +81,8 @@ class AgentApp {
   core::Agent agent_;
   std::vector<uint32_t> neighbour_ids_;
   LocalBus& bus_;
-  size_t remote_neighbours_ = 0;  // neighbours heard over DDS (not on bus_)
+  GroupLink& link_;
+  std::vector<char> remote_;  // per neighbour slot: heard over DDS (not on bus_)
   // Computed by Advance, written by Send (mu_ released).
   std::vector<msg::TrackingError> errors_out_;
   std::vector<msg::Command> commands_out_;
@@ -95,7 +95,6 @@ class AgentApp {
   StepAssembler steps_;  // the current step and what it has
   bool done_ = false;
   bool work_due_ = false;  // something for Run's thread to write (Send)
-  bool backlog_ = false;   // a write failed: later samples queue behind it
   std::string failure_;
   core::ControllerState cstate_;
   core::VehicleMode mode_ = core::VehicleMode::kRunning;  // as last logged
@@ -110,14 +109,7 @@ class AgentApp {
   std::atomic<int64_t> last_telemetry_ns_{0};  // when telemetry was last sent (steady clock): a heartbeat
 
   std::unique_ptr<runtime::StatusBoard> status_;
-  std::unique_ptr<dds::Writer<msg::TrackingError, msg::TrackingErrorPubSubType>> error_pub_;
-  std::unique_ptr<dds::Writer<msg::Command, msg::CommandPubSubType>> command_pub_;
-  std::unique_ptr<dds::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>> telemetry_pub_;
-  msg::TelemetryBatch telemetry_;  // computed steps not yet sent (dds::kTelemetryBatchSteps per sample)
-  std::unique_ptr<dds::Reader<msg::VehicleState, msg::VehicleStatePubSubType>> state_sub_;
-  std::unique_ptr<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>> leader_sub_;
-  // Per neighbour slot; null for a neighbour on bus_.
-  std::vector<std::unique_ptr<dds::Reader<msg::TrackingError, msg::TrackingErrorPubSubType>>> error_subs_;
+  msg::TelemetryBatch telemetry_;  // computed steps not yet handed over (dds::kTelemetryBatchSteps at a time)
 };
 
 }  // namespace swarm::agents

@@ -16,22 +16,33 @@ std::string ParticipantName(const std::vector<uint32_t>& ids) {
 }
 
 int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o) {
+  for (uint32_t id : o.ids) {
+    if (id > s.scenario.vehicles.size()) {
+      throw std::invalid_argument("--id " + std::to_string(id) + ": the scenario has vehicles 1.." +
+                                  std::to_string(s.scenario.vehicles.size()));
+    }
+  }
+  const runtime::Layout layout =
+      runtime::Layout::Parse("--layout", o.layout, static_cast<uint32_t>(s.scenario.vehicles.size()), o.ids);
   swarm::dds::Participant participant(runtime::MakeParticipantConfig(o, ParticipantName(o.ids)));
   // Errors between this process's controllers go over the bus (local_bus.h).
   swarm::agents::LocalBus bus(o.ids);
   // One swarm/status reader for all the controllers of this process.
   runtime::StatusHub status_hub(participant);
+  // The process's DDS endpoints, batched (group_link.h).
+  swarm::agents::GroupLink link(s, o, layout, o.ids, participant);
   std::vector<std::unique_ptr<swarm::agents::AgentApp>> apps;
-  // Every controller's readers closed before any controller is destroyed:
-  // a callback of one reaches the others through the bus.
+  // The readers closed before any controller is destroyed: a callback
+  // reaches the controllers.
   struct CloseAll {
-    std::vector<std::unique_ptr<swarm::agents::AgentApp>>& apps;
-    ~CloseAll() {
-      for (auto& a : apps) a->CloseReaders();
-    }
-  } close_all{apps};
-  for (uint32_t id : o.ids) apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant, bus, status_hub));
+    swarm::agents::GroupLink& link;
+    ~CloseAll() { link.CloseReaders(); }
+  } close_all{link};
+  for (uint32_t id : o.ids) {
+    apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant, bus, status_hub, link));
+  }
   bus.Seal();
+  link.Open();
   if (apps.size() == 1) return apps.front()->Run();
   // One thread per controller: each waits for its own parties and steps in
   // its own listeners; the process fails if any of them does.

@@ -17,6 +17,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "engine/cmdline/command_line.h"
 #include "engine/cmdline/log.h"
@@ -214,12 +215,23 @@ void StopAll(std::vector<Child>& children) {
 
 }  // namespace
 
+// --agents-per-process auto: controllers per agent process for n vehicles.
+// Each agent process costs wake-ups every step (its state batch in, an error
+// batch to each neighbouring process, its command batch out), and one
+// process's controllers share one core: one agent process per core
+// (docs/benchmarks.md has the measurements behind it).
+size_t AutoAgentsPerProcess(size_t n) {
+  const size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const size_t procs = std::max<size_t>(1, std::min(n, cores));
+  return (n + procs - 1) / procs;
+}
+
 int RunCommand(const std::vector<std::string>& args, const std::string& self_exe) {
   std::string scenario, out;
   std::vector<std::string> pass;  // options every process gets
   int domain = -1;
   long nan_vehicle = -1, nan_step = -1;  // test hook: --inject-nan-at ID:STEP
-  long per_process = 1;                  // --agents-per-process K
+  long per_process = 0;                  // --agents-per-process K; 0: auto
   std::string run_id;                    // --run-id, else a new one
   bool allow_degraded = false;           // --allow-degraded: a degraded run exits 0
   bool fatal_loss = false;               // --fatal-loss: in real time a lost agent ends the run
@@ -275,14 +287,19 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   engine::AddSummaryOptions(app, &summary_check, &monitor_args);
   app.add_option("--leader-follow", follow, "the leader forwards a real vehicle's VehicleState samples")
       ->type_name("TOPIC");
-  app.add_option("--agents-per-process", per_process,
-                 "run the controllers K to a process (swarm_agent --id 1-K, ...; same topics and\n"
-                 "results, fewer processes: faster on few cores; default 1)")
-      ->type_name("K")
+  app.add_option_function<std::string>(
+         "--agents-per-process",
+         [&](const std::string& v) {
+           per_process = v == "auto" ? 0 : static_cast<long>(engine::ParseNumberOption("--agents-per-process", v));
+         },
+         "run the controllers K to a process (swarm_agent --id 1-K, ...; same results; auto\n"
+         "(the default): one agent process per core, see README)")
+      ->type_name("K|auto")
       ->check(engine::Checked("--agents-per-process", [](const std::string& o, const std::string& v) {
+        if (v == "auto") return;
         const double k = engine::ParseNumberOption(o, v);
         if (!(k >= 1 && k <= 1e6) || k != static_cast<long>(k)) {
-          throw std::invalid_argument(o + ": expected a whole K >= 1, got '" + v + "'");
+          throw std::invalid_argument(o + ": expected a whole K >= 1 or auto, got '" + v + "'");
         }
       }));
   app.add_option_function<std::string>(
@@ -328,6 +345,10 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   if (run_id.empty()) run_id = engine::NewRunId();
   engine::MakeRunDirectories(out, out + "/logs");
   const std::string abs_scenario = fs::absolute(scenario).string();
+  const size_t n = s.scenario.vehicles.size();
+  const size_t k = per_process > 0 ? static_cast<size_t>(per_process) : AutoAgentsPerProcess(n);
+  // Every process is told the groups: the topics are per agent process.
+  if (k > 1) pass.insert(pass.end(), {"--layout", "chunks:" + std::to_string(k)});
   const std::vector<std::string> common = [&] {
     std::vector<std::string> c{"--run-id", run_id, "--domain", std::to_string(domain)};
     c.insert(c.end(), pass.begin(), pass.end());
@@ -357,7 +378,6 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     c.pid = Spawn(argv, c.log, fd);
     children.push_back(c);
   };
-  const size_t n = s.scenario.vehicles.size();
   std::cout << "swarm run: " << s.scenario.name << ", " << n << " vehicles, run " << run_id << ", domain " << domain
             << " -> " << out << std::endl;
   try {
@@ -372,7 +392,6 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     }
     start("plant", "plant.log", plant, -1);
     const std::string agent_bin = FindBinary(self_exe, "swarm_agent", "agents");
-    const size_t k = static_cast<size_t>(per_process);
     for (size_t first = 1; first <= n; first += k) {
       const size_t last = std::min(n, first + k - 1);
       const std::string ids = first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);

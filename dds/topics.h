@@ -4,15 +4,17 @@
 //   topic                     type                       publisher   subscribers
 //   swarm/clock               swarm::msg::Clock          plant       leader
 //   swarm/leader              swarm::msg::LeaderBlock    leader      agents
-//   swarm/state/<id>          swarm::msg::VehicleState   plant       agent <id> (a following leader)
+//   swarm/states/<g>          swarm::msg::StateBatch     plant       agent process <g>
+//   swarm/state/<id>          swarm::msg::VehicleState   plant       a leader following vehicle <id>
 //   swarm/fleet               swarm::msg::FleetState     plant       monitor
-//   swarm/error/<id>          swarm::msg::TrackingError  agent <id>  neighbours
-//   swarm/command/<id>        swarm::msg::Command        agent <id>  plant
-//   swarm/telemetry/<id>      swarm::msg::TelemetryBatch agent <id>  monitor
+//   swarm/errors/<a>/<b>      swarm::msg::ErrorBatch     process <a> process <b> (neighbours of a's vehicles)
+//   swarm/commands/<g>        swarm::msg::CommandBatch   process <g> plant
+//   swarm/telemetry/<g>       swarm::msg::TelemetryBatch process <g> monitor
 //   swarm/status              swarm::msg::Status         everyone    everyone
 //
-// Per-vehicle topics carry the vehicle id in the name (so that a process
-// subscribes only to the vehicles it needs) and also as the @key field `id`.
+// <g>: an agent process's group of vehicles (runtime::Layout), named by its
+// first vehicle id. A process subscribes only to the groups it needs, and
+// every sample's vehicle ids are checked against its topic's group.
 #ifndef SWARM_DDS_TOPICS_H_
 #define SWARM_DDS_TOPICS_H_
 
@@ -33,7 +35,10 @@ inline constexpr uint32_t kLeaderMinLeadSteps = 1 + kLeaderBlockSteps / 2;
 inline constexpr uint32_t kLeaderLeadSteps = kLeaderMinLeadSteps + kLeaderBlockSteps - 1;
 static_assert(kLeaderBlockSteps <= 64, "swarm::msg::LeaderBlock holds at most 64 states");
 inline constexpr uint32_t kTelemetryBatchSteps = 16;
-static_assert(kTelemetryBatchSteps <= 64, "swarm::msg::TelemetryBatch holds at most 64 records");
+// Group batches (StateBatch, CommandBatch, ErrorBatch, TelemetryBatch): the
+// IDL's bound; more goes in several samples.
+inline constexpr uint32_t kBatchMax = 256;
+static_assert(kTelemetryBatchSteps <= kBatchMax, "swarm::msg::TelemetryBatch holds at most 256 records");
 // swarm/fleet: as many whole steps as fit the IDL's 256 states, at most 16
 // (5 vehicles: 16 steps a sample, 50 vehicles: 5, 129 or more: 1).
 inline constexpr uint32_t kFleetStatesMax = 256;
@@ -56,12 +61,15 @@ inline std::string ClockTopic() { return kClockTopic; }
 inline std::string LeaderTopic() { return kLeaderTopic; }
 inline std::string StatusTopic() { return kStatusTopic; }
 inline std::string FleetTopic() { return kFleetTopic; }
+// A vehicle's own state topic: what a following leader reads (--follow).
 inline std::string StateTopic(uint32_t id) { return kStateTopicPrefix + std::to_string(id); }
-inline std::string ErrorTopic(uint32_t id) { return kErrorTopicPrefix + std::to_string(id); }
-inline std::string CommandTopic(uint32_t id) { return kCommandTopicPrefix + std::to_string(id); }
-inline std::string TelemetryTopic(uint32_t id) {
-  return kTelemetryTopicPrefix + std::to_string(id);
+// Per group (runtime::Layout; `group` is its name, its first vehicle id).
+inline std::string StatesTopic(uint32_t group) { return "swarm/states/" + std::to_string(group); }
+inline std::string CommandsTopic(uint32_t group) { return "swarm/commands/" + std::to_string(group); }
+inline std::string ErrorsTopic(uint32_t from_group, uint32_t to_group) {
+  return "swarm/errors/" + std::to_string(from_group) + "/" + std::to_string(to_group);
 }
+inline std::string TelemetryTopic(uint32_t group) { return kTelemetryTopicPrefix + std::to_string(group); }
 
 }  // namespace dds
 }  // namespace swarm

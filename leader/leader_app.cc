@@ -9,6 +9,7 @@
 #include "dds/topics.h"
 #include "engine/cmdline/log.h"
 #include "runtime/convert.h"
+#include "runtime/layout.h"
 
 namespace swarm::leader {
 
@@ -127,9 +128,12 @@ void LeaderApp::FailIfFailed(std::unique_lock<std::mutex>& lock) {
 
 int LeaderApp::Run() {
   const int agents = static_cast<int>(s_.scenario.vehicles.size());
+  // One reader of swarm/leader per agent process (runtime::Layout).
+  const int processes = static_cast<int>(
+      runtime::Layout::Parse("--layout", o_.layout, static_cast<uint32_t>(agents)).size());
   std::vector<runtime::Party> parties{
       runtime::MatchedAtLeast([&] { return clock_sub_->matched(); }, 1, "the plant"),
-      runtime::MatchedAtLeast([&] { return leader_pub_->matched(); }, agents, "the agents")};
+      runtime::MatchedAtLeast([&] { return leader_pub_->matched(); }, processes, "the agent processes")};
   // Step 0 goes out before the plant starts, so wait until every agent says it
   // is ready: only then has its reader matched this writer too. A reader that
   // has not yet discovered the writer drops the sample, and on a lossy link

@@ -21,6 +21,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
     : s_(scenario),
       o_(options),
       n_(scenario.scenario.vehicles.size()),
+      layout_(runtime::Layout::Parse("--layout", options.layout, static_cast<uint32_t>(n_))),
       last_step_(scenario.scenario.timing.control_steps()),
       rows_(n_, static_cast<uint64_t>(last_step_), scenario.scenario.network, scenario.scenario.timing.control_period_s) {
   rejected_.assign(n_, 0);
@@ -60,10 +61,10 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
     for (size_t i = 0; i < n_; ++i) watched.push_back(static_cast<uint32_t>(i + 1));
   }
   status_->Watch(watched);
-  for (size_t i = 0; i < n_; ++i) {
+  for (size_t g = 0; g < layout_.size(); ++g) {
     telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(
-        *participant_, dds::TelemetryTopic(static_cast<uint32_t>(i + 1)),
-        [this, i](const msg::TelemetryBatch& b) { OnTelemetryBatch(i, b); }, dds::kLogReaderProfile));
+        *participant_, dds::TelemetryTopic(layout_.Name(g)),
+        [this, g](const msg::TelemetryBatch& b) { OnTelemetryBatch(g, b); }, dds::kLogReaderProfile));
   }
   fleet_sub_ = std::make_unique<dds::Reader<msg::FleetState, msg::FleetStatePubSubType>>(
       *participant_, dds::FleetTopic(), [this](const msg::FleetState& m) { OnFleet(m); }, dds::kLogReaderProfile);
@@ -156,14 +157,20 @@ void MonitorApp::OnStatus(const msg::Status& st) {
   cv_.notify_all();
 }
 
-void MonitorApp::OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b) {
+void MonitorApp::OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (b.id() != i + 1 || b.records().empty()) {
-    ++rejected_batches_;  // not vehicle i's batch, or nothing in it: none of it can be attributed
+  if (b.id() != layout_.Name(g) || b.records().empty()) {
+    ++rejected_batches_;  // not group g's batch, or nothing in it: none of it can be attributed
     return;
   }
-  status_->Alive(static_cast<uint32_t>(i + 1));  // its telemetry is the agent's heartbeat
-  for (const msg::Telemetry& m : b.records()) OnTelemetry(i, m);
+  uint32_t alive = 0;
+  for (const msg::Telemetry& m : b.records()) {
+    const bool ours = m.id() >= 1 && m.id() <= n_ && layout_.GroupOf(m.id()) == g;
+    // A record of a vehicle of another group: refused (as foreign) and counted with the group's first.
+    const size_t i = ours ? m.id() - 1 : layout_.Name(g) - 1;
+    if (ours && m.id() != alive) status_->Alive(alive = m.id());  // its telemetry is the agent's heartbeat
+    OnTelemetry(i, m);
+  }
   Flush();
 }
 
@@ -316,9 +323,9 @@ void MonitorApp::PrintStatus(const engine::StepRecord& r) {
 
 int MonitorApp::Run() {
   std::vector<runtime::Party> parties;
-  for (size_t i = 0; i < n_; ++i) {
-    parties.push_back(runtime::MatchedAtLeast([this, i] { return telemetry_subs_[i]->matched(); }, 1,
-                                              "agent " + std::to_string(i + 1)));
+  for (size_t g = 0; g < layout_.size(); ++g) {
+    parties.push_back(runtime::MatchedAtLeast([this, g] { return telemetry_subs_[g]->matched(); }, 1,
+                                              "the agent process of vehicles " + runtime::IdRanges(layout_.group(g))));
   }
   parties.push_back(runtime::MatchedAtLeast([this] { return fleet_sub_->matched(); }, 1, "the plant (swarm/fleet)"));
   runtime::WaitForParties(parties, *status_, "monitor", o_.startup_timeout_s);

@@ -2,8 +2,8 @@
 // signals) and chattering figures; writes the run's timeseries.csv and
 // summary.json in exactly the format of `swarm sim`.
 //
-// Subscribes: swarm/telemetry/<i> for every vehicle (batches of several
-//             steps), swarm/fleet (every vehicle's state, a few steps per
+// Subscribes: swarm/telemetry/<g> for every agent process's group g
+//             (runtime::Layout; batches of several steps of its vehicles), swarm/fleet (every vehicle's state, a few steps per
 //             sample), swarm/status.
 // Publishes:  swarm/status.
 // Writes:     timeseries.csv, summary.json (with health counts), run.swlog
@@ -20,6 +20,7 @@
 #include "engine/outputs/record.h"
 #include "engine/outputs/runlog.h"
 #include "monitor/row_assembler.h"
+#include "runtime/layout.h"
 #include "runtime/process.h"
 
 namespace swarm::monitor {
@@ -31,12 +32,12 @@ class MonitorApp {
   int Run();
 
  private:
-  void OnTelemetryBatch(size_t i, const msg::TelemetryBatch& b);
   void OnTelemetry(size_t i, const msg::Telemetry& m);  // one record, with mu_ held; Flush() after
   void OnFleet(const msg::FleetState& m);  // every vehicle's OnState
   void OnState(size_t i, const msg::VehicleState& m);
   void OnStatus(const msg::Status& s);
   runlog::Record* NewRecord(const char* rejected);  // with log_mu_ held
+  void OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b);
   void LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected);
   void Flush();  // complete rows in order, with mu_ held
   void PrintStatus(const engine::StepRecord& r);
@@ -45,6 +46,7 @@ class MonitorApp {
   const engine::LoadedScenario& s_;
   runtime::Options o_;
   size_t n_;
+  runtime::Layout layout_;  // the agent processes' groups
   long last_step_;
   std::mutex mu_;
   std::condition_variable cv_;
@@ -58,7 +60,7 @@ class MonitorApp {
   std::vector<uint64_t> rejected_, agent_rejected_;
   std::vector<uint64_t> agent_rejected_now_, agent_rejected_base_;  // per agent process incarnation (a restart counts from 0)
   uint64_t rejected_fleet_ = 0;  // fleet samples that are not whole steps of n vehicles
-  uint64_t rejected_batches_ = 0;  // telemetry batches with a wrong id or no records
+  uint64_t rejected_batches_ = 0;  // telemetry batches with a wrong group id or no records
   std::vector<long> last_state_step_;       // newest step of each vehicle's valid state, -1 before the first
   std::vector<std::tuple<uint64_t, uint64_t, uint64_t>> plant_health_;  // rejected, late, missed commands
   std::unique_ptr<engine::RunLogWriter> log_;

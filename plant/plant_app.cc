@@ -18,6 +18,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
     : s_(scenario),
       o_(options),
       n_(scenario.scenario.vehicles.size()),
+      layout_(runtime::Layout::Parse("--layout", options.layout, static_cast<uint32_t>(n_))),
       fleet_batch_states_(n_ * dds::FleetBatchSteps(static_cast<uint32_t>(n_))),
       last_step_(scenario.scenario.timing.control_steps()),
       modes_(scenario.scenario.network, static_cast<int>(scenario.scenario.vehicles.size()),
@@ -55,14 +56,20 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
       *participant_, dds::FleetTopic(), dds::kLogWriterProfile);
   fleet_.vehicles().reserve(fleet_batch_states_);
   for (size_t i = 0; i < n_; ++i) {
-    const uint32_t id = static_cast<uint32_t>(i + 1);
-    state_pubs_.push_back(
-        std::make_unique<dds::Writer<msg::VehicleState, msg::VehicleStatePubSubType>>(*participant_, dds::StateTopic(id)));
+    if (o_.follow_topic == dds::StateTopic(static_cast<uint32_t>(i + 1))) followed_ = i;
   }
-  for (size_t i = 0; i < n_; ++i) {
-    const uint32_t id = static_cast<uint32_t>(i + 1);
-    command_subs_.push_back(std::make_unique<dds::Reader<msg::Command, msg::CommandPubSubType>>(
-        *participant_, dds::CommandTopic(id), [this, i](const msg::Command& m) { OnCommand(i, m); }));
+  if (followed_ != SIZE_MAX) {
+    follow_pub_ = std::make_unique<dds::Writer<msg::VehicleState, msg::VehicleStatePubSubType>>(*participant_,
+                                                                                                o_.follow_topic);
+  }
+  batch_.states().reserve(dds::kBatchMax);
+  for (size_t g = 0; g < layout_.size(); ++g) {
+    state_pubs_.push_back(std::make_unique<dds::Writer<msg::StateBatch, msg::StateBatchPubSubType>>(
+        *participant_, dds::StatesTopic(layout_.Name(g))));
+  }
+  for (size_t g = 0; g < layout_.size(); ++g) {
+    command_subs_.push_back(std::make_unique<dds::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>>(
+        *participant_, dds::CommandsTopic(layout_.Name(g)), [this, g](const msg::CommandBatch& b) { OnCommands(g, b); }));
   }
 }
 
@@ -70,22 +77,42 @@ PlantApp::~PlantApp() { command_subs_.clear(); }
 
 void PlantApp::PublishStep() {
   const double t = step_ * s_.scenario.timing.control_period_s;
-  for (size_t i = 0; i < n_; ++i) {
-    const core::Measurement m = plants_[i].Measure(t, x_[i], gate_->inputs(i));
-    msg::VehicleState s = runtime::ToMsg(static_cast<uint32_t>(i + 1), step_, t, m);
-    s.rejected_commands(gate_->rejected(i));
-    s.late_commands(gate_->late(i));
-    s.missed_commands(missed_[i]);
-    s.lost(lost_[i] != 0);
-    if (!lost_[i]) {
-      state_pubs_[i]->WriteReliably(s, patience_);
-    } else if (step_ % 10 == 0 || static_cast<long>(step_) >= last_step_) {
-      // Lost (real time): its reader may be dead, holding a buffer; one try
-      // every 10 steps (and at the last), so that a restarted agent still
-      // hears where it is, and when the run ends.
-      state_pubs_[i]->write(s);
+  for (size_t g = 0; g < layout_.size(); ++g) {
+    // One sample a step for the group (several beyond dds::kBatchMax).
+    // All lost (real time): its reader may be dead, holding a buffer; one
+    // try every 10 steps (and at the last), so that a restarted agent still
+    // hears where it is, and when the run ends.
+    bool all_lost = true;
+    for (uint32_t id : layout_.group(g)) all_lost = all_lost && lost_[id - 1];
+    const bool send = !all_lost || step_ % 10 == 0 || static_cast<long>(step_) >= last_step_;
+    batch_.states().clear();
+    for (uint32_t id : layout_.group(g)) {
+      const size_t i = id - 1;
+      const core::Measurement m = plants_[i].Measure(t, x_[i], gate_->inputs(i));
+      msg::VehicleState s = runtime::ToMsg(id, step_, t, m);
+      s.rejected_commands(gate_->rejected(i));
+      s.late_commands(gate_->late(i));
+      s.missed_commands(missed_[i]);
+      s.lost(lost_[i] != 0);
+      if (i == followed_) follow_pub_->WriteReliably(s, patience_);
+      if (o_.with_monitor) fleet_.vehicles().push_back(s);
+      if (!send) continue;
+      batch_.states().push_back(std::move(s));
+      if (batch_.states().size() == dds::kBatchMax || id == layout_.group(g).back()) {
+        if (all_lost) {
+          state_pubs_[g]->write(batch_);
+        } else {
+          state_pubs_[g]->WriteReliably(batch_, patience_);
+        }
+        batch_.states().clear();
+      }
     }
-    if (o_.with_monitor) fleet_.vehicles().push_back(std::move(s));
+  }
+  if (o_.with_monitor) {
+    // The fleet in vehicle order (the groups may interleave ids).
+    const size_t from = fleet_.vehicles().size() - n_;
+    std::sort(fleet_.vehicles().begin() + static_cast<long>(from), fleet_.vehicles().end(),
+              [](const msg::VehicleState& a, const msg::VehicleState& b) { return a.id() < b.id(); });
   }
   step_started_ = Clock::now();
   if (fleet_.vehicles().size() >= fleet_batch_states_ || static_cast<long>(step_) >= last_step_) SendFleet();
@@ -114,8 +141,21 @@ bool PlantApp::StepPhysics() {
   return true;
 }
 
-void PlantApp::OnCommand(size_t i, const msg::Command& m) {
+void PlantApp::OnCommands(size_t g, const msg::CommandBatch& b) {
   std::lock_guard<std::mutex> lock(mu_);
+  const size_t first = layout_.Name(g) - 1;
+  if (b.commands().empty()) gate_->Offer(first, 0, 0, false, {}, false);  // carries nothing: rejected, counted
+  for (const msg::Command& m : b.commands()) {
+    if (m.id() < 1 || m.id() > n_ || layout_.GroupOf(m.id()) != g) {
+      // Not a vehicle of this topic's group: rejected, counted on its first.
+      gate_->Offer(first, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m), m.holds());
+      continue;
+    }
+    OnCommand(m.id() - 1, m);
+  }
+}
+
+void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   heard_from_[i] = Clock::now();  // even a rejected sample says its writer lives
   if (lost_[i]) {
     // Real time: its agent is back (restarted, or thawed after a freeze).
@@ -181,7 +221,7 @@ std::string PlantApp::GoneAgents(bool except_done, Clock::time_point now) const 
   std::string lost;
   for (size_t i = 0; i < n_; ++i) {
     const auto id = static_cast<uint32_t>(i + 1);
-    const bool gone = command_subs_[i]->gone() || runtime::Silent(*status_, id, heard_from_[i], now);
+    const bool gone = command_subs_[layout_.GroupOf(id)]->gone() || runtime::Silent(*status_, id, heard_from_[i], now);
     if (!gone || (except_done && status_->Seen(id, runtime::RunState::kDone))) continue;
     lost += (lost.empty() ? "" : ", ") + std::to_string(id);
   }
@@ -198,12 +238,13 @@ void PlantApp::NoteLosses(Clock::time_point now) {
     const auto id = static_cast<uint32_t>(i + 1);
     if (lost_[i] || status_->Seen(id, runtime::RunState::kDone)) continue;
     const double silent = std::chrono::duration<double>(now - heard_from_[i]).count();
-    if (!command_subs_[i]->gone() && silent <= loss_silence_s_) continue;
+    const bool writer_left = command_subs_[layout_.GroupOf(id)]->gone();
+    if (!writer_left && silent <= loss_silence_s_) continue;
     lost_[i] = 1;
     ++losses_;
     std::ostringstream o;
     o << "plant: vehicle " << id << " lost at step " << step_ << " (t = " << step_ * s_.scenario.timing.control_period_s
-      << " s): " << (command_subs_[i]->gone() ? "its command writer left" : "no command for " + std::to_string(silent) + " s")
+      << " s): " << (writer_left ? "its command writer left" : "no command for " + std::to_string(silent) + " s")
       << "; its last command is held and the run goes on (--fatal-loss: ends it)";
     engine::log::Warn(o.str());
   }
@@ -240,13 +281,16 @@ int PlantApp::Run() {
   if (o_.with_monitor) {
     parties.push_back(runtime::MatchedAtLeast([this] { return fleet_pub_->matched(); }, 1, "the monitor (swarm/fleet)"));
   }
-  for (size_t i = 0; i < n_; ++i) {
-    const int readers = 1 + (o_.follow_topic == dds::StateTopic(static_cast<uint32_t>(i + 1)) ? 1 : 0);
-    parties.push_back([this, i, readers]() -> std::string {
-      return command_subs_[i]->matched() >= 1 && state_pubs_[i]->matched() >= readers
+  for (size_t g = 0; g < layout_.size(); ++g) {
+    parties.push_back([this, g]() -> std::string {
+      return command_subs_[g]->matched() >= 1 && state_pubs_[g]->matched() >= 1
                  ? ""
-                 : "vehicle " + std::to_string(i + 1) + "'s agent (topics)";
+                 : "the agent process of vehicles " + runtime::IdRanges(layout_.group(g)) + " (topics)";
     });
+  }
+  if (follow_pub_) {
+    parties.push_back(runtime::MatchedAtLeast([this] { return follow_pub_->matched(); }, 1,
+                                              "the following leader (" + o_.follow_topic + ")"));
   }
   parties.push_back(runtime::MatchedAtLeast([this] { return clock_pub_->matched(); }, 1, "the leader (swarm/clock)"));
   runtime::WaitForParties(parties, *status_, "plant", o_.startup_timeout_s);
@@ -310,6 +354,7 @@ int PlantApp::Run() {
   lock.unlock();
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();
   for (const auto& w : state_pubs_) retries += w->retries(), failed_writes += w->failures();
+  if (follow_pub_) retries += follow_pub_->retries(), failed_writes += follow_pub_->failures();
   (failed_writes > 0 ? engine::log::Warn : engine::log::Info)("plant: write retries " + std::to_string(retries) +
                                                               ", failed writes " + std::to_string(failed_writes));
   if (stopped) runtime::Stopped(*status_);
@@ -322,9 +367,12 @@ int PlantApp::Run() {
     std::lock_guard<std::mutex> relock(mu_);
     lost = lost_;
   }
-  for (size_t i = 0; i < n_; ++i) {
-    if (!lost[i]) state_pubs_[i]->WaitForAcknowledgments(std::chrono::seconds(2));
+  for (size_t g = 0; g < layout_.size(); ++g) {
+    bool any_lost = false;
+    for (uint32_t id : layout_.group(g)) any_lost = any_lost || lost[id - 1];
+    if (!any_lost) state_pubs_[g]->WaitForAcknowledgments(std::chrono::seconds(2));
   }
+  if (follow_pub_) follow_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   clock_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   fleet_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);

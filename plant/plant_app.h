@@ -1,9 +1,11 @@
 // plant: the shared physics server of every vehicle.
 //
-// Subscribes: swarm/command/<i> for every vehicle, swarm/status.
-// Publishes:  swarm/state/<i> for every vehicle (its agent), swarm/fleet (all
-//             of them, dds::FleetBatchSteps(n) steps per sample, for the
-//             monitor), swarm/clock, swarm/status.
+// Subscribes: swarm/commands/<g> for every agent process's group g
+//             (runtime::Layout), swarm/status.
+// Publishes:  swarm/states/<g> (the states of group g's vehicles, one sample a
+//             step), swarm/state/<i> only for a vehicle a leader follows
+//             (--follow), swarm/fleet (all of them, dds::FleetBatchSteps(n)
+//             steps per sample, for the monitor), swarm/clock, swarm/status.
 //
 // Which command a vehicle flies is CommandGate's (pure, unit-tested).
 // Lockstep (default): state k and clock k are published; when every agent's
@@ -22,6 +24,7 @@
 #include "core/network.h"
 #include "core/plant.h"
 #include "plant/command_gate.h"
+#include "runtime/layout.h"
 #include "runtime/process.h"
 
 namespace swarm::plant {
@@ -33,7 +36,8 @@ class PlantApp {
   int Run();
 
  private:
-  void OnCommand(size_t i, const msg::Command& m);
+  void OnCommands(size_t g, const msg::CommandBatch& b);
+  void OnCommand(size_t g, const msg::Command& m);  // with mu_ held
   void PublishStep();         // state k and clock k, with mu_ held
   void SendFleet();           // the fleet steps collected so far, as one sample, with mu_ held
   bool StepPhysics();         // advance every vehicle by one period, with mu_ held
@@ -53,6 +57,7 @@ class PlantApp {
   const engine::LoadedScenario& s_;
   runtime::Options o_;
   size_t n_;
+  runtime::Layout layout_;  // the agent processes' groups
   size_t fleet_batch_states_;  // n_ x dds::FleetBatchSteps(n_): a full swarm/fleet sample
   long last_step_;
   std::vector<core::PointMassPlant> plants_;
@@ -87,8 +92,13 @@ class PlantApp {
   std::unique_ptr<dds::Writer<msg::Clock, msg::ClockPubSubType>> clock_pub_;
   std::unique_ptr<dds::Writer<msg::FleetState, msg::FleetStatePubSubType>> fleet_pub_;
   msg::FleetState fleet_;  // the steps not yet sent to the monitor
-  std::vector<std::unique_ptr<dds::Writer<msg::VehicleState, msg::VehicleStatePubSubType>>> state_pubs_;
-  std::vector<std::unique_ptr<dds::Reader<msg::Command, msg::CommandPubSubType>>> command_subs_;
+  // Per group of layout_.
+  std::vector<std::unique_ptr<dds::Writer<msg::StateBatch, msg::StateBatchPubSubType>>> state_pubs_;
+  std::vector<std::unique_ptr<dds::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>>> command_subs_;
+  msg::StateBatch batch_;  // reused: one group's states
+  // A following leader's vehicle (--follow swarm/state/<i>): its own topic.
+  size_t followed_ = SIZE_MAX;
+  std::unique_ptr<dds::Writer<msg::VehicleState, msg::VehicleStatePubSubType>> follow_pub_;
 };
 
 }  // namespace swarm::plant

@@ -7,6 +7,7 @@
 
 #include "engine/cmdline/command_line.h"
 #include "engine/cmdline/run_options.h"
+#include "runtime/layout.h"
 
 namespace swarm::runtime {
 namespace {
@@ -105,6 +106,10 @@ Options ParseOptions(int argc, char** argv, const std::string& name, const std::
   app.add_option("--follow", o.follow_topic, "plant, leader: a leader follows this vehicle state topic")
       ->type_name("TOPIC");
   app.add_flag("--without-monitor", [&](std::int64_t) { o.with_monitor = false; }, "do not wait for a monitor");
+  app.add_option("--layout", o.layout,
+                 "the agent processes' groups, the same for every process of a run: 1-50/51-100, chunks:50 "
+                 "(default: each vehicle alone, an agent's --id as one group)")
+      ->type_name("SPEC");
   app.add_flag("--fatal-loss", o.fatal_loss,
                "real time: a lost agent ends the run (default: the plant holds its last command, the run goes on, degraded)");
   if (wants_id) {
@@ -170,6 +175,9 @@ Identity MakeIdentity(const engine::LoadedScenario& s, const Options& o) {
   id.scenario_hash = s.hash;
   id.scenario_file = std::filesystem::path(s.path).filename().string().substr(0, 127);
   id.version = SWARM_VERSION;
+  const Layout layout = Layout::Parse("--layout", o.layout, static_cast<uint32_t>(s.scenario.vehicles.size()), o.ids);
+  id.layout_hash = layout.Hash();
+  id.layout = layout.Canonical();
   return id;
 }
 

@@ -34,6 +34,8 @@ struct Identity {
   std::string scenario_hash;  // FNV-1a 64 of the scenario file (engine::LoadedScenario::hash)
   std::string scenario_file;  // its file name, for messages
   std::string version;        // SWARM_VERSION
+  std::string layout_hash;    // runtime::Layout::Hash() of --layout: the agent groups
+  std::string layout;         // its canonical text, for messages
 };
 
 // A run id: 1..64 characters of [A-Za-z0-9._-]. Throws BadUsage.
@@ -51,6 +53,7 @@ struct Options {
   double realtime_factor = 0.0;    // 0: lockstep; F > 0: paced at F x real time (engine::ParseRealtimeFactor)
   bool allow_degraded = false;     // monitor: exit 0 (not kExitDegraded) on a degraded run
   std::vector<uint32_t> ids;       // agent: the vehicle ids of --id LIST ("3", "1-5", "1,4,7-9")
+  std::string layout;              // --layout SPEC: the agent processes' groups (runtime/layout.h)
   std::string out;                 // monitor: run folder
   long inject_nan_step = -1;       // agent, for tests: send a NaN command at this step
   uint32_t inject_nan_id = 0;      // ...from this vehicle only (0: every agent of the process)

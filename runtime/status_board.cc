@@ -66,7 +66,8 @@ void StatusBoard::OnStatus(const msg::Status& s) {
     if (it == seen_.end()) {
       // Its identity is checked once, on first sight (it cannot change).
       if (s.id() != my_id_ && (s.scenario_hash().to_string() != identity_.scenario_hash ||
-                               s.version().to_string() != identity_.version)) {
+                               s.version().to_string() != identity_.version ||
+                               s.layout_hash().to_string() != identity_.layout_hash)) {
         mismatched_.push_back(s.id());
       }
     } else {
@@ -135,6 +136,7 @@ void StatusBoard::Write(RunState state, const std::string& message) {
   s.scenario_hash(identity_.scenario_hash.substr(0, 16));
   s.scenario_file(identity_.scenario_file.substr(0, 128));
   s.version(identity_.version.substr(0, 32));
+  s.layout_hash(identity_.layout_hash.substr(0, 16));
   status_pub_.write(s);
 }
 
@@ -174,6 +176,12 @@ std::string StatusBoard::Mismatch() const {
   }
   const msg::Status& st = seen_.at(id).status;
   const bool version = st.version().to_string() != identity_.version;
+  if (!version && st.scenario_hash().to_string() == identity_.scenario_hash) {
+    // The same scenario and software, other agent groups (--layout).
+    return "layout mismatch: " + StatusName(id) + " was started with agent groups of FNV-1a " +
+           st.layout_hash().to_string() + ", but " + me + " with " + identity_.layout + " (FNV-1a " +
+           identity_.layout_hash + "): every process of a run takes the same --layout; refused, nothing runs";
+  }
   // Short enough to travel whole in a Status message when relayed.
   return std::string(version ? "software version" : "scenario") + " mismatch: " +
          describe(StatusName(id), st.scenario_file().to_string(), st.scenario_hash().to_string(),
@@ -238,7 +246,8 @@ std::vector<uint32_t> StatusBoard::Agreeing() const {
   std::vector<uint32_t> ids{my_id_};
   for (const auto& [id, heard] : seen_) {
     if (id != my_id_ && heard.status.scenario_hash().to_string() == identity_.scenario_hash &&
-        heard.status.version().to_string() == identity_.version) {
+        heard.status.version().to_string() == identity_.version &&
+        heard.status.layout_hash().to_string() == identity_.layout_hash) {
       ids.push_back(id);
     }
   }

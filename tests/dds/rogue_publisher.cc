@@ -1,10 +1,13 @@
 // Test helper for tests/integration/dds_run_test.sh: joins a running swarm's
 // domain and publishes invalid samples that every process must reject and
-// count, never use: commands with an unknown id and stale commands on
-// swarm/command/2, NaN tracking errors on swarm/error/1, leader blocks that
-// are empty or hold a NaN state for a step just ahead on swarm/leader, and
-// telemetry batches with a wrong id or a NaN record on swarm/telemetry/2, and
-// swarm/fleet samples that are not whole steps of the fleet.
+// count, never use, in a run of one process per agent (groups of one
+// vehicle): commands with an unknown id, stale commands and empty command
+// batches on swarm/commands/2, NaN tracking errors and errors of a foreign
+// vehicle on swarm/errors/1/2 and swarm/errors/1/3, states of a foreign
+// vehicle on swarm/states/2, leader blocks that are empty or hold a NaN state
+// for a step just ahead on swarm/leader, telemetry batches with a wrong id or
+// a NaN record on swarm/telemetry/2, and swarm/fleet samples that are not
+// whole steps of the fleet.
 // Usage: rogue_publisher DOMAIN SECONDS [RUN_ID]
 //        rogue_publisher hover DOMAIN RUN_ID TOPIC: publishes, for 20 s, the
 //        VehicleState of a vehicle that hovers (no horizontal speed, so no
@@ -72,15 +75,19 @@ int main(int argc, char** argv) {
   namespace sd = swarm::dds;
   namespace msg = swarm::msg;
   sd::Participant participant(Config(argv[1], "swarm_rogue", argc == 4 ? argv[3] : ""));
-  sd::Writer<msg::Command, msg::CommandPubSubType> command_pub(participant, sd::CommandTopic(2));
-  sd::Writer<msg::TrackingError, msg::TrackingErrorPubSubType> error_pub(participant, sd::ErrorTopic(1));
+  sd::Writer<msg::CommandBatch, msg::CommandBatchPubSubType> command_pub(participant, sd::CommandsTopic(2));
+  sd::Writer<msg::ErrorBatch, msg::ErrorBatchPubSubType> error_pub_2(participant, sd::ErrorsTopic(1, 2));
+  sd::Writer<msg::ErrorBatch, msg::ErrorBatchPubSubType> error_pub_3(participant, sd::ErrorsTopic(1, 3));
+  sd::Writer<msg::StateBatch, msg::StateBatchPubSubType> state_pub(participant, sd::StatesTopic(2));
   sd::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType> leader_pub(participant, sd::LeaderTopic());
   sd::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType> telemetry_pub(participant, sd::TelemetryTopic(2),
                                                                                 sd::kLogWriterProfile);
   sd::Writer<msg::FleetState, msg::FleetStatePubSubType> fleet_pub(participant, sd::FleetTopic(), sd::kLogWriterProfile);
-  // The plant reads swarm/command/2; agents 2 and 3 read swarm/error/1; all
-  // five agents read swarm/leader; the monitor reads swarm/telemetry/2 and swarm/fleet.
-  if (!command_pub.WaitForMatched(1, std::chrono::seconds(60)) || !error_pub.WaitForMatched(2, std::chrono::seconds(60)) ||
+  // The plant reads swarm/commands/2; agents 2 and 3 read vehicle 1's errors,
+  // agent 2 its states; all five agents read swarm/leader; the monitor reads
+  // swarm/telemetry/2 and swarm/fleet.
+  if (!command_pub.WaitForMatched(1, std::chrono::seconds(60)) || !error_pub_2.WaitForMatched(1, std::chrono::seconds(60)) ||
+      !error_pub_3.WaitForMatched(1, std::chrono::seconds(60)) || !state_pub.WaitForMatched(1, std::chrono::seconds(60)) ||
       !leader_pub.WaitForMatched(5, std::chrono::seconds(60)) || !telemetry_pub.WaitForMatched(1, std::chrono::seconds(60)) ||
       !fleet_pub.WaitForMatched(1, std::chrono::seconds(60))) {
     std::fprintf(stderr, "rogue_publisher: the swarm's readers did not match\n");
@@ -108,10 +115,18 @@ int main(int argc, char** argv) {
     stale.id(2);
     stale.step(0);
     stale.load_factor(3.0);
-    msg::TrackingError poisoned;  // vehicle 1's id, NaN error
-    poisoned.id(1);
-    poisoned.step(0);
-    poisoned.e_m().x(nan);
+    msg::ErrorBatch poisoned;  // vehicle 1's id, NaN error; and vehicle 4's, not of group 1
+    poisoned.errors().emplace_back().id(1);
+    poisoned.errors().back().step(clock_step + 1);
+    poisoned.errors().back().e_m().x(nan);
+    poisoned.errors().emplace_back().id(4);
+    poisoned.errors().back().step(clock_step + 1);
+    msg::StateBatch foreign_state;  // vehicle 4's state on vehicle 2's topic
+    foreign_state.states().emplace_back().id(4);
+    foreign_state.states().back().step(clock_step + 1);
+    msg::CommandBatch commands;  // the unknown and the stale command
+    commands.commands().push_back(unknown);
+    commands.commands().push_back(stale);
     msg::LeaderBlock empty_block;  // no states at all
     msg::LeaderBlock nan_block;    // one state for a step just ahead, NaN position
     msg::LeaderState nan_leader;
@@ -129,9 +144,11 @@ int main(int argc, char** argv) {
     nan_record.e_m().x(nan);
     msg::FleetState partial_fleet;  // 3 states: not whole steps of 5 vehicles
     partial_fleet.vehicles().resize(3);
-    command_pub.write(unknown);
-    command_pub.write(stale);
-    error_pub.write(poisoned);
+    command_pub.write(commands);
+    command_pub.write(msg::CommandBatch{});  // empty
+    error_pub_2.write(poisoned);
+    error_pub_3.write(poisoned);
+    state_pub.write(foreign_state);
     leader_pub.write(empty_block);
     leader_pub.write(nan_block);
     telemetry_pub.write(wrong_batch);

@@ -13,8 +13,9 @@ TEST(TopicsTest, NamesAreStable) {
   EXPECT_EQ(LeaderTopic(), "swarm/leader");
   EXPECT_EQ(StatusTopic(), "swarm/status");
   EXPECT_EQ(StateTopic(0), "swarm/state/0");
-  EXPECT_EQ(ErrorTopic(7), "swarm/error/7");
-  EXPECT_EQ(CommandTopic(42), "swarm/command/42");
+  EXPECT_EQ(StatesTopic(51), "swarm/states/51");
+  EXPECT_EQ(ErrorsTopic(1, 51), "swarm/errors/1/51");
+  EXPECT_EQ(CommandsTopic(42), "swarm/commands/42");
   EXPECT_EQ(TelemetryTopic(4294967295u), "swarm/telemetry/4294967295");
   EXPECT_EQ(FleetTopic(), "swarm/fleet");
 }

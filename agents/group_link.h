@@ -1,0 +1,144 @@
+// GroupLink: the DDS endpoints of one agent process, shared by its
+// controllers (AgentApp), which see only their own vehicle's samples.
+//
+// Subscribes: swarm/states/<g> (the plant's states of this process's group
+//             g), swarm/leader, swarm/errors/<h>/<g> for each group h that
+//             runs a neighbour of one of g's vehicles.
+// Publishes:  swarm/errors/<g>/<h> for each such h (only the errors of g's
+//             vehicles that h's vehicles have as neighbours),
+//             swarm/commands/<g>, swarm/telemetry/<g>.
+//
+// Batching: what the controllers post while one listener callback runs (a
+// state batch completes every controller's first phase, an error batch
+// completes several steps) goes out when that callback ends, one sample per
+// topic. Outside a callback (a controller's own thread) a post goes out at
+// once. Errors and commands are written with one try; a write that finds no
+// room, and everything behind it, goes to the link's stream thread, which
+// retries in order (WriteReliably); telemetry (a log writer that may block
+// for seconds) always goes to its log thread. So no listener blocks.
+//
+// Neighbour restriction: a process has readers only for its own group's
+// states and for the errors its vehicles' neighbours send it; each sample's
+// vehicle is checked against its topic's group and refused (counted) if it
+// does not belong there.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "core/graph.h"
+#include "runtime/layout.h"
+#include "runtime/process.h"
+
+namespace swarm::agents {
+
+class GroupLink {
+ public:
+  // The group of `ids` (one group of `layout`) on `participant`, which must
+  // outlive this; `graph` gives the neighbours.
+  GroupLink(const engine::LoadedScenario& scenario, const runtime::Options& options, const runtime::Layout& layout,
+            const std::vector<uint32_t>& ids, dds::Participant& participant);
+  ~GroupLink();
+
+  // Registration, before Open(): where each sample goes.
+  void OnState(uint32_t id, std::function<void(const msg::VehicleState&)> f);
+  void OnLeader(std::function<void(const msg::LeaderBlock&)> f);
+  // Vehicle `sender`'s errors (a neighbour in another group) for one controller.
+  void OnError(uint32_t sender, std::function<void(const msg::TrackingError&)> f);
+  // Creates the readers: samples flow from now on.
+  void Open();
+  // Deletes the readers: no callback runs after it returns.
+  void CloseReaders();
+
+  // True if vehicle `id` runs in another process (heard over DDS).
+  bool Remote(uint32_t id) const { return layout_.GroupOf(id) != group_; }
+  // The reader of remote vehicle `id`'s group has lost its writer.
+  bool Gone(uint32_t id) const;
+
+  // From any thread, with no controller's lock held.
+  void Post(std::vector<msg::TrackingError> errors, std::vector<msg::Command> commands,
+            std::vector<msg::TelemetryBatch> telemetry);
+
+  // Start-up: the parties this process's endpoints need (the plant, the
+  // leader, the monitor, the neighbouring groups).
+  std::vector<runtime::Party> Parties() const;
+  // Waits for Parties() once for the whole process: the first controller
+  // to ask waits (throws like runtime::WaitForParties), the others return
+  // once it has.
+  void AwaitParties(runtime::StatusBoard& status, const std::string& me, double timeout_s);
+  // Waits until everything posted so far is written (at most `timeout`),
+  // then for its acknowledgements (`errors_too`: also the error writers,
+  // whose readers may be dead in real time).
+  void Finish(std::chrono::milliseconds timeout, bool errors_too);
+
+  // Samples refused by this process's readers (foreign vehicles, empty batches).
+  uint64_t rejected() const { return rejected_.load(); }
+  uint32_t name() const { return layout_.Name(group_); }
+
+ private:
+  struct Pending {
+    int kind = 0;     // 0 errors, 1 commands
+    size_t dest = 0;  // errors: index into error_pubs_
+    msg::ErrorBatch errors;
+    msg::CommandBatch commands;
+  };
+  // Runs f as a listener callback; the outermost one flushes what was posted.
+  template <class F>
+  void Dispatch(F&& f);
+  void Flush();
+  // The stream samples of what is pending, in order.
+  std::vector<Pending> Batches(std::vector<msg::TrackingError>& errors, std::vector<msg::Command>& commands) const;
+  bool TryWrite(const Pending& p);
+  bool WriteReliably(const Pending& p);
+  void StreamThread();
+  void LogThread();
+
+  const runtime::Layout& layout_;
+  size_t group_;
+  std::vector<uint32_t> ids_;
+  std::chrono::milliseconds patience_{5000};
+  bool with_monitor_;
+  dds::Participant& participant_;
+
+  // Vehicle id -> where this group's errors of it go (indices into error_pubs_).
+  std::map<uint32_t, std::vector<size_t>> error_dests_;
+  std::vector<size_t> error_groups_out_;  // the group of each error_pubs_ entry
+  std::vector<size_t> error_groups_in_;   // the group of each error_subs_ entry
+  std::map<uint32_t, std::function<void(const msg::VehicleState&)>> state_handlers_;
+  std::vector<std::function<void(const msg::LeaderBlock&)>> leader_handlers_;
+  std::map<uint32_t, std::vector<std::function<void(const msg::TrackingError&)>>> error_handlers_;
+  std::atomic<uint64_t> rejected_{0};
+
+  // Posted, not yet flushed.
+  std::mutex out_mu_;
+  std::vector<msg::TrackingError> errors_;
+  std::vector<msg::Command> commands_;
+  // Stream samples for the stream thread (a write found no room), in order.
+  std::mutex write_mu_;  // every stream write, and the check that nothing is queued
+  std::mutex queue_mu_;
+  std::condition_variable queue_cv_;
+  std::deque<Pending> backlog_;
+  std::deque<msg::TelemetryBatch> telemetry_;  // for the log thread
+  size_t writing_ = 0;  // batches the threads have taken and not finished
+  bool stop_ = false;
+
+  std::mutex ready_mu_;
+  bool ready_ = false;
+
+  std::unique_ptr<dds::Reader<msg::StateBatch, msg::StateBatchPubSubType>> state_sub_;
+  std::unique_ptr<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>> leader_sub_;
+  std::vector<std::unique_ptr<dds::Reader<msg::ErrorBatch, msg::ErrorBatchPubSubType>>> error_subs_;
+  std::vector<std::unique_ptr<dds::Writer<msg::ErrorBatch, msg::ErrorBatchPubSubType>>> error_pubs_;
+  std::unique_ptr<dds::Writer<msg::CommandBatch, msg::CommandBatchPubSubType>> command_pub_;
+  std::unique_ptr<dds::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>> telemetry_pub_;
+  std::thread stream_thread_, log_thread_;
+};
+
+}  // namespace swarm::agents
