@@ -217,12 +217,13 @@ void StopAll(std::vector<Child>& children) {
 
 // --agents-per-process auto: controllers per agent process for n vehicles.
 // Each agent process costs wake-ups every step (its state batch in, an error
-// batch to each neighbouring process, its command batch out), and one
-// process's controllers share one core: one agent process per core
+// batch to each neighbouring process, its command batch out), while a
+// controller's own step takes microseconds: one process for up to 500
+// controllers, then one more per 500, at most one per core
 // (docs/benchmarks.md has the measurements behind it).
 size_t AutoAgentsPerProcess(size_t n) {
   const size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const size_t procs = std::max<size_t>(1, std::min(n, cores));
+  const size_t procs = std::max<size_t>(1, std::min(cores, (n + 499) / 500));
   return (n + procs - 1) / procs;
 }
 

@@ -4,6 +4,7 @@
 // Exit codes: 0 success, 2 bad input, 1 runtime failure.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -38,7 +39,8 @@ const char* kUsage =
     "  run SCENARIO [--out DIR] [--realtime[=F]]\n"
     "                                    run it as separate processes over DDS (leader, plant,\n"
     "                                    one agent per vehicle, monitor)\n"
-    "  generate [--vehicles N] [--graph ring|random] [--seed S] [--horizon S] [--out FILE]\n"
+    "  generate [--vehicles N] [--formation v|line|circle|grid] [--graph ring|grid|knn|geometric|random]\n"
+    "           [--k K] [--radius R] [--seed S] [--horizon S] [--out FILE]\n"
     "                                    write a scenario with N vehicles (benchmarks, scaling)\n"
     "  sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc] [--report]\n"
     "                                    run the scenario in one process; writes DIR/timeseries.csv\n"
@@ -133,21 +135,43 @@ int Sim(const std::vector<std::string>& args) {
 
 int Generate(const std::vector<std::string>& args) {
   const auto owner = Command("generate",
-                         "Writes a scenario (Protobuf text format) with N vehicles in a V behind the paper's\n"
-                         "leader, with the paper's disturbance, bounds, gains and timing, on a ring or a\n"
-                         "random connected graph (seeded). Default output: stdout.");
+                         "Writes a scenario (Protobuf text format) with N vehicles in a formation (V, line\n"
+                         "abreast, circle, grid) behind the paper's leader, with the paper's disturbance, bounds,\n"
+                         "gains and timing, on a graph: ring, grid, k nearest slots, random geometric (slots\n"
+                         "within a radius) or random connected (seeded). Prints the graph's edges, degrees and\n"
+                         "algebraic connectivity (standard error); refuses a graph that is not connected.\n"
+                         "Default output: stdout.");
   CLI::App& app = *owner;
   engine::GenerateOptions g;
   std::string out;
   app.add_option("--vehicles", g.vehicles, "number of vehicles (default 20)")
       ->check(Number("--vehicles", "a whole number of vehicles >= 2", [](double d) { return d >= 2 && d <= 1e6; }));
-  app.add_option("--graph", g.graph, "ring or random (default ring)")->check(CLI::IsMember({"ring", "random"}));
+  app.add_option("--formation", g.formation, "v, line, circle or grid (default v)")
+      ->check(CLI::IsMember({"v", "line", "circle", "grid"}));
+  app.add_option("--graph", g.graph, "ring, grid, knn, geometric or random (default ring)")
+      ->check(CLI::IsMember({"ring", "grid", "knn", "geometric", "random"}));
   app.add_option("--seed", g.seed, "seed of the random graph (default 1)");
+  app.add_option("--k", g.k, "knn: neighbours per vehicle, its nearest slots (default 4)")
+      ->check(Number("--k", "a whole k >= 1", [](double d) { return d >= 1 && d <= 1e6 && d == std::floor(d); }));
+  app.add_option("--radius", g.radius_m, "geometric: slots within R m are neighbours (default 1.5 x spacing)")
+      ->type_name("R")
+      ->check(Number("--radius", "metres > 0", [](double d) { return d > 0; }));
+  app.add_option("--spacing", g.spacing_m, "between neighbouring slots [m] (default 40)")
+      ->check(Number("--spacing", "metres > 0", [](double d) { return d > 0 && d <= 1e5; }));
   app.add_option("--horizon", g.horizon_s, "simulated seconds (default 20)")
       ->check(Number("--horizon", "seconds > 0", [](double d) { return d > 0; }));
   app.add_option("--out", out, "file to write (default stdout)")->type_name("FILE");
   if (!engine::ParseCommandLine(app, args)) return kOk;
-  const std::string text = engine::GenerateScenario(g);
+  engine::GraphFigures f;
+  const std::string text = engine::GenerateScenario(g, &f);
+  std::cerr << "generate: " << g.vehicles << " vehicles, " << g.formation << " formation, " << g.graph << " graph: "
+            << f.edges << " edges, degree " << f.min_degree << "-" << f.max_degree << " (mean " << f.mean_degree
+            << "), algebraic connectivity ";
+  if (f.algebraic_connectivity >= 0) {
+    std::cerr << f.algebraic_connectivity << "\n";
+  } else {
+    std::cerr << "not computed (over " << engine::kSpectrumMaxVehicles << " vehicles), connected\n";
+  }
   engine::LoadScenarioText(text, "generated");  // what we write must load
   if (out.empty()) {
     std::cout << text;

@@ -102,13 +102,18 @@ void MonitorApp::LogTelemetry(const msg::Telemetry& m, const engine::VehicleSamp
 }
 
 void MonitorApp::OnFleet(const msg::FleetState& m) {
-  if (m.vehicles().empty() || m.vehicles().size() % n_ != 0) {
-    // Not whole steps of this scenario's fleet: nothing in it can be attributed; counted.
+  const size_t size = m.vehicles().size();
+  const bool whole = size > 0 && size % n_ == 0 && m.first_id() == 1;
+  // More than dds::kFleetStatesMax vehicles: slices of one step.
+  const bool slice = n_ > dds::kFleetStatesMax && size > 0 && m.first_id() >= 1 && m.first_id() - 1 + size <= n_;
+  if (!whole && !slice) {
+    // Not whole steps of this scenario's fleet, nor a slice of one: nothing
+    // in it can be attributed; counted.
     std::lock_guard<std::mutex> lock(mu_);
     ++rejected_fleet_;
     return;
   }
-  for (size_t k = 0; k < m.vehicles().size(); ++k) OnState(k % n_, m.vehicles()[k]);
+  for (size_t k = 0; k < size; ++k) OnState((m.first_id() - 1 + k) % n_, m.vehicles()[k]);
   // Steps at which no vehicle controls have no telemetry to finish them.
   std::lock_guard<std::mutex> lock(mu_);
   Flush();

@@ -23,11 +23,6 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
       last_step_(scenario.scenario.timing.control_steps()),
       modes_(scenario.scenario.network, static_cast<int>(scenario.scenario.vehicles.size()),
              scenario.scenario.timing.control_period_s) {
-  if (n_ > dds::kFleetStatesMax) {
-    throw std::invalid_argument(s_.path + ": vehicle: the DDS processes take at most " +
-                                std::to_string(dds::kFleetStatesMax) + " vehicles (one swarm/fleet sample holds " +
-                                std::to_string(dds::kFleetStatesMax) + " states), got " + std::to_string(n_));
-  }
   std::vector<core::AircraftInputs> trim;
   for (const core::VehicleSpec& v : s_.scenario.vehicles) {
     plants_.emplace_back(v.disturbance);
@@ -125,7 +120,20 @@ void PlantApp::PublishStep() {
 
 void PlantApp::SendFleet() {
   if (fleet_.vehicles().empty()) return;
-  fleet_pub_->write(fleet_);
+  if (fleet_.vehicles().size() <= dds::kFleetStatesMax) {
+    fleet_.first_id(1);  // whole steps
+    fleet_pub_->write(fleet_);
+  } else {
+    // More vehicles than a sample holds: this step in slices.
+    msg::FleetState slice;
+    for (size_t k = 0; k < fleet_.vehicles().size(); k += dds::kFleetStatesMax) {
+      const size_t end = std::min(fleet_.vehicles().size(), k + dds::kFleetStatesMax);
+      slice.vehicles().assign(fleet_.vehicles().begin() + static_cast<long>(k),
+                              fleet_.vehicles().begin() + static_cast<long>(end));
+      slice.first_id(fleet_.vehicles()[k].id());
+      fleet_pub_->write(slice);
+    }
+  }
   fleet_.vehicles().clear();
 }
 

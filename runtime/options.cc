@@ -74,6 +74,7 @@ Options ParseOptions(int argc, char** argv, const std::string& name, const std::
   Options o;
   if (const char* d = std::getenv("SWARM_DDS_DOMAIN")) o.domain = ParseDomain("$SWARM_DDS_DOMAIN", d);
   if (const char* r = std::getenv("SWARM_RUN_ID")) o.run_id = CheckRunId("$SWARM_RUN_ID", r);
+  if (const char* l = std::getenv("SWARM_LAYOUT")) o.layout = l;
   CLI::App app(about, name);
   app.footer(engine::ExitCodesHelp(true));
   app.add_option("SCENARIO,--scenario", o.scenario, "scenario file (the same for every process of the run)")
@@ -108,7 +109,7 @@ Options ParseOptions(int argc, char** argv, const std::string& name, const std::
   app.add_flag("--without-monitor", [&](std::int64_t) { o.with_monitor = false; }, "do not wait for a monitor");
   app.add_option("--layout", o.layout,
                  "the agent processes' groups, the same for every process of a run: 1-50/51-100, chunks:50 "
-                 "(default: each vehicle alone, an agent's --id as one group)")
+                 "(default $SWARM_LAYOUT, else each vehicle alone and an agent's --id as one group)")
       ->type_name("SPEC");
   app.add_flag("--fatal-loss", o.fatal_loss,
                "real time: a lost agent ends the run (default: the plant holds its last command, the run goes on, degraded)");

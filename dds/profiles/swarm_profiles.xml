@@ -324,7 +324,8 @@
       * TRANSIENT_LOCAL + KEEP_LAST 1 per instance (instance = role, id): a
         monitor or leader that starts late still gets every process's latest
         status; an overwritten intermediate state (ready -> running) is fine.
-      * max_instances 256: 50+ agents plus leader, plant, monitor.
+      * max_instances 10016: one per controller (at most 10000, the
+        loader's limit) plus leader, plant, monitor; allocated as they come.
       * Same reliability timing as the streams.
     -->
     <publisher profile_name="swarm_status_writer">
@@ -334,8 +335,8 @@
           <depth>1</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>256</max_samples>
-          <max_instances>256</max_instances>
+          <max_samples>10016</max_samples>
+          <max_instances>10016</max_instances>
           <max_samples_per_instance>1</max_samples_per_instance>
           <allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
@@ -364,8 +365,8 @@
           <depth>1</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>256</max_samples>
-          <max_instances>256</max_instances>
+          <max_samples>10016</max_samples>
+          <max_instances>10016</max_instances>
           <max_samples_per_instance>1</max_samples_per_instance>
           <allocated_samples>16</allocated_samples>
         </resourceLimitsQos>

@@ -59,7 +59,7 @@ eth0_watch_start
 
 # 1-2. Complete run, equal to the in-process engine.
 "$swarm" sim "$scenario" --out "$tmp/sim" >/dev/null || bad "swarm sim failed"
-if "$swarm" run "$scenario" --out "$tmp/dds" > "$tmp/run.log" 2>&1; then
+if "$swarm" run "$scenario" --agents-per-process 1 --out "$tmp/dds" > "$tmp/run.log" 2>&1; then
   ok "swarm run completed"
 else
   bad "swarm run failed: $(tail -n 3 "$tmp/run.log")"
@@ -112,7 +112,7 @@ fi
 # jq FILTER of a summary.json: jq_of FILE FILTER.
 jq_of() { jq -r "$2" "$1" 2>/dev/null; }
 json() { jq_of "$1" ".fleet.$2"; }
-"$swarm" run "$src/scenarios/paper_smc.pbtxt" --out "$tmp/dds_smc" > "$tmp/smc.log" 2>&1 || bad "SMC run failed: $(tail -n 2 "$tmp/smc.log")"
+"$swarm" run "$src/scenarios/paper_smc.pbtxt" --agents-per-process 1 --out "$tmp/dds_smc" > "$tmp/smc.log" 2>&1 || bad "SMC run failed: $(tail -n 2 "$tmp/smc.log")"
 tv_lpf=$(json "$tmp/dds/summary.json" mean_tv_tau_per_s)
 tv_smc=$(json "$tmp/dds_smc/summary.json" mean_tv_tau_per_s)
 emax=$(json "$tmp/dds/summary.json" max_abs_e_tail_m)
@@ -157,7 +157,7 @@ fi
 # 2b. Invalid samples from a rogue participant (unknown id, stale step, NaN)
 #     are rejected and counted, and the result is still exactly the engine's.
 domain=$(( 150 + $$ % 50 ))
-"$swarm" run "$scenario" --domain $domain --run-id rogue-$$ --out "$tmp/rogue" > "$tmp/rogue.log" 2>&1 &
+"$swarm" run "$scenario" --agents-per-process 1 --domain $domain --run-id rogue-$$ --out "$tmp/rogue" > "$tmp/rogue.log" 2>&1 &
 launcher=$!
 launched+=("$launcher")
 "$build/tests/dds/rogue_publisher" $domain 2 rogue-$$ > "$tmp/rogue_pub.log" 2>&1
@@ -266,6 +266,15 @@ else
   bad "grouped run failed or its logs are not agents1-3.log, agents4-5.log: $(tail -n 3 "$tmp/grouped.log")"
 fi
 
+# 3b. The default layout (--agents-per-process auto: on this machine all five
+#     controllers in one process, README): bit for bit the engine's result.
+if "$swarm" run "$scenario" --out "$tmp/auto" > "$tmp/auto.log" 2>&1 && [ -s "$tmp/auto/logs/agents1-5.log" ] &&
+   cmp -s "$tmp/sim/timeseries.csv" "$tmp/auto/timeseries.csv"; then
+  ok "default layout (auto: one agent process, 1-5): timeseries identical to the engine's"
+else
+  bad "default layout run failed, or not agents1-5, or differs: $(ls "$tmp/auto/logs" 2>/dev/null | tr '\n' ' ') $(tail -n 3 "$tmp/auto.log")"
+fi
+
 # 4. A bad scenario: every process exits 2 with FILE:LINE: FIELD, writes nothing.
 sed 's/position_m: \[20, -30, -100\]/position_m: [20, -30]/' "$scenario" > "$tmp/bad.pbtxt"
 line=$(grep -n 'position_m: \[20, -30\]' "$tmp/bad.pbtxt" | cut -d: -f1)
@@ -291,7 +300,7 @@ for d in badmon badrun badsim; do
 done
 
 # 5. Kill agent 3 mid-run.
-"$swarm" run "$scenario" --out "$tmp/kill" --step-timeout 5 > "$tmp/kill.log" 2>&1 &
+"$swarm" run "$scenario" --agents-per-process 1 --out "$tmp/kill" --step-timeout 5 > "$tmp/kill.log" 2>&1 &
 launcher=$!
 launched+=("$launcher")
 for _ in $(seq 1 600); do
@@ -368,6 +377,7 @@ unset SWARM_RUN_ID
 domain=$(( 200 + $$ % 20 ))
 mkdir -p "$tmp/slow"
 export SWARM_RUN_ID=slow-$$
+export SWARM_LAYOUT=1-3  # agents 1-3 in one process: every process is told
 pids=()
 "$build/plant/swarm_plant" --domain $domain --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/plant.log" 2>&1 & pids+=($!)
 "$build/leader/swarm_leader" --domain $domain --step-timeout 2 "$tmp/short.pbtxt" > "$tmp/slow/leader.log" 2>&1 & pids+=($!)
@@ -390,10 +400,10 @@ if [ "$codes" = " 0 0 0 0 0 0" ] && [ -z "$(differs "$tmp/slow-sim/timeseries.cs
 else
   bad "slow start: exit codes$codes; $(tail -qn 1 "$tmp"/slow/*.log | tr '\n' ' ')"
 fi
-unset SWARM_RUN_ID
+unset SWARM_RUN_ID SWARM_LAYOUT
 
 # 5b. Ctrl-C (SIGINT) to the launcher stops every child.
-"$swarm" run "$scenario" --out "$tmp/int" > "$tmp/int.log" 2>&1 &
+"$swarm" run "$scenario" --agents-per-process 1 --out "$tmp/int" > "$tmp/int.log" 2>&1 &
 launcher=$!
 launched+=("$launcher")
 for _ in $(seq 1 600); do
@@ -416,7 +426,7 @@ fi
 # 5c. Non-virtual leader: the leader forwards a vehicle's state topic (here
 #     vehicle 1's own plant state, so the check is exact): with vehicle 1's
 #     clearance zero in x, p^d_1x at step k is p_1x at step k-1.
-if "$swarm" run "$tmp/short.pbtxt" --leader-follow swarm/state/1 --out "$tmp/follow" > "$tmp/follow.log" 2>&1; then
+if "$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --leader-follow swarm/state/1 --out "$tmp/follow" > "$tmp/follow.log" 2>&1; then
   mism=$(awk -F, 'NR > 2 { if ($5 != prev) bad++ } NR > 1 { prev = $2 } END { print bad + 0 }' "$tmp/follow/timeseries.csv")
   if [ "$mism" = 0 ]; then ok "the leader forwarded vehicle 1's state at every step"; else bad "leader --follow: $mism steps differ"; fi
 else
@@ -426,7 +436,7 @@ fi
 # 5e. A leader that follows a vehicle whose state gives no leader state (it
 #     hovers: no course) fails the run with that reason, named; it does not
 #     stall silently inside its DDS listener.
-"$swarm" run "$tmp/short.pbtxt" --leader-follow swarm/hover --run-id hover-$$ --domain $(( 20 + $$ % 20 )) \
+"$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --leader-follow swarm/hover --run-id hover-$$ --domain $(( 20 + $$ % 20 )) \
   --out "$tmp/hover" > "$tmp/hover.log" 2>&1 &
 launcher=$!
 launched+=("$launcher")
@@ -444,7 +454,7 @@ fi
 
 # 6. A NaN command (test hook) is rejected and counted, and never reaches the
 #    plant; the run says it is degraded, and --allow-degraded makes that exit 0.
-"$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --out "$tmp/nan-strict" > "$tmp/nan-strict.log" 2>&1
+"$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --inject-nan-at 2:50 --out "$tmp/nan-strict" > "$tmp/nan-strict.log" 2>&1
 rc=$?
 if [ $rc -eq 3 ] && grep -q '"status": "degraded"' "$tmp/nan-strict/summary.json" &&
    grep -q "swarm run: the run is DEGRADED: 1 commands rejected by the plant" "$tmp/nan-strict.log"; then
@@ -452,7 +462,7 @@ if [ $rc -eq 3 ] && grep -q '"status": "degraded"' "$tmp/nan-strict/summary.json
 else
   bad "NaN command without --allow-degraded: exit $rc, $(grep -i degraded "$tmp/nan-strict.log" | tail -n 1)"
 fi
-if "$swarm" run "$tmp/short.pbtxt" --inject-nan-at 2:50 --allow-degraded --out "$tmp/nan" > "$tmp/nan.log" 2>&1; then
+if "$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --inject-nan-at 2:50 --allow-degraded --out "$tmp/nan" > "$tmp/nan.log" 2>&1; then
   nan_health="\"plant_rejected_commands\": $(jq_of "$tmp/nan/summary.json" '.health.vehicles[] | select(.id == 2) | .plant_rejected_commands')"
   if grep -q "rejected commands 1," "$tmp/nan/logs/plant.log" && ! grep -qi nan "$tmp/nan/timeseries.csv" &&
      [ "$nan_health" = '"plant_rejected_commands": 1' ]; then
@@ -468,7 +478,7 @@ fi
 start_ms=$(( $(date +%s%N) / 1000000 ))
 # (--allow-degraded: this checks the pacing; a late command on a loaded
 # machine is reported, not a failure here.)
-if "$swarm" run "$tmp/short.pbtxt" --realtime=1 --allow-degraded --out "$tmp/rt1" > "$tmp/rt1.log" 2>&1; then
+if "$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --realtime=1 --allow-degraded --out "$tmp/rt1" > "$tmp/rt1.log" 2>&1; then
   wall_ms=$(( $(date +%s%N) / 1000000 - start_ms ))
   # 3 s simulated at 1x cannot take less than 3 s of wall time (2.9 s allows for timer granularity).
   if [ "$wall_ms" -ge 2900 ] && grep -q '"mode": "dds-realtime"' "$tmp/rt1/summary.json"; then
@@ -479,7 +489,7 @@ if "$swarm" run "$tmp/short.pbtxt" --realtime=1 --allow-degraded --out "$tmp/rt1
 else
   bad "real-time run at 1x failed: $(tail -n 2 "$tmp/rt1.log")"
 fi
-"$swarm" run "$tmp/short.pbtxt" --realtime=200 --out "$tmp/rt200" > "$tmp/rt200.log" 2>&1
+"$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --realtime=200 --out "$tmp/rt200" > "$tmp/rt200.log" 2>&1
 rc=$?
 if [ $rc -eq 3 ]; then
   missed=$(sed -n 's/.*missed commands \([0-9]*\).*/\1/p' "$tmp/rt200/logs/plant.log")
@@ -505,7 +515,7 @@ case " \$* " in *" --id 2 "*) echo \$\$ > "$tmp/stuck.pid"; exec sleep 300 ;; es
 EOS
 chmod +x "$tmp/stuckbin/swarm_agent"
 start=$(date +%s)
-if SWARM_BIN_DIR="$tmp/stuckbin" "$swarm" run "$tmp/short.pbtxt" --out "$tmp/stuck" > "$tmp/stuck.log" 2>&1; then
+if SWARM_BIN_DIR="$tmp/stuckbin" "$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --out "$tmp/stuck" > "$tmp/stuck.log" 2>&1; then
   bad "a process stuck in its shutdown: the run still exited 0"
 elif grep -q "agent 2 did not exit within 20 s after the run ended" "$tmp/stuck.log" && [ -s "$tmp/stuck.pid" ] &&
      ! kill -0 "$(cat "$tmp/stuck.pid")" 2>/dev/null; then
@@ -559,7 +569,7 @@ no_partials() { [ -z "$(ls "$1"/*.partial 2>/dev/null)" ]; }
 #     same domain outside both runs: each run is healthy (exit 0) and equals
 #     its own engine result.
 domain=$(( 60 + $$ % 20 ))
-"$swarm" run "$tmp/p20.pbtxt" --domain $domain --out "$tmp/mixA" > "$tmp/mixA.log" 2>&1 &
+"$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --domain $domain --out "$tmp/mixA" > "$tmp/mixA.log" 2>&1 &
 launcher=$!
 launched+=("$launcher")
 hand_run "$tmp/mixB" "mixB-$$" $domain "$tmp/p20kp.pbtxt"
@@ -609,7 +619,7 @@ fi
 # 9c. A frozen agent in real time (SIGSTOP for 1.5 s at 5x): the run completes,
 #     says it is degraded on the console and in summary.json, and exits 3; the
 #     plant counts vehicle 3 lost while frozen and takes it back after SIGCONT.
-"$swarm" run "$tmp/p20.pbtxt" --realtime=5 --out "$tmp/frozen" > "$tmp/frozen.log" 2>&1 &
+"$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --realtime=5 --out "$tmp/frozen" > "$tmp/frozen.log" 2>&1 &
 launcher=$!
 launched+=("$launcher")
 wait_for_t "$tmp/frozen.log" "t =    5"
@@ -639,7 +649,7 @@ fi
 kill_agent3_at_5s() {
   local name=$1 factor=$2
   shift 2
-  "$swarm" run "$tmp/p20.pbtxt" --realtime="$factor" "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
+  "$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --realtime="$factor" "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
   launcher=$!
   launched+=("$launcher")
   wait_for_t "$tmp/$name.log" "t =    5"
@@ -695,7 +705,7 @@ fi
 #     exit 1 naming the killed process, no process left, no outputs; what the
 #     monitor logged before the failure is kept (run.swlog.incomplete) and reads.
 for role in plant leader monitor; do
-  "$swarm" run "$tmp/p20.pbtxt" --out "$tmp/k-$role" > "$tmp/k-$role.log" 2>&1 &
+  "$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --out "$tmp/k-$role" > "$tmp/k-$role.log" 2>&1 &
   launcher=$!
   launched+=("$launcher")
   wait_for_t "$tmp/k-$role.log" "t =    5"

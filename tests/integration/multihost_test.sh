@@ -85,7 +85,9 @@ run() {
   local name=$1 scen=$2 profile=$3; shift 3
   local out="$tmp/$name" envs=()
   mkdir -p "$out/logs"
-  local common=(--run-id "mh-$name-$$" --domain 7 --step-timeout 8 --startup-timeout 60 "$@" "$scen")
+  local layout=()
+  [ -n "${GROUPED:-}" ] && layout=(--layout 3-5)  # every process is told the groups
+  local common=(--run-id "mh-$name-$$" --domain 7 --step-timeout 8 --startup-timeout 60 "${layout[@]}" "$@" "$scen")
   envs_for() {
     echo "SWARM_DDS_PROFILE=$profile SWARM_DDS_INTERFACE=$net.$1 SWARM_DDS_DISCOVERY_SERVER=$net.1:11811"
   }
