@@ -15,7 +15,7 @@ namespace swarm::agents {
 using runtime::Clock;
 
 AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
-                   dds::Participant& participant, LocalBus& bus, runtime::StatusHub& status_hub, GroupLink& link)
+                   LocalBus& bus, runtime::StatusBoard& status, GroupLink& link)
     : s_(scenario),
       o_(options),
       id_(id),
@@ -29,6 +29,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
       }()),
       bus_(bus),
       link_(link),
+      status_(status),
       last_step_(scenario.scenario.timing.control_steps()),
       period_(scenario.scenario.timing.control_period_s),
       steps_(scenario.scenario.network, static_cast<int>(id) - 1, agent_.neighbour_indices(),
@@ -40,20 +41,6 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   neighbour_silence_s_ = runtime::NeighbourSilenceS(o_, s_.scenario.timing.control_period_s);
   patience_ = runtime::WritePatience(o_, s_.scenario.timing.control_period_s);
   heard_from_.assign(neighbour_ids_.size(), Clock::now());
-  status_ = std::make_unique<runtime::StatusBoard>(participant, id, runtime::Role::kAgent,
-                                                   runtime::MakeIdentity(scenario, options),
-                                                   [this](const msg::Status&) { cv_.notify_all(); }, &status_hub);
-  // While its telemetry flows (a batch every few steps) that is its heartbeat
-  // for the monitor, and its commands are for the plant: it beats only when
-  // it has sent no telemetry for a beat period (starting, waiting, stalled,
-  // done, or in slow real time).
-  status_->SetBeatWhen([this] {
-    const auto last = Clock::time_point(Clock::duration(last_telemetry_ns_.load()));
-    return Clock::now() - last >= runtime::kBeatPeriod;
-  });
-  std::vector<uint32_t> watched{runtime::kPlantStatusId, runtime::kLeaderStatusId};
-  if (o_.with_monitor) watched.push_back(runtime::kMonitorStatusId);
-  status_->Watch(watched);
   telemetry_.id(id);
   // Neighbour-restricted: this controller hears each neighbour's errors and
   // nothing else; a neighbour whose controller runs in this process on the
@@ -70,7 +57,6 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   }
   link_.OnLeader([this](const msg::LeaderBlock& m) { Locked([&] { OnLeader(m); }); });
   link_.OnState(id, [this](const msg::VehicleState& m) { Locked([&] { OnState(m); }); });
-  (void)participant;
 }
 
 AgentApp::~AgentApp() = default;
@@ -285,7 +271,7 @@ std::string AgentApp::Missing() const {
     if (!steps_.HasNeighbour(k)) {
       o << (any ? "," : "") << " the error of neighbour " << neighbour_ids_[k];
       if (remote_[k] &&  // a controller of this process cannot be gone alone
-          (link_.Gone(neighbour_ids_[k]) || runtime::Silent(*status_, neighbour_ids_[k], heard_from_[k], Clock::now()))) {
+          (link_.Gone(neighbour_ids_[k]) || runtime::Silent(status_, link_.StatusIdOf(neighbour_ids_[k]), heard_from_[k], Clock::now()))) {
         o << " (agent " << neighbour_ids_[k] << " is gone)";
       }
       any = true;
@@ -310,8 +296,8 @@ int AgentApp::Run() {
     };
     engine::log::Info(me + ": neighbours over DDS " + heard(true) + ", on the local bus " + heard(false));
   }
-  link_.AwaitParties(*status_, me, o_.startup_timeout_s);  // the process's endpoints, once for all its controllers
-  status_->Publish(runtime::RunState::kReady);
+  link_.AwaitParties(status_, me, o_.startup_timeout_s);  // the process's endpoints, once for all its controllers
+  status_.Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   last_progress_ = Clock::now();
   // Until the plant's first state arrives it may still wait for slower
@@ -335,7 +321,7 @@ int AgentApp::Run() {
     if (Clock::now() < next_watch) continue;
     next_watch = Clock::now() + std::chrono::milliseconds(50);
     if (o_.realtime_factor > 0.0 && have_first_state_ && !done_) WaiveSilentNeighbours();
-    runtime::WatchOnce(*status_, limit, last_progress_, [&] { return Missing(); });
+    runtime::WatchOnce(status_, limit, last_progress_, [&] { return Missing(); });
   }
   // The snapshot for the done line, while no listener can change it.
   std::ostringstream done;
@@ -351,9 +337,9 @@ int AgentApp::Run() {
   for (size_t k = 0; k < neighbour_ids_.size(); ++k) silent_neighbour = silent_neighbour || steps_.waived(k);
   lock.unlock();
   link_.Finish(patience_ + std::chrono::seconds(1), !silent_neighbour);
-  status_->Publish(runtime::RunState::kDone);
+  status_.Publish(runtime::RunState::kDone);
   engine::log::Info(done.str());
-  if (o_.with_monitor) runtime::AwaitMonitor(*status_);
+  if (o_.with_monitor) runtime::AwaitMonitor(status_);
   return runtime::kExitOk;
 }
 

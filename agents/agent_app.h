@@ -44,10 +44,13 @@ class AgentApp {
   // controllers; it must outlive this too.
   // `link`: the process's DDS endpoints (its handlers are registered here,
   // before link.Open()); it must outlive this.
-  AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id,
-           dds::Participant& participant, LocalBus& bus, runtime::StatusHub& status_hub, GroupLink& link);
+  // `status`: the process's one status board (its controllers are its
+  // members, runtime::StatusBoard::SetMembers); it must outlive this.
+  AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id, LocalBus& bus,
+           runtime::StatusBoard& status, GroupLink& link);
   ~AgentApp();
   int Run();
+  void Wake() { cv_.notify_all(); }  // news on the status board
 
  private:
   void OnState(const msg::VehicleState& m);
@@ -82,6 +85,7 @@ class AgentApp {
   std::vector<uint32_t> neighbour_ids_;
   LocalBus& bus_;
   GroupLink& link_;
+  runtime::StatusBoard& status_;
   std::vector<char> remote_;  // per neighbour slot: heard over DDS (not on bus_)
   // Computed by Advance, written by Send (mu_ released).
   std::vector<msg::TrackingError> errors_out_;
@@ -108,7 +112,6 @@ class AgentApp {
   bool have_first_state_ = false;  // a state from the plant has arrived: the run has started
   std::atomic<int64_t> last_telemetry_ns_{0};  // when telemetry was last sent (steady clock): a heartbeat
 
-  std::unique_ptr<runtime::StatusBoard> status_;
   msg::TelemetryBatch telemetry_;  // computed steps not yet handed over (dds::kTelemetryBatchSteps at a time)
 };
 

@@ -59,6 +59,8 @@ class GroupLink {
 
   // True if vehicle `id` runs in another process (heard over DDS).
   bool Remote(uint32_t id) const { return layout_.GroupOf(id) != group_; }
+  // The status id of vehicle `id`'s agent process: its group's first vehicle.
+  uint32_t StatusIdOf(uint32_t id) const { return layout_.Name(layout_.GroupOf(id)); }
   // The reader of remote vehicle `id`'s group has lost its writer.
   bool Gone(uint32_t id) const;
 

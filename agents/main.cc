@@ -27,8 +27,23 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
   swarm::dds::Participant participant(runtime::MakeParticipantConfig(o, ParticipantName(o.ids)));
   // Errors between this process's controllers go over the bus (local_bus.h).
   swarm::agents::LocalBus bus(o.ids);
-  // One swarm/status reader for all the controllers of this process.
-  runtime::StatusHub status_hub(participant);
+  runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout));
+  // One status for the process (its group's first vehicle id), whatever the
+  // number of its controllers: each is a member (ready when all are, ...).
+  struct Wakers {
+    std::mutex mu;
+    std::vector<swarm::agents::AgentApp*> apps;
+    void All() {
+      std::lock_guard<std::mutex> lock(mu);
+      for (auto* a : apps) a->Wake();
+    }
+  } wakers;
+  runtime::StatusBoard status(participant, layout.Name(layout.GroupOf(o.ids.front())), runtime::Role::kAgent,
+                              runtime::MakeIdentity(s, o), [&wakers](const swarm::msg::Status&) { wakers.All(); });
+  status.SetMembers(o.ids.size());
+  std::vector<uint32_t> watched{runtime::kPlantStatusId, runtime::kLeaderStatusId};
+  if (o.with_monitor) watched.push_back(runtime::kMonitorStatusId);
+  status.Watch(watched);
   // The process's DDS endpoints, batched (group_link.h).
   swarm::agents::GroupLink link(s, o, layout, o.ids, participant);
   std::vector<std::unique_ptr<swarm::agents::AgentApp>> apps;
@@ -36,10 +51,17 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
   // reaches the controllers.
   struct CloseAll {
     swarm::agents::GroupLink& link;
-    ~CloseAll() { link.CloseReaders(); }
-  } close_all{link};
+    Wakers& wakers;
+    ~CloseAll() {
+      link.CloseReaders();
+      std::lock_guard<std::mutex> lock(wakers.mu);
+      wakers.apps.clear();  // the status board outlives the controllers
+    }
+  } close_all{link, wakers};
   for (uint32_t id : o.ids) {
-    apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, participant, bus, status_hub, link));
+    apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, bus, status, link));
+    std::lock_guard<std::mutex> lock(wakers.mu);
+    wakers.apps.push_back(apps.back().get());
   }
   bus.Seal();
   link.Open();

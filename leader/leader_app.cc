@@ -128,9 +128,10 @@ void LeaderApp::FailIfFailed(std::unique_lock<std::mutex>& lock) {
 
 int LeaderApp::Run() {
   const int agents = static_cast<int>(s_.scenario.vehicles.size());
-  // One reader of swarm/leader per agent process (runtime::Layout).
-  const int processes = static_cast<int>(
-      runtime::Layout::Parse("--layout", o_.layout, static_cast<uint32_t>(agents)).size());
+  // One reader of swarm/leader and one status per agent process (runtime::Layout).
+  const runtime::Layout layout = runtime::Layout::Parse("--layout", o_.layout, static_cast<uint32_t>(agents));
+  const int processes = static_cast<int>(layout.size());
+  runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout));
   std::vector<runtime::Party> parties{
       runtime::MatchedAtLeast([&] { return clock_sub_->matched(); }, 1, "the plant"),
       runtime::MatchedAtLeast([&] { return leader_pub_->matched(); }, processes, "the agent processes")};
@@ -138,7 +139,7 @@ int LeaderApp::Run() {
   // is ready: only then has its reader matched this writer too. A reader that
   // has not yet discovered the writer drops the sample, and on a lossy link
   // that discovery can come well after the writer's side is matched.
-  for (int i = 1; i <= agents; ++i) parties.push_back(runtime::ReadyParty(*status_, static_cast<uint32_t>(i)));
+  for (size_t g = 0; g < layout.size(); ++g) parties.push_back(runtime::ReadyParty(*status_, layout.Name(g)));
   runtime::WaitForParties(parties, *status_, "leader", o_.startup_timeout_s);
   {
     std::unique_lock<std::mutex> lock(mu_);

@@ -50,6 +50,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   rolling_ << "t,tau_tv_per_s,tau_sign_changes_per_s,tau_ripple_rms,tau_hf_fraction,"
               "u_tv_per_s,u_sign_changes_per_s,u_ripple_rms,u_hf_fraction\n";
   started_ = Clock::now();
+  runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout_));
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_monitor"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kMonitorStatusId, runtime::Role::kMonitor,
                                                    runtime::MakeIdentity(s_, o_),
@@ -58,7 +59,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   // In real time a lost agent is the plant's to judge (its states' lost
   // flag), unless --fatal-loss; in lockstep one gone agent ends the run.
   if (o_.realtime_factor <= 0.0 || o_.fatal_loss) {
-    for (size_t i = 0; i < n_; ++i) watched.push_back(static_cast<uint32_t>(i + 1));
+    for (size_t g = 0; g < layout_.size(); ++g) watched.push_back(layout_.Name(g));  // one status per agent process
   }
   status_->Watch(watched);
   for (size_t g = 0; g < layout_.size(); ++g) {
@@ -173,7 +174,7 @@ void MonitorApp::OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b) {
     const bool ours = m.id() >= 1 && m.id() <= n_ && layout_.GroupOf(m.id()) == g;
     // A record of a vehicle of another group: refused (as foreign) and counted with the group's first.
     const size_t i = ours ? m.id() - 1 : layout_.Name(g) - 1;
-    if (ours && m.id() != alive) status_->Alive(alive = m.id());  // its telemetry is the agent's heartbeat
+    if (ours && alive == 0) status_->Alive(alive = layout_.Name(g));  // its telemetry is the agent process's heartbeat
     OnTelemetry(i, m);
   }
   Flush();

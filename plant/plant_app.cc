@@ -36,6 +36,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   loss_silence_s_ = runtime::LossSilenceS(o_, s_.scenario.timing.control_period_s);
   patience_ = runtime::WritePatience(o_, s_.scenario.timing.control_period_s);
   heard_from_.assign(n_, Clock::now());
+  runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout_));
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
                                                    runtime::MakeIdentity(s_, o_),
@@ -229,8 +230,9 @@ std::string PlantApp::GoneAgents(bool except_done, Clock::time_point now) const 
   std::string lost;
   for (size_t i = 0; i < n_; ++i) {
     const auto id = static_cast<uint32_t>(i + 1);
-    const bool gone = command_subs_[layout_.GroupOf(id)]->gone() || runtime::Silent(*status_, id, heard_from_[i], now);
-    if (!gone || (except_done && status_->Seen(id, runtime::RunState::kDone))) continue;
+    const uint32_t process = layout_.Name(layout_.GroupOf(id));  // its agent process's status id
+    const bool gone = command_subs_[layout_.GroupOf(id)]->gone() || runtime::Silent(*status_, process, heard_from_[i], now);
+    if (!gone || (except_done && status_->Seen(process, runtime::RunState::kDone))) continue;
     lost += (lost.empty() ? "" : ", ") + std::to_string(id);
   }
   return lost;
@@ -244,7 +246,7 @@ std::string PlantApp::GoneMessage(const std::string& vehicles) {
 void PlantApp::NoteLosses(Clock::time_point now) {
   for (size_t i = 0; i < n_; ++i) {
     const auto id = static_cast<uint32_t>(i + 1);
-    if (lost_[i] || status_->Seen(id, runtime::RunState::kDone)) continue;
+    if (lost_[i] || status_->Seen(layout_.Name(layout_.GroupOf(id)), runtime::RunState::kDone)) continue;
     const double silent = std::chrono::duration<double>(now - heard_from_[i]).count();
     const bool writer_left = command_subs_[layout_.GroupOf(id)]->gone();
     if (!writer_left && silent <= loss_silence_s_) continue;
@@ -277,7 +279,7 @@ std::string PlantApp::LostAgents() {
 int PlantApp::Run() {
   std::vector<runtime::Party> parties;
   std::vector<uint32_t> ids{runtime::kLeaderStatusId};
-  for (size_t i = 0; i < n_; ++i) ids.push_back(static_cast<uint32_t>(i + 1));
+  for (size_t g = 0; g < layout_.size(); ++g) ids.push_back(layout_.Name(g));  // one status per agent process
   if (o_.with_monitor) ids.push_back(runtime::kMonitorStatusId);
   for (uint32_t id : ids) parties.push_back(runtime::ReadyParty(*status_, id));
   // Every reader of a state topic must be matched on this side too before

@@ -90,6 +90,14 @@ Layout Layout::Parse(const std::string& opt, const std::string& spec, uint32_t v
   return l;
 }
 
+std::map<uint32_t, std::string> AgentGroupNames(const Layout& layout) {
+  std::map<uint32_t, std::string> names;
+  for (size_t g = 0; g < layout.size(); ++g) {
+    if (layout.group(g).size() > 1) names[layout.Name(g)] = "agents " + IdRanges(layout.group(g));
+  }
+  return names;
+}
+
 std::string Layout::Canonical() const {
   std::string s;
   for (const auto& g : groups_) s += (s.empty() ? "" : "/") + IdRanges(g);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,10 @@ class Layout {
   std::vector<std::vector<uint32_t>> groups_;  // ascending ids, groups by first id
   std::vector<size_t> group_of_;
 };
+
+// Status names of the agent processes of groups of several vehicles:
+// group name -> "agents 1-500" (runtime::SetAgentGroupNames).
+std::map<uint32_t, std::string> AgentGroupNames(const Layout& layout);
 
 // "1-3,7": ascending ids as ranges (the form --id takes).
 std::string IdRanges(const std::vector<uint32_t>& ids);

@@ -11,10 +11,25 @@ bool Primary(const std::string& message) { return message.rfind("stopping: ", 0)
 
 }  // namespace
 
+namespace {
+std::mutex group_names_mu;
+std::map<uint32_t, std::string> group_names;
+}  // namespace
+
+void SetAgentGroupNames(std::map<uint32_t, std::string> names) {
+  std::lock_guard<std::mutex> lock(group_names_mu);
+  group_names = std::move(names);
+}
+
 std::string StatusName(uint32_t id) {
   if (id == kLeaderStatusId) return "leader";
   if (id == kPlantStatusId) return "plant";
   if (id == kMonitorStatusId) return "monitor";
+  {
+    std::lock_guard<std::mutex> lock(group_names_mu);
+    const auto it = group_names.find(id);
+    if (it != group_names.end()) return it->second;
+  }
   return "agent " + std::to_string(id);
 }
 
@@ -104,9 +119,20 @@ void StatusBoard::BeatLoop() {
   }
 }
 
+void StatusBoard::SetMembers(size_t members) {
+  std::lock_guard<std::mutex> lock(beat_mu_);
+  members_ = std::max<size_t>(1, members);
+}
+
 void StatusBoard::Publish(RunState state, const std::string& message) {
   {
     std::lock_guard<std::mutex> lock(beat_mu_);
+    if (state != RunState::kFailed && state != RunState::kStarting && members_ > 1) {
+      // A shared board: the process has reached `state` when all its members have.
+      if (++reached_[state] < members_) return;
+    }
+    // A shared board: one member's failure stays the process's last word.
+    if (members_ > 1 && last_state_ == RunState::kFailed && state != RunState::kFailed) return;
     last_state_ = state;
     last_message_ = message;
   }

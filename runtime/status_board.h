@@ -28,11 +28,17 @@ enum class Role : uint32_t { kLeader = 0, kPlant = 1, kAgent = 2, kMonitor = 3 }
 // a process's own start-up waits are over.
 enum class RunState : uint32_t { kStarting = 0, kReady = 1, kRunning = 2, kDone = 3, kFailed = 4 };
 
-// Status instance ids: agents use their vehicle id (1..n).
+// Status instance ids: an agent process uses the first vehicle id of its
+// group (runtime::Layout): one status per process, whatever the number of
+// controllers it runs.
 inline constexpr uint32_t kLeaderStatusId = 1000001;
 inline constexpr uint32_t kPlantStatusId = 1000002;
 inline constexpr uint32_t kMonitorStatusId = 1000003;
-std::string StatusName(uint32_t status_id);  // "agent 3", "plant", ...
+std::string StatusName(uint32_t status_id);  // "agent 3", "agents 1-500", "plant", ...
+// How StatusName names the agent processes of groups of several vehicles
+// ("agents 1-500"); each process sets it from its layout. Without it an
+// agent status id is "agent <id>".
+void SetAgentGroupNames(std::map<uint32_t, std::string> names);
 
 using Clock = std::chrono::steady_clock;
 
@@ -84,6 +90,10 @@ class StatusBoard {
   StatusBoard(const StatusBoard&) = delete;
   StatusBoard& operator=(const StatusBoard&) = delete;
   void Publish(RunState state, const std::string& message = "");
+  // A board shared by `members` controllers (one agent process): Publish of
+  // kReady, kRunning or kDone is sent once every member has published it
+  // (the process is ready when all its controllers are); kFailed at once.
+  void SetMembers(size_t members);
   bool Seen(uint32_t id, RunState at_least) const;
   // When a status sample of `id` last arrived, if ever.
   std::optional<Clock::time_point> LastHeard(uint32_t id) const;
@@ -139,6 +149,8 @@ class StatusBoard {
   std::condition_variable beat_cv_;
   bool stop_beat_ = false;
   RunState last_state_ = RunState::kStarting;
+  size_t members_ = 1;
+  std::map<RunState, size_t> reached_;  // members that published each state (guarded by beat_mu_)
   std::string last_message_;
   std::function<void(const msg::Status&)> notify_;
   std::function<bool()> beat_due_;  // guarded by beat_mu_

@@ -326,9 +326,42 @@
         status; an overwritten intermediate state (ready -> running) is fine.
       * max_instances 10016: one per controller (at most 10000, the
         loader's limit) plus leader, plant, monitor; allocated as they come.
-      * Same reliability timing as the streams.
+      * Same reliability timing as the streams: heartbeat 100 ms on one host
+        (every controller has a status writer: with 1000 controllers in one
+        process a 2 ms heartbeat kept its event thread busy and its status
+        reader starved), 2 ms across hosts (swarm_status_writer_lan).
     -->
     <publisher profile_name="swarm_status_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>10016</max_samples>
+          <max_instances>10016</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><nanosec>10000000</nanosec></max_blocking_time>
+        </reliability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><nanosec>10000000</nanosec></nackSupressionDuration>
+      </times>
+    </publisher>
+    <!-- swarm_status_writer for several hosts: 2 ms heartbeat, no NACK suppression (a lost status is repaired at once). -->
+    <publisher profile_name="swarm_status_writer_lan">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
