@@ -305,6 +305,8 @@ int PlantApp::Run() {
   parties.push_back(runtime::MatchedAtLeast([this] { return clock_pub_->matched(); }, 1, "the leader (swarm/clock)"));
   runtime::WaitForParties(parties, *status_, "plant", o_.startup_timeout_s);
   status_->Publish(runtime::RunState::kRunning);
+  engine::log::Info(std::string("plant: ") + (o_.realtime_factor > 0.0 ? "real time" : "lockstep") + " from step 0, " +
+                    std::to_string(n_) + " vehicles in " + std::to_string(layout_.size()) + " agent processes");
   const auto t0 = Clock::now();
   std::unique_lock<std::mutex> lock(mu_);
   gate_->Open();

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's main command: set-up, build, and the paper scenario (Section 4)
-# as separate processes over DDS (leader, plant, 5 agents, monitor), loopback only.
+# as separate processes over DDS (leader, plant, the agent processes, monitor), loopback only.
 # Usage: tools/run-paper.sh [OUT_DIR]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
