@@ -81,22 +81,32 @@ std::vector<int> PlottedVehicles(const Summary& s, int n) {
 
 }  // namespace
 
-void RunGnuplot(const std::string& dir, const std::string& script) {
+void RunGnuplot(const std::string& dir, const std::string& script, int parts) {
   const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    // gnuplot dies with us: a monitor stopped mid-report leaves no orphan.
-    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(125);
-    if (chdir(dir.c_str()) != 0) _exit(126);
-    execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
+  std::vector<pid_t> pids;
+  for (int part = 1; part <= parts; ++part) {
+    // parts > 1: `gnuplot -e part=K` draws the K-th part of the figures,
+    // all parts at once (one per core).
+    const std::string define = "part=" + std::to_string(parts > 1 ? part : 0);
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      // gnuplot dies with us: a monitor stopped mid-report leaves no orphan.
+      if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(125);
+      if (chdir(dir.c_str()) != 0) _exit(126);
+      execlp("gnuplot", "gnuplot", "-e", define.c_str(), script.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    pids.push_back(pid);
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("gnuplot " + dir + "/" + script + " failed (exit " +
-                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+  int worst = 0;
+  for (pid_t pid : pids) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) worst = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  if (worst != 0) {
+    throw std::runtime_error("gnuplot " + dir + "/" + script + " failed (exit " + std::to_string(worst) +
                              "; is gnuplot installed? tools/setup.sh installs gnuplot-nox)");
   }
 }
@@ -165,9 +175,14 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << "array ids[" << m << "] = [";
   for (int k = 0; k < m; ++k) g << (k ? "," : "") << shown[static_cast<size_t>(k)] + 1;
   g << "]\n";
+  // Two parts, drawn at once by two gnuplot processes (RunGnuplot);
+  // `gnuplot report.gp` alone draws both.
+  g << "cs(i, s, a) = 2 + (i - 1) * 6 + s * 3 + a\n"
+    << "if (!exists(\"part\")) part = 0\n"
+    << "if (part == 0 || part == 1) {\n";
   // Fig. 4: desired (black) and achieved trajectories, markers every tenth of the run.
   g << "stats full(1) using 1 nooutput\n"
-    << "m = int(STATS_records / 10)\nif (m < 1) m = 1\n"
+    << "m = int(STATS_records / 10)\nm = m < 1 ? 1 : m\n"
     << "set output 'fig4_trajectory_3d.png'\n"
     << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
@@ -190,9 +205,9 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << "unset title\n";
   g << AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", Index(SignalId::e_m), "e [m]", m, file)
     << AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", Index(SignalId::ec_m), "e^c [m]", m, file)
+    << "}\nif (part == 0 || part == 2) {\n"
     << AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", Index(SignalId::tau_mps2), "tau [m/s^2]", m, file)
     << AxisPanels("sliding.png", "Sliding variable s", Index(SignalId::s), "s", m, file)
-    << "cs(i, s, a) = 2 + (i - 1) * 6 + s * 3 + a\n"
     << AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", m, steady, "cs")
     << AxisPanels("fig7_control_steady.png", "Controller output in the steady window (every control step)", 1,
                   "tau [m/s^2]", m, steady, "cs");
@@ -233,8 +248,9 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
          "else { plot NaN notitle }\n"
       << "unset multiplot\nset yrange [*:*]\nset ytics autofreq\nset xrange [*:*]\n";
   }
+  g << "}\n";
   WriteFileAtomically(dir + "/report.gp", g.str());
-  RunGnuplot(dir, "report.gp");
+  RunGnuplot(dir, "report.gp", 2);
 
   std::ostringstream md;
   md << "# " << title << "\n\n" << description << "\n\n";
