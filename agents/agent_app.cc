@@ -194,8 +194,13 @@ void AgentApp::Advance() {
       // plant with a hold, so that the lockstep stays a lockstep.
       commands_out_.push_back(runtime::HoldMsg(id_, k, k * period_));
     }
+    // Every kTelemetryBatchSteps steps, staggered by id: a process's
+    // controllers hand over their telemetry at different steps, so that its
+    // samples to the monitor spread over the steps (1000 controllers: some
+    // 1000 records a step, not 16000 every 16th step).
     if (!telemetry_.records().empty() &&
-        (telemetry_.records().size() >= dds::kTelemetryBatchSteps || static_cast<long>(k) >= last_step_ || !running)) {
+        ((k + id_) % dds::kTelemetryBatchSteps == dds::kTelemetryBatchSteps - 1 ||
+         telemetry_.records().size() >= dds::kTelemetryBatchSteps || static_cast<long>(k) >= last_step_ || !running)) {
       SendTelemetry();
     }
     steps_.Complete();
@@ -311,15 +316,19 @@ int AgentApp::Run() {
   // finds no room, and all telemetry (a writer that may block 5 s), is this
   // thread's. The watch over the others every 50 ms.
   auto next_watch = Clock::now();
+  // Real time watches for silent neighbours every 50 ms; lockstep only for a
+  // stall (10 s by default): every 250 ms (a process of 1000 controllers
+  // otherwise wakes 20000 times a second for it).
+  const auto watch_period = std::chrono::milliseconds(o_.realtime_factor > 0.0 ? 50 : 250);
   for (;;) {
-    cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return work_due_ || done_; });
+    cv_.wait_for(lock, watch_period, [&] { return work_due_ || done_; });
     if (work_due_ || done_) {
       work_due_ = false;
       Send(lock);
     }
     if (done_ && errors_out_.empty() && commands_out_.empty() && telemetry_out_.empty()) break;
     if (Clock::now() < next_watch) continue;
-    next_watch = Clock::now() + std::chrono::milliseconds(50);
+    next_watch = Clock::now() + watch_period;
     if (o_.realtime_factor > 0.0 && have_first_state_ && !done_) WaiveSilentNeighbours();
     runtime::WatchOnce(status_, limit, last_progress_, [&] { return Missing(); });
   }

@@ -58,7 +58,9 @@ GroupLink::~GroupLink() {
     std::lock_guard<std::mutex> lock(queue_mu_);
     stop_ = true;
   }
-  queue_cv_.notify_all();
+  stream_cv_.notify_all();
+  log_cv_.notify_all();
+  idle_cv_.notify_all();
   stream_thread_.join();
   log_thread_.join();
 }
@@ -118,6 +120,10 @@ void GroupLink::Open() {
                 ++rejected_;  // not of that group, or no neighbour of ours
                 continue;
               }
+              {
+                std::lock_guard<std::mutex> lock(received_mu_);
+                ++received_[e.id()];
+              }
               for (const auto& f : it->second) f(e);
             }
           });
@@ -129,6 +135,13 @@ void GroupLink::CloseReaders() {
   state_sub_.reset();
   leader_sub_.reset();
   error_subs_.clear();
+}
+
+std::string GroupLink::ReceivedFrom() const {
+  std::lock_guard<std::mutex> lock(received_mu_);
+  std::string s;
+  for (const auto& [id, count] : received_) s += (s.empty() ? "" : " ") + std::to_string(id) + "=" + std::to_string(count);
+  return s.empty() ? "none" : s;
 }
 
 bool GroupLink::Gone(uint32_t id) const {
@@ -144,7 +157,7 @@ void GroupLink::Post(std::vector<msg::TrackingError> errors, std::vector<msg::Co
   if (!telemetry.empty()) {
     std::lock_guard<std::mutex> lock(queue_mu_);
     for (msg::TelemetryBatch& b : telemetry) telemetry_.push_back(std::move(b));
-    queue_cv_.notify_all();
+    telemetry_due_ = true;  // the log thread is woken by the Flush that ends this callback
   }
   {
     std::lock_guard<std::mutex> lock(out_mu_);
@@ -199,6 +212,13 @@ bool GroupLink::WriteReliably(const Pending& p) {
 }
 
 void GroupLink::Flush() {
+  {
+    std::lock_guard<std::mutex> lock(queue_mu_);
+    if (telemetry_due_) {
+      telemetry_due_ = false;
+      log_cv_.notify_one();
+    }
+  }
   std::vector<msg::TrackingError> errors;
   std::vector<msg::Command> commands;
   {
@@ -227,13 +247,13 @@ void GroupLink::Flush() {
   if (k == batches.size()) return;
   std::lock_guard<std::mutex> lock(queue_mu_);
   for (; k < batches.size(); ++k) backlog_.push_back(std::move(batches[k]));
-  queue_cv_.notify_all();
+  stream_cv_.notify_one();
 }
 
 void GroupLink::StreamThread() {
   std::unique_lock<std::mutex> lock(queue_mu_);
   for (;;) {
-    queue_cv_.wait(lock, [&] { return stop_ || !backlog_.empty(); });
+    stream_cv_.wait(lock, [&] { return stop_ || !backlog_.empty(); });
     if (backlog_.empty()) return;  // stopping
     ++writing_;
     lock.unlock();
@@ -252,14 +272,14 @@ void GroupLink::StreamThread() {
     }
     lock.lock();
     --writing_;
-    queue_cv_.notify_all();
+    idle_cv_.notify_all();
   }
 }
 
 void GroupLink::LogThread() {
   std::unique_lock<std::mutex> lock(queue_mu_);
   for (;;) {
-    queue_cv_.wait(lock, [&] { return stop_ || !telemetry_.empty(); });
+    log_cv_.wait(lock, [&] { return stop_ || !telemetry_.empty(); });
     if (telemetry_.empty()) return;
     // Every record posted so far, in batches of up to dds::kBatchMax records.
     std::deque<msg::TelemetryBatch> posted;
@@ -280,7 +300,7 @@ void GroupLink::LogThread() {
     if (!out.records().empty()) telemetry_pub_->write(out);
     lock.lock();
     --writing_;
-    queue_cv_.notify_all();
+    idle_cv_.notify_all();
   }
 }
 
@@ -319,7 +339,7 @@ void GroupLink::Finish(std::chrono::milliseconds timeout, bool errors_too) {
   Flush();
   {
     std::unique_lock<std::mutex> lock(queue_mu_);
-    queue_cv_.wait_for(lock, timeout, [&] { return backlog_.empty() && telemetry_.empty() && writing_ == 0; });
+    idle_cv_.wait_for(lock, timeout, [&] { return backlog_.empty() && telemetry_.empty() && writing_ == 0; });
   }
   command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));

@@ -82,6 +82,10 @@ class GroupLink {
 
   // Samples refused by this process's readers (foreign vehicles, empty batches).
   uint64_t rejected() const { return rejected_.load(); }
+  // "51=1001 52=1001": the error samples this process's readers accepted,
+  // per sending vehicle (the integration test checks that they are exactly
+  // the neighbours of this process's vehicles that run elsewhere).
+  std::string ReceivedFrom() const;
   uint32_t name() const { return layout_.Name(group_); }
 
  private:
@@ -117,6 +121,8 @@ class GroupLink {
   std::vector<std::function<void(const msg::LeaderBlock&)>> leader_handlers_;
   std::map<uint32_t, std::vector<std::function<void(const msg::TrackingError&)>>> error_handlers_;
   std::atomic<uint64_t> rejected_{0};
+  mutable std::mutex received_mu_;
+  std::map<uint32_t, uint64_t> received_;  // accepted error samples per sending vehicle
 
   // Posted, not yet flushed.
   std::mutex out_mu_;
@@ -125,7 +131,12 @@ class GroupLink {
   // Stream samples for the stream thread (a write found no room), in order.
   std::mutex write_mu_;  // every stream write, and the check that nothing is queued
   std::mutex queue_mu_;
-  std::condition_variable queue_cv_;
+  // The stream thread waits on stream_cv_, the log thread on log_cv_,
+  // Finish on idle_cv_: a post wakes only the thread it is for, once per
+  // listener callback (with 500 controllers posting telemetry at different
+  // steps, one shared condition woke both threads thousands of times a second).
+  std::condition_variable stream_cv_, log_cv_, idle_cv_;
+  bool telemetry_due_ = false;  // posted since the log thread was last woken (guarded by queue_mu_)
   std::deque<Pending> backlog_;
   std::deque<msg::TelemetryBatch> telemetry_;  // for the log thread
   size_t writing_ = 0;  // batches the threads have taken and not finished

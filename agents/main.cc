@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "agents/agent_app.h"
+#include "engine/cmdline/log.h"
 
 namespace {
 
@@ -65,16 +66,27 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
   }
   bus.Seal();
   link.Open();
-  if (apps.size() == 1) return apps.front()->Run();
-  // One thread per controller: each waits for its own parties and steps in
-  // its own listeners; the process fails if any of them does.
-  std::vector<int> codes(apps.size(), runtime::kExitRuntime);
-  std::vector<std::thread> threads;
-  for (size_t k = 0; k < apps.size(); ++k) {
-    threads.emplace_back([&, k] { codes[k] = runtime::RunMain("swarm_agent", [&] { return apps[k]->Run(); }); });
+  int code = runtime::kExitRuntime;
+  if (apps.size() == 1) {
+    code = apps.front()->Run();
+  } else {
+    // One thread per controller: each waits for its own parties and steps in
+    // its own listeners; the process fails if any of them does.
+    std::vector<int> codes(apps.size(), runtime::kExitRuntime);
+    std::vector<std::thread> threads;
+    for (size_t k = 0; k < apps.size(); ++k) {
+      threads.emplace_back([&, k] { codes[k] = runtime::RunMain("swarm_agent", [&] { return apps[k]->Run(); }); });
+    }
+    for (std::thread& t : threads) t.join();
+    code = *std::max_element(codes.begin(), codes.end());
   }
-  for (std::thread& t : threads) t.join();
-  return *std::max_element(codes.begin(), codes.end());
+  if (code == runtime::kExitOk) {
+    // What this process heard over DDS, per sending vehicle: its vehicles'
+    // neighbours in other processes, and nothing else.
+    swarm::engine::log::Info(runtime::StatusName(link.name()) + ": error samples received over DDS from vehicles: " +
+                             link.ReceivedFrom() + "; refused " + std::to_string(link.rejected()));
+  }
+  return code;
 }
 
 }  // namespace
@@ -85,7 +97,8 @@ int main(int argc, char** argv) {
       "The controller of vehicle I: reads its own state, the leader and its graph neighbours'\n"
       "errors over DDS and publishes its command, its error and its telemetry.\n"
       "--id takes one vehicle (3) or several (1-5, 1,4,7-9): one controller each, in one process\n"
-      "and one DDS participant, with the topics separate processes would use; errors between\n"
-      "neighbours of the same process are handed over in memory instead of through DDS.",
+      "and one DDS participant, whose samples go in one batch per topic and step (docs/dds.md,\n"
+      "Groups); errors between neighbours of the same process are handed over in memory. Every\n"
+      "process of the run is then told the groups: --layout (or $SWARM_LAYOUT).",
       /*wants_id=*/true, /*wants_out=*/false, RunAgents);
 }

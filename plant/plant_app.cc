@@ -30,6 +30,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
     trim.push_back(core::PointMassPlant::TrimInputs(x_.back()));
   }
   gate_ = std::make_unique<CommandGate>(trim);
+  left_.assign(n_, 0);
   ExpectStep();
   missed_.assign(n_, 0);
   lost_.assign(n_, 0);
@@ -141,13 +142,69 @@ void PlantApp::SendFleet() {
 bool PlantApp::StepPhysics() {
   const core::Timing& tm = s_.scenario.timing;
   const double t = step_ * tm.control_period_s;
+  // Every vehicle on its own (no state is shared), so the vehicles are split
+  // over the physics threads: the same numbers, bit for bit, in less time
+  // (in lockstep the agents wait meanwhile, so their cores are free).
+  physics_.Run(n_, [&](size_t i) {
+    left_[i] = plants_[i].Advance(t, tm.physics_step_s, tm.substeps(), gate_->inputs(i), &x_[i]) ? 0 : 1;
+  });
   for (size_t i = 0; i < n_; ++i) {
-    if (!plants_[i].Advance(t, tm.physics_step_s, tm.substeps(), gate_->inputs(i), &x_[i])) {
+    if (left_[i]) {
       failure_ = engine::LeftDomainMessage(static_cast<int>(i + 1), t);
       return false;
     }
   }
   return true;
+}
+
+PlantApp::Workers::Workers(size_t threads) {
+  for (size_t k = 0; k < threads; ++k) threads_.emplace_back([this, k] { Loop(k + 1); });
+}
+
+PlantApp::Workers::~Workers() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  for (std::thread& t : threads_) t.join();
+}
+
+void PlantApp::Workers::Run(size_t n, const std::function<void(size_t)>& f) {
+  const size_t parts = threads_.size() + 1;
+  if (parts == 1) {
+    for (size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    job_ = &f;
+    n_ = n;
+    pending_ = threads_.size();
+    ++generation_;
+  }
+  cv_.notify_all();
+  for (size_t i = 0; i < n; i += parts) f(i);  // part 0 on this thread
+  std::unique_lock<std::mutex> lock(mu_);
+  done_cv_.wait(lock, [&] { return pending_ == 0; });
+  job_ = nullptr;
+}
+
+void PlantApp::Workers::Loop(size_t part) {
+  uint64_t seen = 0;
+  const size_t parts = threads_.size() + 1;
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
+    if (stop_) return;
+    seen = generation_;
+    const std::function<void(size_t)>* f = job_;
+    const size_t n = n_;
+    lock.unlock();
+    for (size_t i = part; i < n; i += parts) (*f)(i);
+    lock.lock();
+    if (--pending_ == 0) done_cv_.notify_all();
+  }
 }
 
 void PlantApp::OnCommands(size_t g, const msg::CommandBatch& b) {

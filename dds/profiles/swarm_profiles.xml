@@ -41,6 +41,12 @@
       <transport_descriptor>
         <transport_id>swarm_shm</transport_id>
         <type>SHM</type>
+        <!-- 8 MiB per participant (default 512 KiB): with 500 controllers in
+             one process, a telemetry batch of a few steps is megabytes, and a
+             full segment made its stream samples wait for the next
+             heartbeat's repair (100 ms steps, docs/benchmarks.md). -->
+        <segment_size>8388608</segment_size>
+        <port_queue_capacity>2048</port_queue_capacity>
       </transport_descriptor>
       <!-- UDPv4 bound to loopback only. maxInitialPeersRange 64: an initial
            peer without a port expands to the metatraffic ports of participant
