@@ -9,8 +9,8 @@
 # from this VM during the run (/proc/stat "steal", share of both cores): on a
 # shared host that, not the code, moves the figures.
 # Layouts: "auto" (swarm run's default), "n" (one process per agent; up to
-# 100 vehicles: Fast DDS stops discovering beyond about 100 participants on
-# one host), or a number P (the controllers spread over P processes).
+# 50 vehicles: with 100, 104 participants on one host did not all discover each other
+# within the 60 s start-up), or a number P (the controllers spread over P processes).
 # Usage: [SWARM_BENCH_RUNS=R] [SWARM_BENCH_SIZES="5 20 ..."] [SWARM_BENCH_PLOT=FILE.png]
 #        tools/bench-dds.sh [HORIZON_S [LAYOUT...]]
 #   HORIZON_S: of the generated scenarios, default 20 (the paper's is 100 s);
@@ -44,7 +44,7 @@ run() {
   n=$(grep -c '^vehicle' "$file" || true)
   case "$layout" in
     auto) k=auto ;;
-    n) k=1; [ "$n" -le 100 ] || { printf '%-14s %6d %6s   (one process per agent: not beyond 100 vehicles)\n' "$name" "$n" n; return 0; } ;;
+    n) k=1; [ "$n" -le 50 ] || { printf '%-14s %6d %6s   (one process per agent: not beyond 50 vehicles, see docs/benchmarks.md)\n' "$name" "$n" n; return 0; } ;;
     *) k=$(( (n + layout - 1) / layout )) ;;
   esac
   local s0 t0 s1 t1
@@ -120,6 +120,7 @@ for n in $sizes; do
   done
 done
 if [ -n "${SWARM_BENCH_PLOT:-}" ]; then
+  for l in engine auto n; do awk -v l="$l" '$2 == l { print $1, $3 }' "$points" > "$work/points_$l.dat"; done
   gnuplot <<EOF
 set terminal pngcairo size 900,600 font ',10'
 set output '${SWARM_BENCH_PLOT}'
@@ -128,10 +129,10 @@ set grid
 set key top left
 set xlabel 'vehicles'
 set ylabel 'wall time per simulated second [s]'
-set title 'Whole swarm run (start-up, run, outputs, report) against the in-process engine'
-plot '< awk "\$2 == \"engine\"" $points' using 1:3 with linespoints lw 2 title 'in-process engine (swarm sim)', \
-     '< awk "\$2 == \"auto\"" $points' using 1:3 with linespoints lw 2 title 'DDS, default layout (auto)', \
-     '< awk "\$2 == \"n\"" $points' using 1:3 with linespoints lw 2 title 'DDS, one process per agent', \
+set title 'Whole swarm run (start-up, run, outputs, report) and the in-process engine'
+plot '$work/points_engine.dat' using 1:2 with linespoints lw 2 title 'in-process engine (swarm sim)', \
+     '$work/points_auto.dat' using 1:2 with linespoints lw 2 title 'DDS, default layout (auto)', \
+     '$work/points_n.dat' using 1:2 with linespoints lw 2 title 'DDS, one process per agent', \
      1 with lines dt 2 lc black title 'real time'
 EOF
   echo "plot: $SWARM_BENCH_PLOT"

@@ -275,6 +275,51 @@ else
   bad "default layout run failed, or not agents1-5, or differs: $(ls "$tmp/auto/logs" 2>/dev/null | tr '\n' ' ') $(tail -n 3 "$tmp/auto.log")"
 fi
 
+# 3c. 100 vehicles (random connected graph, 2 s) in two agent processes
+#     (1-50, 51-100): the result equals the engine within 1e-9; each process
+#     heard over DDS exactly its vehicles' neighbours in the other process
+#     (201 samples each, one a step), and each controller exactly its own
+#     neighbours.
+"$swarm" generate --vehicles 100 --graph random --seed 3 --horizon 2 --out "$tmp/g100.pbtxt" 2>/dev/null
+"$swarm" sim "$tmp/g100.pbtxt" --out "$tmp/g100-sim" > /dev/null
+if "$swarm" run "$tmp/g100.pbtxt" --agents-per-process 50 --out "$tmp/g100" > "$tmp/g100.log" 2>&1; then
+  result=$(differs "$tmp/g100-sim/timeseries.csv" "$tmp/g100/timeseries.csv")
+  if [ -z "$result" ]; then ok "100 vehicles in 2 agent processes: timeseries equals the engine within 1e-9"; else bad "100 vehicles differ: $result"; fi
+  if verdict=$(python3 - "$tmp/g100.pbtxt" "$tmp/g100/logs" <<'EOF'
+import re, sys
+edges = [(int(a), int(b)) for a, b in re.findall(r"edge \{ a: (\d+) b: (\d+) \}", open(sys.argv[1]).read())]
+nb = {v: set() for v in range(1, 101)}
+for a, b in edges:
+    nb[a].add(b); nb[b].add(a)
+group = lambda v: 1 if v <= 50 else 51
+wrong, heard = [], {}
+for g, log in ((1, "agents1-50.log"), (51, "agents51-100.log")):
+    text = open(f"{sys.argv[2]}/{log}").read()
+    m = re.search(r"error samples received over DDS from vehicles: ([0-9= ]+); refused (\d+)", text)
+    if not m:
+        wrong.append(f"{log}: no line of what it heard"); continue
+    got = dict(map(int, p.split("=")) for p in m.group(1).split())
+    want = {u for v in range(1, 101) if group(v) == g for u in nb[v] if group(u) != g}
+    if set(got) != want or set(got.values()) != {201} or m.group(2) != "0":
+        wrong.append(f"{log}: heard {sorted(got)} (counts {sorted(set(got.values()))}, refused {m.group(2)}), expected {sorted(want)}")
+    heard[g] = len(got)
+    for v in range(g, g + 50):
+        c = re.search(rf"agent {v}: done.*error samples received from neighbours:([0-9= ]*)", text)
+        per = dict(map(int, p.split("=")) for p in c.group(1).split()) if c else {}
+        if set(per) != nb[v] or set(per.values()) != {201}:
+            wrong.append(f"agent {v}: {per}, expected {sorted(nb[v])}")
+print("; ".join(wrong[:5]) if wrong else f"process 1-50 heard {heard.get(1)} vehicles of 51-100 and process 51-100 {heard.get(51)} of 1-50, exactly their neighbours, 201 each; every controller its own neighbours")
+sys.exit(1 if wrong else 0)
+EOF
+  ); then
+    ok "100 vehicles: $verdict"
+  else
+    bad "100 vehicles, neighbour restriction: $verdict"
+  fi
+else
+  bad "100-vehicle run failed: $(tail -n 3 "$tmp/g100.log")"
+fi
+
 # 4. A bad scenario: every process exits 2 with FILE:LINE: FIELD, writes nothing.
 sed 's/position_m: \[20, -30, -100\]/position_m: [20, -30]/' "$scenario" > "$tmp/bad.pbtxt"
 line=$(grep -n 'position_m: \[20, -30\]' "$tmp/bad.pbtxt" | cut -d: -f1)
