@@ -233,7 +233,10 @@ void AgentApp::Send(std::unique_lock<std::mutex>& lock) {
   errors.swap(errors_out_);
   commands.swap(commands_out_);
   telemetry.swap(telemetry_out_);
-  // Handed over with mu_ released: the listeners go on taking samples meanwhile.
+  // Handed over with mu_ released: the listeners go on taking samples
+  // meanwhile. Counted in flight, so that Run does not finish (and Finish
+  // the GroupLink) between this unlock and the Post.
+  ++in_flight_;
   lock.unlock();
   // The process's other controllers first (the bus), then the GroupLink,
   // which writes what goes over DDS when the listener callback that runs
@@ -242,6 +245,7 @@ void AgentApp::Send(std::unique_lock<std::mutex>& lock) {
   if (!telemetry.empty()) last_telemetry_ns_ = Clock::now().time_since_epoch().count();
   link_.Post(std::move(errors), std::move(commands), std::move(telemetry));
   lock.lock();
+  if (--in_flight_ == 0) cv_.notify_all();
 }
 
 void AgentApp::WaiveSilentNeighbours() {
@@ -321,12 +325,12 @@ int AgentApp::Run() {
   // otherwise wakes 20000 times a second for it).
   const auto watch_period = std::chrono::milliseconds(o_.realtime_factor > 0.0 ? 50 : 250);
   for (;;) {
-    cv_.wait_for(lock, watch_period, [&] { return work_due_ || done_; });
+    cv_.wait_for(lock, watch_period, [&] { return work_due_ || (done_ && in_flight_ == 0); });
     if (work_due_ || done_) {
       work_due_ = false;
       Send(lock);
     }
-    if (done_ && errors_out_.empty() && commands_out_.empty() && telemetry_out_.empty()) break;
+    if (done_ && in_flight_ == 0 && errors_out_.empty() && commands_out_.empty() && telemetry_out_.empty()) break;
     if (Clock::now() < next_watch) continue;
     next_watch = Clock::now() + watch_period;
     if (o_.realtime_factor > 0.0 && have_first_state_ && !done_) WaiveSilentNeighbours();

@@ -99,6 +99,7 @@ class AgentApp {
   StepAssembler steps_;  // the current step and what it has
   bool done_ = false;
   bool work_due_ = false;  // something for Run's thread to write (Send)
+  int in_flight_ = 0;      // Sends between their unlock and their Post (guarded by mu_)
   std::string failure_;
   core::ControllerState cstate_;
   core::VehicleMode mode_ = core::VehicleMode::kRunning;  // as last logged

@@ -81,7 +81,8 @@ void GroupLink::Dispatch(F&& f) {
   try {
     f();
   } catch (...) {
-    --dispatch_depth;
+    // What the other controllers posted in this callback still goes out.
+    if (--dispatch_depth == 0) Flush();
     throw;
   }
   if (--dispatch_depth == 0) Flush();
@@ -331,7 +332,15 @@ std::vector<runtime::Party> GroupLink::Parties() const {
 void GroupLink::AwaitParties(runtime::StatusBoard& status, const std::string& me, double timeout_s) {
   std::lock_guard<std::mutex> lock(ready_mu_);
   if (ready_) return;
-  runtime::WaitForParties(Parties(), status, me, timeout_s);
+  // A failed wait is the whole process's: the other controllers fail with
+  // it at once (not each after a wait and linger of its own).
+  if (wait_failure_) std::rethrow_exception(wait_failure_);
+  try {
+    runtime::WaitForParties(Parties(), status, me, timeout_s);
+  } catch (...) {
+    wait_failure_ = std::current_exception();
+    throw;
+  }
   ready_ = true;
 }
 

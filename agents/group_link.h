@@ -26,6 +26,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <functional>
 #include <map>
 #include <memory>
@@ -144,6 +145,7 @@ class GroupLink {
 
   std::mutex ready_mu_;
   bool ready_ = false;
+  std::exception_ptr wait_failure_;  // AwaitParties failed: every controller rethrows it
 
   std::unique_ptr<dds::Reader<msg::StateBatch, msg::StateBatchPubSubType>> state_sub_;
   std::unique_ptr<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>> leader_sub_;

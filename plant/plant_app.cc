@@ -157,56 +157,6 @@ bool PlantApp::StepPhysics() {
   return true;
 }
 
-PlantApp::Workers::Workers(size_t threads) {
-  for (size_t k = 0; k < threads; ++k) threads_.emplace_back([this, k] { Loop(k + 1); });
-}
-
-PlantApp::Workers::~Workers() {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    stop_ = true;
-  }
-  cv_.notify_all();
-  for (std::thread& t : threads_) t.join();
-}
-
-void PlantApp::Workers::Run(size_t n, const std::function<void(size_t)>& f) {
-  const size_t parts = threads_.size() + 1;
-  if (parts == 1) {
-    for (size_t i = 0; i < n; ++i) f(i);
-    return;
-  }
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    job_ = &f;
-    n_ = n;
-    pending_ = threads_.size();
-    ++generation_;
-  }
-  cv_.notify_all();
-  for (size_t i = 0; i < n; i += parts) f(i);  // part 0 on this thread
-  std::unique_lock<std::mutex> lock(mu_);
-  done_cv_.wait(lock, [&] { return pending_ == 0; });
-  job_ = nullptr;
-}
-
-void PlantApp::Workers::Loop(size_t part) {
-  uint64_t seen = 0;
-  const size_t parts = threads_.size() + 1;
-  std::unique_lock<std::mutex> lock(mu_);
-  for (;;) {
-    cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
-    if (stop_) return;
-    seen = generation_;
-    const std::function<void(size_t)>* f = job_;
-    const size_t n = n_;
-    lock.unlock();
-    for (size_t i = part; i < n; i += parts) (*f)(i);
-    lock.lock();
-    if (--pending_ == 0) done_cv_.notify_all();
-  }
-}
-
 void PlantApp::OnCommands(size_t g, const msg::CommandBatch& b) {
   std::lock_guard<std::mutex> lock(mu_);
   const size_t first = layout_.Name(g) - 1;

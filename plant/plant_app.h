@@ -29,6 +29,7 @@
 #include "core/network.h"
 #include "core/plant.h"
 #include "plant/command_gate.h"
+#include "plant/workers.h"
 #include "runtime/layout.h"
 #include "runtime/process.h"
 
@@ -67,24 +68,6 @@ class PlantApp {
   long last_step_;
   std::vector<core::PointMassPlant> plants_;
   std::vector<core::PlantState> x_;
-  // A few threads that integrate the vehicles of a step together, vehicle i
-  // on part i mod (threads + 1); Run returns when all are done.
-  class Workers {
-   public:
-    explicit Workers(size_t threads);
-    ~Workers();
-    void Run(size_t n, const std::function<void(size_t)>& f);
-
-   private:
-    void Loop(size_t part);
-    std::vector<std::thread> threads_;
-    std::mutex mu_;
-    std::condition_variable cv_, done_cv_;
-    const std::function<void(size_t)>* job_ = nullptr;
-    size_t n_ = 0, pending_ = 0;
-    uint64_t generation_ = 0;
-    bool stop_ = false;
-  };
   // One physics thread per core beyond the first, from 64 vehicles on
   // (below, waking a thread costs more than the integration it takes over).
   Workers physics_{n_ >= 64 ? std::max(1u, std::thread::hardware_concurrency()) - 1 : 0};
