@@ -245,7 +245,9 @@ void AgentApp::Send(std::unique_lock<std::mutex>& lock) {
   if (!telemetry.empty()) last_telemetry_ns_ = Clock::now().time_since_epoch().count();
   link_.Post(std::move(errors), std::move(commands), std::move(telemetry));
   lock.lock();
-  if (--in_flight_ == 0) cv_.notify_all();
+  // Run's thread waits for this only once done (a wake-up per send would
+  // cost a process of 1000 controllers some 300000 wake-ups a second).
+  if (--in_flight_ == 0 && done_) cv_.notify_all();
 }
 
 void AgentApp::WaiveSilentNeighbours() {
