@@ -21,35 +21,16 @@ tag="bm$$"
 net="10.78.$(( $$ % 200 + 20 ))"
 tmp=$(mktemp -d /tmp/swarm-bm.XXXXXX)
 pids=()
+# shellcheck source=tests/integration/netns_hosts.sh
+. "$root/tests/integration/netns_hosts.sh"
 cleanup() {
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  for k in $(seq 0 "$hosts"); do ip netns del "$tag-h$k" 2>/dev/null; umount "$tmp/shm-h$k" 2>/dev/null; done
-  ip netns del "$tag-sw" 2>/dev/null
+  netns_cleanup $((hosts + 1))
   [ -n "${KEEP_TMP:-}" ] || rm -rf "$tmp"
 }
 trap cleanup EXIT
-ip netns add "$tag-sw"
-ip -n "$tag-sw" link add br0 type bridge
-ip -n "$tag-sw" link set br0 up
-for k in $(seq 0 "$hosts"); do
-  h="$tag-h$k"
-  ip netns add "$h"
-  ip link add "$tag-v$k" type veth peer name "$tag-p$k"
-  ip link set "$tag-v$k" netns "$h"
-  ip link set "$tag-p$k" netns "$tag-sw"
-  ip -n "$h" link set "$tag-v$k" name eth0
-  ip -n "$h" addr add "$net.$((k + 1))/24" dev eth0
-  ip -n "$h" link set eth0 up
-  ip -n "$h" link set lo up
-  ip -n "$tag-sw" link set "$tag-p$k" master br0
-  ip -n "$tag-sw" link set "$tag-p$k" up
-  mkdir -p "$tmp/shm-h$k"
-  mount -t tmpfs "swarm-shm-$tag-h$k" "$tmp/shm-h$k"
-done
-on() {
-  local host=$1; shift
-  exec ip netns exec "$tag-$host" unshare --mount sh -c 'mount --bind "$0" /dev/shm && exec env "$@"' "$tmp/shm-$host" "$@"
-}
+# Host 1: the plant, the leader, the monitor and the discovery server; hosts 2..: agents.
+netns_hosts $((hosts + 1)) || { echo "bench-multihost.sh: cannot create network namespaces" >&2; exit 1; }
 "$build/cli/swarm" generate --vehicles "$n" --formation grid --graph knn --horizon "$horizon" --out "$tmp/s.pbtxt" 2>/dev/null
 "$build/cli/swarm" sim "$tmp/s.pbtxt" --csv-every 10 --out "$tmp/sim" > /dev/null
 per=$(( (n + hosts - 1) / hosts ))
@@ -59,18 +40,18 @@ envs() {
   echo "SWARM_RUN_ID=$id SWARM_LAYOUT=$layout SWARM_DDS_PROFILE=swarm_discovery_server SWARM_DDS_INTERFACE=$net.$1 SWARM_DDS_DISCOVERY_SERVER=$net.1:11811"
 }
 mkdir -p "$tmp/run/logs"
-on h0 fast-discovery-server -i 0 -l "$net.1" -p 11811 > "$tmp/run/logs/server.log" 2>&1 &
+on h1 fast-discovery-server -i 0 -l "$net.1" -p 11811 > "$tmp/run/logs/server.log" 2>&1 &
 server=$!
 pids+=("$server")
 sleep 0.5
 start=$(date +%s%N)
 started=()
-on h0 $(envs 1) "$build/monitor/swarm_monitor" --domain 7 --csv-every 10 --out "$tmp/run" "$tmp/s.pbtxt" > "$tmp/run/logs/monitor.log" 2>&1 & started+=($!)
-on h0 $(envs 1) "$build/plant/swarm_plant" --domain 7 "$tmp/s.pbtxt" > "$tmp/run/logs/plant.log" 2>&1 & started+=($!)
-on h0 $(envs 1) "$build/leader/swarm_leader" --domain 7 "$tmp/s.pbtxt" > "$tmp/run/logs/leader.log" 2>&1 & started+=($!)
+on h1 $(envs 1) "$build/monitor/swarm_monitor" --domain 7 --csv-every 10 --out "$tmp/run" "$tmp/s.pbtxt" > "$tmp/run/logs/monitor.log" 2>&1 & started+=($!)
+on h1 $(envs 1) "$build/plant/swarm_plant" --domain 7 "$tmp/s.pbtxt" > "$tmp/run/logs/plant.log" 2>&1 & started+=($!)
+on h1 $(envs 1) "$build/leader/swarm_leader" --domain 7 "$tmp/s.pbtxt" > "$tmp/run/logs/leader.log" 2>&1 & started+=($!)
 for k in $(seq 1 "$hosts"); do
   first=$(( (k - 1) * per + 1 )) last=$(( k * per < n ? k * per : n ))
-  on "h$k" $(envs $((k + 1))) "$build/agents/swarm_agent" --domain 7 --id "$first-$last" "$tmp/s.pbtxt" \
+  on "h$((k + 1))" $(envs $((k + 1))) "$build/agents/swarm_agent" --domain 7 --id "$first-$last" "$tmp/s.pbtxt" \
     > "$tmp/run/logs/agents$first-$last.log" 2>&1 & started+=($!)
 done
 pids+=("${started[@]}")

@@ -36,44 +36,17 @@ ok() { echo "PASS: $*"; passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
 # Start of a process's log line: its time and level (engine/cmdline/log.h), for grep -E.
 L='^([0-9]{4}-[0-9-]+T[0-9:.]+Z [a-z]+ )?'
+# shellcheck source=tests/integration/netns_hosts.sh
+. "$src/tests/integration/netns_hosts.sh"
 cleanup() {
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  for h in h1 h2 h3 sw; do ip netns del "$tag-$h" 2>/dev/null; done
-  for k in 1 2 3; do umount "$tmp/shm-h$k" 2>/dev/null; done
+  netns_cleanup 3
   [ -n "${KEEP_TMP:-}" ] || rm -rf "$tmp"
 }
 trap cleanup EXIT
 
-# The hosts.
-ip netns add "$tag-sw" || { bad "cannot create network namespaces"; echo "0 passed, 1 failed"; exit 1; }
-ip -n "$tag-sw" link add br0 type bridge
-ip -n "$tag-sw" link set br0 up
-for k in 1 2 3; do
-  h="$tag-h$k"
-  ip netns add "$h"
-  ip link add "$tag-v$k" type veth peer name "$tag-p$k"
-  ip link set "$tag-v$k" netns "$h"
-  ip link set "$tag-p$k" netns "$tag-sw"
-  ip -n "$h" link set "$tag-v$k" name eth0
-  ip -n "$h" addr add "$net.$k/24" dev eth0
-  ip -n "$h" link set eth0 up
-  ip -n "$h" link set lo up
-  ip -n "$h" route add 224.0.0.0/4 dev eth0   # multicast discovery stays on the bridge
-  ip -n "$tag-sw" link set "$tag-p$k" master br0
-  ip -n "$tag-sw" link set "$tag-p$k" up
-done
-# Each host has its own /dev/shm (a tmpfs shared by that host's processes), so
-# Fast DDS's shared-memory transport works within a host and not across hosts.
-for k in 1 2 3; do
-  mkdir -p "$tmp/shm-h$k"
-  mount -t tmpfs "swarm-shm-h$k" "$tmp/shm-h$k"
-done
-# on HOST ENV... CMD...: run CMD on host HOST.
-on() {
-  local host=$1; shift
-  # exec all the way down, so that the PID of `on ... &` is the program's own PID.
-  exec ip netns exec "$tag-$host" unshare --mount sh -c 'mount --bind "$0" /dev/shm && exec env "$@"' "$tmp/shm-$host" "$@"
-}
+# The hosts: network namespaces with their own /dev/shm (netns_hosts.sh).
+netns_hosts 3 || { bad "cannot create network namespaces"; echo "0 passed, 1 failed"; exit 1; }
 
 scenario="$src/scenarios/paper.pbtxt"
 sed 's/horizon_s: 100/horizon_s: 20/' "$scenario" > "$tmp/p20.pbtxt"
