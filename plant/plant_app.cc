@@ -239,7 +239,10 @@ std::string PlantApp::GoneAgents(bool except_done, Clock::time_point now) const 
     const auto id = static_cast<uint32_t>(i + 1);
     const uint32_t process = layout_.Name(layout_.GroupOf(id));  // its agent process's status id
     const bool gone = command_subs_[layout_.GroupOf(id)]->gone() || runtime::Silent(*status_, process, heard_from_[i], now);
-    if (!gone || (except_done && status_->Seen(process, runtime::RunState::kDone))) continue;
+    // One that said done may leave; one that said it failed (often a relay of
+    // another's failure, heard just before this look) left with a word of its
+    // own, which Trouble() passes on: neither is gone without a word.
+    if (!gone || (except_done && (status_->Seen(process, runtime::RunState::kDone) || status_->Failed(process)))) continue;
     lost += (lost.empty() ? "" : ", ") + std::to_string(id);
   }
   return lost;

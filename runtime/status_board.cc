@@ -145,6 +145,12 @@ void StatusBoard::Publish(RunState state, const std::string& message) {
   }
 }
 
+bool StatusBoard::Failed(uint32_t id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = seen_.find(id);
+  return it != seen_.end() && it->second.status.state() == static_cast<uint32_t>(RunState::kFailed);
+}
+
 std::optional<Clock::time_point> StatusBoard::LastHeard(uint32_t id) const {
   std::lock_guard<std::mutex> lock(mu_);
   const auto it = seen_.find(id);

@@ -95,6 +95,9 @@ class StatusBoard {
   // (the process is ready when all its controllers are); kFailed at once.
   void SetMembers(size_t members);
   bool Seen(uint32_t id, RunState at_least) const;
+  // Process `id` said it failed (its own reason or a relay): it left with a
+  // word, so it is not silently gone; OtherFailure() tells why.
+  bool Failed(uint32_t id) const;
   // When a status sample of `id` last arrived, if ever.
   std::optional<Clock::time_point> LastHeard(uint32_t id) const;
   // A failure reported by another process, or "". A process's own failure
