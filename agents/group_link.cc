@@ -5,6 +5,7 @@
 
 #include "dds/topics.h"
 #include "runtime/convert.h"
+#include "runtime/security_grants.h"
 
 namespace swarm::agents {
 
@@ -27,16 +28,15 @@ GroupLink::GroupLink(const engine::LoadedScenario& scenario, const runtime::Opti
   const core::Graph& graph = *scenario.scenario.graph;
   // Which other groups hear which of this group's vehicles, and which of
   // theirs this group hears: the graph is undirected, so the same pairs.
+  // (runtime::NeighbourGroups; the run's DDS permissions grant these topics.)
   std::map<size_t, std::set<uint32_t>> out;  // group -> our vehicles it needs
-  std::set<size_t> in;
   for (uint32_t id : ids_) {
     for (int j : graph.neighbours(static_cast<int>(id) - 1)) {
       const size_t h = layout_.GroupOf(static_cast<uint32_t>(j + 1));
-      if (h == group_) continue;
-      out[h].insert(id);
-      in.insert(h);
+      if (h != group_) out[h].insert(id);
     }
   }
+  const std::vector<size_t> in = runtime::NeighbourGroups(layout_, graph, group_);
   for (const auto& [h, senders] : out) {
     error_groups_out_.push_back(h);
     error_pubs_.push_back(std::make_unique<dds::Writer<msg::ErrorBatch, msg::ErrorBatchPubSubType>>(

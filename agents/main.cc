@@ -5,6 +5,7 @@
 
 #include "agents/agent_app.h"
 #include "engine/cmdline/log.h"
+#include "runtime/security_grants.h"
 
 namespace {
 
@@ -25,7 +26,7 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
   }
   const runtime::Layout layout =
       runtime::Layout::Parse("--layout", o.layout, static_cast<uint32_t>(s.scenario.vehicles.size()), o.ids);
-  swarm::dds::Participant participant(runtime::MakeParticipantConfig(o, ParticipantName(o.ids)));
+  swarm::dds::Participant participant(runtime::MakeParticipantConfig(o, ParticipantName(o.ids), runtime::AgentIdentity(layout.Name(layout.GroupOf(o.ids.front())))));
   // Errors between this process's controllers go over the bus (local_bus.h).
   swarm::agents::LocalBus bus(o.ids);
   runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout));
@@ -102,3 +103,4 @@ int main(int argc, char** argv) {
       "process of the run is then told the groups: --layout (or $SWARM_LAYOUT).",
       /*wants_id=*/true, /*wants_out=*/false, RunAgents);
 }
+

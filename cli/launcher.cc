@@ -25,6 +25,8 @@
 #include "engine/outputs/output.h"
 #include "engine/outputs/summary.h"
 #include "engine/scenario/scenario_loader.h"
+#include "runtime/layout.h"
+#include "runtime/security_grants.h"
 
 namespace swarm::cli {
 namespace {
@@ -238,6 +240,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   bool fatal_loss = false;               // --fatal-loss: in real time a lost agent ends the run
   bool restart_agents = false;           // --restart-agents: in real time a dead agent is started again
   std::string follow;                    // --leader-follow TOPIC: non-virtual leader
+  std::string secure;                    // --secure[=encrypt|sign]: DDS-Security, keys in DIR/keys
   std::vector<std::string> monitor_args;  // summary windows, for the monitor only
   CLI::App app(
       "Runs SCENARIO as separate processes over DDS (loopback-only profile unless\n"
@@ -286,6 +289,13 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
       ->check(engine::Checked("--startup-timeout", engine::ParseTimeout));
   engine::SummaryOptions summary_check;
   engine::AddSummaryOptions(app, &summary_check, &monitor_args);
+  app.add_flag("--secure{encrypt}", secure,
+               "DDS-Security (docs/security.md): a new CA and per-process keys in DIR/keys, permissions from the\n"
+               "graph; payloads encrypted (--secure, --secure=encrypt) or signed (--secure=sign)")
+      ->type_name("[=encrypt|sign]")
+      ->check(engine::Checked("--secure", [](const std::string& o, const std::string& v) {
+        (void)dds::security::ParseProtection(o, v);
+      }));
   app.add_option("--leader-follow", follow, "the leader forwards a real vehicle's VehicleState samples")
       ->type_name("TOPIC");
   app.add_option_function<std::string>(
@@ -350,6 +360,16 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   const size_t k = per_process > 0 ? static_cast<size_t>(per_process) : AutoAgentsPerProcess(n);
   // Every process is told the groups: the topics are per agent process.
   if (k > 1) pass.insert(pass.end(), {"--layout", "chunks:" + std::to_string(k)});
+  if (!secure.empty()) {
+    // Before any process starts: each gets its identity in this folder.
+    const runtime::Layout layout = runtime::Layout::Parse(
+        "--agents-per-process", k > 1 ? "chunks:" + std::to_string(k) : "", static_cast<uint32_t>(n));
+    dds::security::KeySpec spec = runtime::RunKeySpec(*s.scenario.graph, layout, follow, domain, run_id);
+    spec.protection = dds::security::ParseProtection("--secure", secure);
+    const std::string keys = fs::absolute(out + "/keys").string();
+    dds::security::WriteKeyFolder(keys, spec);
+    pass.insert(pass.end(), {"--security", keys});
+  }
   const std::vector<std::string> common = [&] {
     std::vector<std::string> c{"--run-id", run_id, "--domain", std::to_string(domain)};
     c.insert(c.end(), pass.begin(), pass.end());
@@ -380,7 +400,8 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     children.push_back(c);
   };
   std::cout << "swarm run: " << s.scenario.name << ", " << n << " vehicles, run " << run_id << ", domain " << domain
-            << " -> " << out << std::endl;
+            << (secure.empty() ? std::string() : ", secure (" + secure + ", keys in " + out + "/keys)") << " -> "
+            << out << std::endl;
   try {
     std::vector<std::string> monitor{FindBinary(self_exe, "swarm_monitor", "monitor"), "--out", out};
     monitor.insert(monitor.end(), monitor_args.begin(), monitor_args.end());

@@ -25,6 +25,8 @@
 #include "engine/report/report.h"
 #include "engine/scenario/generate.h"
 #include "engine/scenario/scenario_loader.h"
+#include "runtime/layout.h"
+#include "runtime/security_grants.h"
 
 namespace {
 
@@ -51,6 +53,9 @@ const char* kUsage =
     "  export RUN_DIR --mcap [--out FILE]\n"
     "                                    write the run as MCAP, with a 3-D scene (Foxglove)\n"
     "  run-id                            print a new run id (for processes started by hand)\n"
+    "  keys SCENARIO --out DIR [--layout SPEC] [--domain N] [--run-id ID] [--protection encrypt|sign]\n"
+    "       [--ca-cert FILE --ca-key FILE] [--valid-days D] [--follow TOPIC]\n"
+    "                                    make a run's DDS-Security key folder (docs/security.md)\n"
     "Run 'swarm <command> --help' for a command's options.\n"
     "Exit codes: 0 success, 1 runtime failure, 2 bad input, 3 (run) completed but degraded.\n";
 
@@ -329,6 +334,65 @@ int RunId(const std::vector<std::string>& args) {
   return kOk;
 }
 
+int Keys(const std::vector<std::string>& args) {
+  const auto owner = Command(
+      "keys",
+      "Makes the DDS-Security key folder DIR of a run of SCENARIO (docs/security.md): a CA, one\n"
+      "identity certificate and key per process (plant, leader, monitor, agent-<g> for the agent\n"
+      "process whose first vehicle is g), signed governance and one signed permissions document\n"
+      "per process, derived from the scenario's graph and the layout: an agent may publish only\n"
+      "its own commands, telemetry and errors, and read only the leader, its own states and its\n"
+      "neighbours' errors. Give every process `--security DIR` (or $SWARM_DDS_SECURITY) and the\n"
+      "same --layout. Without --ca-cert/--ca-key a new CA is made and its key discarded once\n"
+      "everything is signed. DIR must not exist; it is made mode 0700, its files 0600.");
+  CLI::App& app = *owner;
+  std::string scenario, out, layout_spec, run_id, follow, protection = "encrypt", ca_cert, ca_key;
+  int domain = -1;
+  uint32_t valid_days = 30;
+  app.add_option("SCENARIO", scenario, "scenario file")->required();
+  app.add_option("--out", out, "the key folder to make (must not exist)")->type_name("DIR")->required();
+  app.add_option("--layout", layout_spec, "the agent processes' groups, as the processes take it (default: one per vehicle)")
+      ->type_name("SPEC");
+  app.add_option_function<std::string>(
+         "--domain", [&](const std::string& v) { domain = static_cast<int>(engine::ParseDomain("--domain", v)); },
+         "grant this DDS domain only (default any, 0..232)")
+      ->type_name("N")
+      ->check(engine::Checked("--domain", engine::ParseDomain));
+  app.add_option("--run-id", run_id, "grant this run's partition only (default any run)")
+      ->type_name("ID")
+      ->check(engine::Checked("--run-id", engine::CheckRunId));
+  app.add_option("--protection", protection, "payloads encrypted (default) or signed only")->type_name("encrypt|sign");
+  app.add_option("--ca-cert", ca_cert, "your CA's PEM certificate (with --ca-key)")->type_name("FILE");
+  app.add_option("--ca-key", ca_key, "your CA's unencrypted PEM private key (it is not copied)")->type_name("FILE");
+  app.add_option("--valid-days", valid_days, "certificates and permissions expire after D days (default 30)")
+      ->type_name("D")
+      ->check(Number("--valid-days", "a whole number of days 1..3650",
+                     [](double d) { return d >= 1 && d <= 3650 && d == static_cast<long>(d); }));
+  app.add_option("--follow", follow, "the followed vehicle's state topic (swarm run --leader-follow)")->type_name("TOPIC");
+  if (!engine::ParseCommandLine(app, args)) return kOk;
+  const engine::LoadedScenario s = engine::LoadScenarioFile(scenario);
+  const runtime::Layout layout =
+      runtime::Layout::Parse("--layout", layout_spec, static_cast<uint32_t>(s.scenario.vehicles.size()));
+  dds::security::KeySpec spec = runtime::RunKeySpec(*s.scenario.graph, layout, follow, domain, run_id);
+  spec.protection = dds::security::ParseProtection("--protection", protection);
+  spec.ca_cert_file = ca_cert;
+  spec.ca_key_file = ca_key;
+  spec.valid_days = valid_days;
+  dds::security::WriteKeyFolder(out, spec);
+  std::cout << "wrote " << out << ": " << spec.grants.size() << " identities (";
+  for (size_t i = 0; i < spec.grants.size(); ++i) {
+    if (i == 3 && spec.grants.size() > 6) {
+      std::cout << ", ... " << spec.grants.back().identity;
+      break;
+    }
+    std::cout << (i ? ", " : "") << spec.grants[i].identity;
+  }
+  std::cout << "), payloads " << (spec.protection == dds::security::Protection::kEncrypt ? "encrypted" : "signed")
+            << ", domain " << (domain < 0 ? std::string("any") : std::to_string(domain)) << ", partition "
+            << spec.partition << ", CA " << (ca_cert.empty() ? "new (key discarded)" : ca_cert) << "\n";
+  return kOk;
+}
+
 std::string SelfExe(const char* argv0) {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -357,6 +421,7 @@ int main(int argc, char** argv) {
     if (cmd == "export") return Export(args);
     if (cmd == "run") return cli::RunCommand(args, SelfExe(argv[0]));
     if (cmd == "run-id") return RunId(args);
+    if (cmd == "keys") return Keys(args);
     throw BadUsage("unknown command '" + cmd + "'");
   } catch (const BadUsage& e) {
     std::cerr << "swarm: " << e.what() << "\n" << kUsage;

@@ -14,6 +14,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "dds/loopback_guard.h"
+#include "dds/security.h"
 
 #ifndef SWARM_DDS_DEFAULT_PROFILES_FILE
 #error "SWARM_DDS_DEFAULT_PROFILES_FILE must be defined by dds/CMakeLists.txt"
@@ -140,6 +141,15 @@ Participant::Participant(const Config& config) : domain_id_(config.domain_id) {
   } else if (profile_ == kMulticastProfile) {
     SetInterface(qos, !config.interface_ip.empty() ? config.interface_ip : GetEnv(kEnvInterface));
   }
+  const std::string security_dir = !config.security_dir.empty() ? config.security_dir : GetEnv(kEnvSecurity);
+  if (!security_dir.empty()) {
+    if (config.security_identity.empty()) {
+      throw std::invalid_argument("DDS security folder '" + security_dir +
+                                  "' given without this participant's identity");
+    }
+    security::AddSecurityProperties(qos, security_dir, config.security_identity);
+    security_identity_ = config.security_identity;
+  }
 
   // 4. Guard.
   const std::string reason = NonLoopbackReason(qos);
@@ -156,8 +166,13 @@ Participant::Participant(const Config& config) : domain_id_(config.domain_id) {
   // 5. Create. Sockets before/after tell what this participant opened.
   const std::set<unsigned long> sockets_before = ProcessSocketInodes();
   participant_ = factory->create_participant(domain_id_, qos);
-  Check(participant_ != nullptr, "create_participant(domain " + std::to_string(domain_id_) +
-                                     ", profile " + profile_ + ") failed");
+  Check(participant_ != nullptr,
+        "create_participant(domain " + std::to_string(domain_id_) + ", profile " + profile_ + ") failed" +
+            (security_identity_.empty()
+                 ? std::string()
+                 : " (DDS-Security identity '" + security_identity_ + "' of '" + security_dir +
+                       "': a certificate, governance or permissions file that does not verify against"
+                       " the folder's CA, has expired, or does not grant this domain)"));
   alive_ = std::make_shared<int>(0);
 
   // 6. Verify the loopback promise on the real sockets.
@@ -233,7 +248,10 @@ fdds::Topic* Participant::GetTopicImpl(const std::string& name, fdds::TypeSuppor
           "register_type(" + type_name + ") failed");
   }
   fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
-  Check(topic != nullptr, "create_topic(" + name + ", " + type_name + ") failed");
+  Check(topic != nullptr, "create_topic(" + name + ", " + type_name + ") failed" +
+                              (security_identity_.empty()
+                                   ? std::string()
+                                   : " (denied by the permissions of identity '" + security_identity_ + "'?)"));
   topics_.emplace(name, topic);
   return topic;
 }

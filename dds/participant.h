@@ -8,7 +8,8 @@
 // which multicast on every interface):
 //   1. load the default XML and then the swarm profiles file,
 //   2. read the QoS of the chosen participant profile,
-//   3. apply the overrides made in code (name, discovery server, interface),
+//   3. apply the overrides made in code (name, discovery server, interface,
+//      the DDS-Security properties of a key folder),
 //   4. GUARD: refuse a QoS that is not loopback-only unless a multi-host
 //      profile was chosen explicitly,
 //   5. create the participant (what create_participant_with_profile does in
@@ -56,6 +57,7 @@ inline constexpr const char* kEnvProfile = "SWARM_DDS_PROFILE";
 inline constexpr const char* kEnvProfilesFile = "SWARM_DDS_PROFILES_FILE";
 inline constexpr const char* kEnvDiscoveryServer = "SWARM_DDS_DISCOVERY_SERVER";
 inline constexpr const char* kEnvInterface = "SWARM_DDS_INTERFACE";
+inline constexpr const char* kEnvSecurity = "SWARM_DDS_SECURITY";
 
 inline constexpr uint16_t kDefaultDiscoveryServerPort = 11811;
 
@@ -79,6 +81,12 @@ struct ParticipantConfig {
   // endpoint): entities match only within one partition. Empty: the default
   // partition. The processes of one run use runtime::RunPartition(run id).
   std::string partition;
+  // DDS-Security (dds/security.h, docs/security.md): the key folder made by
+  // `swarm keys` and this participant's identity in it ("plant", "agent-3").
+  // Empty folder: $SWARM_DDS_SECURITY, else no security. A folder without an
+  // identity is a configuration error.
+  std::string security_dir;
+  std::string security_identity;
 };
 
 class Participant {
@@ -104,6 +112,8 @@ class Participant {
   const std::string& profiles_file() const { return profiles_file_; }
   const std::string& partition() const { return partition_; }
   bool loopback_only() const { return loopback_only_; }
+  // The identity the participant authenticated as; empty without security.
+  const std::string& security_identity() const { return security_identity_; }
   // Expires when the participant is destroyed; Writer and Reader hold it so
   // that they neither use nor delete entities of a destroyed participant.
   std::weak_ptr<void> alive_token() const { return alive_; }
@@ -118,6 +128,7 @@ class Participant {
   std::string profiles_file_;
   std::string partition_;
   bool loopback_only_ = false;
+  std::string security_identity_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

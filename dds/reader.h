@@ -61,8 +61,11 @@ class Reader {
     const fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
     reader_ = subscriber_->create_datareader(topic, qos, &listener_, mask);
     if (reader_ == nullptr) {
-      throw std::runtime_error("DDS: create_datareader(" + topic_name + ", " + profile +
-                               ") failed");
+      throw std::runtime_error("DDS: create_datareader(" + topic_name + ", " + profile + ") failed" +
+                               (participant.security_identity().empty()
+                                    ? std::string()
+                                    : " (denied by the permissions of identity '" +
+                                          participant.security_identity() + "'?)"));
     }
   }
 

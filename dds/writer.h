@@ -56,8 +56,11 @@ class Writer {
     writer_ = publisher_->create_datawriter(topic, qos, &listener_,
                                             fdds::StatusMask::publication_matched());
     if (writer_ == nullptr) {
-      throw std::runtime_error("DDS: create_datawriter(" + topic_name + ", " + profile +
-                               ") failed");
+      throw std::runtime_error("DDS: create_datawriter(" + topic_name + ", " + profile + ") failed" +
+                               (participant.security_identity().empty()
+                                    ? std::string()
+                                    : " (denied by the permissions of identity '" +
+                                          participant.security_identity() + "'?)"));
     }
   }
 

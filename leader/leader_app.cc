@@ -8,6 +8,7 @@
 #include "core/agent.h"
 #include "dds/topics.h"
 #include "engine/cmdline/log.h"
+#include "runtime/security_grants.h"
 #include "runtime/convert.h"
 #include "runtime/layout.h"
 
@@ -20,7 +21,7 @@ LeaderApp::LeaderApp(const engine::LoadedScenario& scenario, const runtime::Opti
       o_(options),
       last_step_(scenario.scenario.timing.control_steps()),
       schedule_(static_cast<uint64_t>(last_step_), !options.follow_topic.empty(), options.realtime_factor > 0.0) {
-  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_leader"));
+  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_leader", runtime::kLeaderIdentity));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kLeaderStatusId, runtime::Role::kLeader,
                                                    runtime::MakeIdentity(s_, o_),
                                                    [this](const msg::Status&) { cv_.notify_all(); });

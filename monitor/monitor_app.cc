@@ -11,6 +11,7 @@
 #include "engine/cmdline/log.h"
 #include "engine/outputs/summary.h"
 #include "engine/report/report.h"
+#include "runtime/security_grants.h"
 #include "runtime/convert.h"
 
 namespace swarm::monitor {
@@ -51,7 +52,7 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
               "u_tv_per_s,u_sign_changes_per_s,u_ripple_rms,u_hf_fraction\n";
   started_ = Clock::now();
   runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout_));
-  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_monitor"));
+  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_monitor", runtime::kMonitorIdentity));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kMonitorStatusId, runtime::Role::kMonitor,
                                                    runtime::MakeIdentity(s_, o_),
                                                    [this](const msg::Status& st) { OnStatus(st); });

@@ -8,6 +8,7 @@
 #include "dds/topics.h"
 #include "engine/cmdline/log.h"
 #include "engine/loop/engine.h"
+#include "runtime/security_grants.h"
 #include "runtime/convert.h"
 
 namespace swarm::plant {
@@ -38,7 +39,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   patience_ = runtime::WritePatience(o_, s_.scenario.timing.control_period_s);
   heard_from_.assign(n_, Clock::now());
   runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout_));
-  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant"));
+  participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant", runtime::kPlantIdentity));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
                                                    runtime::MakeIdentity(s_, o_),
                                                    [this](const msg::Status&) { cv_.notify_all(); });

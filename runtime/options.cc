@@ -90,6 +90,10 @@ Options ParseOptions(int argc, char** argv, const std::string& name, const std::
       ->type_name("N")
       ->check(engine::Checked("--domain", engine::ParseDomain));
   app.add_option("--profile", o.profile, "DDS participant profile (default swarm_loopback)")->type_name("NAME");
+  app.add_option("--security", o.security,
+                 "DDS-Security: the run's key folder (`swarm keys`, docs/security.md; default $SWARM_DDS_SECURITY,\n"
+                 "else none)")
+      ->type_name("DIR");
   app.add_option_function<std::string>(
          "--startup-timeout", [&](const std::string& v) { o.startup_timeout_s = ParseTimeout("--startup-timeout", v); },
          "wait at most S s for the other processes (default 60)")
@@ -161,8 +165,11 @@ Options ParseOptions(int argc, char** argv, const std::string& name, const std::
   return o;
 }
 
-dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string& name) {
+dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string& name,
+                                             const std::string& identity) {
   dds::ParticipantConfig c;
+  c.security_dir = o.security;  // empty: $SWARM_DDS_SECURITY (dds::Participant)
+  c.security_identity = identity;
   c.domain_id = o.domain;
   c.profile = o.profile;
   c.name = name;

@@ -48,6 +48,7 @@ struct Options {
   std::string run_id;              // --run-id, else $SWARM_RUN_ID; required
   uint32_t domain = 0;             // --domain, else $SWARM_DDS_DOMAIN, else 0
   std::string profile;             // --profile, else $SWARM_DDS_PROFILE, else loopback
+  std::string security;            // --security DIR, else $SWARM_DDS_SECURITY, else none
   double startup_timeout_s = 60.0; // waiting for the other processes (engine::ParseTimeout)
   double step_timeout_s = 10.0;    // lockstep: no progress for this long is a failure (engine::ParseTimeout)
   double realtime_factor = 0.0;    // 0: lockstep; F > 0: paced at F x real time (engine::ParseRealtimeFactor)
@@ -81,8 +82,10 @@ std::vector<uint32_t> ParseIdList(const std::string& opt, const std::string& v);
 Options ParseOptions(int argc, char** argv, const std::string& name, const std::string& about, bool wants_id,
                      bool wants_out);
 
-// Domain, profile, name and the run's partition (RunPartition(o.run_id)).
-dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string& name);
+// Domain, profile, name, the run's partition (RunPartition(o.run_id)) and,
+// with a key folder, the DDS-Security identity (runtime/security_grants.h).
+dds::ParticipantConfig MakeParticipantConfig(const Options& o, const std::string& name,
+                                             const std::string& identity);
 
 // The identity a process of run `o` announces for scenario `s`.
 Identity MakeIdentity(const engine::LoadedScenario& s, const Options& o);

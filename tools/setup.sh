@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(cmake g++ make libeigen3-dev libprotobuf-dev protobuf-compiler libgtest-dev libgmock-dev
       libbenchmark-dev libfastrtps-dev fastddsgen fastdds-tools gnuplot-nox
-      iproute2 nftables debootstrap procps nlohmann-json3-dev jq python3-jsonschema libcli11-dev libspdlog-dev libfmt-dev python3-venv zlib1g-dev
+      iproute2 nftables debootstrap procps nlohmann-json3-dev jq python3-jsonschema libcli11-dev libspdlog-dev libfmt-dev python3-venv zlib1g-dev libssl-dev openssl
       clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do

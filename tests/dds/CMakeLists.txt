@@ -12,11 +12,13 @@ add_executable(dds_test
   dds_test_util.h
   exchange_test.cc
   participant_test.cc
+  security_test.cc
   status_board_test.cc
   topics_test.cc
   writer_reader_test.cc)
 target_include_directories(dds_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(dds_test PRIVATE swarm_dds swarm_runtime GTest::gtest Threads::Threads)
+target_compile_definitions(dds_test PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 swarm_warnings(dds_test)
 # One process per test case (gtest_discover_tests), so each gets its own
 # domain id; DISCOVERY_TIMEOUT because listing needs the Fast DDS libraries.
