@@ -309,7 +309,14 @@ std::string GovernanceXml(const KeySpec& spec) {
   x += "          <enable_read_access_control>true</enable_read_access_control>\n";
   x += "          <enable_write_access_control>true</enable_write_access_control>\n";
   x += "          <metadata_protection_kind>" + kind + "</metadata_protection_kind>\n";
-  x += "          <data_protection_kind>" + kind + "</data_protection_kind>\n";
+  // Payloads: ENCRYPT for encrypt. For sign, NONE: the submessage's SIGN
+  // (metadata above) already covers the serialized payload inside the DATA
+  // submessage, and Fast DDS 2.9's sign-only payload transform leaves the
+  // CDR padding out of its GMAC, so receivers reject every padded sample
+  // ("Error decoding encoded payload"; fixed upstream in 2026, eProsima/
+  // Fast-DDS pull request 6498, not in Debian's 2.9.1).
+  x += std::string("          <data_protection_kind>") +
+       (spec.protection == Protection::kEncrypt ? "ENCRYPT" : "NONE") + "</data_protection_kind>\n";
   x += "        </topic_rule>\n";
   x += "      </topic_access_rules>\n";
   x += "    </domain_rule>\n";

@@ -12,6 +12,14 @@
 //        rogue_publisher hover DOMAIN RUN_ID TOPIC: publishes, for 20 s, the
 //        VehicleState of a vehicle that hovers (no horizontal speed, so no
 //        course) on TOPIC, for a leader that follows it (--leader-follow).
+//        rogue_publisher probe DOMAIN RUN_ID SECONDS [KEY_DIR IDENTITY]: for
+//        SECONDS, readers (clock, fleet, states/1, commands/2, errors/1/2,
+//        telemetry/1) and writers (commands/1, states/2, errors/1/3,
+//        leader, status) on the run's topics, with
+//        the DDS-Security identity IDENTITY of KEY_DIR if given; prints what
+//        matched and what was received and exits 0 if nothing matched and
+//        nothing arrived, 3 otherwise (a secure run must not let it in),
+//        4 if the participant itself was refused.
 // With RUN_ID it joins that run's partition (runtime::RunPartition) and its
 // samples reach the run's processes; without, it publishes in the default
 // partition, which no run's process reads.
@@ -21,6 +29,11 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <functional>
+#include <memory>
+#include <type_traits>
+#include <vector>
+#include <algorithm>
 
 #include <atomic>
 
@@ -64,10 +77,82 @@ int Hover(int argc, char** argv) {
   }
   return 0;
 }
+
+// What a participant outside a secure run sees of it (probe mode).
+int Probe(int argc, char** argv) {
+  if (argc != 5 && argc != 7) {
+    std::fprintf(stderr, "usage: rogue_publisher probe DOMAIN RUN_ID SECONDS [KEY_DIR IDENTITY]\n");
+    return 2;
+  }
+  namespace sd = swarm::dds;
+  namespace msg = swarm::msg;
+  sd::ParticipantConfig config = Config(argv[2], "swarm_probe", argv[3]);
+  if (argc == 7) {
+    config.security_dir = argv[5];
+    config.security_identity = argv[6];
+  }
+  std::unique_ptr<sd::Participant> participant;
+  try {
+    participant = std::make_unique<sd::Participant>(config);
+  } catch (const std::exception& e) {
+    std::printf("rogue_publisher probe: participant refused: %s\n", e.what());
+    return 4;
+  }
+  std::atomic<long> received{0};
+  int denied = 0;
+  std::vector<std::function<int()>> matched;
+  std::vector<std::shared_ptr<void>> keep;
+  auto reader = [&](auto* tag, const std::string& topic) {
+    using R = std::remove_pointer_t<decltype(tag)>;
+    try {
+      auto r = std::make_shared<R>(*participant, topic, [&](const auto&) { ++received; });
+      matched.push_back([r] { return r->matched(); });
+      keep.push_back(r);
+    } catch (const std::runtime_error&) {
+      ++denied;  // its own permissions (another CA's) do not grant it
+    }
+  };
+  auto writer = [&](auto* tag, const std::string& topic) {
+    using W = std::remove_pointer_t<decltype(tag)>;
+    try {
+      auto w = std::make_shared<W>(*participant, topic);
+      matched.push_back([w] { return w->matched(); });
+      keep.push_back(w);
+    } catch (const std::runtime_error&) {
+      ++denied;
+    }
+  };
+  // Read and written topics are disjoint: a participant's own readers and
+  // writers of one topic match each other, which would count as a way in.
+  reader(static_cast<sd::Reader<msg::Clock, msg::ClockPubSubType>*>(nullptr), sd::ClockTopic());
+  reader(static_cast<sd::Reader<msg::FleetState, msg::FleetStatePubSubType>*>(nullptr), sd::FleetTopic());
+  reader(static_cast<sd::Reader<msg::StateBatch, msg::StateBatchPubSubType>*>(nullptr), sd::StatesTopic(1));
+  reader(static_cast<sd::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>*>(nullptr), sd::CommandsTopic(2));
+  reader(static_cast<sd::Reader<msg::ErrorBatch, msg::ErrorBatchPubSubType>*>(nullptr), sd::ErrorsTopic(1, 2));
+  reader(static_cast<sd::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>*>(nullptr), sd::TelemetryTopic(1));
+  writer(static_cast<sd::Writer<msg::CommandBatch, msg::CommandBatchPubSubType>*>(nullptr), sd::CommandsTopic(1));
+  writer(static_cast<sd::Writer<msg::StateBatch, msg::StateBatchPubSubType>*>(nullptr), sd::StatesTopic(2));
+  writer(static_cast<sd::Writer<msg::ErrorBatch, msg::ErrorBatchPubSubType>*>(nullptr), sd::ErrorsTopic(1, 3));
+  writer(static_cast<sd::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType>*>(nullptr), sd::LeaderTopic());
+  writer(static_cast<sd::Writer<msg::Status, msg::StatusPubSubType>*>(nullptr), sd::StatusTopic());
+  int most = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[4]));
+  while (std::chrono::steady_clock::now() < end) {
+    int now = 0;
+    for (const auto& m : matched) now += m();
+    most = std::max(most, now);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::printf("rogue_publisher probe: %zu endpoints (%d denied by its own permissions), at most %d matches, "
+              "%ld samples received\n",
+              matched.size(), denied, most, received.load());
+  return most == 0 && received.load() == 0 ? 0 : 3;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "hover") return Hover(argc, argv);
+  if (argc > 1 && std::string(argv[1]) == "probe") return Probe(argc, argv);
   if (argc != 3 && argc != 4) {
     std::fprintf(stderr, "usage: rogue_publisher DOMAIN SECONDS [RUN_ID]\n");
     return 2;

@@ -159,24 +159,41 @@ TEST_F(SecurityTest, BadSpecsLeaveNothingBehind) {
 
 // GIVEN two identities of one folder WHEN the granted one writes THEN the
 // granted one reads every sample, encrypted on the wire.
+// GIVEN a key folder for payloads encrypted, and one for payloads signed,
+// WHEN a granted talker writes samples of a padded type (Clock: 9 bytes of
+// CDR, padded to 12) THEN the granted listener gets every one, in order.
+// (Sign-only payload protection in Fast DDS 2.9 rejects padded payloads;
+// GovernanceXml signs the submessage instead: this is its regression test.)
 TEST_F(SecurityTest, GrantedParticipantsExchangeSamples) {
-  const fs::path dir = root_ / "keys";
-  security::WriteKeyFolder(dir.string(), Spec());
-  Participant talker(Secure(dir, "talker"));
-  Participant listener(Secure(dir, "listener"));
-  EXPECT_EQ(talker.security_identity(), "talker");
-  std::atomic<int> got{0};
-  ClockReader reader(listener, topic_, [&](const msg::Clock& c) {
-    if (c.step() == static_cast<uint64_t>(got.load())) ++got;
-  });
-  ClockWriter writer(talker, topic_);
-  ASSERT_TRUE(writer.WaitForMatched(1, kMatch));
-  for (int i = 0; i < 10; ++i) {
-    msg::Clock c;
-    c.step(static_cast<uint64_t>(i));
-    ASSERT_TRUE(writer.WriteReliably(c));
+  for (const security::Protection protection : {security::Protection::kEncrypt, security::Protection::kSign}) {
+    SCOPED_TRACE(security::ProtectionName(protection));
+    const fs::path dir = root_ / (std::string("keys_") + security::ProtectionName(protection));
+    KeySpec spec = Spec();
+    spec.protection = protection;
+    security::WriteKeyFolder(dir.string(), spec);
+    Participant talker(Secure(dir, "talker"));
+    Participant listener(Secure(dir, "listener"));
+    EXPECT_EQ(talker.security_identity(), "talker");
+    std::atomic<int> got{0};
+    std::atomic<int> wrong{0};
+    ClockReader reader(listener, topic_, [&](const msg::Clock& c) {
+      if (c.step() == static_cast<uint64_t>(got.load()) && c.final_step() == (c.step() == 9)) {
+        ++got;
+      } else {
+        ++wrong;
+      }
+    });
+    ClockWriter writer(talker, topic_);
+    ASSERT_TRUE(writer.WaitForMatched(1, kMatch));
+    for (int i = 0; i < 10; ++i) {
+      msg::Clock c;
+      c.step(static_cast<uint64_t>(i));
+      c.final_step(i == 9);
+      ASSERT_TRUE(writer.WriteReliably(c));
+    }
+    EXPECT_TRUE(WaitUntil([&] { return got.load() == 10; }, kMatch)) << got.load();
+    EXPECT_EQ(wrong.load(), 0);
   }
-  EXPECT_TRUE(WaitUntil([&] { return got.load() == 10; }, kMatch)) << got.load();
 }
 
 // GIVEN a secure talker WHEN a participant without security (or one of

@@ -17,3 +17,8 @@ set_tests_properties(compose_integration PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE
 add_test(NAME network_sweep
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/sweep_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(network_sweep PROPERTIES TIMEOUT 300 LABELS integration)
+
+# DDS-Security (docs/security.md): secure runs, outsiders kept out, tampering and narrow grants refused.
+add_test(NAME security_integration
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(security_integration PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS integration)
