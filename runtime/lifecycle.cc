@@ -132,12 +132,22 @@ void Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, Stat
   }
 }
 
-void AwaitMonitor(StatusBoard& status) {
+void AwaitMonitor(StatusBoard& status, std::chrono::milliseconds never_heard_limit) {
+  const Clock::time_point since = Clock::now();
   for (;;) {
     if (status.Seen(kMonitorStatusId, RunState::kDone)) return;
     if (StopRequested()) Stopped(status);
     const std::string trouble = status.Trouble();
     if (!trouble.empty()) Fail(status, trouble + "; the run's outputs are incomplete");
+    // A monitor that is alive beats every kBeatPeriod; one never heard is
+    // not "gone" to Trouble() (it only names processes that fell silent),
+    // so without this a process whose status reader never matched the
+    // monitor's writer would wait here for ever.
+    if (!status.LastHeard(kMonitorStatusId) && Clock::now() - since > never_heard_limit) {
+      Fail(status, status.name() + ": never heard from the monitor in " + std::to_string(never_heard_limit.count()) +
+                       " ms after its own work: the monitor's status does not reach this process (not matched, or "
+                       "cut off), so the run's outputs cannot be confirmed");
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }

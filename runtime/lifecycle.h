@@ -68,8 +68,11 @@ void Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, Stat
 
 // After a process's own work is done: waits until the monitor says it is
 // done (its outputs are complete), so that no process exits 0 for a run
-// without outputs. Fails when the monitor fails or is gone, or on Trouble().
-void AwaitMonitor(StatusBoard& status);
+// without outputs. Fails when the monitor fails or is gone, or on Trouble(),
+// and when the monitor has not been heard at all within never_heard_limit
+// (three missed beats and the grace with which gone processes are named).
+void AwaitMonitor(StatusBoard& status,
+                  std::chrono::milliseconds never_heard_limit = kSilentLimit + kGoneGrace);
 
 // main() of a DDS process: parse the options (ParseOptions: --help shows
 // `about` and the options), install the signal handlers, load the scenario

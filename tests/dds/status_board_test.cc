@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "runtime/lifecycle.h"
 #include "runtime/process.h"
 #include "tests/dds/dds_test_util.h"
 
@@ -92,6 +93,34 @@ TEST_F(StatusBoardTest, AProcessThatSaidDoneMayLeave) {
   ASSERT_TRUE(WaitUntil([&] { return plant->Seen(2, RunState::kDone); }, milliseconds(5000)));
   agent.reset();
   EXPECT_EQ(plant->Gone(Clock::now() + std::chrono::seconds(60)), "");
+}
+
+// GIVEN a process done with its own work whose status board has never heard
+// the monitor (its reader never matched the monitor's writer: seen across
+// hosts under DDS-Security) WHEN it waits for the monitor's "done" THEN it
+// fails once the limit has passed, saying so, instead of waiting for ever.
+TEST_F(StatusBoardTest, AwaitMonitorFailsWhenTheMonitorWasNeverHeard) {
+  ASSERT_NO_FATAL_FAILURE(StartHeard(4));
+  plant->Watch({kMonitorStatusId});
+  const Clock::time_point start = Clock::now();
+  try {
+    AwaitMonitor(*plant, milliseconds(600));
+    FAIL() << "AwaitMonitor returned without a monitor";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("plant: never heard from the monitor in 600 ms"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_GE(Clock::now() - start, milliseconds(600));
+  EXPECT_LT(Clock::now() - start, milliseconds(5000));
+}
+
+TEST_F(StatusBoardTest, AwaitMonitorReturnsWhenTheMonitorIsDone) {
+  dds::Participant monitor_side{LoopbackConfig("monitor")};
+  StatusBoard monitor(monitor_side, kMonitorStatusId, Role::kMonitor, Id("run-a"));
+  StatusBoard leader(plant_side, kLeaderStatusId, Role::kLeader, Id("run-a"));
+  leader.Watch({kMonitorStatusId});
+  monitor.Publish(RunState::kDone);
+  EXPECT_NO_THROW(AwaitMonitor(leader, milliseconds(10000)));
 }
 
 TEST_F(StatusBoardTest, AnotherScenarioIsRefusedNamingBothHashes) {

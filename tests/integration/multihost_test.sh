@@ -9,6 +9,9 @@
 #   1. multicast discovery on the hosts' interface: identical result;
 #   2. Fast DDS discovery server (fastdds-tools): identical result;
 #   2a. the same with agents 3-5 as one process on host 3 (swarm_agent --id 3-5);
+#   2b. DDS-Security (docs/security.md): keys made once with `swarm keys`, every
+#      process given --security: identical result, and a participant without
+#      keys on host 2 for the whole run matches nothing and receives nothing;
 #   3. 20% random packet loss on host 3's link (nftables, numgen): lockstep
 #      still identical, and how much slower;
 #   4. the same loss in real-time mode: completes, late/missed commands reported;
@@ -60,7 +63,8 @@ run() {
   mkdir -p "$out/logs"
   local layout=()
   [ -n "${GROUPED:-}" ] && layout=(--layout 3-5)  # every process is told the groups
-  local common=(--run-id "mh-$name-$$" --domain 7 --step-timeout 8 --startup-timeout 60 "${layout[@]}" "$@" "$scen")
+  [ -n "${SECURE:-}" ] && layout+=(--security "$SECURE")  # the key folder every host was given
+  local common=(--run-id "${RUN_ID:-mh-$name-$$}" --domain 7 --step-timeout 8 --startup-timeout 60 "${layout[@]}" "$@" "$scen")
   envs_for() {
     echo "SWARM_DDS_PROFILE=$profile SWARM_DDS_INTERFACE=$net.$1 SWARM_DDS_DISCOVERY_SERVER=$net.1:11811"
   }
@@ -137,6 +141,32 @@ if want grouped; then
     ok "agents 3-5 as one process on host 3: identical to the in-process engine ($(wall grouped) s wall)"
   else
     bad "grouped: exit codes$codes; identical: $(same_as grouped sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/grouped/logs/plant.log")"
+  fi
+fi
+
+# 2b. Secure: one key folder made for the run (as a user would copy it to
+#     every machine), and an outsider without keys on host 2.
+if want secure; then
+  sec_id="mh-secure-$$"
+  if "$build/cli/swarm" keys "$scenario" --out "$tmp/keys" --run-id "$sec_id" --domain 7 > "$tmp/keys.log" 2>&1; then
+    on h2 SWARM_DDS_PROFILE=swarm_multicast SWARM_DDS_INTERFACE=$net.2 "$build/tests/dds/rogue_publisher" probe ${PROBE_DOMAIN:-7} "$sec_id" 12 \
+      > "$tmp/probe.log" 2>&1 &
+    probe=$!
+    pids+=("$probe")
+    codes=$(SECURE="$tmp/keys" RUN_ID="$sec_id" run secure "$scenario" swarm_multicast)
+    wait "$probe"; probe_rc=$?
+    if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as secure sim; then
+      ok "DDS-Security across 3 hosts (swarm keys, --security): identical to the in-process engine ($(wall secure) s wall)"
+    else
+      bad "secure: exit codes$codes; identical: $(same_as secure sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/secure/logs/plant.log")"
+    fi
+    if [ "$probe_rc" -eq 0 ]; then
+      ok "an outsider without keys on host 2 during the secure run: $(tail -n 1 "$tmp/probe.log")"
+    else
+      bad "an outsider without keys on host 2 got in (exit $probe_rc): $(tail -n 1 "$tmp/probe.log")"
+    fi
+  else
+    bad "swarm keys failed: $(cat "$tmp/keys.log")"
   fi
 fi
 
