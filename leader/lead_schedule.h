@@ -24,6 +24,19 @@ class LeadSchedule {
   uint64_t FirstBlock() const;
   // `steps` more steps were published.
   void Published(uint64_t steps);
+  // Whether a swarm/clock sample can be the plant's, given the newest clock
+  // step accepted so far (-1: none). Only the plant writes the clock, but
+  // without DDS-Security anyone on the domain can, and one forged sample at
+  // the horizon, or with final_step set, would end the leader early. In
+  // lockstep the plant cannot pass what the leader has published (its
+  // agents need the leader's state of a step to command it): a step beyond
+  // published() is not the plant's. In real time the plant does not wait,
+  // so a clock may run ahead of the leader, by at most kRealtimeClockJumpSteps
+  // at a time. final_step only at the last step. A forged sample that passes
+  // these (the next step, on time) cannot be told from the plant's: only
+  // --secure stops it (docs/security.md).
+  bool ClockPlausible(uint64_t step, bool final_step, long clock_step) const;
+  static constexpr uint64_t kRealtimeClockJumpSteps = 100;
 
   uint64_t published() const { return published_; }  // the next step to publish
   uint64_t lead() const;  // how far beyond the clock the leader keeps published

@@ -81,7 +81,7 @@ void LeaderApp::PublishDue() {
 
 void LeaderApp::OnClock(const msg::Clock& c) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!std::isfinite(c.t_s()) || c.step() > static_cast<uint64_t>(last_step_)) {
+  if (!std::isfinite(c.t_s()) || !schedule_.ClockPlausible(c.step(), c.final_step(), clock_step_)) {
     ++rejected_;
     return;
   }

@@ -5,6 +5,7 @@
 #include "leader/lead_schedule.h"
 
 #include <algorithm>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -74,6 +75,40 @@ TEST(LeadScheduleTest, AFollowingLeaderInRealTimeDoesNotWait) {
   LeadSchedule s(100, true, /*realtime=*/true);
   s.Published(s.FirstBlock());
   EXPECT_EQ(s.NextBlock(0, /*have_previous_real=*/false), 1u);
+}
+
+// GIVEN a lockstep leader that has published steps 0..15 WHEN clock samples
+// arrive THEN the plant's own (up to the first unpublished step, final_step
+// only at the horizon) are accepted, and a forged one beyond what the plant
+// can have reached, past the horizon, or that ends the run early is refused.
+TEST(LeadScheduleTest, AClockBeyondWhatThePlantCanHaveReachedIsRefused) {
+  LeadSchedule s(100, false, /*realtime=*/false);
+  s.Published(s.FirstBlock());
+  ASSERT_EQ(s.published(), kLeaderBlockSteps);
+  EXPECT_TRUE(s.ClockPlausible(0, false, -1));
+  EXPECT_TRUE(s.ClockPlausible(kLeaderBlockSteps, false, 3));
+  EXPECT_FALSE(s.ClockPlausible(kLeaderBlockSteps + 1, false, 3));
+  EXPECT_FALSE(s.ClockPlausible(100, true, 3));   // the horizon, long before the plant can be there
+  EXPECT_FALSE(s.ClockPlausible(5, true, 3));     // final_step before the last step
+  EXPECT_FALSE(s.ClockPlausible(101, false, 3));  // past the horizon
+  EXPECT_FALSE(s.ClockPlausible(UINT64_MAX, false, 3));
+  // At the end, the plant's last sample is accepted.
+  OnClock(s, 99);
+  EXPECT_TRUE(s.ClockPlausible(100, true, 99));
+}
+
+// GIVEN a real-time leader WHEN the clock jumps THEN up to
+// kRealtimeClockJumpSteps ahead of the newest accepted step is accepted (the
+// plant does not wait), further is refused.
+TEST(LeadScheduleTest, ARealTimeClockMayJumpOnlySoFar) {
+  LeadSchedule s(10000, false, /*realtime=*/true);
+  s.Published(s.FirstBlock());
+  const uint64_t jump = LeadSchedule::kRealtimeClockJumpSteps;
+  EXPECT_TRUE(s.ClockPlausible(jump, false, -1));
+  EXPECT_FALSE(s.ClockPlausible(jump + 1, false, -1));
+  EXPECT_TRUE(s.ClockPlausible(500 + jump, false, 500));
+  EXPECT_FALSE(s.ClockPlausible(501 + jump, false, 500));
+  EXPECT_FALSE(s.ClockPlausible(600, true, 500));
 }
 
 }  // namespace
