@@ -28,6 +28,7 @@ LeaderApp::LeaderApp(const engine::LoadedScenario& scenario, const runtime::Opti
   std::vector<uint32_t> watched{runtime::kPlantStatusId};
   if (o_.with_monitor) watched.push_back(runtime::kMonitorStatusId);
   status_->Watch(watched);
+  status_->SetRejectedCount([this] { return rejected_.load(); });
   leader_pub_ = std::make_unique<dds::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType>>(*participant_, dds::LeaderTopic());
   clock_sub_ = std::make_unique<dds::Reader<msg::Clock, msg::ClockPubSubType>>(
       *participant_, dds::ClockTopic(), [this](const msg::Clock& c) { OnClock(c); });
@@ -167,7 +168,7 @@ int LeaderApp::Run() {
   leader_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   status_->Publish(runtime::RunState::kDone);
   engine::log::Info("leader: done, " + std::to_string(schedule_.published()) + " steps published; rejected samples " +
-                    std::to_string(rejected_));
+                    std::to_string(rejected_.load()));
   if (o_.with_monitor) runtime::AwaitMonitor(*status_);
   return runtime::kExitOk;
 }

@@ -22,6 +22,7 @@
 // one step, one step ahead of the clock.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <optional>
 
@@ -56,7 +57,7 @@ class LeaderApp {
   LeadSchedule schedule_;  // which steps are published when (pure, unit-tested)
   bool finished_ = false;
   std::string failure_;  // set in a listener, reported by Run
-  uint64_t rejected_ = 0;
+  std::atomic<uint64_t> rejected_{0};  // read by the status heartbeat thread (StatusBoard::SetRejectedCount)
   long clock_step_ = -1;  // newest clock step seen
   std::optional<msg::VehicleState> real_, real_prev_;
   runtime::Clock::time_point last_progress_;

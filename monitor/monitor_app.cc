@@ -388,6 +388,13 @@ int MonitorApp::Run() {
                         {"plant_missed_commands", pm}});
   }
   monitor_rejected += rejected_fleet_ + rejected_batches_;
+  // What the leader and the other processes said they rejected, in their
+  // latest status (msg::Status::rejected) as of now: the leader's clock and
+  // followed-vehicle samples (and statuses of other runs); the statuses of
+  // other runs that the plant, the agent processes and the monitor refused.
+  const uint64_t leader_rejected = status_->RejectedBy(runtime::kLeaderStatusId);
+  uint64_t status_rejected = status_->foreign() + status_->RejectedBy(runtime::kPlantStatusId);
+  for (size_t g = 0; g < layout_.size(); ++g) status_rejected += status_->RejectedBy(layout_.Name(g));
   // Degraded (docs/dds.md): anything a perfect run never has. Every threshold
   // is zero: in lockstep each of these counts is 0 unless something went
   // wrong, and each one means the result may not be the scenario's.
@@ -401,6 +408,8 @@ int MonitorApp::Run() {
   reason(plant_rejected, "commands rejected by the plant (NaN/Inf, wrong id, duplicate, future step)");
   reason(agents_rejected, "input samples rejected by the agents");
   reason(monitor_rejected, "samples rejected by the monitor");
+  reason(leader_rejected, "samples rejected by the leader (implausible clock, bad followed state, another run's status)");
+  reason(status_rejected, "status samples of another run rejected");
   for (const RowAssembler::Loss& l : rows_.losses()) {
     // An unplanned loss (real time) is a degradation; a planned fault is the experiment.
     const double period = s_.scenario.timing.control_period_s;
@@ -429,6 +438,8 @@ int MonitorApp::Run() {
                       {"plant_rejected_commands", plant_rejected},
                       {"agents_rejected_samples", agents_rejected},
                       {"monitor_rejected_samples", monitor_rejected},
+                      {"leader_rejected_samples", leader_rejected},
+                      {"status_samples_rejected", status_rejected},
                       {"vehicles", vehicles}};
   const engine::Summary sum = engine::WriteRunResults(o_.out, s_, records, o_.summary, header);
   for (const std::string& w : sum.network.warnings) engine::log::Warn("monitor: " + w);

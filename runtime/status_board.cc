@@ -169,6 +169,12 @@ void StatusBoard::Write(RunState state, const std::string& message) {
   s.scenario_file(identity_.scenario_file.substr(0, 128));
   s.version(identity_.version.substr(0, 32));
   s.layout_hash(identity_.layout_hash.substr(0, 16));
+  std::function<uint64_t()> count;
+  {
+    std::lock_guard<std::mutex> lock(beat_mu_);
+    count = rejected_count_;
+  }
+  s.rejected((count ? count() : 0) + foreign());
   status_pub_.write(s);
 }
 
@@ -266,6 +272,17 @@ std::string StatusBoard::Trouble() const {
   const bool several = gone.find(", ") != std::string::npos;
   return StatusName(my_id_) + ": " + gone + (several ? " are" : " is") + " gone (no status for " +
          std::to_string(kSilentLimit.count()) + " s: killed, frozen or cut off)";
+}
+
+void StatusBoard::SetRejectedCount(std::function<uint64_t()> count) {
+  std::lock_guard<std::mutex> lock(beat_mu_);
+  rejected_count_ = std::move(count);
+}
+
+uint64_t StatusBoard::RejectedBy(uint32_t id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = seen_.find(id);
+  return it == seen_.end() ? 0 : it->second.status.rejected();
 }
 
 uint64_t StatusBoard::foreign() const {

@@ -124,6 +124,12 @@ class StatusBoard {
   std::string Trouble() const;
   // Status samples of other runs (another run id) rejected.
   uint64_t foreign() const;
+  // What this process's statuses say it rejected (msg::Status::rejected):
+  // count() (its own invalid inputs; must not block: it is called from the
+  // heartbeat thread and inside Publish) plus foreign(). Without it, foreign().
+  void SetRejectedCount(std::function<uint64_t()> count);
+  // What process `id` last said it rejected (0 if never heard).
+  uint64_t RejectedBy(uint32_t id) const;
   // "plant, leader, agent 1..5, monitor": every process heard announcing this
   // process's identity.
   std::vector<uint32_t> Agreeing() const;
@@ -157,6 +163,7 @@ class StatusBoard {
   std::string last_message_;
   std::function<void(const msg::Status&)> notify_;
   std::function<bool()> beat_due_;  // guarded by beat_mu_
+  std::function<uint64_t()> rejected_count_;  // guarded by beat_mu_
   dds::Writer<msg::Status, msg::StatusPubSubType> status_pub_;
   std::unique_ptr<StatusHub> own_hub_;  // when no hub was given
   StatusHub* hub_;

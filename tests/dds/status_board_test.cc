@@ -2,6 +2,7 @@
 // and Gone (how a process that died without a goodbye, or whose host is cut
 // off, is told from one that only waits), the identity every process
 // announces (run id, scenario hash, version) and what it refuses.
+#include <atomic>
 #include <chrono>
 #include <optional>
 #include <thread>
@@ -121,6 +122,19 @@ TEST_F(StatusBoardTest, AwaitMonitorReturnsWhenTheMonitorIsDone) {
   leader.Watch({kMonitorStatusId});
   monitor.Publish(RunState::kDone);
   EXPECT_NO_THROW(AwaitMonitor(leader, milliseconds(10000)));
+}
+
+// GIVEN a process that counts what it rejects WHEN its count grows THEN its
+// next heartbeat carries it, and another process reads it with RejectedBy
+// (the monitor puts the leader's into summary.json).
+TEST_F(StatusBoardTest, TheRejectedCountTravelsWithTheHeartbeat) {
+  std::atomic<uint64_t> rejected{0};
+  ASSERT_NO_FATAL_FAILURE(StartHeard(6));
+  agent->SetRejectedCount([&] { return rejected.load(); });
+  EXPECT_EQ(plant->RejectedBy(6), 0u);
+  EXPECT_EQ(plant->RejectedBy(9), 0u);  // never heard
+  rejected = 42;
+  EXPECT_TRUE(WaitUntil([&] { return plant->RejectedBy(6) == 42; }, kBeatPeriod * 3)) << plant->RejectedBy(6);
 }
 
 TEST_F(StatusBoardTest, AnotherScenarioIsRefusedNamingBothHashes) {
