@@ -38,18 +38,20 @@ CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step
     ++rejected_[index];  // duplicate
     return Verdict::kRejected;
   }
+  // A command that cannot be this vehicle's answer (a hold from one that
+  // controls, inputs from one that does not, NaN/Inf, a negative load
+  // factor) is rejected and does not answer the step: had it answered,
+  // anyone who sent one first (a participant without DDS-Security on the
+  // domain) would have had the real command refused as a duplicate and the
+  // vehicle's inputs held. In lockstep the plant goes on waiting for a valid
+  // one, and fails at the step timeout if its agent sends none.
+  if (holds != !expected_[index] || (!holds && (!finite || !(inputs.load_factor >= 0.0)))) {
+    ++rejected_[index];
+    return Verdict::kRejected;
+  }
   have_[index] = 1;
   ++answered_;
-  if (holds || !expected_[index]) {
-    // A hold from a vehicle that does not control is its answer; a hold from
-    // one that does, or inputs from one that does not, is wrong: rejected.
-    if (holds != !expected_[index]) ++rejected_[index];
-    return Verdict::kHeld;
-  }
-  if (!finite || !(inputs.load_factor >= 0.0)) {
-    ++rejected_[index];  // NaN/Inf or a negative load factor: the previous inputs stay held
-    return Verdict::kHeld;
-  }
+  if (holds) return Verdict::kHeld;  // a vehicle that does not control: its inputs stay
   inputs_[index] = inputs;
   return Verdict::kFlown;
 }

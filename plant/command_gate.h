@@ -33,8 +33,8 @@ class CommandGate {
   // id), its step, whether every field is finite, the inputs it carries and
   // whether it says the vehicle does not control at the step (holds: its
   // inputs stay). A vehicle that controls must send inputs, one that does
-  // not must hold (Expect()): anything else is rejected, counted, and taken
-  // as its answer (held).
+  // not must hold (Expect()): anything else (and NaN/Inf, a negative load
+  // factor) is rejected and counted, and does not answer the step.
   Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, const core::AircraftInputs& inputs,
                 bool holds = false);
 

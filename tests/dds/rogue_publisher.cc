@@ -20,6 +20,9 @@
 //        matched and what was received and exits 0 if nothing matched and
 //        nothing arrived, 3 otherwise (a secure run must not let it in),
 //        4 if the participant itself was refused.
+//        rogue_publisher flood DOMAIN RUN_ID SECONDS [KEY_DIR IDENTITY]: for
+//        the whole run (or SECONDS), as fast as it can, invalid samples on
+//        every topic of a run of one process per agent (see Flood).
 // With RUN_ID it joins that run's partition (runtime::RunPartition) and its
 // samples reach the run's processes; without, it publishes in the default
 // partition, which no run's process reads.
@@ -36,6 +39,7 @@
 #include <algorithm>
 
 #include <atomic>
+#include <mutex>
 
 #include "dds/participant.h"
 #include "dds/reader.h"
@@ -112,10 +116,10 @@ int Probe(int argc, char** argv) {
       ++denied;  // its own permissions (another CA's) do not grant it
     }
   };
-  auto writer = [&](auto* tag, const std::string& topic) {
+  auto writer = [&](auto* tag, const std::string& topic, const char* profile = sd::kStreamWriterProfile) {
     using W = std::remove_pointer_t<decltype(tag)>;
     try {
-      auto w = std::make_shared<W>(*participant, topic);
+      auto w = std::make_shared<W>(*participant, topic, profile);
       matched.push_back([w] { return w->matched(); });
       keep.push_back(w);
     } catch (const std::runtime_error&) {
@@ -134,7 +138,8 @@ int Probe(int argc, char** argv) {
   writer(static_cast<sd::Writer<msg::StateBatch, msg::StateBatchPubSubType>*>(nullptr), sd::StatesTopic(2));
   writer(static_cast<sd::Writer<msg::ErrorBatch, msg::ErrorBatchPubSubType>*>(nullptr), sd::ErrorsTopic(1, 3));
   writer(static_cast<sd::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType>*>(nullptr), sd::LeaderTopic());
-  writer(static_cast<sd::Writer<msg::Status, msg::StatusPubSubType>*>(nullptr), sd::StatusTopic());
+  // Latched, as the run's: a volatile writer would not match their readers.
+  writer(static_cast<sd::Writer<msg::Status, msg::StatusPubSubType>*>(nullptr), sd::StatusTopic(), sd::kStatusWriterProfile);
   int most = 0;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[4]));
   while (std::chrono::steady_clock::now() < end) {
@@ -148,11 +153,277 @@ int Probe(int argc, char** argv) {
               matched.size(), denied, most, received.load());
   return most == 0 && received.load() == 0 ? 0 : 3;
 }
+
+// Flood mode: a hostile participant on the run's domain and partition (for
+// a run of one process per agent, the paper scenario's graph) that, from the
+// moment the run starts until SECONDS have passed or the run ends, writes
+// invalid samples on every topic of the run as fast as the machine lets it:
+// out of range (steps far ahead, past the horizon, final_step early), NaN,
+// wrong ids, batches filled to their bound with other vehicles' entries, and
+// replays of the run's own commands, states and errors 30 steps late. Prints
+// what it sent and matched; exit 0 if it wrote (1 if the run's readers never
+// matched, 4 if its participant was refused).
+int Flood(int argc, char** argv) {
+  if (argc != 5 && argc != 7) {
+    std::fprintf(stderr, "usage: rogue_publisher flood DOMAIN RUN_ID SECONDS [KEY_DIR IDENTITY]\n");
+    return 2;
+  }
+  namespace sd = swarm::dds;
+  namespace msg = swarm::msg;
+  sd::ParticipantConfig config = Config(argv[2], "swarm_flood", argv[3]);
+  if (argc == 7) {
+    config.security_dir = argv[5];
+    config.security_identity = argv[6];
+  }
+  std::unique_ptr<sd::Participant> participant;
+  try {
+    participant = std::make_unique<sd::Participant>(config);
+  } catch (const std::exception& e) {
+    std::printf("rogue_publisher flood: participant refused: %s\n", e.what());
+    return 4;
+  }
+  sd::Participant& p = *participant;
+  using CommandW = sd::Writer<msg::CommandBatch, msg::CommandBatchPubSubType>;
+  using StateW = sd::Writer<msg::StateBatch, msg::StateBatchPubSubType>;
+  using ErrorW = sd::Writer<msg::ErrorBatch, msg::ErrorBatchPubSubType>;
+  std::unique_ptr<CommandW> commands_2, commands_1;
+  std::unique_ptr<StateW> states_2, states_1;
+  std::unique_ptr<ErrorW> errors_1_2, errors_1_3, errors_2_1;
+  std::unique_ptr<sd::Writer<msg::LeaderBlock, msg::LeaderBlockPubSubType>> leader;
+  std::unique_ptr<sd::Writer<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>> telemetry;
+  std::unique_ptr<sd::Writer<msg::FleetState, msg::FleetStatePubSubType>> fleet;
+  std::unique_ptr<sd::Writer<msg::Clock, msg::ClockPubSubType>> clock;
+  std::unique_ptr<sd::Writer<msg::Status, msg::StatusPubSubType>> status;
+  // What the run itself sends, kept for replay.
+  std::mutex mu;
+  std::vector<msg::CommandBatch> seen_commands;
+  std::vector<msg::StateBatch> seen_states;
+  std::vector<msg::ErrorBatch> seen_errors;
+  std::atomic<uint64_t> clock_step{0};
+  std::atomic<bool> started{false}, final_seen{false};
+  std::unique_ptr<sd::Reader<msg::Clock, msg::ClockPubSubType>> clock_sub;
+  std::unique_ptr<sd::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>> commands_sub;
+  std::unique_ptr<sd::Reader<msg::StateBatch, msg::StateBatchPubSubType>> states_sub;
+  std::unique_ptr<sd::Reader<msg::ErrorBatch, msg::ErrorBatchPubSubType>> errors_sub;
+  int denied = 0;
+  auto make = [&](auto& ptr, auto&&... args) {
+    using T = typename std::remove_reference_t<decltype(ptr)>::element_type;
+    try {
+      ptr = std::make_unique<T>(p, std::forward<decltype(args)>(args)...);
+    } catch (const std::runtime_error&) {
+      ++denied;  // its own permissions (another CA's keys) do not grant it
+    }
+  };
+  make(commands_2, sd::CommandsTopic(2));
+  make(commands_1, sd::CommandsTopic(1));
+  make(states_2, sd::StatesTopic(2));
+  make(states_1, sd::StatesTopic(1));
+  make(errors_1_2, sd::ErrorsTopic(1, 2));
+  make(errors_1_3, sd::ErrorsTopic(1, 3));
+  make(errors_2_1, sd::ErrorsTopic(2, 1));
+  make(leader, sd::LeaderTopic());
+  make(telemetry, sd::TelemetryTopic(2));
+  make(fleet, sd::FleetTopic());
+  make(clock, sd::ClockTopic());
+  make(status, sd::StatusTopic(), sd::kStatusWriterProfile);  // latched, as the real ones: a volatile writer does not match
+  // Its own readers hear its own writers too: forged clocks carry a negative
+  // time (the leader does not look at it), replays are recorded only once.
+  make(clock_sub, sd::ClockTopic(), [&](const msg::Clock& c) {
+    if (!(c.t_s() >= 0.0)) return;
+    if (c.final_step()) final_seen = true;
+    clock_step = std::max<uint64_t>(clock_step, c.step());
+    started = true;
+  });
+  make(commands_sub, sd::CommandsTopic(1), [&](const msg::CommandBatch& b) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (!b.commands().empty() && (seen_commands.empty() || b.commands().front().step() > seen_commands.back().commands().front().step())) {
+      seen_commands.push_back(b);
+    }
+  });
+  make(states_sub, sd::StatesTopic(1), [&](const msg::StateBatch& b) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (!b.states().empty() && (seen_states.empty() || b.states().front().step() > seen_states.back().states().front().step())) {
+      seen_states.push_back(b);
+    }
+  });
+  make(errors_sub, sd::ErrorsTopic(2, 1), [&](const msg::ErrorBatch& b) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (!b.errors().empty() && (seen_errors.empty() || b.errors().front().step() > seen_errors.back().errors().front().step())) {
+      seen_errors.push_back(b);
+    }
+  });
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::min(60.0, std::atof(argv[4])));
+  while (!started && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto count_matched = [&] {
+    int m = 0;
+    for (const int x : {commands_2 ? commands_2->matched() : 0, states_2 ? states_2->matched() : 0,
+                        errors_1_2 ? errors_1_2->matched() : 0, leader ? leader->matched() : 0,
+                        errors_1_3 ? errors_1_3->matched() : 0, telemetry ? telemetry->matched() : 0,
+                        fleet ? fleet->matched() : 0, status ? status->matched() : 0}) {  // not the clock: its own reader matches
+      m += x;
+    }
+    return m;
+  };
+  if (!started) {
+    std::printf("rogue_publisher flood: the run never reached it (%d endpoints denied by its own permissions, "
+                "%d matches)\n", denied, count_matched());
+    return 1;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const uint64_t far = 1000000000ULL;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[4]));
+  uint64_t sent = 0, replayed = 0, rounds = 0;
+  size_t replay_c = 0, replay_s = 0, replay_e = 0;
+  // $FLOOD_ONLY=commands,states,... limits it to those kinds (debugging).
+  const char* only_env = std::getenv("FLOOD_ONLY");
+  const std::string only = only_env != nullptr ? only_env : "";
+  const auto on = [&](const char* kind) { return only.empty() || only.find(kind) != std::string::npos; };
+  auto w = [&](auto& writer, const auto& sample) {
+    if (writer && writer->write(sample)) ++sent;
+  };
+  while (std::chrono::steady_clock::now() < end && !final_seen) {
+    const uint64_t k = clock_step;
+    ++rounds;
+    // Commands for the plant (vehicle 2's topic): unknown id, NaN, far
+    // ahead, stale, and a batch of 256 commands of vehicles that are not 2.
+    if (on("commands")) {
+      msg::CommandBatch b;
+      b.commands().emplace_back().id(7);
+      b.commands().back().step(k + 1);
+      b.commands().emplace_back().id(2);
+      b.commands().back().step(k + 1);
+      b.commands().back().load_factor(nan);
+      b.commands().emplace_back().id(2);
+      b.commands().back().step(k + far);
+      b.commands().emplace_back().id(2);
+      b.commands().back().step(0);
+      w(commands_2, b);
+      msg::CommandBatch full;
+      for (uint32_t i = 0; i < 256; ++i) full.commands().emplace_back().id(1000 + i);
+      w(commands_2, full);
+    }
+    // States for agent 2: a foreign vehicle's, a NaN one, one far ahead, and
+    // a batch of 256 states of other vehicles.
+    if (on("states")) {
+      msg::StateBatch b;
+      b.states().emplace_back().id(4);
+      b.states().back().step(k + 1);
+      b.states().emplace_back().id(2);
+      b.states().back().step(k + 1);
+      b.states().back().p_m().x(nan);
+      b.states().emplace_back().id(2);
+      b.states().back().step(k + far);
+      w(states_2, b);
+      msg::StateBatch full;
+      for (uint32_t i = 0; i < 256; ++i) full.states().emplace_back().id(2000 + i);
+      w(states_2, full);
+    }
+    // Errors for agents 2 and 3: NaN, a vehicle that is not of group 1, far
+    // ahead, and 256 errors of unknown vehicles.
+    if (on("errors")) {
+      msg::ErrorBatch b;
+      b.errors().emplace_back().id(1);
+      b.errors().back().step(k + 1);
+      b.errors().back().e_m().x(nan);
+      b.errors().emplace_back().id(4);
+      b.errors().back().step(k + 1);
+      b.errors().emplace_back().id(1);
+      b.errors().back().step(k + far);
+      w(errors_1_2, b);
+      w(errors_1_3, b);
+      msg::ErrorBatch full;
+      for (uint32_t i = 0; i < 256; ++i) full.errors().emplace_back().id(3000 + i);
+      w(errors_1_3, full);
+    }
+    // The leader topic: empty, NaN, far ahead, 64 states far ahead.
+    if (on("leader")) {
+      w(leader, msg::LeaderBlock{});
+      msg::LeaderBlock b;
+      b.states().emplace_back().step(k + 2);
+      b.states().back().p0_m().x(nan);
+      w(leader, b);
+      msg::LeaderBlock ahead;
+      for (uint64_t i = 0; i < 64; ++i) ahead.states().emplace_back().step(k + far + i);
+      w(leader, ahead);
+    }
+    // Telemetry and fleet for the monitor: wrong id, NaN record, past the
+    // horizon, not whole steps.
+    if (on("telemetry")) {
+      msg::TelemetryBatch wrong;
+      wrong.id(7);
+      wrong.records().emplace_back().id(7);
+      w(telemetry, wrong);
+      msg::TelemetryBatch bad;
+      bad.id(2);
+      bad.records().emplace_back().id(2);
+      bad.records().back().step(k + 3);
+      bad.records().back().e_m().x(nan);
+      bad.records().emplace_back().id(2);
+      bad.records().back().step(k + far);
+      w(telemetry, bad);
+      msg::FleetState partial;
+      partial.vehicles().resize(3);
+      w(fleet, partial);
+    }
+    // The clock, for the leader: the last step's final sample long before
+    // it, a step far ahead, NaN time.
+    if (on("clock")) {
+      msg::Clock c;
+      c.step(k + 5);
+      c.t_s(-1.0);
+      c.final_step(true);
+      w(clock, c);
+      c.step(k + far);
+      c.final_step(false);
+      w(clock, c);
+      c.step(k);
+      c.t_s(-nan);
+      w(clock, c);
+    }
+    // A status of another run saying the plant failed.
+    if (on("status")) {
+      msg::Status st;
+      st.id(1000002);  // runtime::kPlantStatusId
+      st.role(1);
+      st.state(4);
+      st.message("plant: forged failure");
+      st.run_id("not-this-run");
+      w(status, st);
+    }
+    // Replays: the run's own samples, 30 steps late.
+    if (on("replay")) {
+      std::lock_guard<std::mutex> lock(mu);
+      while (replay_c < seen_commands.size() && !seen_commands[replay_c].commands().empty() &&
+             seen_commands[replay_c].commands().front().step() + 30 <= k) {
+        w(commands_1, seen_commands[replay_c++]);
+        ++replayed;
+      }
+      while (replay_s < seen_states.size() && !seen_states[replay_s].states().empty() &&
+             seen_states[replay_s].states().front().step() + 30 <= k) {
+        w(states_1, seen_states[replay_s++]);
+        ++replayed;
+      }
+      while (replay_e < seen_errors.size() && !seen_errors[replay_e].errors().empty() &&
+             seen_errors[replay_e].errors().front().step() + 30 <= k) {
+        w(errors_2_1, seen_errors[replay_e++]);
+        ++replayed;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  std::printf("rogue_publisher flood: %llu samples written in %llu rounds (%llu of them replays), "
+              "%d endpoints denied by its own permissions, %d matches at the end, clock at step %llu\n",
+              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(rounds),
+              static_cast<unsigned long long>(replayed), denied, count_matched(),
+              static_cast<unsigned long long>(clock_step.load()));
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "hover") return Hover(argc, argv);
   if (argc > 1 && std::string(argv[1]) == "probe") return Probe(argc, argv);
+  if (argc > 1 && std::string(argv[1]) == "flood") return Flood(argc, argv);
   if (argc != 3 && argc != 4) {
     std::fprintf(stderr, "usage: rogue_publisher DOMAIN SECONDS [RUN_ID]\n");
     return 2;

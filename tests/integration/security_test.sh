@@ -10,6 +10,13 @@
 #      anything nor receives a sample, and the run stays healthy and equal to
 #      the engine; the same probe without keys does match a plain run (so the
 #      probe can see what it is meant to see);
+#   2f. a flooding participant (rogue_publisher flood) on every topic of a
+#      plain run of one process per agent, for the whole run, as fast as it
+#      can: out-of-range, NaN, wrong-id, full-bound and replayed samples, a
+#      forged clock and other runs' statuses. The run completes equal to the
+#      engine bit for bit, says it is degraded (exit 3), and summary.json
+#      counts rejections of every kind; with --secure the same flood never
+#      matches and the run is healthy (exit 0);
 #   3. processes started by hand with `swarm keys`: a plant whose permissions
 #      were tampered with is refused at start (exit 1, DDS-Security named); an
 #      agent process whose grant lacks a topic its group needs (keys made for
@@ -114,6 +121,43 @@ sleep 1
 "$swarm" run "$tmp/short.pbtxt" --domain $domain --run-id "$run_id-plain" --out "$tmp/plain" > "$tmp/plain.log" 2>&1
 wait "$p3"; rc3=$?
 if [ $rc3 -eq 3 ]; then ok "control: the same probe matches a plain run ($(cat "$tmp/probe_control.log"))"; else bad "control probe saw nothing of a plain run (exit $rc3): $(cat "$tmp/probe_control.log")"; fi
+
+# 2f. The flood.
+flood_domain=$(( 100 + ($$ + 25) % 50 ))
+"$swarm" run "$scenario" --agents-per-process 1 --domain $flood_domain --run-id "flood-$$" --out "$tmp/flooded" > "$tmp/flooded.log" 2>&1 &
+launcher=$!
+pids+=("$launcher")
+"$rogue" flood $flood_domain "flood-$$" 300 > "$tmp/flood.log" 2>&1
+flood_rc=$?
+wait "$launcher"; rc=$?
+j() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['health'][sys.argv[2]])" "$tmp/flooded/summary.json" "$1" 2>/dev/null; }
+counts=""
+missing=""
+for field in plant_rejected_commands plant_late_commands agents_rejected_samples monitor_rejected_samples telemetry_batches_rejected \
+             fleet_rejected leader_rejected_samples status_samples_rejected; do
+  v=$(j $field)
+  counts="$counts $field=$v"
+  [ "${v:-0}" -gt 0 ] 2>/dev/null || missing="$missing $field"
+done
+sent=$(sed -n 's/.*flood: \([0-9]*\) samples written.*/\1/p' "$tmp/flood.log")
+if [ $rc -eq 3 ] && [ $flood_rc -eq 0 ] && cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && [ -z "$missing" ] &&
+   [ "${sent:-0}" -gt 10000 ] && grep -q '"status": "degraded"' "$tmp/flooded/summary.json"; then
+  ok "flooded plain run: exit 3 (degraded), identical to the engine; $(cut -d: -f2 "$tmp/flood.log" | cut -d, -f1-2); counted:$counts"
+else
+  bad "flooded plain run: exit $rc, flood exit $flood_rc ($(cat "$tmp/flood.log")), identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && echo yes || echo no), not counted:$missing;$counts"
+fi
+"$swarm" run "$scenario" --secure --agents-per-process 1 --domain $flood_domain --run-id "sflood-$$" --out "$tmp/sflooded" > "$tmp/sflooded.log" 2>&1 &
+launcher=$!
+pids+=("$launcher")
+"$rogue" flood $flood_domain "sflood-$$" 40 > "$tmp/sflood.log" 2>&1
+flood_rc=$?
+wait "$launcher"; rc=$?
+if [ $rc -eq 0 ] && [ $flood_rc -eq 1 ] && grep -q "0 matches" "$tmp/sflood.log" && cmp -s "$tmp/sim/timeseries.csv" "$tmp/sflooded/timeseries.csv" &&
+   grep -q '"status": "ok"' "$tmp/sflooded/summary.json"; then
+  ok "the same flood against a --secure run: it never matched ($(cut -d: -f2 "$tmp/sflood.log" | cut -c1-90)); the run is healthy (exit 0) and identical to the engine"
+else
+  bad "flood against a secure run: run exit $rc, flood exit $flood_rc ($(cat "$tmp/sflood.log")); $(tail -n 1 "$tmp/sflooded.log")"
+fi
 
 # 3. By hand: tampered permissions, and a grant that lacks a topic.
 hand="$tmp/hand_keys"

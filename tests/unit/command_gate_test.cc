@@ -64,19 +64,27 @@ TEST_F(CommandGateTest, LateCommandsAreCountedApart) {
   EXPECT_FALSE(gate.answered(1));
 }
 
-TEST_F(CommandGateTest, ANonFiniteOrNegativeCommandAnswersTheStepWithThePreviousInputsHeld) {
+// GIVEN an open step WHEN a NaN or negative command arrives first (from
+// anyone on the domain) THEN it is rejected, counted and does not answer the
+// step, and the vehicle's real command that follows is flown.
+TEST_F(CommandGateTest, ANonFiniteOrNegativeCommandIsRejectedWithoutAnsweringTheStep) {
   gate.Open();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   core::AircraftInputs bad = In(1.5);
   bad.bank_rad = nan;
-  EXPECT_EQ(gate.Offer(0, 1, 0, /*finite=*/false, bad), V::kHeld);
-  EXPECT_EQ(gate.Offer(1, 2, 0, true, In(-0.5)), V::kHeld);  // negative load factor
-  EXPECT_TRUE(gate.all_answered());  // answered: the plant does not wait for another
+  EXPECT_EQ(gate.Offer(0, 1, 0, /*finite=*/false, bad), V::kRejected);
+  EXPECT_EQ(gate.Offer(1, 2, 0, true, In(-0.5)), V::kRejected);  // negative load factor
+  EXPECT_FALSE(gate.answered(0));
+  EXPECT_FALSE(gate.answered(1));
   EXPECT_EQ(gate.inputs(0).load_factor, 1.0);
   EXPECT_FALSE(std::isnan(gate.inputs(0).bank_rad));
-  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
   EXPECT_EQ(gate.rejected(0), 1u);
   EXPECT_EQ(gate.rejected(1), 1u);
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(1.2)), V::kFlown);
+  EXPECT_EQ(gate.Offer(1, 2, 0, true, In(1.3)), V::kFlown);
+  EXPECT_TRUE(gate.all_answered());
+  EXPECT_EQ(gate.inputs(0).load_factor, 1.2);
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.3);
 }
 
 TEST_F(CommandGateTest, AfterTheLastStepNothingIsFlown) {
@@ -103,18 +111,21 @@ TEST(CommandGateHoldTest, AVehicleThatDoesNotControlAnswersWithAHoldAndAnythingE
   EXPECT_EQ(gate.Offer(1, 2, 0, true, core::AircraftInputs{}, /*holds=*/true), V::kHeld);
   EXPECT_EQ(gate.rejected(1), 0u);
   EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
-  // WHEN a controlling vehicle holds, THEN it is rejected (and answered: held)
-  EXPECT_EQ(gate.Offer(0, 1, 0, true, core::AircraftInputs{}, /*holds=*/true), V::kHeld);
+  // WHEN a controlling vehicle holds, THEN it is rejected and does not
+  // answer; its real inputs that follow are flown
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, core::AircraftInputs{}, /*holds=*/true), V::kRejected);
   EXPECT_EQ(gate.rejected(0), 1u);
-  EXPECT_FALSE(gate.all_answered());
+  EXPECT_FALSE(gate.answered(0));
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(1.4)), V::kFlown);
   EXPECT_EQ(gate.Offer(2, 3, 0, true, In(1.5)), V::kFlown);
   EXPECT_TRUE(gate.all_answered());
   // AND at the next step inputs from a vehicle that does not control are rejected, not flown
   gate.Advance(1);
   gate.Expect({1, 0, 1});
-  EXPECT_EQ(gate.Offer(1, 2, 1, true, In(2.0)), V::kHeld);
+  EXPECT_EQ(gate.Offer(1, 2, 1, true, In(2.0)), V::kRejected);
   EXPECT_EQ(gate.rejected(1), 1u);
   EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
+  EXPECT_FALSE(gate.answered(1));
 }
 
 }  // namespace
