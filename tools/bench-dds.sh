@@ -11,7 +11,11 @@
 # Layouts: "auto" (swarm run's default), "n" (one process per agent; up to
 # 50 vehicles: with 100, 104 participants on one host did not all discover each other
 # within the 60 s start-up), or a number P (the controllers spread over P processes).
+# SWARM_BENCH_SECURITY="plain encrypt sign": also (or only) runs under DDS-Security
+# (swarm run --secure / --secure=sign, docs/security.md), named NAME/enc and
+# NAME/sign; key generation counts in the wall time and the start-up.
 # Usage: [SWARM_BENCH_RUNS=R] [SWARM_BENCH_SIZES="5 20 ..."] [SWARM_BENCH_PLOT=FILE.png]
+#        [SWARM_BENCH_SECURITY="plain encrypt sign"]
 #        tools/bench-dds.sh [HORIZON_S [LAYOUT...]]
 #   HORIZON_S: of the generated scenarios, default 20 (the paper's is 100 s);
 #   LAYOUT default: auto n; R runs of each (default 1), one line each; sizes
@@ -29,6 +33,7 @@ layouts=("$@")
 [ ${#layouts[@]} -gt 0 ] || layouts=(auto n)
 sizes=${SWARM_BENCH_SIZES:-5 20 50 100 200 500 1000}
 runs=${SWARM_BENCH_RUNS:-1}
+securities=${SWARM_BENCH_SECURITY:-plain}
 work=$(mktemp -d /tmp/swarm-bench.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 points="$work/points.dat"  # vehicles layout wall_per_sim_s
@@ -39,8 +44,14 @@ echo "(wall: the whole swarm run; loop: the plant's lockstep loop; start: launch
 cpu_ticks() { awk '/^cpu / { t = 0; for (i = 2; i <= NF; ++i) t += $i; print $9, t }' /proc/stat; }
 count=0
 run() {
-  local name=$1 file=$2 layout=$3
-  local n k
+  local name=$1 file=$2 layout=$3 security=${4:-plain}
+  local n k secure=()
+  case "$security" in
+    plain) ;;
+    encrypt) secure=(--secure=encrypt); name="$name/enc" ;;
+    sign) secure=(--secure=sign); name="$name/sign" ;;
+    *) echo "SWARM_BENCH_SECURITY: expected plain, encrypt or sign, got '$security'" >&2; exit 2 ;;
+  esac
   n=$(grep -c '^vehicle' "$file" || true)
   case "$layout" in
     auto) k=auto ;;
@@ -50,10 +61,10 @@ run() {
   local s0 t0 s1 t1
   read -r s0 t0 < <(cpu_ticks)
   count=$((count + 1))
-  local out="$work/$count-$name"
+  local out="$work/$count-${name//\//-}"
   local start_ns end_ns
   start_ns=$(date +%s%N)
-  "$swarm" run "$file" --agents-per-process "$k" --csv-every 10 --out "$out" > "$out.log" 2>&1 ||
+  "$swarm" run "$file" --agents-per-process "$k" "${secure[@]}" --csv-every 10 --out "$out" > "$out.log" 2>&1 ||
     { local kept; kept=$(mktemp -d /tmp/swarm-bench-failed.XXXXXX); cp -r "$out" "$out.log" "$kept/" 2>/dev/null || true
       echo "$name ($n, $layout): run failed (logs kept in $kept)"; tail -n 3 "$out.log"; return 0; }
   end_ns=$(date +%s%N)
@@ -85,7 +96,9 @@ EOF
   awk -v s="$name" -v n="$n" -v P="$procs" -v w="$(( (end_ns - start_ns) / 1000000 ))" -v lw="$loop_wall" -v h="$horizon_s" \
     -v fs="$first_step" -v m="$median" -v p="$p99" -v mx="$max_mib" -v sm="$sum_mib" -v st=$((s1 - s0)) -v tt=$((t1 - t0)) \
     'BEGIN { printf "%-14s %6d %6d %9.2f %8.1f %8.1f %9s %9.0f %9.0f %9.1f %9.1f %8.1f\n", s, n, P, w / 1000, h / (w / 1000), h / lw, fs, m, p, mx, sm, (tt > 0 ? 100 * st / tt : 0) }'
-  echo "$n $layout $(awk -v w="$(( (end_ns - start_ns) / 1000000 ))" -v h="$horizon_s" 'BEGIN { print w / 1000 / h }')" >> "$points"
+  if [ "$security" = plain ]; then
+    echo "$n $layout $(awk -v w="$(( (end_ns - start_ns) / 1000000 ))" -v h="$horizon_s" 'BEGIN { print w / 1000 / h }')" >> "$points"
+  fi
 }
 # The in-process engine on the same scenario: wall time of `swarm sim`
 # (outputs included) and UAV-RK4-steps per second.
@@ -115,7 +128,9 @@ for n in $sizes; do
     name=${entry%%:*} file=${entry#*:}
     sim "$name" "$file"
     for layout in "${layouts[@]}"; do
-      for _ in $(seq "$runs"); do run "$name" "$file" "$layout"; done
+      for security in $securities; do
+        for _ in $(seq "$runs"); do run "$name" "$file" "$layout" "$security"; done
+      done
     done
   done
 done

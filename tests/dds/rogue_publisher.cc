@@ -82,6 +82,23 @@ int Hover(int argc, char** argv) {
   return 0;
 }
 
+// The participant of the probe and flood modes: argv = MODE DOMAIN RUN_ID
+// SECONDS [KEY_DIR IDENTITY]; nullptr (and a line saying why) if DDS-Security
+// refused it.
+std::unique_ptr<swarm::dds::Participant> Join(int argc, char** argv, const char* name) {
+  swarm::dds::ParticipantConfig config = Config(argv[2], name, argv[3]);
+  if (argc == 7) {
+    config.security_dir = argv[5];
+    config.security_identity = argv[6];
+  }
+  try {
+    return std::make_unique<swarm::dds::Participant>(config);
+  } catch (const std::exception& e) {
+    std::printf("rogue_publisher %s: participant refused: %s\n", argv[1], e.what());
+    return nullptr;
+  }
+}
+
 // What a participant outside a secure run sees of it (probe mode).
 int Probe(int argc, char** argv) {
   if (argc != 5 && argc != 7) {
@@ -90,18 +107,8 @@ int Probe(int argc, char** argv) {
   }
   namespace sd = swarm::dds;
   namespace msg = swarm::msg;
-  sd::ParticipantConfig config = Config(argv[2], "swarm_probe", argv[3]);
-  if (argc == 7) {
-    config.security_dir = argv[5];
-    config.security_identity = argv[6];
-  }
-  std::unique_ptr<sd::Participant> participant;
-  try {
-    participant = std::make_unique<sd::Participant>(config);
-  } catch (const std::exception& e) {
-    std::printf("rogue_publisher probe: participant refused: %s\n", e.what());
-    return 4;
-  }
+  const std::unique_ptr<sd::Participant> participant = Join(argc, argv, "swarm_probe");
+  if (!participant) return 4;
   std::atomic<long> received{0};
   int denied = 0;
   std::vector<std::function<int()>> matched;
@@ -170,18 +177,8 @@ int Flood(int argc, char** argv) {
   }
   namespace sd = swarm::dds;
   namespace msg = swarm::msg;
-  sd::ParticipantConfig config = Config(argv[2], "swarm_flood", argv[3]);
-  if (argc == 7) {
-    config.security_dir = argv[5];
-    config.security_identity = argv[6];
-  }
-  std::unique_ptr<sd::Participant> participant;
-  try {
-    participant = std::make_unique<sd::Participant>(config);
-  } catch (const std::exception& e) {
-    std::printf("rogue_publisher flood: participant refused: %s\n", e.what());
-    return 4;
-  }
+  const std::unique_ptr<sd::Participant> participant = Join(argc, argv, "swarm_flood");
+  if (!participant) return 4;
   sd::Participant& p = *participant;
   using CommandW = sd::Writer<msg::CommandBatch, msg::CommandBatchPubSubType>;
   using StateW = sd::Writer<msg::StateBatch, msg::StateBatchPubSubType>;

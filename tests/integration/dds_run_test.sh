@@ -69,16 +69,8 @@ if [ -f "$tmp/dds/timeseries.csv" ] && [ -f "$tmp/dds/summary.json" ]; then
 else
   bad "run folder lacks timeseries.csv or summary.json"
 fi
-# "" when CSV $2 equals CSV $1 within 1e-9 (relative above 1) in every cell, else the first difference.
-differs() {
-  awk -F, 'NR==FNR { a[FNR] = $0; n = FNR; next }
-    { if (FNR > n) { print "extra row " FNR; exit }
-      split(a[FNR], x, ",")
-      if (FNR == 1) { if ($0 != a[1]) { print "headers differ"; exit } ; next }
-      for (i = 1; i <= NF; i++) { d = $i - x[i]; if (d < 0) d = -d; s = (x[i] < 0 ? -x[i] : x[i]); if (d > 1e-9 * (s > 1 ? s : 1)) { print "row " FNR " col " i ": " $i " vs " x[i]; exit } }
-      m = FNR }
-    END { if (m + 0 != n + 0) print "rows: " m + 0 " vs " n }' "$1" "$2"
-}
+# shellcheck source=csv_differs.sh
+. "$(dirname "$0")/csv_differs.sh"
 if [ -f "$tmp/dds/timeseries.csv" ]; then
   result=$(differs "$tmp/sim/timeseries.csv" "$tmp/dds/timeseries.csv")
   rows=$(wc -l < "$tmp/dds/timeseries.csv")

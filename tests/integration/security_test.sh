@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # Integration test of DDS-Security (docs/security.md), on the paper scenario.
 # Usage: security_test.sh BUILD_DIR SOURCE_DIR
-#   1. `swarm run --secure` (payloads encrypted, default layout) and
-#      `--secure=sign` (one process per agent): exit 0, timeseries.csv equal to
-#      the in-process engine within 1e-9; the key folder is 0700 and its files
-#      0600;
+#   1. `swarm run --secure` (payloads encrypted, default layout): exit 0,
+#      timeseries.csv equal to the in-process engine within 1e-9; the key
+#      folder is 0700 and its files 0600;
 #   2. a participant without keys, and one with keys of another CA, on the
 #      secure run's domain and partition for the whole run: neither matches
 #      anything nor receives a sample, and the run stays healthy and equal to
@@ -15,8 +14,9 @@
 #      can: out-of-range, NaN, wrong-id, full-bound and replayed samples, a
 #      forged clock and other runs' statuses. The run completes equal to the
 #      engine bit for bit, says it is degraded (exit 3), and summary.json
-#      counts rejections of every kind; with --secure the same flood never
-#      matches and the run is healthy (exit 0);
+#      counts rejections of every kind; against a --secure=sign run of one
+#      process per agent the same flood never matches, and that run is
+#      healthy (exit 0) and equal to the engine within 1e-9;
 #   3. processes started by hand with `swarm keys`: a plant whose permissions
 #      were tampered with is refused at start (exit 1, DDS-Security named); an
 #      agent process whose grant lacks a topic its group needs (keys made for
@@ -43,22 +43,14 @@ ok() { echo "PASS: $*"; passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
 # shellcheck source=eth0_watch.sh
 . "$(dirname "$0")/eth0_watch.sh"
-# "" when CSV $2 equals CSV $1 within 1e-9 (relative above 1) in every cell, else the first difference.
-differs() {
-  awk -F, 'NR==FNR { a[FNR] = $0; n = FNR; next }
-    { if (FNR > n) { print "extra row " FNR; exit }
-      split(a[FNR], x, ",")
-      if (FNR == 1) { if ($0 != a[1]) { print "headers differ"; exit } ; next }
-      for (i = 1; i <= NF; i++) { d = $i - x[i]; if (d < 0) d = -d; s = (x[i] < 0 ? -x[i] : x[i]); if (d > 1e-9 * (s > 1 ? s : 1)) { print "row " FNR " col " i ": " $i " vs " x[i]; exit } }
-      m = FNR }
-    END { if (m + 0 != n + 0) print "rows: " m + 0 " vs " n }' "$1" "$2"
-}
+# shellcheck source=csv_differs.sh
+. "$(dirname "$0")/csv_differs.sh"
 scenario="$src/scenarios/paper.pbtxt"
 eth0_watch_start
 "$swarm" sim "$scenario" --out "$tmp/sim" >/dev/null || bad "swarm sim failed"
 
 # 1. Secure runs equal the engine.
-for variant in "encrypt auto" "sign 1"; do
+for variant in "encrypt auto"; do  # sign, one process per agent: the secure flood below
   read -r prot k <<< "$variant"
   out="$tmp/run_$prot"
   if "$swarm" run "$scenario" --secure="$prot" --agents-per-process "$k" --out "$out" > "$out.log" 2>&1; then
@@ -82,11 +74,10 @@ if [ "$(stat -c '%a' "$keys")" = 700 ] && [ -z "$(find "$keys" -type f ! -perm 6
 else
   bad "key folder modes or contents: $modes, $nfiles files; $(ls "$keys")"
 fi
-if grep -q "O=swarm,CN=agent-1" "$keys/agent-1.permissions.p7s" && grep -q "<data_protection_kind>ENCRYPT" "$keys/governance.p7s" &&
-   grep -q "<metadata_protection_kind>SIGN" "$tmp/run_sign/keys/governance.p7s"; then
-  ok "governance: payloads ENCRYPT for --secure; submessages (with their payloads) SIGNed for --secure=sign"
+if grep -q "O=swarm,CN=agent-1" "$keys/agent-1.permissions.p7s" && grep -q "<data_protection_kind>ENCRYPT" "$keys/governance.p7s"; then
+  ok "governance: payloads ENCRYPT for --secure"
 else
-  bad "governance protection kinds are not what was asked for"
+  bad "governance protection kind is not what was asked for"
 fi
 
 # 2. Outsiders never get in. The probes join before the run starts and stay
@@ -146,15 +137,16 @@ if [ $rc -eq 3 ] && [ $flood_rc -eq 0 ] && cmp -s "$tmp/sim/timeseries.csv" "$tm
 else
   bad "flooded plain run: exit $rc, flood exit $flood_rc ($(cat "$tmp/flood.log")), identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && echo yes || echo no), not counted:$missing;$counts"
 fi
-"$swarm" run "$scenario" --secure --agents-per-process 1 --domain $flood_domain --run-id "sflood-$$" --out "$tmp/sflooded" > "$tmp/sflooded.log" 2>&1 &
+"$swarm" run "$scenario" --secure=sign --agents-per-process 1 --domain $flood_domain --run-id "sflood-$$" --out "$tmp/sflooded" > "$tmp/sflooded.log" 2>&1 &
 launcher=$!
 pids+=("$launcher")
-"$rogue" flood $flood_domain "sflood-$$" 40 > "$tmp/sflood.log" 2>&1
+"$rogue" flood $flood_domain "sflood-$$" 30 > "$tmp/sflood.log" 2>&1
 flood_rc=$?
 wait "$launcher"; rc=$?
-if [ $rc -eq 0 ] && [ $flood_rc -eq 1 ] && grep -q "0 matches" "$tmp/sflood.log" && cmp -s "$tmp/sim/timeseries.csv" "$tmp/sflooded/timeseries.csv" &&
-   grep -q '"status": "ok"' "$tmp/sflooded/summary.json"; then
-  ok "the same flood against a --secure run: it never matched ($(cut -d: -f2 "$tmp/sflood.log" | cut -c1-90)); the run is healthy (exit 0) and identical to the engine"
+if [ $rc -eq 0 ] && [ $flood_rc -eq 1 ] && grep -q "0 matches" "$tmp/sflood.log" && [ -z "$(differs "$tmp/sim/timeseries.csv" "$tmp/sflooded/timeseries.csv")" ] &&
+   grep -q '"status": "ok"' "$tmp/sflooded/summary.json" && grep -q "<metadata_protection_kind>SIGN" "$tmp/sflooded/keys/governance.p7s" &&
+   grep -q "<data_protection_kind>NONE" "$tmp/sflooded/keys/governance.p7s"; then
+  ok "the same flood against a --secure=sign run of one process per agent (submessages, with their payloads, signed): it never matched ($(cut -d: -f2 "$tmp/sflood.log" | cut -c1-90)); the run is healthy (exit 0) and equal to the engine within 1e-9 ($(sed -n 's/.*done in \([0-9.]*\) s wall.*/\1 s wall/p' "$tmp/sflooded.log"))"
 else
   bad "flood against a secure run: run exit $rc, flood exit $flood_rc ($(cat "$tmp/sflood.log")); $(tail -n 1 "$tmp/sflooded.log")"
 fi
