@@ -9,6 +9,7 @@ namespace swarm::plant {
 CommandGate::CommandGate(const std::vector<core::AircraftInputs>& initial)
     : inputs_(initial),
       have_(initial.size(), 0),
+      invalid_(initial.size(), 0),
       expected_(initial.size(), 1),
       rejected_(initial.size(), 0),
       late_(initial.size(), 0) {}
@@ -47,7 +48,15 @@ CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step
   // one, and fails at the step timeout if its agent sends none.
   if (holds != !expected_[index] || (!holds && (!finite || !(inputs.load_factor >= 0.0)))) {
     ++rejected_[index];
+    if (!invalid_[index]) {
+      invalid_[index] = 1;
+      ++invalid_pending_;
+    }
     return Verdict::kRejected;
+  }
+  if (invalid_[index]) {
+    invalid_[index] = 0;
+    --invalid_pending_;
   }
   have_[index] = 1;
   ++answered_;
@@ -60,7 +69,21 @@ void CommandGate::Advance(uint64_t next) {
   SWARM_ASSERT(next > step_);
   step_ = next;
   std::fill(have_.begin(), have_.end(), 0);
+  std::fill(invalid_.begin(), invalid_.end(), 0);
+  invalid_pending_ = 0;
   answered_ = 0;
+}
+
+bool CommandGate::SettleInvalid() {
+  if (invalid_pending_ == 0) return false;
+  for (size_t i = 0; i < invalid_.size(); ++i) {
+    if (!invalid_[i]) continue;
+    invalid_[i] = 0;
+    have_[i] = 1;
+    ++answered_;
+  }
+  invalid_pending_ = 0;
+  return true;
 }
 
 }  // namespace swarm::plant

@@ -34,7 +34,10 @@ class CommandGate {
   // whether it says the vehicle does not control at the step (holds: its
   // inputs stay). A vehicle that controls must send inputs, one that does
   // not must hold (Expect()): anything else (and NaN/Inf, a negative load
-  // factor) is rejected and counted, and does not answer the step.
+  // factor) is rejected and counted, and does not answer the step yet: a
+  // valid command that follows is flown (the invalid one may be anyone's on
+  // the domain), and SettleInvalid() makes it the answer, inputs held, when
+  // none does (its agent is broken).
   Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, const core::AircraftInputs& inputs,
                 bool holds = false);
 
@@ -49,6 +52,11 @@ class CommandGate {
   size_t answered() const { return answered_; }
   bool all_answered() const { return answered_ == inputs_.size(); }
   bool answered(size_t index) const { return have_[index] != 0; }
+  // Whether an invalid command of the open step waits for settling.
+  bool invalid_pending() const { return invalid_pending_ > 0; }
+  // Every vehicle whose only commands of the open step were invalid now
+  // answers it with its previous inputs held. True if any did.
+  bool SettleInvalid();
   // On to step `next` (> step()): every vehicle unanswered again; the held
   // inputs stay. In real time, the vehicles that did not answer step() are
   // counted as missed by the caller (answered()). Call Expect() after it.
@@ -64,6 +72,8 @@ class CommandGate {
   size_t answered_ = 0;
   std::vector<core::AircraftInputs> inputs_;
   std::vector<char> have_;
+  std::vector<char> invalid_;  // an invalid command of the open step came, no answer yet
+  size_t invalid_pending_ = 0;
   std::vector<char> expected_;
   std::vector<uint64_t> rejected_, late_;
 };

@@ -187,6 +187,28 @@ void PlantApp::OnCommand(size_t i, const msg::Command& m) {
   Answered();
 }
 
+void PlantApp::SettleInvalidCommands() {
+  // An invalid command (NaN, a wrong hold) does not answer the step at once:
+  // it may be a forgery sent before the real command (CommandGate). If no
+  // valid command of that vehicle follows within kInvalidCommandGrace, its
+  // agent is taken to be broken: the invalid one answers, inputs held (the
+  // run is degraded: the rejection is counted).
+  if (!gate_->invalid_pending()) {
+    invalid_since_.reset();
+    return;
+  }
+  const auto now = Clock::now();
+  if (!invalid_since_ || invalid_step_ != gate_->step()) {
+    invalid_since_ = now;
+    invalid_step_ = gate_->step();
+    return;
+  }
+  const auto grace = std::min<Clock::duration>(kInvalidCommandGrace, runtime::Ms(o_.step_timeout_s) / 2);
+  if (now - *invalid_since_ < grace) return;
+  invalid_since_.reset();
+  if (gate_->SettleInvalid() && gate_->all_answered()) Answered();
+}
+
 void PlantApp::Answered() {
   // Lockstep: the last command (or hold) of this step has arrived.
   last_progress_ = Clock::now();
@@ -343,6 +365,7 @@ int PlantApp::Run() {
     } else {
       cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return step_due_ || finished_ || !failure_.empty(); });
       if (finished_ || !failure_.empty()) break;
+      if (!step_due_) SettleInvalidCommands();
       if (step_due_) {
         step_due_ = false;
         if (!NextStep()) break;

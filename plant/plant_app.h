@@ -89,7 +89,13 @@ class PlantApp {
   uint64_t losses_ = 0;
   double loss_silence_s_ = 0.0;
   std::chrono::milliseconds patience_{5000};  // runtime::WritePatience
+  void SettleInvalidCommands();  // main thread, under mu_
+  static constexpr std::chrono::milliseconds kInvalidCommandGrace{1000};
   runtime::Clock::time_point last_progress_;
+  // Lockstep: when the main loop first saw an invalid command of the open
+  // step waiting (CommandGate::SettleInvalid), and of which step.
+  uint64_t invalid_step_ = 0;
+  std::optional<runtime::Clock::time_point> invalid_since_;
   std::vector<runtime::Clock::time_point> heard_from_;  // last command sample per vehicle
   // When an agent was first seen gone (see LostAgents).
   std::optional<runtime::Clock::time_point> lost_since_;

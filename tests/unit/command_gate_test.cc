@@ -87,6 +87,32 @@ TEST_F(CommandGateTest, ANonFiniteOrNegativeCommandIsRejectedWithoutAnsweringThe
   EXPECT_EQ(gate.inputs(1).load_factor, 1.3);
 }
 
+// GIVEN a vehicle whose only command of the open step was NaN (its agent is
+// broken: no valid one follows) WHEN the plant settles the invalid commands
+// THEN that vehicle answers with its previous inputs held, the step can
+// complete, and the next step starts with nothing pending.
+TEST_F(CommandGateTest, SettlingMakesAnInvalidCommandTheAnswerWithTheInputsHeld) {
+  gate.Open();
+  EXPECT_FALSE(gate.SettleInvalid());  // nothing pending
+  EXPECT_EQ(gate.Offer(1, 2, 0, /*finite=*/false, In(1.5)), V::kRejected);
+  EXPECT_TRUE(gate.invalid_pending());
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(1.2)), V::kFlown);
+  EXPECT_FALSE(gate.all_answered());
+  EXPECT_TRUE(gate.SettleInvalid());
+  EXPECT_TRUE(gate.all_answered());
+  EXPECT_FALSE(gate.invalid_pending());
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);  // held
+  EXPECT_EQ(gate.rejected(1), 1u);
+  gate.Advance(1);
+  EXPECT_FALSE(gate.invalid_pending());
+  EXPECT_FALSE(gate.answered(1));
+  // A valid command after an invalid one clears the pending one.
+  EXPECT_EQ(gate.Offer(1, 2, 1, false, In(1.5)), V::kRejected);
+  EXPECT_EQ(gate.Offer(1, 2, 1, true, In(1.6)), V::kFlown);
+  EXPECT_FALSE(gate.invalid_pending());
+  EXPECT_FALSE(gate.SettleInvalid());
+}
+
 TEST_F(CommandGateTest, AfterTheLastStepNothingIsFlown) {
   gate.Open();
   ASSERT_EQ(gate.Offer(0, 1, 0, true, In(1.1)), V::kFlown);
