@@ -27,11 +27,11 @@ uint64_t LeadSchedule::NextBlock(long clock_step, bool have_previous_real) const
 
 void LeadSchedule::Published(uint64_t steps) { published_ += steps; }
 
-bool LeadSchedule::ClockPlausible(uint64_t step, bool final_step, long clock_step) const {
+bool LeadSchedule::ClockPlausible(uint64_t step, bool final_step, long clock_step, uint64_t elapsed_steps) const {
   if (step > last_step_ || (final_step && step != last_step_)) return false;
   if (!realtime_) return step <= published_;
   const uint64_t newest = clock_step < 0 ? 0 : static_cast<uint64_t>(clock_step);
-  return step <= newest + kRealtimeClockJumpSteps;
+  return step <= newest || step - newest <= kRealtimeClockJumpSteps + elapsed_steps;
 }
 
 }  // namespace swarm::leader

@@ -30,12 +30,14 @@ class LeadSchedule {
   // the horizon, or with final_step set, would end the leader early. In
   // lockstep the plant cannot pass what the leader has published (its
   // agents need the leader's state of a step to command it): a step beyond
-  // published() is not the plant's. In real time the plant does not wait,
-  // so a clock may run ahead of the leader, by at most kRealtimeClockJumpSteps
-  // at a time. final_step only at the last step. A forged sample that passes
-  // these (the next step, on time) cannot be told from the plant's: only
-  // --secure stops it (docs/security.md).
-  bool ClockPlausible(uint64_t step, bool final_step, long clock_step) const;
+  // published() is not the plant's. In real time the plant does not wait:
+  // a clock may be ahead of the newest accepted one by the steps the plant
+  // can have made since (elapsed_steps: the wall time since that clock
+  // arrived, at the run's pace) plus kRealtimeClockJumpSteps, so a leader
+  // that was stalled is not wedged. final_step only at the last step. A
+  // forged sample that passes these (the next step, on time) cannot be told
+  // from the plant's: only --secure stops it (docs/security.md).
+  bool ClockPlausible(uint64_t step, bool final_step, long clock_step, uint64_t elapsed_steps = 0) const;
   static constexpr uint64_t kRealtimeClockJumpSteps = 100;
 
   uint64_t published() const { return published_; }  // the next step to publish

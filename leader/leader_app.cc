@@ -82,11 +82,18 @@ void LeaderApp::PublishDue() {
 
 void LeaderApp::OnClock(const msg::Clock& c) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!std::isfinite(c.t_s()) || !schedule_.ClockPlausible(c.step(), c.final_step(), clock_step_)) {
+  const auto now = Clock::now();
+  uint64_t elapsed_steps = 0;  // real time: what the plant can have done since the newest clock
+  if (o_.realtime_factor > 0.0 && clock_step_ >= 0) {
+    const double s = std::chrono::duration<double>(now - last_clock_at_).count();
+    elapsed_steps = static_cast<uint64_t>(std::ceil(s * o_.realtime_factor / s_.scenario.timing.control_period_s));
+  }
+  if (!std::isfinite(c.t_s()) || !schedule_.ClockPlausible(c.step(), c.final_step(), clock_step_, elapsed_steps)) {
     ++rejected_;
     return;
   }
-  last_progress_ = Clock::now();
+  if (static_cast<long>(c.step()) > clock_step_) last_clock_at_ = now;
+  last_progress_ = now;
   clock_step_ = std::max(clock_step_, static_cast<long>(c.step()));
   PublishOrFail([this] { PublishDue(); });
   if (c.final_step() || static_cast<long>(c.step()) >= last_step_) {

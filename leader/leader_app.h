@@ -57,7 +57,8 @@ class LeaderApp {
   LeadSchedule schedule_;  // which steps are published when (pure, unit-tested)
   bool finished_ = false;
   std::string failure_;  // set in a listener, reported by Run
-  std::atomic<uint64_t> rejected_{0};  // read by the status heartbeat thread (StatusBoard::SetRejectedCount)
+  std::atomic<uint64_t> rejected_{0};
+  runtime::Clock::time_point last_clock_at_{};  // when the newest accepted clock step arrived  // read by the status heartbeat thread (StatusBoard::SetRejectedCount)
   long clock_step_ = -1;  // newest clock step seen
   std::optional<msg::VehicleState> real_, real_prev_;
   runtime::Clock::time_point last_progress_;

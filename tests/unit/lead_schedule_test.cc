@@ -109,6 +109,12 @@ TEST(LeadScheduleTest, ARealTimeClockMayJumpOnlySoFar) {
   EXPECT_TRUE(s.ClockPlausible(500 + jump, false, 500));
   EXPECT_FALSE(s.ClockPlausible(501 + jump, false, 500));
   EXPECT_FALSE(s.ClockPlausible(600, true, 500));
+  // A leader that was stalled: the plant went on at its pace meanwhile, so
+  // the steps it can have made since the newest clock are allowed too (no
+  // wedge), but no more.
+  EXPECT_TRUE(s.ClockPlausible(500 + jump + 400, false, 500, /*elapsed_steps=*/400));
+  EXPECT_FALSE(s.ClockPlausible(501 + jump + 400, false, 500, 400));
+  EXPECT_TRUE(s.ClockPlausible(450, false, 500));  // older than the newest: harmless, not a jump
 }
 
 }  // namespace
