@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "dds/participant.h"
 #include "engine/cmdline/command_line.h"
 #include "engine/cmdline/log.h"
 #include "engine/cmdline/run_options.h"
@@ -74,7 +75,8 @@ std::string LastLine(const std::string& path) {
   return std::string(engine::log::MessageOf(last));
 }
 
-pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int stdout_fd, bool append = false) {
+pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int stdout_fd, bool append = false,
+            int participant_id = -1) {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
@@ -89,6 +91,7 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& log, int st
     dup2(stdout_fd >= 0 ? stdout_fd : fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
     signal(SIGINT, SIG_IGN);  // Ctrl-C reaches the launcher, which stops the children
+    if (participant_id >= 0) setenv(dds::kEnvParticipantId, std::to_string(participant_id).c_str(), 1);
     std::vector<char*> cargv;
     for (const std::string& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
     cargv.push_back(nullptr);
@@ -456,6 +459,7 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
   // the cause can be told from what followed it (Cause).
   const auto kCauseWindow = std::chrono::milliseconds(1500);
   constexpr int kMaxRestarts = 3;  // per agent process: one that keeps dying is not restarted for ever
+  int restarted_total = 0;          // restarts so far, every agent process
   while (alive > 0 || pipe_open) {
     if (g_interrupted) {
       StopAll(children);
@@ -506,7 +510,13 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
             // Started again, same command line, its log continued: it rejoins
             // the running simulation (docs/network.md).
             std::ofstream(c.log, std::ios::app) << "--- swarm run: restarted after: " << Describe(c) << " ---\n";
-            c.pid = Spawn(c.argv, c.log, -1, /*append=*/true);
+            // A fresh participant id, from the top of the 64 that loopback
+            // discovery reaches down (the first processes took the lowest):
+            // not the dead process's, whose shared-memory port its peers may
+            // have given up on (docs/known-issues.md).
+            const int id = restarted_total < 32 ? 63 - restarted_total : -1;
+            ++restarted_total;
+            c.pid = Spawn(c.argv, c.log, -1, /*append=*/true, id);
             c.running = true;
             ++c.restarts;
             ++alive;

@@ -141,6 +141,15 @@ Participant::Participant(const Config& config) : domain_id_(config.domain_id) {
   } else if (profile_ == kMulticastProfile) {
     SetInterface(qos, !config.interface_ip.empty() ? config.interface_ip : GetEnv(kEnvInterface));
   }
+  if (const std::string id = GetEnv(kEnvParticipantId); !id.empty()) {
+    char* end = nullptr;
+    const long v = std::strtol(id.c_str(), &end, 10);
+    if (*end != '\0' || v < 0 || v > 119) {
+      throw std::invalid_argument(std::string("$") + kEnvParticipantId + ": expected a participant id 0..119, got '" +
+                                  id + "'");
+    }
+    qos.wire_protocol().participant_id = static_cast<int32_t>(v);
+  }
   const std::string security_dir = !config.security_dir.empty() ? config.security_dir : GetEnv(kEnvSecurity);
   if (!security_dir.empty()) {
     if (config.security_identity.empty()) {

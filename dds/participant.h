@@ -58,6 +58,11 @@ inline constexpr const char* kEnvProfilesFile = "SWARM_DDS_PROFILES_FILE";
 inline constexpr const char* kEnvDiscoveryServer = "SWARM_DDS_DISCOVERY_SERVER";
 inline constexpr const char* kEnvInterface = "SWARM_DDS_INTERFACE";
 inline constexpr const char* kEnvSecurity = "SWARM_DDS_SECURITY";
+// The RTPS participant id (0..119; default: the first free one). Set by `swarm
+// run` for a restarted agent: the first free id is the dead process's, whose
+// shared-memory port the others may already have given up on, and the new
+// process then heard nothing at all (docs/known-issues.md).
+inline constexpr const char* kEnvParticipantId = "SWARM_DDS_PARTICIPANT_ID";
 
 inline constexpr uint16_t kDefaultDiscoveryServerPort = 11811;
 

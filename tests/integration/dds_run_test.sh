@@ -730,10 +730,17 @@ last = rows[-1]
 print("yes" if not math.isnan(float(last[i])) else "no")
 PY
 )
-if [ $rc -eq 3 ] && grep -q "swarm run: agent 3 restarted" "$tmp/rtre.log" &&
-   grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/rtre.log" &&
-   grep -qE "${L}plant: vehicle 3 back at step" "$tmp/rtre/logs/plant.log" && [ "$tail_ok" = yes ]; then
-  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(grep -o 'vehicle 3 lost from t = [0-9.]* s[^;]*back at t = [0-9.]* s' "$tmp/rtre.log")), controlling at the horizon; exit 3"
+# The plant counts a vehicle lost after 0.3 s without a command: a restart
+# faster than that is no loss to it (only missed commands), and is fine too.
+lost_and_back=no
+if grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/rtre.log" &&
+   grep -qE "${L}plant: vehicle 3 back at step" "$tmp/rtre/logs/plant.log"; then
+  lost_and_back=yes
+elif ! grep -q "vehicle 3 lost" "$tmp/rtre/logs/plant.log" 2>/dev/null && grep -q "swarm run: the run is DEGRADED: .*commands missed" "$tmp/rtre.log"; then
+  lost_and_back="never lost (restarted within the plant's loss limit)"
+fi
+if [ $rc -eq 3 ] && grep -q "swarm run: agent 3 restarted" "$tmp/rtre.log" && [ "$lost_and_back" != no ] && [ "$tail_ok" = yes ]; then
+  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(grep -o 'vehicle 3 lost from t = [0-9.]* s[^;]*back at t = [0-9.]* s' "$tmp/rtre.log" || echo "$lost_and_back")), controlling at the horizon; exit 3"
 else
   bad "--restart-agents: exit $rc, vehicle 3 at the end: $tail_ok; $(grep -E '^swarm run:' "$tmp/rtre.log" | tail -n 3)"
 fi
