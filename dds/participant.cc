@@ -2,12 +2,17 @@
 
 #include <arpa/inet.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
 #include <fstream>
 #include <set>
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/Locator.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -33,6 +38,61 @@ std::string GetEnv(const char* name) {
   const char* value = std::getenv(name);
   return value != nullptr ? std::string(value) : std::string();
 }
+
+// $SWARM_DDS_TRACE: one stderr line per remote participant discovered, lost
+// or (with DDS-Security) authenticated or refused, with the local
+// participant's name and the wall-clock time.
+class TraceListener : public fdds::DomainParticipantListener {
+ public:
+  explicit TraceListener(std::string name) : name_(std::move(name)) {}
+
+  void on_participant_discovery(fdds::DomainParticipant*, frtps::ParticipantDiscoveryInfo&& info) override {
+    const char* what = "?";
+    switch (info.status) {
+      case frtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT: what = "discovered"; break;
+      case frtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT: what = "changed"; break;
+      case frtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT: what = "removed"; break;
+      case frtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT: what = "dropped (lease expired)"; break;
+    }
+    std::ostringstream guid;
+    guid << info.info.m_guid.guidPrefix;
+    Print(std::string(what) + " participant '" + info.info.m_participantName.to_string() + "' " + guid.str());
+  }
+
+  void on_subscriber_discovery(fdds::DomainParticipant*, frtps::ReaderDiscoveryInfo&& info) override {
+    if (info.status != frtps::ReaderDiscoveryInfo::DISCOVERED_READER) return;
+    std::ostringstream guid;
+    guid << info.info.guid();
+    Print("discovered reader " + guid.str() + " of '" + info.info.topicName().to_string() + "'");
+  }
+
+  void on_publisher_discovery(fdds::DomainParticipant*, frtps::WriterDiscoveryInfo&& info) override {
+    if (info.status != frtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
+    std::ostringstream guid;
+    guid << info.info.guid();
+    Print("discovered writer " + guid.str() + " of '" + info.info.topicName().to_string() + "'");
+  }
+
+#if HAVE_SECURITY
+  void onParticipantAuthentication(fdds::DomainParticipant*, frtps::ParticipantAuthenticationInfo&& info) override {
+    std::ostringstream guid;
+    guid << info.guid.guidPrefix;
+    Print(std::string(info.status == frtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT ? "authenticated"
+                                                                                                 : "REFUSED") +
+          " participant " + guid.str());
+  }
+#endif
+
+ private:
+  void Print(const std::string& line) const {
+    const auto now = std::chrono::system_clock::now().time_since_epoch();
+    const double t = std::chrono::duration<double>(now).count();
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(3) << t << " dds-trace [" << name_ << "] " << line << "\n";
+    std::cerr << out.str() << std::flush;
+  }
+  std::string name_;
+};
 
 // Parses "<ipv4>[:<port>]" into a UDPv4 locator.
 frtps::Locator_t ParseServerAddress(const std::string& text) {
@@ -174,7 +234,12 @@ Participant::Participant(const Config& config) : domain_id_(config.domain_id) {
 
   // 5. Create. Sockets before/after tell what this participant opened.
   const std::set<unsigned long> sockets_before = ProcessSocketInodes();
-  participant_ = factory->create_participant(domain_id_, qos);
+  if (!GetEnv(kEnvTrace).empty()) {
+    trace_ = std::make_unique<TraceListener>(config.name);
+    fdds::Log::SetVerbosity(fdds::Log::Warning);
+  }
+  participant_ = factory->create_participant(domain_id_, qos, trace_.get(),
+                                             trace_ ? fdds::StatusMask::none() : fdds::StatusMask::all());
   Check(participant_ != nullptr,
         "create_participant(domain " + std::to_string(domain_id_) + ", profile " + profile_ + ") failed" +
             (security_identity_.empty()

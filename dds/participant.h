@@ -31,6 +31,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -63,6 +64,13 @@ inline constexpr const char* kEnvSecurity = "SWARM_DDS_SECURITY";
 // shared-memory port the others may already have given up on, and the new
 // process then heard nothing at all (docs/known-issues.md).
 inline constexpr const char* kEnvParticipantId = "SWARM_DDS_PARTICIPANT_ID";
+
+// Any non-empty value: the participant prints to stderr every remote
+// participant it discovers, loses or (with DDS-Security) authenticates or
+// refuses, and every remote reader and writer it discovers; Fast DDS's own
+// warnings are shown (default: errors only). For diagnosing discovery across
+// hosts (docs/deployment.md).
+inline constexpr const char* kEnvTrace = "SWARM_DDS_TRACE";
 
 inline constexpr uint16_t kDefaultDiscoveryServerPort = 11811;
 
@@ -140,6 +148,7 @@ class Participant {
   std::mutex topics_mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::shared_ptr<void> alive_;
+  std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> trace_;
 };
 
 template <class PubSubType>
