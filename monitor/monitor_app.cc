@@ -66,15 +66,30 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   for (size_t g = 0; g < layout_.size(); ++g) {
     telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(
         *participant_, dds::TelemetryTopic(layout_.Name(g)),
-        [this, g](const msg::TelemetryBatch& b) { OnTelemetryBatch(g, b); }, dds::kLogReaderProfile));
+        [this, g](const msg::TelemetryBatch& b) {
+          // Its telemetry is the agent process's heartbeat: on receipt, however
+          // far behind the work is.
+          if (b.id() == layout_.Name(g)) {
+            for (const msg::Telemetry& m : b.records()) {
+              if (m.id() >= 1 && m.id() <= n_ && layout_.GroupOf(m.id()) == g) {
+                status_->Alive(layout_.Name(g));
+                break;
+              }
+            }
+          }
+          work_.Post([this, g, b] { OnTelemetryBatch(g, b); });
+        },
+        dds::kLogReaderProfile));
   }
   fleet_sub_ = std::make_unique<dds::Reader<msg::FleetState, msg::FleetStatePubSubType>>(
-      *participant_, dds::FleetTopic(), [this](const msg::FleetState& m) { OnFleet(m); }, dds::kLogReaderProfile);
+      *participant_, dds::FleetTopic(), [this](const msg::FleetState& m) { work_.Post([this, m] { OnFleet(m); }); },
+      dds::kLogReaderProfile);
 }
 
 MonitorApp::~MonitorApp() {
   telemetry_subs_.clear();
   fleet_sub_.reset();
+  work_.Stop();  // after the readers: nothing is posted any more
   status_.reset();
 }
 
@@ -170,12 +185,10 @@ void MonitorApp::OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b) {
     ++rejected_batches_;  // not group g's batch, or nothing in it: none of it can be attributed
     return;
   }
-  uint32_t alive = 0;
   for (const msg::Telemetry& m : b.records()) {
     const bool ours = m.id() >= 1 && m.id() <= n_ && layout_.GroupOf(m.id()) == g;
     // A record of a vehicle of another group: refused (as foreign) and counted with the group's first.
     const size_t i = ours ? m.id() - 1 : layout_.Name(g) - 1;
-    if (ours && alive == 0) status_->Alive(alive = layout_.Name(g));  // its telemetry is the agent process's heartbeat
     OnTelemetry(i, m);
   }
   Flush();
@@ -355,7 +368,10 @@ int MonitorApp::Run() {
   };
   const auto done = [&] { return rows_.done(); };
   runtime::Watch(lock, cv_, *status_, done, limit, last_progress_, stalled);
-  const std::vector<engine::StepRecord> records = records_;
+  // Every row is in (done): the records move out, not copied; a copy doubled
+  // the monitor's peak memory at the end of a large run (docs/benchmarks.md).
+  const std::vector<engine::StepRecord> records = std::move(records_);
+  records_.clear();
   lock.unlock();
   // The plant's counts come with each vehicle's state; wait briefly for the
   // final states so the health figures are complete (lockstep sends them
@@ -470,7 +486,8 @@ int MonitorApp::Run() {
   std::ostringstream last;
   last << "monitor: done; max |e| over the last 20% = " << sum.max_abs_e_tail_m
        << " m, RMS e over the last 40% = " << sum.rms_e_steady_m << " m, mean TV(tau) = " << sum.mean_tv_tau_per_s
-       << "; wrote " << o_.out << "/timeseries.csv and summary.json";
+       << "; wrote " << o_.out << "/timeseries.csv and summary.json (samples waiting for the monitor's work: at most "
+       << work_.peak() << ")";
   engine::log::Info(last.str());
   return reasons.empty() || o_.allow_degraded ? runtime::kExitOk : runtime::kExitDegraded;
 }

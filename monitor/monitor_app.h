@@ -22,6 +22,7 @@
 #include "monitor/row_assembler.h"
 #include "runtime/layout.h"
 #include "runtime/process.h"
+#include "runtime/serial_queue.h"
 
 namespace swarm::monitor {
 
@@ -70,6 +71,9 @@ class MonitorApp {
   std::ostringstream rolling_;  // chattering_rolling.csv, written at the end
   double next_print_s_ = 0.0;
   runtime::Clock::time_point last_progress_;
+  // The telemetry and fleet samples' work, off the DDS receive thread
+  // (runtime/serial_queue.h); declared before the readers that post to it.
+  runtime::SerialQueue work_{"monitor"};
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<runtime::StatusBoard> status_;
   std::vector<std::unique_ptr<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>> telemetry_subs_;
