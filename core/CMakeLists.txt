@@ -15,6 +15,7 @@ add_library(swarm_core STATIC
   plant.cc
   scenario.cc
   signal.cc
+  wind.cc
 )
 target_include_directories(swarm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_core PUBLIC Eigen3::Eigen)

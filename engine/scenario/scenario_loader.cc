@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/wind.h"
+
 namespace swarm::engine {
 namespace {
 
@@ -184,6 +186,42 @@ std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const con
       return std::make_shared<core::BoundedRandomDisturbance>(
           bound, Positive(wr, "knot_interval_s", r.has_knot_interval_s(), r.knot_interval_s(), kMaxKnotInterval_s),
           r.seed() * 1000003ull + vehicle_id);
+    }
+    case D::kDryden: {
+      const Where wd = w.Child("dryden", d.dryden());
+      const auto& r = d.dryden();
+      const double airspeed = Positive(wd, "airspeed_mps", true, r.airspeed_mps(), kMaxSpeed_mps);
+      core::DrydenParameters p;
+      if (r.sigma_mps_size() > 0 || r.scale_length_m_size() > 0) {
+        // Both or neither: half of the model from the handbook and half given is a mistake.
+        if (r.sigma_mps_size() == 0) wd.Fail("sigma_mps", -1, "missing; expected 3 values with scale_length_m");
+        if (r.scale_length_m_size() == 0) wd.Fail("scale_length_m", -1, "missing; expected 3 values with sigma_mps");
+        p.sigma_mps = Vec(wd, "sigma_mps", r.sigma_mps(), kMaxSpeed_mps);
+        p.scale_m = Vec(wd, "scale_length_m", r.scale_length_m(), kMaxLength_m);
+        if ((p.sigma_mps.array() < 0.0).any()) wd.Fail("sigma_mps", -1, "expected intensities >= 0");
+        if (!(p.scale_m.array() > 0.0).all()) wd.Fail("scale_length_m", -1, "expected scale lengths > 0");
+      } else {
+        using L = config::Disturbance::Dryden;
+        const double h = Within(wd, "altitude_m", r.altitude_m(), 3.048 + 1e-9, 304.8 - 1e-9);
+        const core::TurbulenceLevel level = r.level() == L::LIGHT    ? core::TurbulenceLevel::kLight
+                                            : r.level() == L::SEVERE ? core::TurbulenceLevel::kSevere
+                                                                     : core::TurbulenceLevel::kModerate;
+        p = core::LowAltitudeDryden(h, level);
+      }
+      core::GustResponse g;
+      g.mass_kg = Positive(wd, "mass_kg", true, r.mass_kg(), 1e6);
+      g.wing_area_m2 = Positive(wd, "wing_area_m2", true, r.wing_area_m2(), 1e4);
+      g.air_density_kgpm3 = Positive(wd, "air_density_kgpm3", true, r.air_density_kgpm3(), 10.0);
+      g.drag_coefficient = Within(wd, "drag_coefficient", r.drag_coefficient(), 0.0, 10.0);
+      g.lift_slope_per_rad = Within(wd, "lift_slope_per_rad", r.lift_slope_per_rad(), 0.0, 100.0);
+      g.side_force_slope_per_rad = Within(wd, "side_force_slope_per_rad", r.side_force_slope_per_rad(), -100.0, 0.0);
+      const double interval =
+          Within(wd, "sample_interval_s", r.sample_interval_s(), 1e-4, 10.0);
+      try {
+        return std::make_shared<core::DrydenTurbulence>(p, airspeed, g, interval, r.seed() * 1000003ull + vehicle_id);
+      } catch (const std::invalid_argument& e) {  // extreme but in-range numbers (a filter not positive definite)
+        wd.FailHere(std::string("a usable Dryden model; ") + e.what());
+      }
     }
     case D::kNone:
     case D::KIND_NOT_SET:

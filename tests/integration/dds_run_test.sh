@@ -31,7 +31,8 @@
 #  10. imperfect networks and lost vehicles in lockstep (docs/network.md):
 #      paper_lossy and paper_vehicle_loss over DDS equal the engine bit for
 #      bit (timeseries, network figures, network.csv), with one agent per
-#      process and with all five in one; the faults are logged as they happen.
+#      process and with all five in one; the faults are logged as they happen;
+#      Dryden turbulence (paper_turbulence) equals the engine bit for bit (10b).
 set -u
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -893,6 +894,17 @@ then
   ok "the network sections of impaired runs' summary.json are valid against docs/summary.schema.json"
 else
   bad "an impaired run's summary.json is not valid against docs/summary.schema.json"
+fi
+# 10b. Dryden turbulence (docs/wind.md): the plant's gusts are the engine's,
+# bit for bit (20 s of scenarios/paper_turbulence.pbtxt, the default layout).
+sed 's/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper_turbulence.pbtxt" > "$tmp/turb.pbtxt"
+"$swarm" sim "$tmp/turb.pbtxt" --out "$tmp/turb-sim" > /dev/null 2>&1 || bad "swarm sim paper_turbulence failed"
+"$swarm" run "$tmp/turb.pbtxt" --out "$tmp/turb-dds" > "$tmp/turb-dds.log" 2>&1
+rc=$?
+if [ $rc -eq 0 ] && cmp -s "$tmp/turb-sim/timeseries.csv" "$tmp/turb-dds/timeseries.csv"; then
+  ok "paper_turbulence (Dryden gusts) over DDS: exit 0, timeseries.csv equal to swarm sim's bit for bit"
+else
+  bad "paper_turbulence over DDS: exit $rc, timeseries equal: $(cmp -s "$tmp/turb-sim/timeseries.csv" "$tmp/turb-dds/timeseries.csv" && echo yes || echo no); $(tail -n 2 "$tmp/turb-dds.log")"
 fi
 vl="$tmp/paper_vehicle_loss-dds1/logs"
 if grep -qE "${L}agent 3: failed: .* from step 4000$" "$vl/agent3.log" &&

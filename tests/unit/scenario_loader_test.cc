@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -33,7 +34,7 @@ const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/scenarios/";
 
 TEST(ScenarioLoaderTest, ShippedScenariosLoad) {
   for (const char* name : {"paper.pbtxt", "paper_smc.pbtxt", "paper_printed_gains.pbtxt", "paper_lossy.pbtxt",
-                           "paper_vehicle_loss.pbtxt"}) {
+                           "paper_vehicle_loss.pbtxt", "paper_turbulence.pbtxt"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(LoadScenarioFile(kScenarios + name));
   }
@@ -598,6 +599,23 @@ const RangeCase kOutOfRange[] = {
     {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }",
      "disturbance { bounded_random { bound_mps2: [0.2, 0.2, 0.2] knot_interval_s: 1e300 } }",
      "disturbance.bounded_random.knot_interval_s"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }", "disturbance { dryden { altitude_m: 400 } }",
+     "disturbance.dryden.altitude_m"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }", "disturbance { dryden { airspeed_mps: 0 } }",
+     "disturbance.dryden.airspeed_mps"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }",
+     "disturbance { dryden { sigma_mps: [1, 1, 1] } }", "disturbance.dryden.scale_length_m"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }",
+     "disturbance { dryden { sigma_mps: [1, -1, 1] scale_length_m: [100, 100, 100] } }", "disturbance.dryden.sigma_mps"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }",
+     "disturbance { dryden { sigma_mps: [1, 1, 1] scale_length_m: [100, 0, 100] } }", "disturbance.dryden.scale_length_m"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }",
+     "disturbance { dryden { airspeed_mps: 1e-300 sigma_mps: [1, 1, 1] scale_length_m: [1e6, 1e6, 1e6] } }",
+     "disturbance.dryden"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }", "disturbance { dryden { sample_interval_s: 0 } }",
+     "disturbance.dryden.sample_interval_s"},
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }", "disturbance { dryden { side_force_slope_per_rad: 1 } }",
+     "disturbance.dryden.side_force_slope_per_rad"},
     {"delta_mps2: [0.2, 0.2, 0.2]", "delta_mps2: [0.2, -0.2, 0.2]", "bounds.delta_mps2"},
     {"delta_dot_mps3: [0.1, 0.1, 0.1]", "delta_dot_mps3: [0.1, 0.1, 1e300]", "bounds.delta_dot_mps3[2]"},
     {"omega_radps: 0.17", "omega_radps: -0.17", "bounds.omega_radps"},
@@ -634,6 +652,31 @@ TEST(ScenarioLoaderTest, EveryNumericFieldOutOfItsRangeIsRefusedWithFileLineAndF
       EXPECT_NE(msg.find(std::string(": ") + c.field + ":"), std::string::npos) << msg;
     }
   }
+}
+
+TEST(ScenarioLoaderTest, DrydenTurbulenceLoadsPerVehicleFromTheSeed) {
+  std::ifstream in(kScenarios + "paper.pbtxt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const char* paper = "disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }";
+  const size_t at = text.find(paper);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::strlen(paper), "disturbance { dryden { level: LIGHT altitude_m: 100 seed: 5 } }");
+  const LoadedScenario a = LoadScenarioText(text, "dryden.pbtxt");
+  const LoadedScenario b = LoadScenarioText(text, "dryden.pbtxt");
+  ASSERT_GE(a.scenario.vehicles.size(), 2u);
+  const auto& d1 = a.scenario.vehicles[0].disturbance;
+  const auto& d2 = a.scenario.vehicles[1].disturbance;
+  // Each vehicle its own turbulence; the same file gives the same numbers.
+  EXPECT_NE(d1->Evaluate(3.0), d2->Evaluate(3.0));
+  EXPECT_EQ(d1->Evaluate(3.0), b.scenario.vehicles[0].disturbance->Evaluate(3.0));
+  // Light turbulence at 100 m: sigma_w = 1.5 knots, gains about 3.5/s on z:
+  // a few m/s^2, nothing like the paper's 0.2.
+  double peak = 0.0;
+  for (int k = 0; k < 10000; ++k) peak = std::max(peak, std::abs(d1->Evaluate(k * 0.01).z()));
+  EXPECT_GT(peak, 0.5);
+  EXPECT_LT(peak, 30.0);
 }
 
 TEST(ScenarioLoaderTest, AFolderIsNotAScenario) {
