@@ -285,17 +285,25 @@ std::string SubjectName(const std::string& identity, const std::string& organisa
   return "O=" + organisation + ",CN=" + identity;
 }
 
+namespace {
+
+constexpr const char* kXmlHead =
+    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\">\n";
+
+// The <domains> block of governance and permissions: the run's domain range.
+std::string DomainsXml(const KeySpec& spec, const std::string& indent) {
+  return indent + "<domains>\n" + indent + "  <id_range><min>" + std::to_string(spec.domain_min) + "</min><max>" +
+         std::to_string(spec.domain_max) + "</max></id_range>\n" + indent + "</domains>\n";
+}
+
+}  // namespace
+
 std::string GovernanceXml(const KeySpec& spec) {
   const std::string kind = ProtectionKind(spec.protection);
-  std::string x;
-  x += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x += "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\">\n";
+  std::string x = kXmlHead;
   x += "  <domain_access_rules>\n";
   x += "    <domain_rule>\n";
-  x += "      <domains>\n";
-  x += "        <id_range><min>" + std::to_string(spec.domain_min) + "</min><max>" +
-       std::to_string(spec.domain_max) + "</max></id_range>\n";
-  x += "      </domains>\n";
+  x += DomainsXml(spec, "      ");
   x += "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n";
   x += "      <enable_join_access_control>true</enable_join_access_control>\n";
   x += "      <discovery_protection_kind>" + kind + "</discovery_protection_kind>\n";
@@ -334,9 +342,7 @@ std::string PermissionsXml(const KeySpec& spec, const Grant& grant, const std::s
          XmlEscape(spec.partition) + "</partition>\n          </partitions>\n        </" + tag + ">\n";
     return c;
   };
-  std::string x;
-  x += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x += "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\">\n";
+  std::string x = kXmlHead;
   x += "  <permissions>\n";
   x += "    <grant name=\"" + XmlEscape(grant.identity) + "\">\n";
   x += "      <subject_name>" + XmlEscape(subject) + "</subject_name>\n";
@@ -345,10 +351,7 @@ std::string PermissionsXml(const KeySpec& spec, const Grant& grant, const std::s
   x += "        <not_after>" + not_after + "</not_after>\n";
   x += "      </validity>\n";
   x += "      <allow_rule>\n";
-  x += "        <domains>\n";
-  x += "          <id_range><min>" + std::to_string(spec.domain_min) + "</min><max>" +
-       std::to_string(spec.domain_max) + "</max></id_range>\n";
-  x += "        </domains>\n";
+  x += DomainsXml(spec, "        ");
   if (!grant.publish.empty()) x += criteria("publish", grant.publish);
   if (!grant.subscribe.empty()) x += criteria("subscribe", grant.subscribe);
   x += "      </allow_rule>\n";
