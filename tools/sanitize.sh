@@ -17,7 +17,13 @@ cmake --build "$b" -j"$(nproc)" >"$b/build.log" 2>&1 || { tail -n 30 "$b/build.l
 export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0:abort_on_error=1
 export LSAN_OPTIONS="suppressions=$root/tests/sanitize/lsan.supp"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-(cd "$b" && ctest -LE integration --output-on-failure --timeout 900 -j"$(nproc)")
+(cd "$b" && ctest -LE integration -E '^SecurityTest[.]' --output-on-failure --timeout 900 -j"$(nproc)")
+# The DDS-Security tests with the slow unwinder: Fast DDS's PKI-DH leaks the
+# X509 it reads of a participant it refuses, and the fast unwinder stops in
+# libcrypto (no frame pointers), so without it the leak's stack never reaches
+# libfastrtps.so and its suppression (about 5x slower, 10 tests).
+(cd "$b" && ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" \
+  ctest -L dds -R '^SecurityTest[.]' --output-on-failure --timeout 900 -j"$(nproc)")
 tmp=$(mktemp -d /tmp/swarm-asan.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 "$b/cli/swarm" sim "$root/scenarios/paper.pbtxt" --out "$tmp/sim" >/dev/null
