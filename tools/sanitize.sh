@@ -21,7 +21,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The DDS-Security tests with the slow unwinder: Fast DDS's PKI-DH leaks the
 # X509 it reads of a participant it refuses, and the fast unwinder stops in
 # libcrypto (no frame pointers), so without it the leak's stack never reaches
-# libfastrtps.so and its suppression (about 5x slower, 10 tests).
+# libfastrtps.so and its suppression (9 tests, 48 s on 2 cores).
 (cd "$b" && ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" \
   ctest -L dds -R '^SecurityTest[.]' --output-on-failure --timeout 900 -j"$(nproc)")
 tmp=$(mktemp -d /tmp/swarm-asan.XXXXXX)
