@@ -29,8 +29,11 @@ netns_hosts() {
 }
 
 netns_cleanup() {
-  local count=$1 k
+  local count=$1 k p
   for k in $(seq 1 "$count"); do
+    # Whatever still runs on the host (a run whose PIDs a subshell kept, when
+    # the test is interrupted): only our own processes live in our namespaces.
+    for p in $(ip netns pids "$tag-h$k" 2>/dev/null); do kill -KILL "$p" 2>/dev/null; done
     ip netns del "$tag-h$k" 2>/dev/null
     umount "$tmp/shm-h$k" 2>/dev/null
   done
