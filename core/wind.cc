@@ -24,11 +24,11 @@ Eigen::Matrix2d LowerCholesky(const Eigen::Matrix2d& m, const char* what) {
 }  // namespace
 
 DrydenParameters LowAltitudeDryden(double altitude_m, TurbulenceLevel level) {
-  const double h = altitude_m * kFeetPerMetre;
-  if (!(h > 10.0 && h < 1000.0)) {
+  if (!(altitude_m > kDrydenLowAltitudeMin_m && altitude_m < kDrydenLowAltitudeMax_m)) {
     throw std::invalid_argument("Dryden low-altitude model: altitude " + std::to_string(altitude_m) +
                                 " m is outside 3.048-304.8 m (10-1000 ft); give sigma_mps and scale_length_m");
   }
+  const double h = altitude_m * kFeetPerMetre;
   const double w20_knots = level == TurbulenceLevel::kLight ? 15.0 : (level == TurbulenceLevel::kModerate ? 30.0 : 45.0);
   const double sigma_w = 0.1 * w20_knots * kMetresPerSecondPerKnot;
   const double f = 0.177 + 0.000823 * h;

@@ -59,7 +59,9 @@ struct DrydenParameters {
   Vec3 sigma_mps = Vec3::Zero();  // sigma_u, sigma_v, sigma_w
   Vec3 scale_m = Vec3::Zero();    // L_u, L_v, L_w
 };
-// Throws std::invalid_argument outside 10 ft < h < 1000 ft (3.048-304.8 m).
+// The low-altitude model's range, 10 ft < h < 1000 ft.
+inline constexpr double kDrydenLowAltitudeMin_m = 3.048, kDrydenLowAltitudeMax_m = 304.8;
+// Throws std::invalid_argument outside (kDrydenLowAltitudeMin_m, kDrydenLowAltitudeMax_m).
 DrydenParameters LowAltitudeDryden(double altitude_m, TurbulenceLevel level);
 
 // The aerodynamic derivatives that turn a gust into wind-frame acceleration.

@@ -69,13 +69,9 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
         [this, g](const msg::TelemetryBatch& b) {
           // Its telemetry is the agent process's heartbeat: on receipt, however
           // far behind the work is.
-          if (b.id() == layout_.Name(g)) {
-            for (const msg::Telemetry& m : b.records()) {
-              if (m.id() >= 1 && m.id() <= n_ && layout_.GroupOf(m.id()) == g) {
-                status_->Alive(layout_.Name(g));
-                break;
-              }
-            }
+          if (b.id() == layout_.Name(g) &&
+              std::any_of(b.records().begin(), b.records().end(), [&](const msg::Telemetry& m) { return Ours(g, m); })) {
+            status_->Alive(layout_.Name(g));
           }
           work_.Post([this, g, b] { OnTelemetryBatch(g, b); });
         },
@@ -179,6 +175,10 @@ void MonitorApp::OnStatus(const msg::Status& st) {
   cv_.notify_all();
 }
 
+bool MonitorApp::Ours(size_t g, const msg::Telemetry& m) const {
+  return m.id() >= 1 && m.id() <= n_ && layout_.GroupOf(m.id()) == g;
+}
+
 void MonitorApp::OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b) {
   std::lock_guard<std::mutex> lock(mu_);
   if (b.id() != layout_.Name(g) || b.records().empty()) {
@@ -186,7 +186,7 @@ void MonitorApp::OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b) {
     return;
   }
   for (const msg::Telemetry& m : b.records()) {
-    const bool ours = m.id() >= 1 && m.id() <= n_ && layout_.GroupOf(m.id()) == g;
+    const bool ours = Ours(g, m);
     // A record of a vehicle of another group: refused (as foreign) and counted with the group's first.
     const size_t i = ours ? m.id() - 1 : layout_.Name(g) - 1;
     OnTelemetry(i, m);

@@ -39,6 +39,7 @@ class MonitorApp {
   void OnStatus(const msg::Status& s);
   runlog::Record* NewRecord(const char* rejected);  // with log_mu_ held
   void OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b);
+  bool Ours(size_t g, const msg::Telemetry& m) const;  // a record of a vehicle of group g
   void LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected);
   void Flush();  // complete rows in order, with mu_ held
   void PrintStatus(const engine::StepRecord& r);

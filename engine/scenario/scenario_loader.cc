@@ -156,6 +156,9 @@ core::Signal ToSignal(const Where& w, const config::Signal& s) {
   return core::Signal(Finite(w, "offset", s.offset(), kMaxLength_m), Finite(w, "rate", s.rate(), kMaxSpeed_mps), sins);
 }
 
+// Each vehicle draws its own sequence from the scenario's seed.
+uint64_t VehicleSeed(uint64_t seed, uint64_t vehicle_id) { return seed * 1000003ull + vehicle_id; }
+
 std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const config::Disturbance& d,
                                                         uint64_t vehicle_id) {
   using D = config::Disturbance;
@@ -182,10 +185,9 @@ std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const con
       const auto& r = d.bounded_random();
       const core::Vec3 bound = Vec(wr, "bound_mps2", r.bound_mps2(), kMaxAccel_mps2);
       if ((bound.array() < 0.0).any()) wr.Fail("bound_mps2", -1, "expected bounds >= 0");
-      // Each vehicle draws its own sequence from the scenario's seed.
       return std::make_shared<core::BoundedRandomDisturbance>(
           bound, Positive(wr, "knot_interval_s", r.has_knot_interval_s(), r.knot_interval_s(), kMaxKnotInterval_s),
-          r.seed() * 1000003ull + vehicle_id);
+          VehicleSeed(r.seed(), vehicle_id));
     }
     case D::kDryden: {
       const Where wd = w.Child("dryden", d.dryden());
@@ -202,7 +204,8 @@ std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const con
         if (!(p.scale_m.array() > 0.0).all()) wd.Fail("scale_length_m", -1, "expected scale lengths > 0");
       } else {
         using L = config::Disturbance::Dryden;
-        const double h = Within(wd, "altitude_m", r.altitude_m(), 3.048 + 1e-9, 304.8 - 1e-9);
+        const double h = Within(wd, "altitude_m", r.altitude_m(), core::kDrydenLowAltitudeMin_m + 1e-9,
+                                core::kDrydenLowAltitudeMax_m - 1e-9);
         const core::TurbulenceLevel level = r.level() == L::LIGHT    ? core::TurbulenceLevel::kLight
                                             : r.level() == L::SEVERE ? core::TurbulenceLevel::kSevere
                                                                      : core::TurbulenceLevel::kModerate;
@@ -218,7 +221,7 @@ std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const con
       const double interval =
           Within(wd, "sample_interval_s", r.sample_interval_s(), 1e-4, 10.0);
       try {
-        return std::make_shared<core::DrydenTurbulence>(p, airspeed, g, interval, r.seed() * 1000003ull + vehicle_id);
+        return std::make_shared<core::DrydenTurbulence>(p, airspeed, g, interval, VehicleSeed(r.seed(), vehicle_id));
       } catch (const std::invalid_argument& e) {  // extreme but in-range numbers (a filter not positive definite)
         wd.FailHere(std::string("a usable Dryden model; ") + e.what());
       }
