@@ -44,7 +44,8 @@ const char* kUsage =
     "  generate [--vehicles N] [--formation v|line|circle|grid] [--graph ring|grid|knn|geometric|random]\n"
     "           [--k K] [--radius R] [--seed S] [--horizon S] [--out FILE]\n"
     "                                    write a scenario with N vehicles (benchmarks, scaling)\n"
-    "  sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc] [--report]\n"
+    "  sim SCENARIO --out DIR [--controller lpf_smc|smc|pd|sat_smc|super_twisting|\n"
+    "                   implicit_super_twisting] [--report]\n"
     "                                    run the scenario in one process; writes DIR/timeseries.csv\n"
     "                                    and DIR/summary.json\n"
     "  report RUN_DIR [--scenario FILE]  (re)write RUN_DIR/report.md and its figures\n"
@@ -103,7 +104,7 @@ int Sim(const std::vector<std::string>& args) {
   app.add_option("SCENARIO", scenario, "scenario file")->required();
   engine::AddOutOption(app, &out, "the run folder to write")->required();
   app.add_option("--controller", controller, "override the scenario's controller")
-      ->check(CLI::IsMember({"lpf_smc", "smc", "pd", "sat_smc"}));
+      ->check(CLI::IsMember({"lpf_smc", "smc", "pd", "sat_smc", "super_twisting", "implicit_super_twisting"}));
   app.add_flag("--report", report, "also write report.md and its figures (gnuplot)");
   engine::AddSummaryOptions(app, &summary_options);
   if (!engine::ParseCommandLine(app, args)) return kOk;

@@ -9,12 +9,14 @@ add_library(swarm_core STATIC
   errors.cc
   formation.cc
   graph.cc
+  implicit_super_twisting.cc
   leader.cc
   network.cc
   nldi.cc
   plant.cc
   scenario.cc
   signal.cc
+  super_twisting.cc
   wind.cc
 )
 target_include_directories(swarm_core PUBLIC ${PROJECT_SOURCE_DIR})

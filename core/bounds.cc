@@ -17,12 +17,14 @@ double RequiredEtaLpfSmc(const ReferenceFrameBounds& b, double zeta, double epsi
 
 double RequiredEtaSmc(const ReferenceFrameBounds& b, double epsilon) { return b.delta + epsilon; }
 
+double RequiredK2SuperTwisting(const ReferenceFrameBounds& b, double epsilon) { return b.delta_dot + epsilon; }
+
 std::string EtaWarning(const std::string& controller, double configured, double required,
-                       const std::string& formula) {
+                       const std::string& formula, const std::string& gain) {
   if (configured >= required) return "";
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%s: configured eta = %.6g is below the bound %.6g (%s)",
-                controller.c_str(), configured, required, formula.c_str());
+  std::snprintf(buf, sizeof buf, "%s: configured %s = %.6g is below the bound %.6g (%s)",
+                controller.c_str(), gain.c_str(), configured, required, formula.c_str());
   return buf;
 }
 

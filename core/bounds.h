@@ -24,9 +24,12 @@ ReferenceFrameBounds ToReferenceFrame(const WindFrameBounds& b);
 double RequiredEtaLpfSmc(const ReferenceFrameBounds& b, double zeta, double epsilon);
 // First-order surface (erratum 10): eta >= Delta + epsilon.
 double RequiredEtaSmc(const ReferenceFrameBounds& b, double epsilon);
+// Super-twisting on the first-order surface, s' = u + d with |d'| <= Delta~
+// (Levant 1993: k2 > |d'|): k2 >= Delta~ + epsilon.
+double RequiredK2SuperTwisting(const ReferenceFrameBounds& b, double epsilon);
 
 // Empty when configured >= required; otherwise a warning naming the numbers.
 std::string EtaWarning(const std::string& controller, double configured, double required,
-                       const std::string& formula);
+                       const std::string& formula, const std::string& gain = "eta");
 
 }  // namespace swarm::core

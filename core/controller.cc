@@ -27,13 +27,16 @@ std::string ControllerName(ControllerType type) {
     case ControllerType::kSmc: return "smc";
     case ControllerType::kPd: return "pd";
     case ControllerType::kSatSmc: return "sat_smc";
+    case ControllerType::kSuperTwisting: return "super_twisting";
+    case ControllerType::kImplicitSuperTwisting: return "implicit_super_twisting";
   }
   return "unknown";
 }
 
 bool ParseControllerName(const std::string& name, ControllerType* type) {
   for (ControllerType t : {ControllerType::kLpfSmc, ControllerType::kSmc, ControllerType::kPd,
-                           ControllerType::kSatSmc}) {
+                           ControllerType::kSatSmc, ControllerType::kSuperTwisting,
+                           ControllerType::kImplicitSuperTwisting}) {
     if (ControllerName(t) == name) {
       *type = t;
       return true;

@@ -20,11 +20,14 @@ struct ControllerInput {
 
 struct ControllerState {
   Vec3 tau_f_mps2 = Vec3::Zero();  // LPF state tau^f (Eq. 35); unused by the others
+  Vec3 sta_v_mps2 = Vec3::Zero();  // super-twisting integral term v; unused by the others
 };
 
 // tau = tau_s + tau_f always. tau_f is the robust (switching) part as applied:
 // the filtered signal for the LPF-SMC, u itself for the unfiltered and the
-// saturated SMC, zero for PD.
+// saturated SMC, -k1 |s|^(1/2) sign(s) + v for super-twisting, zero for PD.
+// u is the discontinuous signal: -eta sign(s) for the LPF-SMC and the SMC,
+// -k2 sign(s) (the derivative of v) for super-twisting.
 struct ControllerOutput {
   Vec3 s = Vec3::Zero();
   Vec3 tau_mps2 = Vec3::Zero();
@@ -34,7 +37,7 @@ struct ControllerOutput {
   ControllerState next;
 };
 
-enum class ControllerType { kLpfSmc, kSmc, kPd, kSatSmc };
+enum class ControllerType { kLpfSmc, kSmc, kPd, kSatSmc, kSuperTwisting, kImplicitSuperTwisting };
 
 std::string ControllerName(ControllerType type);               // "lpf_smc", ...
 bool ParseControllerName(const std::string& name, ControllerType* type);

@@ -1,5 +1,8 @@
 #include "core/scenario.h"
 
+#include "core/implicit_super_twisting.h"
+#include "core/super_twisting.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -13,6 +16,18 @@ int Timing::substeps() const {
 }
 
 long Timing::control_steps() const { return std::lround(horizon_s / control_period_s); }
+
+bool ControllerSpec::Has(ControllerType t) const {
+  switch (t) {
+    case ControllerType::kLpfSmc: return has_lpf && has_pd;
+    case ControllerType::kPd: return has_pd;
+    case ControllerType::kSmc: return has_smc;
+    case ControllerType::kSatSmc: return has_sat;
+    case ControllerType::kSuperTwisting:
+    case ControllerType::kImplicitSuperTwisting: return has_sta;
+  }
+  return false;
+}
 
 std::unique_ptr<Controller> MakeController(const Scenario& s, int index) {
   const ControllerSpec& c = s.controller;
@@ -30,6 +45,14 @@ std::unique_ptr<Controller> MakeController(const Scenario& s, int index) {
     case ControllerType::kSatSmc:
       if (!c.has_sat) throw std::invalid_argument("sat_smc needs sat_smc {slope eta boundary_layer}");
       return std::make_unique<SatSmc>(c.sat_slope, c.sat_eta, c.sat_boundary);
+    case ControllerType::kSuperTwisting:
+      if (!c.has_sta) throw std::invalid_argument("super_twisting needs super_twisting {slope k1 k2}");
+      return std::make_unique<SuperTwisting>(c.sta_slope, c.sta_k1, c.sta_k2, s.timing.control_period_s);
+    case ControllerType::kImplicitSuperTwisting:
+      if (!c.has_sta) throw std::invalid_argument("implicit_super_twisting needs super_twisting {slope k1 k2}");
+      // h_ii = lambda_i + sum_j a_ij: the weight of u_i in s_i' (Eq. 28).
+      return std::make_unique<ImplicitSuperTwisting>(c.sta_slope, c.sta_k1, c.sta_k2, s.timing.control_period_s,
+                                                     s.graph->H()(index, index));
   }
   throw std::invalid_argument("unknown controller type");
 }
@@ -50,6 +73,10 @@ std::vector<std::string> BoundWarnings(const Scenario& s) {
     const double eta = c.type == ControllerType::kSmc ? c.smc_eta : c.sat_eta;
     const std::string w = EtaWarning(ControllerName(c.type), eta, RequiredEtaSmc(r, s.epsilon),
                                      "first-order surface: Delta + epsilon");
+    if (!w.empty()) out.push_back(w);
+  } else if (c.type == ControllerType::kSuperTwisting || c.type == ControllerType::kImplicitSuperTwisting) {
+    const std::string w = EtaWarning(ControllerName(c.type), c.sta_k2, RequiredK2SuperTwisting(r, s.epsilon),
+                                     "first-order surface, |d'| <= Delta~: k2 > Delta~ + epsilon", "k2");
     if (!w.empty()) out.push_back(w);
   }
   return out;

@@ -31,7 +31,10 @@ struct ControllerSpec {
   double eta_lpf = 0.0;               // Eq. (36)
   double smc_slope = 0.0, smc_eta = 0.0;  // baseline (erratum 10)
   double sat_slope = 0.0, sat_eta = 0.0, sat_boundary = 0.0;
-  bool has_lpf = false, has_pd = false, has_smc = false, has_sat = false;
+  double sta_slope = 0.0, sta_k1 = 0.0, sta_k2 = 0.0;  // core/super_twisting.h
+  bool has_lpf = false, has_pd = false, has_smc = false, has_sat = false, has_sta = false;
+  // Whether the scenario gives `type`'s gains block.
+  bool Has(ControllerType type) const;
 };
 
 struct Timing {

@@ -100,6 +100,12 @@ Json SummaryHeader(const LoadedScenario& ls, const std::string& mode) {
       controller["eta"] = c.sat_eta;
       controller["boundary_layer"] = c.sat_boundary;
       break;
+    case core::ControllerType::kSuperTwisting:
+    case core::ControllerType::kImplicitSuperTwisting:
+      controller["slope"] = c.sta_slope;
+      controller["k1"] = c.sta_k1;
+      controller["k2"] = c.sta_k2;
+      break;
   }
   o["controller"] = controller;
   return o;

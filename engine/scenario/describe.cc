@@ -38,6 +38,7 @@ std::string DescribeScenario(const LoadedScenario& ls) {
   if (c.has_lpf) o << "; lpf_smc eta = " << c.eta_lpf;
   if (c.has_smc) o << "; smc slope = " << c.smc_slope << ", eta = " << c.smc_eta;
   if (c.has_sat) o << "; sat_smc slope = " << c.sat_slope << ", eta = " << c.sat_eta << ", boundary " << c.sat_boundary;
+  if (c.has_sta) o << "; super_twisting slope = " << c.sta_slope << ", k1 = " << c.sta_k1 << ", k2 = " << c.sta_k2;
   o << "\n";
   if (s.has_bounds) {
     const core::ReferenceFrameBounds r = core::ToReferenceFrame(s.bounds);

@@ -200,6 +200,7 @@ std::string GenerateScenario(const GenerateOptions& o, GraphFigures* figures) {
        "  lpf_smc { eta: 1.0 zeta: 1.0 }\n"
        "  smc { slope: 0.25 eta: 0.77 }\n"
        "  sat_smc { slope: 0.25 eta: 0.77 boundary_layer: 0.05 }\n"
+       "  super_twisting { slope: 0.25 k1: 1.21 k2: 0.72 }\n"
        "}\n";
   s << "timing { physics_step_s: 0.001 control_period_s: 0.01 horizon_s: " << o.horizon_s << " }\n";
   return s.str();

@@ -487,7 +487,9 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
     case config::SMC: cs.type = core::ControllerType::kSmc; break;
     case config::PD: cs.type = core::ControllerType::kPd; break;
     case config::SAT_SMC: cs.type = core::ControllerType::kSatSmc; break;
-    default: wc.Fail("type", -1, "missing; expected LPF_SMC, SMC, PD or SAT_SMC");
+    case config::SUPER_TWISTING: cs.type = core::ControllerType::kSuperTwisting; break;
+    case config::IMPLICIT_SUPER_TWISTING: cs.type = core::ControllerType::kImplicitSuperTwisting; break;
+    default: wc.Fail("type", -1, "missing; expected LPF_SMC, SMC, PD, SAT_SMC, SUPER_TWISTING or IMPLICIT_SUPER_TWISTING");
   }
   double default_zeta = 1.0;
   if (c.has_gains()) {
@@ -516,11 +518,23 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
         Positive(wm, "boundary_layer", c.sat_smc().has_boundary_layer(), c.sat_smc().boundary_layer(), kMaxGain);
     cs.has_sat = true;
   }
+  if (c.has_super_twisting()) {
+    const auto& st = c.super_twisting();
+    const Where wm = wc.Child("super_twisting", st);
+    cs.sta_slope = Positive(wm, "slope", st.has_slope(), st.slope(), kMaxGain);
+    cs.sta_k1 = Positive(wm, "k1", st.has_k1(), st.k1(), kMaxGain);
+    cs.sta_k2 = Positive(wm, "k2", st.has_k2(), st.k2(), kMaxGain);
+    cs.has_sta = true;
+  }
   const char* needs = nullptr;
   if (cs.type == core::ControllerType::kLpfSmc && !(cs.has_pd && cs.has_lpf)) needs = "gains { kp kd } and lpf_smc { eta zeta }";
   if (cs.type == core::ControllerType::kPd && !cs.has_pd) needs = "gains { kp kd }";
   if (cs.type == core::ControllerType::kSmc && !cs.has_smc) needs = "smc { slope eta }";
   if (cs.type == core::ControllerType::kSatSmc && !cs.has_sat) needs = "sat_smc { slope eta boundary_layer }";
+  if ((cs.type == core::ControllerType::kSuperTwisting || cs.type == core::ControllerType::kImplicitSuperTwisting) &&
+      !cs.has_sta) {
+    needs = "super_twisting { slope k1 k2 }";
+  }
   if (needs) wc.Fail("type", -1, std::string("controller ") + core::ControllerName(cs.type) + " expects " + needs);
 
   // Vehicles.
@@ -664,11 +678,7 @@ LoadedScenario LoadScenarioFile(const std::string& path) {
 
 void OverrideController(LoadedScenario* s, core::ControllerType type) {
   core::ControllerSpec& c = s->scenario.controller;
-  const bool ok = (type == core::ControllerType::kLpfSmc && c.has_lpf && c.has_pd) ||
-                  (type == core::ControllerType::kPd && c.has_pd) ||
-                  (type == core::ControllerType::kSmc && c.has_smc) ||
-                  (type == core::ControllerType::kSatSmc && c.has_sat);
-  if (!ok) {
+  if (!c.Has(type)) {
     throw ScenarioError(s->path + ": controller: --controller " + core::ControllerName(type) +
                         " needs that controller's block in the scenario");
   }

@@ -32,7 +32,8 @@
 #      paper_lossy and paper_vehicle_loss over DDS equal the engine bit for
 #      bit (timeseries, network figures, network.csv), with one agent per
 #      process and with all five in one; the faults are logged as they happen;
-#      Dryden turbulence (paper_turbulence) equals the engine bit for bit (10b).
+#      Dryden turbulence (paper_turbulence) equals the engine bit for bit (10b),
+#      and so does the implicit super-twisting controller (10c).
 set -u
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -905,6 +906,18 @@ if [ $rc -eq 0 ] && cmp -s "$tmp/turb-sim/timeseries.csv" "$tmp/turb-dds/timeser
   ok "paper_turbulence (Dryden gusts) over DDS: exit 0, timeseries.csv equal to swarm sim's bit for bit"
 else
   bad "paper_turbulence over DDS: exit $rc, timeseries equal: $(cmp -s "$tmp/turb-sim/timeseries.csv" "$tmp/turb-dds/timeseries.csv" && echo yes || echo no); $(tail -n 2 "$tmp/turb-dds.log")"
+fi
+# 10c. The implicit super-twisting controller (core/implicit_super_twisting.h)
+# keeps state across periods and weighs its input by h_ii from the graph:
+# over DDS its run is the engine's bit for bit (20 s of the paper scenario).
+sed 's/  type: LPF_SMC/  type: IMPLICIT_SUPER_TWISTING/; s/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper.pbtxt" > "$tmp/ist.pbtxt"
+"$swarm" sim "$tmp/ist.pbtxt" --out "$tmp/ist-sim" > /dev/null 2>&1 || bad "swarm sim implicit_super_twisting failed"
+"$swarm" run "$tmp/ist.pbtxt" --out "$tmp/ist-dds" > "$tmp/ist-dds.log" 2>&1
+rc=$?
+if [ $rc -eq 0 ] && cmp -s "$tmp/ist-sim/timeseries.csv" "$tmp/ist-dds/timeseries.csv"; then
+  ok "implicit_super_twisting over DDS: exit 0, timeseries.csv equal to swarm sim's bit for bit"
+else
+  bad "implicit_super_twisting over DDS: exit $rc; $(tail -n 2 "$tmp/ist-dds.log")"
 fi
 vl="$tmp/paper_vehicle_loss-dds1/logs"
 if grep -qE "${L}agent 3: failed: .* from step 4000$" "$vl/agent3.log" &&

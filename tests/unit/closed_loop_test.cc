@@ -1,6 +1,6 @@
 // Closed loops the paper does not fly, in the in-process engine: the paper
 // scenario with the WIND and BODY formation frames, a helix and a waypoint
-// leader, the boundary-layer SMC, and per-vehicle LPF cut-offs. Each must
+// leader, the boundary-layer SMC, both super-twisting schemes, and per-vehicle LPF cut-offs. Each must
 // converge: starting 14-26 m off (the smallest initial |e| of a vehicle in
 // these cases), every error component over the last 20% of the run stays
 // below 0.25 m (more than 50 times less; the paper's own run reaches 0.08 m),
@@ -66,6 +66,8 @@ std::vector<Case> Cases() {
                "waypoint { t_s: 100 position_m: [4580, 0, -300] } } }"),
        ""},
       {"sat_smc", paper, "sat_smc"},
+      {"super_twisting", paper, "super_twisting"},
+      {"implicit_super_twisting", paper, "implicit_super_twisting"},
       {"per_vehicle_zeta",
        Replace(Replace(paper, "velocity_mps: [40, 10, 0]", "velocity_mps: [40, 10, 0] zeta: 2.0"),
                "velocity_mps: [40, -5, 0]", "velocity_mps: [40, -5, 0] zeta: 0.5"),
@@ -99,7 +101,7 @@ TEST_P(ClosedLoopTest, TheFormationConverges) {
   EXPECT_TRUE(std::isfinite(sum.mean_tv_tau_per_s));
 }
 
-INSTANTIATE_TEST_SUITE_P(BeyondThePaper, ClosedLoopTest, ::testing::Range<size_t>(0, 6),
+INSTANTIATE_TEST_SUITE_P(BeyondThePaper, ClosedLoopTest, ::testing::Range<size_t>(0, 8),
                          [](const ::testing::TestParamInfo<size_t>& info) { return Cases()[info.param].name; });
 
 // Remark 2: in the paper scenario the filtered robust term tau^f tends to
@@ -197,6 +199,36 @@ TEST(NetworkClosedLoopTest, SurvivorsHoldFormationWhileVehicle3IsLostAndItRejoin
   ASSERT_EQ(sum.network.warnings.size(), 1u);
   EXPECT_NE(sum.network.warnings[0].find("split"), std::string::npos);
   EXPECT_NEAR(sum.network.split_s, 30.0, 0.02);
+}
+
+}  // namespace
+}  // namespace swarm::engine
+
+namespace swarm::engine {
+namespace {
+
+// Issue 15's goal at the paper's 10 ms period on the paper scenario: RMS
+// error under 1 cm over 60-100 s and TV(tau) under 0.1 per s. The implicit
+// super-twisting meets both (measured 7.5 mm and 0.065 /s; the disturbance
+// alone asks for about 0.064 /s); the explicit one is 20 times more precise
+// but varies its control 60 times more (docs/conventions.md).
+TEST(ControllerGoalTest, ImplicitSuperTwistingMeetsBothTargetsAndTheExplicitOneOnlyPrecision) {
+  for (const char* name : {"implicit_super_twisting", "super_twisting"}) {
+    SCOPED_TRACE(name);
+    LoadedScenario s = LoadScenarioText(PaperText(), "paper.pbtxt");
+    core::ControllerType type;
+    ASSERT_TRUE(core::ParseControllerName(name, &type));
+    OverrideController(&s, type);
+    std::vector<StepRecord> records;
+    Engine(s.scenario).Run([&](const StepRecord& r) { records.push_back(r); });
+    const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario));
+    EXPECT_LT(sum.rms_e_steady_m, 0.01);
+    if (type == core::ControllerType::kImplicitSuperTwisting) {
+      EXPECT_LT(sum.mean_tv_tau_per_s, 0.1);
+    } else {
+      EXPECT_GT(sum.mean_tv_tau_per_s, 1.0);  // the sampling chatter of the explicit scheme
+    }
+  }
 }
 
 }  // namespace

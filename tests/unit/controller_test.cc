@@ -173,7 +173,7 @@ TEST(ControllerTest, ConstructorsRejectNonPositiveGains) {
 
 TEST(ControllerTest, NamesRoundTrip) {
   for (ControllerType t : {ControllerType::kLpfSmc, ControllerType::kSmc, ControllerType::kPd,
-                           ControllerType::kSatSmc}) {
+                           ControllerType::kSatSmc, ControllerType::kSuperTwisting}) {
     ControllerType parsed = ControllerType::kPd;
     ASSERT_TRUE(ParseControllerName(ControllerName(t), &parsed)) << ControllerName(t);
     EXPECT_EQ(parsed, t);

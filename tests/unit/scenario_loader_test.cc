@@ -178,6 +178,10 @@ const BrokenCase kBroken[] = {
      "whole multiple"},
     {"missing lpf_smc block for LPF_SMC", 27, "", 25, "controller.type", "lpf_smc {"},
     {"missing sat_smc block for SAT_SMC", 25, "  type: SAT_SMC", 25, "controller.type", "sat_smc {"},
+    {"missing super_twisting block for SUPER_TWISTING", 25, "  type: SUPER_TWISTING", 25, "controller.type",
+     "super_twisting {"},
+    {"missing super_twisting block for IMPLICIT_SUPER_TWISTING", 25, "  type: IMPLICIT_SUPER_TWISTING", 25,
+     "controller.type", "super_twisting {"},
     {"missing gains for LPF_SMC", 26, "", 25, "controller.type", "gains {"},
     // A missing top-level field has no line of its own: the scenario (line 1) is named.
     {"missing leader", 22, "", 1, "leader", "missing"},
@@ -319,6 +323,9 @@ TEST(ScenarioLoaderTest, OverrideControllerNeedsItsBlock) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("sat_smc"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("base.pbtxt"), std::string::npos) << e.what();
+  }
+  for (core::ControllerType t : {core::ControllerType::kSuperTwisting, core::ControllerType::kImplicitSuperTwisting}) {
+    EXPECT_THROW(OverrideController(&s, t), ScenarioError) << core::ControllerName(t);  // no super_twisting block
   }
 }
 
@@ -626,6 +633,9 @@ const RangeCase kOutOfRange[] = {
     {"smc { slope: 0.25 eta: 0.77 }", "smc { slope: 1e300 eta: 0.77 }", "controller.smc.slope"},
     {"smc { slope: 0.25 eta: 0.77 }", "smc { slope: 0.25 eta: -1 }", "controller.smc.eta"},
     {"boundary_layer: 0.05", "boundary_layer: 1e300", "controller.sat_smc.boundary_layer"},
+    {"k1: 1.21", "k1: 0", "controller.super_twisting.k1"},
+    {"k2: 0.72", "k2: nan", "controller.super_twisting.k2"},
+    {"super_twisting { slope: 0.25", "super_twisting { slope: -1", "controller.super_twisting.slope"},
 };
 
 TEST(ScenarioLoaderTest, EveryNumericFieldOutOfItsRangeIsRefusedWithFileLineAndField) {
