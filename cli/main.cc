@@ -4,6 +4,8 @@
 // Exit codes: 0 success, 2 bad input, 1 runtime failure.
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <sstream>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/launcher.h"
@@ -25,6 +28,7 @@
 #include "engine/report/report.h"
 #include "engine/scenario/generate.h"
 #include "engine/scenario/scenario_loader.h"
+#include "engine/sweep/sweep.h"
 #include "runtime/layout.h"
 #include "runtime/security_grants.h"
 
@@ -53,6 +57,9 @@ const char* kUsage =
     "  log RUN_LOG [--csv]               print a run log (run.swlog), or its timeseries as CSV\n"
     "  export RUN_DIR --mcap [--out FILE]\n"
     "                                    write the run as MCAP, with a 3-D scene (Foxglove)\n"
+    "  sweep CAMPAIGN --out DIR [--jobs N] [--shard I/N]\n"
+    "                                    run a Monte Carlo campaign in-process, one row per run\n"
+    "  sweep merge --out DIR SHARD_DIR...  join the shards of a campaign\n"
     "  run-id                            print a new run id (for processes started by hand)\n"
     "  keys SCENARIO --out DIR [--layout SPEC] [--domain N] [--run-id ID] [--protection encrypt|sign]\n"
     "       [--ca-cert FILE --ca-key FILE] [--valid-days D] [--follow TOPIC]\n"
@@ -325,6 +332,73 @@ int Export(const std::vector<std::string>& args) {
   return kOk;
 }
 
+int SweepMerge(const std::vector<std::string>& args) {
+  const auto owner = Command("sweep merge",
+                             "Joins the folders of the N shards of one campaign (swarm sweep --shard I/N) into\n"
+                             "DIR: runs.csv, cases.csv and campaign.json as one unsharded run writes them.");
+  CLI::App& app = *owner;
+  std::string out, campaign;
+  std::vector<std::string> dirs;
+  engine::AddOutOption(app, &out, "the merged folder to write")->required();
+  app.add_option("--campaign", campaign, "the campaign file (default: the path the shards recorded)");
+  app.add_option("SHARD_DIR", dirs, "the shards' folders")->required();
+  if (!engine::ParseCommandLine(app, args)) return kOk;
+  engine::MergeCampaignResults(out, dirs, campaign);
+  std::cout << "sweep merge: " << dirs.size() << " shards -> " << out << "/runs.csv, " << out << "/cases.csv\n";
+  return kOk;
+}
+
+int Sweep(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "merge") return SweepMerge({args.begin() + 1, args.end()});
+  const auto owner = Command("sweep",
+                             "Runs every case of CAMPAIGN (idl/campaign.proto, docs/campaigns.md) times its\n"
+                             "seeds in-process on --jobs threads. Writes DIR/runs.csv (one row per run: its\n"
+                             "varied values and figures), DIR/cases.csv (per case: converged fraction and\n"
+                             "quantiles) and DIR/campaign.json. The same run index always gives the same row.\n"
+                             "Exit 0 when every run completed (converged or not); 1 if a run failed to run.");
+  CLI::App& app = *owner;
+  std::string campaign, out, shard_text = "1/1";
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  app.add_option("CAMPAIGN", campaign, "campaign file")->required();
+  engine::AddOutOption(app, &out, "the campaign's result folder")->required();
+  app.add_option("--jobs", jobs, "worker threads (default: the machine's cores)")
+      ->check(Number("--jobs", "an integer in [1, 256]", [](double v) { return v >= 1 && v <= 256 && v == std::floor(v); }));
+  app.add_option("--shard", shard_text, "run only slice I of N (runs r with r % N == I - 1); join with sweep merge");
+  if (!engine::ParseCommandLine(app, args)) return kOk;
+  const engine::Shard shard = engine::ParseShard(shard_text);
+  const engine::LoadedCampaign c = engine::LoadCampaignFile(campaign);
+  const bool tty = isatty(STDERR_FILENO);
+  const auto start = std::chrono::steady_clock::now();
+  long last_tenth = -1;
+  auto progress = [&](long done, long total) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const long tenth = total ? done * 10 / total : 10;
+    if (!tty && tenth == last_tenth) return;
+    last_tenth = tenth;
+    char line[160];
+    if (done > 0 && done < total) {
+      std::snprintf(line, sizeof line, "sweep: %ld/%ld runs, %.0f s, about %.0f s left", done, total, elapsed,
+                    elapsed / done * (total - done));
+    } else {
+      std::snprintf(line, sizeof line, "sweep: %ld/%ld runs, %.0f s", done, total, elapsed);
+    }
+    std::cerr << (tty ? "\r" : "") << line << (tty ? "\033[K" : "\n") << std::flush;
+  };
+  const std::vector<engine::CampaignRow> rows = engine::RunCampaign(c, shard, jobs, progress);
+  if (tty) std::cerr << "\n";
+  engine::WriteCampaignResults(out, c, shard, rows);
+  long converged = 0, diverged = 0;
+  for (const auto& r : rows) {
+    converged += r.status == "converged";
+    diverged += r.status == "diverged";
+  }
+  std::cout << "sweep " << campaign << ": " << rows.size() << " runs (" << c.cases << " cases x " << c.seeds
+            << " seeds" << (shard.count > 1 ? ", shard " + shard_text : std::string()) << "): " << converged
+            << " converged, " << rows.size() - converged - diverged << " not, " << diverged << " diverged -> " << out
+            << "/runs.csv, " << out << "/cases.csv\n";
+  return kOk;
+}
+
 int RunId(const std::vector<std::string>& args) {
   const auto owner = Command("run-id",
                          "Prints a new run id (for processes started by hand, compose or across hosts:\n"
@@ -422,6 +496,7 @@ int main(int argc, char** argv) {
     if (cmd == "export") return Export(args);
     if (cmd == "run") return cli::RunCommand(args, SelfExe(argv[0]));
     if (cmd == "run-id") return RunId(args);
+    if (cmd == "sweep") return Sweep(args);
     if (cmd == "keys") return Keys(args);
     throw BadUsage("unknown command '" + cmd + "'");
   } catch (const BadUsage& e) {

@@ -1,5 +1,6 @@
 # Protobuf schemas (scenario files, run logs), generated at build time.
-protobuf_generate_cpp(SWARM_PROTO_SRCS SWARM_PROTO_HDRS scenario.proto runlog.proto foxglove_scene.proto)
+protobuf_generate_cpp(SWARM_PROTO_SRCS SWARM_PROTO_HDRS scenario.proto runlog.proto foxglove_scene.proto
+                      campaign.proto)
 add_library(swarm_proto STATIC ${SWARM_PROTO_SRCS} ${SWARM_PROTO_HDRS})
 target_include_directories(swarm_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(swarm_proto PUBLIC protobuf::libprotobuf)

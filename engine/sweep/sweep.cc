@@ -1,0 +1,760 @@
+#include "engine/sweep/sweep.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/loop/engine.h"
+#include "engine/outputs/output.h"
+#include "engine/outputs/summary.h"
+#include "engine/scenario/describe.h"
+
+namespace swarm::engine {
+namespace {
+
+namespace pb = google::protobuf;
+using pb::FieldDescriptor;
+
+constexpr int kMaxSeeds = 1000000;
+constexpr long kMaxRuns = 10000000;
+
+class Collector : public pb::io::ErrorCollector {
+ public:
+  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+    if (first_.empty()) first_ = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+  }
+  void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string first_;
+};
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "nan";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// A leaf of a field path in one message: a scalar (or message) field, and
+// its element for a repeated field.
+struct Leaf {
+  pb::Message* msg = nullptr;
+  const FieldDescriptor* field = nullptr;
+  int index = -1;     // repeated: the element
+  std::string path;   // concrete: vehicle[2].zeta
+};
+
+struct Token {
+  std::string name;
+  bool all = false;   // [*]
+  int index = -1;     // [i]; -1: none
+};
+
+std::vector<Token> Tokens(const std::string& path) {
+  std::vector<Token> out;
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    Token t;
+    const size_t b = part.find('[');
+    t.name = part.substr(0, b);
+    if (b != std::string::npos) {
+      if (part.back() != ']') throw std::invalid_argument("'" + part + "': expected NAME[INDEX] or NAME[*]");
+      const std::string idx = part.substr(b + 1, part.size() - b - 2);
+      if (idx == "*") {
+        t.all = true;
+      } else {
+        int i = -1;
+        const auto r = std::from_chars(idx.data(), idx.data() + idx.size(), i);
+        if (r.ec != std::errc() || r.ptr != idx.data() + idx.size() || i < 0) {
+          throw std::invalid_argument("'" + part + "': expected an index >= 0 or *");
+        }
+        t.index = i;
+      }
+    }
+    if (t.name.empty()) throw std::invalid_argument("empty name in the field path");
+    out.push_back(t);
+  }
+  if (out.empty()) throw std::invalid_argument("empty field path");
+  return out;
+}
+
+// Every leaf `path` names in msg. With create, messages on the way are
+// created (a oneof member then replaces the others); without, a path through
+// an absent message names no leaf. Throws std::invalid_argument.
+void Resolve(pb::Message* msg, const std::vector<Token>& tokens, size_t k, const std::string& prefix, bool create,
+             std::vector<Leaf>* out) {
+  const Token& t = tokens[k];
+  const pb::Descriptor* d = msg->GetDescriptor();
+  const FieldDescriptor* f = d->FindFieldByName(t.name);
+  if (!f) throw std::invalid_argument("no field '" + t.name + "' in " + d->name());
+  const pb::Reflection* r = msg->GetReflection();
+  std::vector<int> indices;
+  if (f->is_repeated()) {
+    const int size = r->FieldSize(*msg, f);
+    if (t.all) {
+      for (int i = 0; i < size; ++i) indices.push_back(i);
+    } else if (t.index >= 0) {
+      if (t.index >= size) {
+        throw std::invalid_argument(t.name + "[" + std::to_string(t.index) + "]: the base scenario has " +
+                                    std::to_string(size) + " element(s)");
+      }
+      indices.push_back(t.index);
+    } else {
+      throw std::invalid_argument(t.name + " is repeated: name an element, " + t.name + "[0], or all, " + t.name +
+                                  "[*]");
+    }
+    if (indices.empty()) throw std::invalid_argument(t.name + ": the base scenario has no element");
+  } else {
+    if (t.all || t.index >= 0) throw std::invalid_argument(t.name + " is not repeated: no [ ] expected");
+    indices.push_back(-1);
+  }
+  const bool last = k + 1 == tokens.size();
+  for (int i : indices) {
+    const std::string p = prefix + (prefix.empty() ? "" : ".") + t.name + (i >= 0 ? "[" + std::to_string(i) + "]" : "");
+    if (last) {
+      out->push_back({msg, f, i, p});
+      continue;
+    }
+    if (f->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE) {
+      throw std::invalid_argument(t.name + " is of type " + f->cpp_type_name() + ", not a message: nothing below it");
+    }
+    if (!create && i < 0 && !r->HasField(*msg, f)) continue;
+    pb::Message* sub = i >= 0 ? r->MutableRepeatedMessage(msg, f, i) : r->MutableMessage(msg, f);
+    Resolve(sub, tokens, k + 1, p, create, out);
+  }
+}
+
+std::vector<Leaf> ResolvePath(pb::Message* msg, const std::string& path, bool create = true) {
+  std::vector<Leaf> out;
+  Resolve(msg, Tokens(path), 0, "", create, &out);
+  return out;
+}
+
+template <typename T>
+T ParseNumber(const std::string& text, const char* what) {
+  T v{};
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+    throw std::invalid_argument("'" + text + "': expected " + what);
+  }
+  return v;
+}
+
+// Sets a leaf from the text of a value: a number, true/false, an enum value's
+// name, a string, or a message in text format.
+void SetFromText(const Leaf& l, const std::string& text) {
+  const pb::Reflection* r = l.msg->GetReflection();
+  const FieldDescriptor* f = l.field;
+  const bool rep = l.index >= 0;
+  switch (f->cpp_type()) {
+    case FieldDescriptor::CPPTYPE_DOUBLE: {
+      const double v = ParseNumber<double>(text, "a number");
+      rep ? r->SetRepeatedDouble(l.msg, f, l.index, v) : r->SetDouble(l.msg, f, v);
+      return;
+    }
+    case FieldDescriptor::CPPTYPE_FLOAT: {
+      const float v = ParseNumber<float>(text, "a number");
+      rep ? r->SetRepeatedFloat(l.msg, f, l.index, v) : r->SetFloat(l.msg, f, v);
+      return;
+    }
+    case FieldDescriptor::CPPTYPE_INT32: {
+      const auto v = ParseNumber<int32_t>(text, "an integer");
+      rep ? r->SetRepeatedInt32(l.msg, f, l.index, v) : r->SetInt32(l.msg, f, v);
+      return;
+    }
+    case FieldDescriptor::CPPTYPE_INT64: {
+      const auto v = ParseNumber<int64_t>(text, "an integer");
+      rep ? r->SetRepeatedInt64(l.msg, f, l.index, v) : r->SetInt64(l.msg, f, v);
+      return;
+    }
+    case FieldDescriptor::CPPTYPE_UINT32: {
+      const auto v = ParseNumber<uint32_t>(text, "an integer >= 0");
+      rep ? r->SetRepeatedUInt32(l.msg, f, l.index, v) : r->SetUInt32(l.msg, f, v);
+      return;
+    }
+    case FieldDescriptor::CPPTYPE_UINT64: {
+      const auto v = ParseNumber<uint64_t>(text, "an integer >= 0");
+      rep ? r->SetRepeatedUInt64(l.msg, f, l.index, v) : r->SetUInt64(l.msg, f, v);
+      return;
+    }
+    case FieldDescriptor::CPPTYPE_BOOL: {
+      if (text != "true" && text != "false") throw std::invalid_argument("'" + text + "': expected true or false");
+      rep ? r->SetRepeatedBool(l.msg, f, l.index, text == "true") : r->SetBool(l.msg, f, text == "true");
+      return;
+    }
+    case FieldDescriptor::CPPTYPE_ENUM: {
+      const pb::EnumValueDescriptor* e = f->enum_type()->FindValueByName(text);
+      if (!e) {
+        std::string names;
+        for (int i = 0; i < f->enum_type()->value_count(); ++i) {
+          names += (i ? ", " : "") + f->enum_type()->value(i)->name();
+        }
+        throw std::invalid_argument("'" + text + "': expected one of " + names);
+      }
+      rep ? r->SetRepeatedEnum(l.msg, f, l.index, e) : r->SetEnum(l.msg, f, e);
+      return;
+    }
+    case FieldDescriptor::CPPTYPE_STRING:
+      rep ? r->SetRepeatedString(l.msg, f, l.index, text) : r->SetString(l.msg, f, text);
+      return;
+    case FieldDescriptor::CPPTYPE_MESSAGE: {
+      pb::Message* sub = rep ? r->MutableRepeatedMessage(l.msg, f, l.index) : r->MutableMessage(l.msg, f);
+      sub->Clear();
+      pb::TextFormat::Parser parser;
+      Collector errors;
+      parser.RecordErrorsTo(&errors);
+      if (!parser.ParseFromString(text, sub)) {
+        throw std::invalid_argument("'" + text + "': not a " + f->message_type()->name() + " in text format (" +
+                                    errors.first() + ")");
+      }
+      return;
+    }
+  }
+}
+
+double GetDouble(const Leaf& l) {
+  const pb::Reflection* r = l.msg->GetReflection();
+  return l.index >= 0 ? r->GetRepeatedDouble(*l.msg, l.field, l.index) : r->GetDouble(*l.msg, l.field);
+}
+
+void SetDouble(const Leaf& l, double v) {
+  const pb::Reflection* r = l.msg->GetReflection();
+  l.index >= 0 ? r->SetRepeatedDouble(l.msg, l.field, l.index, v) : r->SetDouble(l.msg, l.field, v);
+}
+
+// SplitMix64 (Steele, Lea & Flood 2014): the draws of seed index j come from
+// this generator seeded with the campaign's seed and j, in a fixed order.
+struct SplitMix {
+  uint64_t x;
+  uint64_t Next() {
+    uint64_t z = (x += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double Uniform01() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+};
+
+// The campaign file's line of field `name` (element index) of msg.
+int LineOf(const pb::TextFormat::ParseInfoTree& tree, const pb::Message& msg, const std::string& name, int index) {
+  const FieldDescriptor* f = msg.GetDescriptor()->FindFieldByName(name);
+  if (!f) return 1;
+  const pb::TextFormat::ParseLocation loc = tree.GetLocation(f, f->is_repeated() ? index : -1);
+  return loc.line >= 0 ? loc.line + 1 : 1;
+}
+
+// Applies case and seed index of run r to a copy of the base; fills values.
+config::Scenario Apply(const LoadedCampaign& c, long run, std::vector<std::string>* values) {
+  config::Scenario s = c.base.proto;
+  const auto& p = c.proto;
+  long case_index = run / c.seeds;
+  const int j = static_cast<int>(run % c.seeds);
+  values->clear();
+  // Grids: the last varies fastest.
+  std::vector<int> pick(p.grid_size());
+  for (int g = p.grid_size() - 1; g >= 0; --g) {
+    pick[g] = static_cast<int>(case_index % p.grid(g).value_size());
+    case_index /= p.grid(g).value_size();
+  }
+  for (int g = 0; g < p.grid_size(); ++g) {
+    const std::string& v = p.grid(g).value(pick[g]);
+    for (const Leaf& l : ResolvePath(&s, p.grid(g).field())) SetFromText(l, v);
+    values->push_back(v);
+  }
+  SplitMix rng{p.seed() * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(j) + 1};
+  for (const auto& d : p.draw()) {
+    for (const Leaf& l : ResolvePath(&s, d.field())) {
+      const double u = d.min() + (d.max() - d.min()) * rng.Uniform01();
+      const double v = d.add() ? GetDouble(l) + u : u;
+      SetDouble(l, v);
+      values->push_back(Num(v));
+    }
+  }
+  // Seed fields only where the case has their message (a calm case has no
+  // dryden block to seed).
+  for (const std::string& f : p.seed_field()) {
+    for (const Leaf& l : ResolvePath(&s, f, false)) SetFromText(l, std::to_string(p.seed() + j));
+  }
+  if (p.has_horizon_s()) s.mutable_timing()->set_horizon_s(p.horizon_s());
+  return s;
+}
+
+std::string ScenarioName(const LoadedCampaign& c, long run) {
+  return c.path + " run " + std::to_string(run) + " (case " + std::to_string(run / c.seeds) + ", seed index " +
+         std::to_string(run % c.seeds) + ")";
+}
+
+CampaignRow RunOne(const LoadedCampaign& c, long run) {
+  CampaignRow row;
+  row.run = run;
+  row.case_index = run / c.seeds;
+  row.seed_index = static_cast<int>(run % c.seeds);
+  const std::string text = RunScenarioText(c, run, &row.values);
+  const LoadedScenario s = LoadScenarioText(text, ScenarioName(c, run));
+  std::vector<StepRecord> records;
+  records.reserve(s.scenario.timing.control_steps() + 1);
+  try {
+    Engine(s.scenario).Run([&](const StepRecord& r) { records.push_back(r); });
+  } catch (const std::runtime_error& e) {
+    row.status = "diverged";
+    row.message = e.what();
+    row.rms_e_steady_m = row.max_abs_e_tail_m = row.peak_abs_tau_mps2 = row.mean_tv_tau_per_s =
+        row.rms_formation_error_steady_m = std::nan("");
+    return row;
+  }
+  SummaryOptions options;
+  options.network = &s.scenario.network;
+  options.graph = s.scenario.graph.get();
+  const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario), options);
+  row.rms_e_steady_m = sum.rms_e_steady_m;
+  row.max_abs_e_tail_m = sum.max_abs_e_tail_m;
+  row.settle_time_s = sum.settle_time_s;
+  row.peak_abs_tau_mps2 = sum.peak_abs_tau_mps2;
+  row.mean_tv_tau_per_s = sum.mean_tv_tau_per_s;
+  row.rms_formation_error_steady_m = sum.rms_formation_error_steady_m;
+  row.status = sum.settle_time_s >= 0.0 ? "converged" : "not_converged";
+  return row;
+}
+
+const char* kFigureColumns[] = {"rms_e_steady_m",    "max_abs_e_tail_m",  "settle_time_s",
+                                "peak_abs_tau_mps2", "mean_tv_tau_per_s", "rms_formation_error_steady_m"};
+
+double Figure(const CampaignRow& r, int k) {
+  switch (k) {
+    case 0: return r.rms_e_steady_m;
+    case 1: return r.max_abs_e_tail_m;
+    case 2: return r.settle_time_s;
+    case 3: return r.peak_abs_tau_mps2;
+    case 4: return r.mean_tv_tau_per_s;
+    default: return r.rms_formation_error_steady_m;
+  }
+}
+double* FigureRef(CampaignRow& r, int k) {
+  switch (k) {
+    case 0: return &r.rms_e_steady_m;
+    case 1: return &r.max_abs_e_tail_m;
+    case 2: return &r.settle_time_s;
+    case 3: return &r.peak_abs_tau_mps2;
+    case 4: return &r.mean_tv_tau_per_s;
+    default: return &r.rms_formation_error_steady_m;
+  }
+}
+
+// CSV cell: quoted when it holds a comma, quote or newline.
+std::string Cell(const std::string& v) {
+  if (v.find_first_of(",\"\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char ch : v) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        cur += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string RunsCsv(const std::vector<std::string>& columns, const std::vector<CampaignRow>& rows) {
+  std::ostringstream o;
+  o << "run,case,seed_index";
+  for (const std::string& c : columns) o << "," << Cell(c);
+  o << ",status";
+  for (const char* f : kFigureColumns) o << "," << f;
+  o << ",message\n";
+  for (const CampaignRow& r : rows) {
+    o << r.run << "," << r.case_index << "," << r.seed_index;
+    for (const std::string& v : r.values) o << "," << Cell(v);
+    o << "," << r.status;
+    for (int k = 0; k < 6; ++k) o << "," << Num(Figure(r, k));
+    o << "," << Cell(r.message) << "\n";
+  }
+  return o.str();
+}
+
+std::vector<CampaignRow> ParseRunsCsv(const std::string& path, size_t n_columns) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open");
+  std::string line;
+  std::getline(in, line);
+  const size_t want = 3 + n_columns + 1 + 6 + 1;
+  if (SplitCsvLine(line).size() != want) {
+    throw std::invalid_argument(path + ":1: expected " + std::to_string(want) + " columns");
+  }
+  std::vector<CampaignRow> rows;
+  int lineno = 1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    const std::string where = path + ":" + std::to_string(lineno);
+    if (cells.size() != want) {
+      throw std::invalid_argument(where + ": expected " + std::to_string(want) + " cells, got " +
+                                  std::to_string(cells.size()));
+    }
+    CampaignRow r;
+    try {
+      r.run = ParseNumber<long>(cells[0], "a run index");
+      r.case_index = ParseNumber<long>(cells[1], "a case index");
+      r.seed_index = ParseNumber<int>(cells[2], "a seed index");
+      for (size_t k = 0; k < n_columns; ++k) r.values.push_back(cells[3 + k]);
+      r.status = cells[3 + n_columns];
+      for (int k = 0; k < 6; ++k) {
+        const std::string& cell = cells[4 + n_columns + k];
+        *FigureRef(r, k) = cell == "nan" ? std::nan("") : ParseNumber<double>(cell, "a number or nan");
+      }
+      r.message = cells.back();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(where + ": " + e.what());
+    }
+    if (r.status != "converged" && r.status != "not_converged" && r.status != "diverged") {
+      throw std::invalid_argument(where + ": status '" + r.status + "': expected converged, not_converged or diverged");
+    }
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+// Per case: its values, runs, fractions, and p5/median/p95 of each figure
+// over the runs that did not diverge.
+std::string CasesCsv(const LoadedCampaign& c, const std::vector<CampaignRow>& rows) {
+  std::map<long, std::vector<const CampaignRow*>> by_case;
+  for (const CampaignRow& r : rows) by_case[r.case_index].push_back(&r);
+  std::ostringstream o;
+  o << "case";
+  for (int g = 0; g < c.proto.grid_size(); ++g) o << "," << Cell(c.columns[g]);
+  o << ",runs,converged,not_converged,diverged";
+  for (const char* f : kFigureColumns) o << "," << f << "_p05," << f << "_median," << f << "_p95";
+  o << "\n";
+  for (const auto& [ci, rs] : by_case) {
+    o << ci;
+    for (int g = 0; g < c.proto.grid_size(); ++g) o << "," << Cell(rs.front()->values[g]);
+    long conv = 0, notc = 0, div = 0;
+    for (const CampaignRow* r : rs) (r->status == "converged" ? conv : r->status == "diverged" ? div : notc)++;
+    o << "," << rs.size() << "," << conv << "," << notc << "," << div;
+    for (int k = 0; k < 6; ++k) {
+      std::vector<double> v;
+      for (const CampaignRow* r : rs) {
+        if (r->status == "diverged") continue;
+        const double x = Figure(*r, k);
+        if (k == 2 && x < 0.0) continue;  // never settled
+        v.push_back(x);
+      }
+      o << "," << Num(Quantile(v, 0.05)) << "," << Num(Quantile(v, 0.5)) << "," << Num(Quantile(v, 0.95));
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+nlohmann::ordered_json CampaignJson(const LoadedCampaign& c, Shard shard, size_t rows) {
+  nlohmann::ordered_json j;
+  j["software"] = std::string("swarm ") + SWARM_VERSION;
+  j["campaign"] = std::filesystem::absolute(c.path).lexically_normal().string();
+  j["campaign_hash"] = c.hash;
+  j["base"] = c.base.path;
+  j["cases"] = c.cases;
+  j["seeds"] = c.seeds;
+  j["runs_total"] = c.runs();
+  j["shard"] = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  j["runs"] = rows;
+  j["columns"] = c.columns;
+  return j;
+}
+
+void WriteAll(const std::string& dir, const LoadedCampaign& c, Shard shard, const std::vector<CampaignRow>& rows,
+              const nlohmann::ordered_json& meta) {
+  MakeRunDirectories(dir, dir);
+  WriteFileAtomically(dir + "/runs.csv", RunsCsv(c.columns, rows));
+  WriteFileAtomically(dir + "/cases.csv", CasesCsv(c, rows));
+  (void)shard;
+  WriteFileAtomically(dir + "/campaign.json", meta.dump(2) + "\n");
+}
+
+}  // namespace
+
+LoadedCampaign LoadCampaignFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path)) throw ScenarioError(path + ": cannot open the campaign file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  LoadedCampaign c;
+  c.path = path;
+  pb::TextFormat::Parser parser;
+  Collector errors;
+  pb::TextFormat::ParseInfoTree tree;
+  parser.RecordErrorsTo(&errors);
+  parser.WriteLocationsTo(&tree);
+  if (!parser.ParseFromString(text, &c.proto)) {
+    throw ScenarioError(path + ":" + (errors.first().empty() ? std::string("1: cannot parse") : errors.first()));
+  }
+  const config::Campaign& p = c.proto;
+  auto fail = [&](const std::string& name, int index, const std::string& field, const std::string& what) -> void {
+    throw ScenarioError(path + ":" + std::to_string(LineOf(tree, p, name, index)) + ": " + field + ": " + what);
+  };
+  if (!p.has_base() || p.base().empty()) fail("base", -1, "base", "missing; expected base: \"SCENARIO.pbtxt\"");
+  if (!p.has_seeds() || p.seeds() < 1 || p.seeds() > kMaxSeeds) {
+    fail("seeds", -1, "seeds", "expected an integer in [1, " + std::to_string(kMaxSeeds) + "]");
+  }
+  c.seeds = p.seeds();
+  if (!p.has_seed()) c.proto.set_seed(1);
+  const std::filesystem::path base = std::filesystem::path(path).parent_path() / p.base();
+  try {
+    c.base = LoadScenarioFile(base.string());
+  } catch (const ScenarioError& e) {
+    fail("base", -1, "base", e.what());
+  }
+  c.hash = Fnv1aHex(text + "\n" + c.base.hash);
+  // Every path must resolve on the base, and every value set.
+  for (int g = 0; g < p.grid_size(); ++g) {
+    const std::string field = "grid[" + std::to_string(g) + "]";
+    const auto& gr = p.grid(g);
+    if (gr.value_size() == 0) fail("grid", g, field + ".value", "missing; expected at least one value");
+    config::Scenario probe = c.base.proto;
+    try {
+      for (const std::string& v : gr.value()) {
+        for (const Leaf& l : ResolvePath(&probe, gr.field())) SetFromText(l, v);
+      }
+    } catch (const std::invalid_argument& e) {
+      fail("grid", g, field + ".field '" + gr.field() + "'", e.what());
+    }
+    c.columns.push_back(gr.field());
+    if (c.cases > kMaxRuns / gr.value_size()) fail("grid", g, field, "too many cases");
+    c.cases *= gr.value_size();
+  }
+  for (int d = 0; d < p.draw_size(); ++d) {
+    const std::string field = "draw[" + std::to_string(d) + "]";
+    const auto& dr = p.draw(d);
+    if (!(std::isfinite(dr.min()) && std::isfinite(dr.max()) && dr.min() <= dr.max())) {
+      fail("draw", d, field, "expected finite min <= max");
+    }
+    config::Scenario probe = c.base.proto;
+    try {
+      for (const Leaf& l : ResolvePath(&probe, dr.field())) {
+        if (l.field->cpp_type() != FieldDescriptor::CPPTYPE_DOUBLE) {
+          throw std::invalid_argument(l.path + " is of type " + l.field->cpp_type_name() + "; draws set doubles only");
+        }
+        c.columns.push_back(l.path);
+      }
+    } catch (const std::invalid_argument& e) {
+      fail("draw", d, field + ".field '" + dr.field() + "'", e.what());
+    }
+  }
+  for (int f = 0; f < p.seed_field_size(); ++f) {
+    config::Scenario probe = c.base.proto;
+    try {
+      for (const Leaf& l : ResolvePath(&probe, p.seed_field(f))) {  // the path must exist in the schema
+        const auto t = l.field->cpp_type();
+        if (t != FieldDescriptor::CPPTYPE_UINT64 && t != FieldDescriptor::CPPTYPE_INT64 &&
+            t != FieldDescriptor::CPPTYPE_UINT32 && t != FieldDescriptor::CPPTYPE_INT32) {
+          throw std::invalid_argument(l.path + " is not an integer");
+        }
+      }
+    } catch (const std::invalid_argument& e) {
+      fail("seed_field", f, "seed_field[" + std::to_string(f) + "] '" + p.seed_field(f) + "'", e.what());
+    }
+  }
+  if (p.has_horizon_s() && !(p.horizon_s() > 0.0)) fail("horizon_s", -1, "horizon_s", "expected > 0");
+  if (c.cases > kMaxRuns / c.seeds) fail("seeds", -1, "seeds", "cases x seeds exceeds " + std::to_string(kMaxRuns));
+  // Every case, once (seed index 0), through the scenario loader's checks.
+  for (long k = 0; k < c.cases; ++k) {
+    std::vector<std::string> values;
+    const long run = k * c.seeds;
+    try {
+      LoadScenarioText(RunScenarioText(c, run, &values), ScenarioName(c, run));
+    } catch (const ScenarioError& e) {
+      throw ScenarioError(path + ": case " + std::to_string(k) + " is not a valid scenario: " + e.what());
+    }
+  }
+  return c;
+}
+
+std::string RunScenarioText(const LoadedCampaign& c, long run, std::vector<std::string>* values) {
+  const config::Scenario s = Apply(c, run, values);
+  std::string text;
+  pb::TextFormat::Printer printer;
+  printer.SetUseShortRepeatedPrimitives(true);
+  // Doubles print round-trip exactly (Protobuf uses the shortest form).
+  if (!printer.PrintToString(s, &text)) throw std::runtime_error("cannot print the scenario of run " + std::to_string(run));
+  return text;
+}
+
+Shard ParseShard(const std::string& text) {
+  const size_t slash = text.find('/');
+  Shard s;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("");
+    s.index = ParseNumber<int>(text.substr(0, slash), "");
+    s.count = ParseNumber<int>(text.substr(slash + 1), "");
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("--shard '" + text + "': expected I/N with 1 <= I <= N");
+  }
+  if (s.count < 1 || s.index < 1 || s.index > s.count) {
+    throw std::invalid_argument("--shard '" + text + "': expected I/N with 1 <= I <= N");
+  }
+  return s;
+}
+
+std::vector<CampaignRow> RunCampaign(const LoadedCampaign& c, Shard shard, int jobs,
+                                     const std::function<void(long, long)>& progress) {
+  std::vector<long> runs;
+  for (long r = shard.index - 1; r < c.runs(); r += shard.count) runs.push_back(r);
+  std::vector<CampaignRow> rows(runs.size());
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex error_mutex;
+  std::string error;
+  auto work = [&] {
+    for (size_t i = next++; i < runs.size(); i = next++) {
+      try {
+        rows[i] = RunOne(c, runs[i]);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (error.empty()) error = ScenarioName(c, runs[i]) + ": " + e.what();
+        next = runs.size();  // stop the others
+      }
+      ++done;
+    }
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(runs.size())));
+  std::vector<std::thread> workers;
+  for (int k = 0; k < n; ++k) workers.emplace_back(work);
+  while (done < runs.size()) {
+    {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error.empty()) break;
+    }
+    if (progress) progress(static_cast<long>(done), static_cast<long>(runs.size()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  for (std::thread& t : workers) t.join();
+  if (!error.empty()) throw std::runtime_error(error);
+  if (progress) progress(static_cast<long>(runs.size()), static_cast<long>(runs.size()));
+  return rows;
+}
+
+void WriteCampaignResults(const std::string& dir, const LoadedCampaign& c, Shard shard,
+                          const std::vector<CampaignRow>& rows) {
+  WriteAll(dir, c, shard, rows, CampaignJson(c, shard, rows.size()));
+}
+
+void MergeCampaignResults(const std::string& dir, const std::vector<std::string>& shard_dirs,
+                          const std::string& campaign) {
+  if (shard_dirs.empty()) throw std::invalid_argument("merge: expected the folders of the shards");
+  std::vector<CampaignRow> rows;
+  std::set<int> seen;
+  std::string hash, campaign_path;
+  int count = 0;
+  long total = 0;
+  std::vector<std::string> columns;
+  for (const std::string& d : shard_dirs) {
+    std::ifstream in(d + "/campaign.json");
+    if (!in) throw std::invalid_argument(d + "/campaign.json: cannot open (not a `swarm sweep` folder?)");
+    nlohmann::json j;
+    try {
+      in >> j;
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(d + "/campaign.json: " + e.what());
+    }
+    const std::string where = d + "/campaign.json";
+    if (!j.contains("campaign_hash") || !j.contains("shard") || !j.contains("columns") || !j.contains("runs_total")) {
+      throw std::invalid_argument(where + ": expected campaign_hash, shard, columns and runs_total");
+    }
+    const Shard s = ParseShard(j["shard"].get<std::string>());
+    if (hash.empty()) {
+      hash = j["campaign_hash"].get<std::string>();
+      campaign_path = j.value("campaign", "");
+      count = s.count;
+      total = j["runs_total"].get<long>();
+      columns = j["columns"].get<std::vector<std::string>>();
+    } else if (j["campaign_hash"].get<std::string>() != hash) {
+      throw std::invalid_argument(where + ": another campaign (campaign_hash " + j["campaign_hash"].get<std::string>() +
+                                  ", the first folder's is " + hash + ")");
+    } else if (s.count != count) {
+      throw std::invalid_argument(where + ": shard " + j["shard"].get<std::string>() + " of another split (the first is of " +
+                                  std::to_string(count) + ")");
+    }
+    if (!seen.insert(s.index).second) throw std::invalid_argument(where + ": shard " + std::to_string(s.index) + " given twice");
+    std::vector<CampaignRow> part = ParseRunsCsv(d + "/runs.csv", columns.size());
+    for (const CampaignRow& r : part) {
+      if (r.run % count != s.index - 1 || r.run < 0 || r.run >= total) {
+        throw std::invalid_argument(d + "/runs.csv: run " + std::to_string(r.run) + " is not in shard " +
+                                    std::to_string(s.index) + "/" + std::to_string(count));
+      }
+    }
+    rows.insert(rows.end(), part.begin(), part.end());
+  }
+  if (static_cast<int>(seen.size()) != count) {
+    std::string missing;
+    for (int i = 1; i <= count; ++i) {
+      if (!seen.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+    }
+    throw std::invalid_argument("merge: shards missing: " + missing + " of " + std::to_string(count));
+  }
+  std::sort(rows.begin(), rows.end(), [](const CampaignRow& a, const CampaignRow& b) { return a.run < b.run; });
+  for (long r = 0; r < total; ++r) {
+    if (r >= static_cast<long>(rows.size()) || rows[r].run != r) {
+      throw std::invalid_argument("merge: run " + std::to_string(r) + " is missing or repeated");
+    }
+  }
+  if (static_cast<long>(rows.size()) != total) throw std::invalid_argument("merge: more rows than runs");
+  // The campaign itself, for cases.csv and campaign.json: loaded again, and
+  // it must be the one the shards ran.
+  if (!campaign.empty()) campaign_path = campaign;
+  LoadedCampaign c = LoadCampaignFile(campaign_path);
+  if (c.hash != hash) {
+    throw std::invalid_argument(campaign_path + ": changed since the shards ran (campaign_hash " + c.hash + ", theirs " +
+                                hash + ")");
+  }
+  WriteAll(dir, c, Shard{}, rows, CampaignJson(c, Shard{1, 1}, rows.size()));
+}
+
+}  // namespace swarm::engine
