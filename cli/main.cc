@@ -57,7 +57,7 @@ const char* kUsage =
     "  log RUN_LOG [--csv]               print a run log (run.swlog), or its timeseries as CSV\n"
     "  export RUN_DIR --mcap [--out FILE]\n"
     "                                    write the run as MCAP, with a 3-D scene (Foxglove)\n"
-    "  sweep CAMPAIGN --out DIR [--jobs N] [--shard I/N]\n"
+    "  sweep CAMPAIGN --out DIR [--jobs N] [--shard I/N] [--report]\n"
     "                                    run a Monte Carlo campaign in-process, one row per run\n"
     "  sweep merge --out DIR SHARD_DIR...  join the shards of a campaign\n"
     "  run-id                            print a new run id (for processes started by hand)\n"
@@ -341,9 +341,11 @@ int SweepMerge(const std::vector<std::string>& args) {
   std::vector<std::string> dirs;
   engine::AddOutOption(app, &out, "the merged folder to write")->required();
   app.add_option("--campaign", campaign, "the campaign file (default: the path the shards recorded)");
+  bool report = false;
   app.add_option("SHARD_DIR", dirs, "the shards' folders")->required();
+  app.add_flag("--report", report, "also write report.md and its box plots (gnuplot)");
   if (!engine::ParseCommandLine(app, args)) return kOk;
-  engine::MergeCampaignResults(out, dirs, campaign);
+  engine::MergeCampaignResults(out, dirs, campaign, report);
   std::cout << "sweep merge: " << dirs.size() << " shards -> " << out << "/runs.csv, " << out << "/cases.csv\n";
   return kOk;
 }
@@ -364,6 +366,8 @@ int Sweep(const std::vector<std::string>& args) {
   app.add_option("--jobs", jobs, "worker threads (default: the machine's cores)")
       ->check(Number("--jobs", "an integer in [1, 256]", [](double v) { return v >= 1 && v <= 256 && v == std::floor(v); }));
   app.add_option("--shard", shard_text, "run only slice I of N (runs r with r % N == I - 1); join with sweep merge");
+  bool report = false;
+  app.add_flag("--report", report, "also write report.md and its box plots (gnuplot)");
   if (!engine::ParseCommandLine(app, args)) return kOk;
   const engine::Shard shard = engine::ParseShard(shard_text);
   const engine::LoadedCampaign c = engine::LoadCampaignFile(campaign);
@@ -386,7 +390,7 @@ int Sweep(const std::vector<std::string>& args) {
   };
   const std::vector<engine::CampaignRow> rows = engine::RunCampaign(c, shard, jobs, progress);
   if (tty) std::cerr << "\n";
-  engine::WriteCampaignResults(out, c, shard, rows);
+  engine::WriteCampaignResults(out, c, shard, rows, report);
   long converged = 0, diverged = 0;
   for (const auto& r : rows) {
     converged += r.status == "converged";

@@ -23,6 +23,7 @@
 #include "engine/loop/engine.h"
 #include "engine/outputs/output.h"
 #include "engine/outputs/summary.h"
+#include "engine/report/report.h"
 #include "engine/scenario/describe.h"
 
 namespace swarm::engine {
@@ -510,13 +511,104 @@ nlohmann::ordered_json CampaignJson(const LoadedCampaign& c, Shard shard, size_t
   return j;
 }
 
+// A case's label on the figures: its grid values, each cut to 24 characters.
+std::string CaseLabel(const LoadedCampaign& c, const CampaignRow& r) {
+  std::string label = std::to_string(r.case_index) + ":";
+  for (int g = 0; g < c.proto.grid_size(); ++g) {
+    std::string v = r.values[g];
+    if (v.size() > 24) v = v.substr(0, 23) + "~";
+    label += " " + v;
+  }
+  return label;
+}
+
+std::string GnuplotString(std::string s) {
+  std::string out = "'";
+  for (char ch : s) out += ch == '\'' ? std::string("''") : std::string(1, ch);
+  return out + "'";
+}
+
+// report.md with a table per case and box plots of the steady RMS error and
+// of TV(tau) per case (gnuplot), from the rows that did not diverge.
+void WriteReport(const std::string& dir, const LoadedCampaign& c, Shard shard, const std::vector<CampaignRow>& rows) {
+  std::map<long, std::vector<const CampaignRow*>> by_case;
+  for (const CampaignRow& r : rows) by_case[r.case_index].push_back(&r);
+  MakeRunDirectories(dir, dir + "/plot");
+  std::ostringstream md, gp, xtics;
+  md << "# Campaign `" << c.path << "`\n\n"
+     << "Base scenario `" << c.base.path << "`; " << c.cases << " case(s) x " << c.seeds << " seed(s) = " << c.runs()
+     << " runs" << (shard.count > 1 ? ", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) : "")
+     << ", " << rows.size() << " here. Seed index j draws the same values in every case. Converged: every |e_l| "
+        "within 0.1 m from some time on; diverged: a vehicle left the plant's domain (figures over the others).\n\n"
+     << "| case |";
+  for (int g = 0; g < c.proto.grid_size(); ++g) md << " " << c.columns[g] << " |";
+  md << " runs | converged | not | diverged | RMS e, steady [m]: median (p05-p95) | max \\|e\\|, tail [m]: median | "
+        "TV(tau) [1/s]: median (p05-p95) | settle [s]: median |\n|---|";
+  for (int g = 0; g < c.proto.grid_size(); ++g) md << "---|";
+  md << "---|---|---|---|---|---|---|---|\n";
+  auto q = [](std::vector<double> v, double p) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", Quantile(std::move(v), p));
+    return std::string(b);
+  };
+  std::string plots_rms, plots_tv;
+  for (const auto& [ci, rs] : by_case) {
+    std::vector<double> rms, tail, tv, settle;
+    long conv = 0, div = 0;
+    std::ostringstream dat;
+    for (const CampaignRow* r : rs) {
+      conv += r->status == "converged";
+      if (r->status == "diverged") {
+        ++div;
+        continue;
+      }
+      rms.push_back(r->rms_e_steady_m);
+      tail.push_back(r->max_abs_e_tail_m);
+      tv.push_back(r->mean_tv_tau_per_s);
+      if (r->settle_time_s >= 0.0) settle.push_back(r->settle_time_s);
+      dat << Num(r->rms_e_steady_m) << " " << Num(r->mean_tv_tau_per_s) << "\n";
+    }
+    md << "| " << ci << " |";
+    for (int g = 0; g < c.proto.grid_size(); ++g) md << " `" << rs.front()->values[g] << "` |";
+    md << " " << rs.size() << " | " << conv << " | " << rs.size() - conv - div << " | " << div << " | " << q(rms, 0.5)
+       << " (" << q(rms, 0.05) << "-" << q(rms, 0.95) << ") | " << q(tail, 0.5) << " | " << q(tv, 0.5) << " ("
+       << q(tv, 0.05) << "-" << q(tv, 0.95) << ") | " << (settle.empty() ? std::string("never") : q(settle, 0.5))
+       << " |\n";
+    xtics << (xtics.tellp() ? ", " : "") << GnuplotString(CaseLabel(c, *rs.front())) << " " << ci;
+    if (rms.empty()) continue;
+    const std::string file = "plot/case_" + std::to_string(ci) + ".dat";
+    WriteFileAtomically(dir + "/" + file, dat.str());
+    const std::string x = "(" + std::to_string(ci) + ")";
+    plots_rms += (plots_rms.empty() ? "" : ", ") + GnuplotString(file) + " using " + x + ":($1 > 0 ? $1 : NaN) lc " +
+                 std::to_string(ci % 8 + 1);
+    plots_tv += (plots_tv.empty() ? "" : ", ") + GnuplotString(file) + " using " + x + ":($2 > 0 ? $2 : NaN) lc " +
+                std::to_string(ci % 8 + 1);
+  }
+  md << "\n![RMS e over the steady window, per case](box_rms_e.png)\n\n"
+     << "![TV(tau) per case](box_tv_tau.png)\n\n"
+     << "Per-run figures: `runs.csv`; per-case quantiles: `cases.csv` (docs/campaigns.md).\n";
+  if (!plots_rms.empty()) {
+    gp << "set terminal pngcairo size 1300,800 font ',10' noenhanced\n"
+       << "set style data boxplot\nset style boxplot outliers pointtype 7\nset pointsize 0.5\nset style fill solid 0.3\n"
+       << "set logscale y\nunset key\nset grid ytics\nset bmargin 17\n"
+       << "set xtics (" << xtics.str() << ") rotate by -35 left\n"
+       << "set xrange [-0.6:" << (by_case.rbegin()->first + 0.6) << "]\n"
+       << "set output 'box_rms_e.png'\nset ylabel 'RMS e over the steady window [m]'\nplot " << plots_rms << "\n"
+       << "set output 'box_tv_tau.png'\nset ylabel 'mean TV(tau) over the steady window [m/s^2 per s]'\nplot "
+       << plots_tv << "\n";
+    WriteFileAtomically(dir + "/report.gp", gp.str());
+    RunGnuplot(dir, "report.gp");
+  }
+  WriteFileAtomically(dir + "/report.md", md.str());
+}
+
 void WriteAll(const std::string& dir, const LoadedCampaign& c, Shard shard, const std::vector<CampaignRow>& rows,
-              const nlohmann::ordered_json& meta) {
+              const nlohmann::ordered_json& meta, bool report) {
   MakeRunDirectories(dir, dir);
   WriteFileAtomically(dir + "/runs.csv", RunsCsv(c.columns, rows));
   WriteFileAtomically(dir + "/cases.csv", CasesCsv(c, rows));
-  (void)shard;
   WriteFileAtomically(dir + "/campaign.json", meta.dump(2) + "\n");
+  if (report) WriteReport(dir, c, shard, rows);
 }
 
 }  // namespace
@@ -682,12 +774,12 @@ std::vector<CampaignRow> RunCampaign(const LoadedCampaign& c, Shard shard, int j
 }
 
 void WriteCampaignResults(const std::string& dir, const LoadedCampaign& c, Shard shard,
-                          const std::vector<CampaignRow>& rows) {
-  WriteAll(dir, c, shard, rows, CampaignJson(c, shard, rows.size()));
+                          const std::vector<CampaignRow>& rows, bool report) {
+  WriteAll(dir, c, shard, rows, CampaignJson(c, shard, rows.size()), report);
 }
 
 void MergeCampaignResults(const std::string& dir, const std::vector<std::string>& shard_dirs,
-                          const std::string& campaign) {
+                          const std::string& campaign, bool report) {
   if (shard_dirs.empty()) throw std::invalid_argument("merge: expected the folders of the shards");
   std::vector<CampaignRow> rows;
   std::set<int> seen;
@@ -754,7 +846,7 @@ void MergeCampaignResults(const std::string& dir, const std::vector<std::string>
     throw std::invalid_argument(campaign_path + ": changed since the shards ran (campaign_hash " + c.hash + ", theirs " +
                                 hash + ")");
   }
-  WriteAll(dir, c, Shard{}, rows, CampaignJson(c, Shard{1, 1}, rows.size()));
+  WriteAll(dir, c, Shard{}, rows, CampaignJson(c, Shard{1, 1}, rows.size()), report);
 }
 
 }  // namespace swarm::engine

@@ -57,9 +57,11 @@ std::vector<CampaignRow> RunCampaign(const LoadedCampaign& c, Shard shard, int j
 
 // The result folder: runs.csv (one row per run), cases.csv (per case: runs,
 // converged fraction, quantiles of the figures) and campaign.json (what was
-// run: campaign, base, hashes, shard, columns), each written atomically.
+// run: campaign, base, hashes, shard, columns), each written atomically;
+// with report also report.md (a table per case) and box plots of the steady
+// RMS error and TV(tau) per case (box_rms_e.png, box_tv_tau.png; gnuplot).
 void WriteCampaignResults(const std::string& dir, const LoadedCampaign& c, Shard shard,
-                          const std::vector<CampaignRow>& rows);
+                          const std::vector<CampaignRow>& rows, bool report = false);
 
 // Joins the folders of the N shards of one campaign into dir. Throws
 // std::invalid_argument naming the folder if they are not the N distinct,
@@ -67,6 +69,6 @@ void WriteCampaignResults(const std::string& dir, const LoadedCampaign& c, Shard
 // campaign: the campaign file (empty: the path the shards recorded); it must
 // be the file they ran (same hash).
 void MergeCampaignResults(const std::string& dir, const std::vector<std::string>& shard_dirs,
-                          const std::string& campaign = "");
+                          const std::string& campaign = "", bool report = false);
 
 }  // namespace swarm::engine

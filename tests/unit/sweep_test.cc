@@ -64,6 +64,10 @@ TEST_F(SweepTest, TheExampleCampaignLoads) {
   EXPECT_EQ(c.columns[10], "vehicle[4].position_m[1]");
   const LoadedCampaign t = LoadCampaignFile(std::string(SWARM_SOURCE_DIR) + "/scenarios/campaigns/turbulence.pbtxt");
   EXPECT_EQ(t.runs(), 5 * 4 * 100);
+  const LoadedCampaign p = LoadCampaignFile(std::string(SWARM_SOURCE_DIR) + "/scenarios/campaigns/paper_1000.pbtxt");
+  EXPECT_EQ(p.cases, 1);
+  EXPECT_EQ(p.runs(), 1000);
+  EXPECT_EQ(p.columns.size(), 15u);
 }
 
 TEST_F(SweepTest, ARunCarriesItsCaseAndTheDrawsOfItsSeedIndexTheSameInEveryCase) {
@@ -147,7 +151,13 @@ TEST_F(SweepTest, RowsDoNotDependOnWorkersAndMergedShardsEqualTheWholeRun) {
   }
   const std::string whole = (dir_ / "whole").string(), s1 = (dir_ / "s1").string(), s2 = (dir_ / "s2").string(),
                     merged = (dir_ / "merged").string();
-  WriteCampaignResults(whole, c, Shard{}, one);
+  WriteCampaignResults(whole, c, Shard{}, one, /*report=*/true);
+  // The report: a row per case and the two box plots (gnuplot)
+  const std::string md = Read(whole + "/report.md");
+  EXPECT_NE(md.find("| 0 | `LPF_SMC` | 3 | "), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 | `IMPLICIT_SUPER_TWISTING` | 3 | "), std::string::npos) << md;
+  EXPECT_GT(fs::file_size(whole + "/box_rms_e.png"), 1000u);
+  EXPECT_GT(fs::file_size(whole + "/box_tv_tau.png"), 1000u);
   WriteCampaignResults(s1, c, Shard{1, 2}, RunCampaign(c, Shard{1, 2}, 2, nullptr));
   WriteCampaignResults(s2, c, Shard{2, 2}, RunCampaign(c, Shard{2, 2}, 2, nullptr));
   EXPECT_NE(Read(s1 + "/runs.csv"), Read(whole + "/runs.csv"));
@@ -194,8 +204,12 @@ TEST_F(SweepTest, ARunThatLeavesTheDomainIsCountedAsDivergedWithItsCause) {
   EXPECT_TRUE(std::isnan(rows[1].rms_e_steady_m));
   // AND it reads back through merge's reader (a single shard 1/1)
   const std::string d = (dir_ / "d").string(), m = (dir_ / "m").string();
-  WriteCampaignResults(d, c, Shard{}, rows);
+  WriteCampaignResults(d, c, Shard{}, rows, /*report=*/true);
   MergeCampaignResults(m, {d});
+  // The report counts it; the diverged case has no box (no figures)
+  EXPECT_NE(Read(d + "/report.md").find("| 1 | `PD` | `1000` | 1 | 0 | 0 | 1 | "), std::string::npos) << Read(d + "/report.md");
+  EXPECT_TRUE(fs::exists(d + "/plot/case_0.dat"));
+  EXPECT_FALSE(fs::exists(d + "/plot/case_1.dat"));
   EXPECT_EQ(Read(m + "/runs.csv"), Read(d + "/runs.csv"));
   EXPECT_NE(Read(d + "/cases.csv").find(",1000,1,0,0,1,"), std::string::npos) << Read(d + "/cases.csv");
 }
