@@ -357,7 +357,8 @@ int Sweep(const std::vector<std::string>& args) {
                              "seeds in-process on --jobs threads. Writes DIR/runs.csv (one row per run: its\n"
                              "varied values and figures), DIR/cases.csv (per case: converged fraction and\n"
                              "quantiles) and DIR/campaign.json. The same run index always gives the same row.\n"
-                             "Exit 0 when every run completed (converged or not); 1 if a run failed to run.");
+                             "Exit 0 when every run completed (converged, not or diverged); 2 for a bad\n"
+                             "campaign or a run whose scenario is invalid (its row says why); 1 if a run failed.");
   CLI::App& app = *owner;
   std::string campaign, out, shard_text = "1/1";
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -391,15 +392,27 @@ int Sweep(const std::vector<std::string>& args) {
   const std::vector<engine::CampaignRow> rows = engine::RunCampaign(c, shard, jobs, progress);
   if (tty) std::cerr << "\n";
   engine::WriteCampaignResults(out, c, shard, rows, report);
-  long converged = 0, diverged = 0;
+  long converged = 0, diverged = 0, invalid = 0;
+  const engine::CampaignRow* first_invalid = nullptr;
   for (const auto& r : rows) {
     converged += r.status == "converged";
     diverged += r.status == "diverged";
+    if (r.status == "invalid") {
+      ++invalid;
+      if (!first_invalid) first_invalid = &r;
+    }
   }
   std::cout << "sweep " << campaign << ": " << rows.size() << " runs (" << c.cases << " cases x " << c.seeds
             << " seeds" << (shard.count > 1 ? ", shard " + shard_text : std::string()) << "): " << converged
-            << " converged, " << rows.size() - converged - diverged << " not, " << diverged << " diverged -> " << out
-            << "/runs.csv, " << out << "/cases.csv\n";
+            << " converged, " << rows.size() - converged - diverged - invalid << " not, " << diverged << " diverged"
+            << (invalid ? ", " + std::to_string(invalid) + " INVALID" : std::string()) << " -> " << out << "/runs.csv, "
+            << out << "/cases.csv\n";
+  if (first_invalid) {
+    // The load-time checks cover the ends of every draw's range; a run
+    // between them that the loader refuses is still bad input.
+    std::cerr << "swarm: " << invalid << " run(s) had an invalid scenario, the first: " << first_invalid->message << "\n";
+    return kBadInput;
+  }
   return kOk;
 }
 

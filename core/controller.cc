@@ -7,12 +7,7 @@
 namespace swarm::core {
 namespace {
 
-void RequirePositive(const char* what, double value) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("controller: ") + what + " must be finite and > 0, got " +
-                                std::to_string(value));
-  }
-}
+void RequirePositive(const char* what, double value) { RequirePositiveGain("controller", what, value); }
 
 // Eq. (34): tau^s = p^d'' - k_d e' - k_p e.
 Vec3 SmoothTerm(const ControllerInput& in, double kp, double kd) {
@@ -20,6 +15,13 @@ Vec3 SmoothTerm(const ControllerInput& in, double kp, double kd) {
 }
 
 }  // namespace
+
+void RequirePositiveGain(const char* controller, const char* what, double value) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw std::invalid_argument(std::string(controller) + ": " + what + " must be finite and > 0, got " +
+                                std::to_string(value));
+  }
+}
 
 std::string ControllerName(ControllerType type) {
   switch (type) {

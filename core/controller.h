@@ -40,6 +40,10 @@ struct ControllerOutput {
 enum class ControllerType { kLpfSmc, kSmc, kPd, kSatSmc, kSuperTwisting, kImplicitSuperTwisting };
 
 std::string ControllerName(ControllerType type);               // "lpf_smc", ...
+
+// Throws std::invalid_argument "CONTROLLER: WHAT must be finite and > 0, got
+// VALUE" unless value is finite and > 0 (every controller's gains).
+void RequirePositiveGain(const char* controller, const char* what, double value);
 bool ParseControllerName(const std::string& name, ControllerType* type);
 
 class Controller {

@@ -94,6 +94,12 @@ Eigen::MatrixXd Graph::Laplacian() const {
   return l;
 }
 
+double Graph::HDiagonal(int i) const {
+  double h = lambda_[i];
+  for (int j : neighbours_[i]) h += a_(i, j);
+  return h;
+}
+
 Eigen::MatrixXd Graph::H() const {
   Eigen::MatrixXd h = Laplacian();
   for (int i = 0; i < n_; ++i) h(i, i) += lambda_[i];

@@ -32,6 +32,8 @@ class Graph {
   const Eigen::MatrixXd& adjacency() const { return a_; }
   Eigen::MatrixXd Laplacian() const;  // Eq. (23)
   Eigen::MatrixXd H() const;          // Eq. (24)
+  // H_ii = lambda_i + sum_j a_ij, without forming H (O(degree)).
+  double HDiagonal(int i) const;
 
  private:
   void Validate() const;

@@ -7,12 +7,7 @@
 namespace swarm::core {
 namespace {
 
-void RequirePositive(const char* what, double value) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("implicit_super_twisting: ") + what + " must be finite and > 0, got " +
-                                std::to_string(value));
-  }
-}
+void RequirePositive(const char* what, double value) { RequirePositiveGain("implicit_super_twisting", what, value); }
 
 }  // namespace
 

@@ -52,7 +52,7 @@ std::unique_ptr<Controller> MakeController(const Scenario& s, int index) {
       if (!c.has_sta) throw std::invalid_argument("implicit_super_twisting needs super_twisting {slope k1 k2}");
       // h_ii = lambda_i + sum_j a_ij: the weight of u_i in s_i' (Eq. 28).
       return std::make_unique<ImplicitSuperTwisting>(c.sta_slope, c.sta_k1, c.sta_k2, s.timing.control_period_s,
-                                                     s.graph->H()(index, index));
+                                                     s.graph->HDiagonal(index));
   }
   throw std::invalid_argument("unknown controller type");
 }

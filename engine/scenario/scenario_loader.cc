@@ -646,19 +646,24 @@ std::string Fnv1aHex(const std::string& bytes) {
   return b;
 }
 
+void ParseTextFormat(const std::string& text, const std::string& name, pb::Message* msg,
+                     TextFormat::ParseInfoTree* tree) {
+  TextFormat::Parser parser;
+  Collector errors;
+  parser.RecordErrorsTo(&errors);
+  if (tree) parser.WriteLocationsTo(tree);
+  if (!parser.ParseFromString(text, msg)) {
+    throw ScenarioError(name + ":" + (errors.first().empty() ? std::string("1: cannot parse") : errors.first()));
+  }
+}
+
 LoadedScenario LoadScenarioText(const std::string& text, const std::string& name) {
   LoadedScenario out;
   out.path = name;
   out.text = text;
   out.hash = Fnv1aHex(text);
-  TextFormat::Parser parser;
-  Collector errors;
   TextFormat::ParseInfoTree tree;
-  parser.RecordErrorsTo(&errors);
-  parser.WriteLocationsTo(&tree);
-  if (!parser.ParseFromString(text, &out.proto)) {
-    throw ScenarioError(name + ":" + (errors.first().empty() ? std::string("1: cannot parse") : errors.first()));
-  }
+  ParseTextFormat(text, name, &out.proto, &tree);
   const Where root(&out.path, &out.proto, &tree, "", 1);
   out.scenario = Convert(out.proto, root);
   return out;

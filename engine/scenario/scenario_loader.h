@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <google/protobuf/text_format.h>
+
 #include "core/scenario.h"
 #include "scenario.pb.h"
 
@@ -32,5 +34,11 @@ LoadedScenario LoadScenarioText(const std::string& text, const std::string& name
 void OverrideController(LoadedScenario* s, core::ControllerType type);
 
 std::string Fnv1aHex(const std::string& bytes);
+
+// Parses Protobuf text format into msg (and the fields' locations into tree,
+// if given); throws ScenarioError "NAME:LINE:COLUMN: the parser's message"
+// naming the first error.
+void ParseTextFormat(const std::string& text, const std::string& name, google::protobuf::Message* msg,
+                     google::protobuf::TextFormat::ParseInfoTree* tree = nullptr);
 
 }  // namespace swarm::engine

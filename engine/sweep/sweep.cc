@@ -1,7 +1,6 @@
 #include "engine/sweep/sweep.h"
 
 #include <google/protobuf/descriptor.h>
-#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
@@ -34,18 +33,6 @@ using pb::FieldDescriptor;
 
 constexpr int kMaxSeeds = 1000000;
 constexpr long kMaxRuns = 10000000;
-
-class Collector : public pb::io::ErrorCollector {
- public:
-  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
-    if (first_.empty()) first_ = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
-  }
-  void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
-  const std::string& first() const { return first_; }
-
- private:
-  std::string first_;
-};
 
 std::string Num(double v) {
   if (!std::isfinite(v)) return "nan";
@@ -220,12 +207,11 @@ void SetFromText(const Leaf& l, const std::string& text) {
     case FieldDescriptor::CPPTYPE_MESSAGE: {
       pb::Message* sub = rep ? r->MutableRepeatedMessage(l.msg, f, l.index) : r->MutableMessage(l.msg, f);
       sub->Clear();
-      pb::TextFormat::Parser parser;
-      Collector errors;
-      parser.RecordErrorsTo(&errors);
-      if (!parser.ParseFromString(text, sub)) {
+      try {
+        ParseTextFormat(text, "value", sub);
+      } catch (const ScenarioError& e) {
         throw std::invalid_argument("'" + text + "': not a " + f->message_type()->name() + " in text format (" +
-                                    errors.first() + ")");
+                                    e.what() + ")");
       }
       return;
     }
@@ -263,8 +249,14 @@ int LineOf(const pb::TextFormat::ParseInfoTree& tree, const pb::Message& msg, co
   return loc.line >= 0 ? loc.line + 1 : 1;
 }
 
+// Which values the draws take: random (a run), or every draw at its min or
+// its max (the load-time checks of the range's ends).
+enum class DrawAt { kRandom, kMin, kMax };
+
 // Applies case and seed index of run r to a copy of the base; fills values.
-config::Scenario Apply(const LoadedCampaign& c, long run, std::vector<std::string>* values) {
+// Draws, like seed fields, only set fields whose message the case has.
+config::Scenario Apply(const LoadedCampaign& c, long run, std::vector<std::string>* values,
+                       DrawAt at = DrawAt::kRandom, std::vector<std::string>* columns = nullptr) {
   config::Scenario s = c.base.proto;
   const auto& p = c.proto;
   long case_index = run / c.seeds;
@@ -280,19 +272,22 @@ config::Scenario Apply(const LoadedCampaign& c, long run, std::vector<std::strin
     const std::string& v = p.grid(g).value(pick[g]);
     for (const Leaf& l : ResolvePath(&s, p.grid(g).field())) SetFromText(l, v);
     values->push_back(v);
+    if (columns) columns->push_back(p.grid(g).field());
   }
   SplitMix rng{p.seed() * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(j) + 1};
   for (const auto& d : p.draw()) {
-    for (const Leaf& l : ResolvePath(&s, d.field())) {
-      const double u = d.min() + (d.max() - d.min()) * rng.Uniform01();
+    for (const Leaf& l : ResolvePath(&s, d.field(), false)) {
+      const double r = rng.Uniform01();  // drawn in every mode: the sequence stays the same
+      const double u = at == DrawAt::kMin ? d.min() : at == DrawAt::kMax ? d.max() : d.min() + (d.max() - d.min()) * r;
       const double v = d.add() ? GetDouble(l) + u : u;
       SetDouble(l, v);
       values->push_back(Num(v));
+      if (columns) columns->push_back(l.path);
     }
   }
   // Seed fields only where the case has their message (a calm case has no
   // dryden block to seed).
-  for (const std::string& f : p.seed_field()) {
+  for (const std::string& f : p.seed_field()) {  // seed + j fits: checked at load
     for (const Leaf& l : ResolvePath(&s, f, false)) SetFromText(l, std::to_string(p.seed() + j));
   }
   if (p.has_horizon_s()) s.mutable_timing()->set_horizon_s(p.horizon_s());
@@ -309,8 +304,16 @@ CampaignRow RunOne(const LoadedCampaign& c, long run) {
   row.run = run;
   row.case_index = run / c.seeds;
   row.seed_index = static_cast<int>(run % c.seeds);
-  const std::string text = RunScenarioText(c, run, &row.values);
-  const LoadedScenario s = LoadScenarioText(text, ScenarioName(c, run));
+  LoadedScenario s;
+  try {
+    s = LoadScenarioText(RunScenarioText(c, run, &row.values), ScenarioName(c, run));
+  } catch (const std::invalid_argument& e) {  // ScenarioError, or a value SetFromText refused
+    row.status = "invalid";
+    row.message = e.what();
+    row.rms_e_steady_m = row.max_abs_e_tail_m = row.peak_abs_tau_mps2 = row.mean_tv_tau_per_s =
+        row.rms_formation_error_steady_m = std::nan("");
+    return row;
+  }
   std::vector<StepRecord> records;
   records.reserve(s.scenario.timing.control_steps() + 1);
   try {
@@ -447,8 +450,9 @@ std::vector<CampaignRow> ParseRunsCsv(const std::string& path, size_t n_columns)
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(where + ": " + e.what());
     }
-    if (r.status != "converged" && r.status != "not_converged" && r.status != "diverged") {
-      throw std::invalid_argument(where + ": status '" + r.status + "': expected converged, not_converged or diverged");
+    if (r.status != "converged" && r.status != "not_converged" && r.status != "diverged" && r.status != "invalid") {
+      throw std::invalid_argument(where + ": status '" + r.status +
+                                  "': expected converged, not_converged, diverged or invalid");
     }
     rows.push_back(std::move(r));
   }
@@ -472,19 +476,21 @@ std::string CasesCsv(const LoadedCampaign& c, const std::vector<CampaignRow>& ro
   std::ostringstream o;
   o << "case";
   for (int g = 0; g < c.proto.grid_size(); ++g) o << "," << Cell(c.columns[g]);
-  o << ",runs,converged,not_converged,diverged";
+  o << ",runs,converged,not_converged,diverged,invalid";
   for (const char* f : kFigureColumns) o << "," << f << "_p05," << f << "_median," << f << "_p95";
   o << "\n";
   for (const auto& [ci, rs] : by_case) {
     o << ci;
     for (int g = 0; g < c.proto.grid_size(); ++g) o << "," << Cell(rs.front()->values[g]);
-    long conv = 0, notc = 0, div = 0;
-    for (const CampaignRow* r : rs) (r->status == "converged" ? conv : r->status == "diverged" ? div : notc)++;
-    o << "," << rs.size() << "," << conv << "," << notc << "," << div;
+    long conv = 0, notc = 0, div = 0, inv = 0;
+    for (const CampaignRow* r : rs) {
+      (r->status == "converged" ? conv : r->status == "diverged" ? div : r->status == "invalid" ? inv : notc)++;
+    }
+    o << "," << rs.size() << "," << conv << "," << notc << "," << div << "," << inv;
     for (int k = 0; k < 6; ++k) {
       std::vector<double> v;
       for (const CampaignRow* r : rs) {
-        if (r->status == "diverged") continue;
+        if (r->status == "diverged" || r->status == "invalid") continue;
         const double x = Figure(*r, k);
         if (k == 2 && x < 0.0) continue;  // never settled
         v.push_back(x);
@@ -558,7 +564,7 @@ void WriteReport(const std::string& dir, const LoadedCampaign& c, Shard shard, c
     std::ostringstream dat;
     for (const CampaignRow* r : rs) {
       conv += r->status == "converged";
-      if (r->status == "diverged") {
+      if (r->status == "diverged" || r->status == "invalid") {  // invalid: none unless the campaign changed under us
         ++div;
         continue;
       }
@@ -621,14 +627,8 @@ LoadedCampaign LoadCampaignFile(const std::string& path) {
   const std::string text = ss.str();
   LoadedCampaign c;
   c.path = path;
-  pb::TextFormat::Parser parser;
-  Collector errors;
   pb::TextFormat::ParseInfoTree tree;
-  parser.RecordErrorsTo(&errors);
-  parser.WriteLocationsTo(&tree);
-  if (!parser.ParseFromString(text, &c.proto)) {
-    throw ScenarioError(path + ":" + (errors.first().empty() ? std::string("1: cannot parse") : errors.first()));
-  }
+  ParseTextFormat(text, path, &c.proto, &tree);
   const config::Campaign& p = c.proto;
   auto fail = [&](const std::string& name, int index, const std::string& field, const std::string& what) -> void {
     throw ScenarioError(path + ":" + std::to_string(LineOf(tree, p, name, index)) + ": " + field + ": " + what);
@@ -654,28 +654,29 @@ LoadedCampaign LoadCampaignFile(const std::string& path) {
     config::Scenario probe = c.base.proto;
     try {
       for (const std::string& v : gr.value()) {
+        // runs.csv keeps one run per line
+        if (v.find_first_of("\r\n") != std::string::npos) throw std::invalid_argument("'" + v + "': expected one line");
         for (const Leaf& l : ResolvePath(&probe, gr.field())) SetFromText(l, v);
       }
     } catch (const std::invalid_argument& e) {
       fail("grid", g, field + ".field '" + gr.field() + "'", e.what());
     }
-    c.columns.push_back(gr.field());
     if (c.cases > kMaxRuns / gr.value_size()) fail("grid", g, field, "too many cases");
     c.cases *= gr.value_size();
   }
   for (int d = 0; d < p.draw_size(); ++d) {
     const std::string field = "draw[" + std::to_string(d) + "]";
     const auto& dr = p.draw(d);
+    if (!dr.has_min() || !dr.has_max()) fail("draw", d, field, "expected both min and max");
     if (!(std::isfinite(dr.min()) && std::isfinite(dr.max()) && dr.min() <= dr.max())) {
       fail("draw", d, field, "expected finite min <= max");
     }
     config::Scenario probe = c.base.proto;
     try {
-      for (const Leaf& l : ResolvePath(&probe, dr.field())) {
+      for (const Leaf& l : ResolvePath(&probe, dr.field())) {  // the path and its type, in the schema
         if (l.field->cpp_type() != FieldDescriptor::CPPTYPE_DOUBLE) {
           throw std::invalid_argument(l.path + " is of type " + l.field->cpp_type_name() + "; draws set doubles only");
         }
-        c.columns.push_back(l.path);
       }
     } catch (const std::invalid_argument& e) {
       fail("draw", d, field + ".field '" + dr.field() + "'", e.what());
@@ -697,14 +698,64 @@ LoadedCampaign LoadCampaignFile(const std::string& path) {
   }
   if (p.has_horizon_s() && !(p.horizon_s() > 0.0)) fail("horizon_s", -1, "horizon_s", "expected > 0");
   if (c.cases > kMaxRuns / c.seeds) fail("seeds", -1, "seeds", "cases x seeds exceeds " + std::to_string(kMaxRuns));
-  // Every case, once (seed index 0), through the scenario loader's checks.
+  // Every case through the scenario loader's checks, at its first and last
+  // seed index (seed fields: seed + j must fit) with every draw at the min
+  // and at the max of its range; and every case must draw the same leaves
+  // (the columns), so that seed index j draws the same values in all of them.
+  std::vector<std::string> values;
+  std::vector<int> seeded(p.seed_field_size(), 0);
   for (long k = 0; k < c.cases; ++k) {
-    std::vector<std::string> values;
-    const long run = k * c.seeds;
-    try {
-      LoadScenarioText(RunScenarioText(c, run, &values), ScenarioName(c, run));
-    } catch (const ScenarioError& e) {
-      throw ScenarioError(path + ": case " + std::to_string(k) + " is not a valid scenario: " + e.what());
+    for (const int j : {0, c.seeds - 1}) {
+      for (const DrawAt at : {DrawAt::kMin, DrawAt::kMax}) {
+        const long run = k * c.seeds + j;
+        std::string what = "case " + std::to_string(k);
+        std::vector<std::string> columns;
+        try {
+          values.clear();
+          const config::Scenario s = Apply(c, run, &values, at, &columns);
+          if (k == 0 && j == 0 && at == DrawAt::kMin) c.columns = columns;
+          what = "case " + std::to_string(k);
+          for (int g = 0; g < p.grid_size(); ++g) {
+            what += std::string(g ? ", " : " (") + p.grid(g).field() + " = " + values[g] + (g + 1 == p.grid_size() ? ")" : "");
+          }
+          what += ", seed index " + std::to_string(j) +
+                  (p.draw_size() ? std::string(", every draw at its ") + (at == DrawAt::kMin ? "min" : "max") : "");
+          if (columns != c.columns) {
+            throw ScenarioError("its draws set " + std::to_string(columns.size() - p.grid_size()) + " field(s), case 0's " +
+                                std::to_string(c.columns.size() - p.grid_size()) +
+                                "; every case must have the fields a draw names");
+          }
+          for (int f = 0; f < p.seed_field_size(); ++f) {
+            config::Scenario copy = s;
+            seeded[f] += !ResolvePath(&copy, p.seed_field(f), false).empty();
+          }
+          pb::TextFormat::Printer printer;
+          std::string text;
+          printer.PrintToString(s, &text);
+          const std::string name = ScenarioName(c, run);
+          try {
+            LoadScenarioText(text, name);
+          } catch (const ScenarioError& e) {
+            // The loader names a line of the generated text: keep its field and message.
+            std::string m = e.what();
+            if (m.rfind(name + ":", 0) == 0) {
+              m = m.substr(name.size() + 1);
+              const size_t colon = m.find(": ");
+              if (colon != std::string::npos && m.find_first_not_of("0123456789:") >= colon) m = m.substr(colon + 2);
+            }
+            throw ScenarioError(m);
+          }
+        } catch (const std::invalid_argument& e) {  // ScenarioError, or a value out of its type's range
+          const int line = p.grid_size() ? LineOf(tree, p, "grid", 0) : 1;
+          throw ScenarioError(path + ":" + std::to_string(line) + ": " + what + " is not a valid scenario: " + e.what());
+        }
+      }
+    }
+  }
+  for (int f = 0; f < p.seed_field_size(); ++f) {
+    if (!seeded[f]) {
+      fail("seed_field", f, "seed_field[" + std::to_string(f) + "] '" + p.seed_field(f) + "'",
+           "no case has this field's block; nothing would be seeded");
     }
   }
   return c;
@@ -720,7 +771,7 @@ std::string RunScenarioText(const LoadedCampaign& c, long run, std::vector<std::
   return text;
 }
 
-Shard ParseShard(const std::string& text) {
+Shard ParseShard(const std::string& text, const std::string& label) {
   const size_t slash = text.find('/');
   Shard s;
   try {
@@ -728,10 +779,10 @@ Shard ParseShard(const std::string& text) {
     s.index = ParseNumber<int>(text.substr(0, slash), "");
     s.count = ParseNumber<int>(text.substr(slash + 1), "");
   } catch (const std::invalid_argument&) {
-    throw std::invalid_argument("--shard '" + text + "': expected I/N with 1 <= I <= N");
+    throw std::invalid_argument(label + " '" + text + "': expected I/N with 1 <= I <= N");
   }
   if (s.count < 1 || s.index < 1 || s.index > s.count) {
-    throw std::invalid_argument("--shard '" + text + "': expected I/N with 1 <= I <= N");
+    throw std::invalid_argument(label + " '" + text + "': expected I/N with 1 <= I <= N");
   }
   return s;
 }
@@ -758,6 +809,19 @@ std::vector<CampaignRow> RunCampaign(const LoadedCampaign& c, Shard shard, int j
   };
   const int n = std::max(1, std::min<int>(jobs, static_cast<int>(runs.size())));
   std::vector<std::thread> workers;
+  // Whatever happens here (a thread that cannot start, a throwing progress),
+  // the workers are stopped and joined before the rows go out of scope.
+  struct Joiner {
+    std::vector<std::thread>* threads;
+    std::atomic<size_t>* next;
+    size_t end;
+    ~Joiner() {
+      *next = end;
+      for (std::thread& t : *threads) {
+        if (t.joinable()) t.join();
+      }
+    }
+  } joiner{&workers, &next, runs.size()};
   for (int k = 0; k < n; ++k) workers.emplace_back(work);
   while (done < runs.size()) {
     {
@@ -783,7 +847,7 @@ void MergeCampaignResults(const std::string& dir, const std::vector<std::string>
   if (shard_dirs.empty()) throw std::invalid_argument("merge: expected the folders of the shards");
   std::vector<CampaignRow> rows;
   std::set<int> seen;
-  std::string hash, campaign_path;
+  std::string hash, campaign_path, software;
   int count = 0;
   long total = 0;
   std::vector<std::string> columns;
@@ -797,21 +861,35 @@ void MergeCampaignResults(const std::string& dir, const std::vector<std::string>
       throw std::invalid_argument(d + "/campaign.json: " + e.what());
     }
     const std::string where = d + "/campaign.json";
-    if (!j.contains("campaign_hash") || !j.contains("shard") || !j.contains("columns") || !j.contains("runs_total")) {
-      throw std::invalid_argument(where + ": expected campaign_hash, shard, columns and runs_total");
+    std::string shard_text, this_hash, this_software, this_campaign;
+    long this_total = 0;
+    std::vector<std::string> this_columns;
+    try {
+      shard_text = j.at("shard").get<std::string>();
+      this_hash = j.at("campaign_hash").get<std::string>();
+      this_software = j.at("software").get<std::string>();
+      this_campaign = j.at("campaign").get<std::string>();
+      this_total = j.at("runs_total").get<long>();
+      this_columns = j.at("columns").get<std::vector<std::string>>();
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument(where + ": expected software, campaign, campaign_hash, shard, columns and "
+                                  "runs_total as `swarm sweep` writes them (" + e.what() + ")");
     }
-    const Shard s = ParseShard(j["shard"].get<std::string>());
+    const Shard s = ParseShard(shard_text, where + ": shard");
     if (hash.empty()) {
-      hash = j["campaign_hash"].get<std::string>();
-      campaign_path = j.value("campaign", "");
+      hash = this_hash;
+      campaign_path = this_campaign;
+      software = this_software;
       count = s.count;
-      total = j["runs_total"].get<long>();
-      columns = j["columns"].get<std::vector<std::string>>();
-    } else if (j["campaign_hash"].get<std::string>() != hash) {
-      throw std::invalid_argument(where + ": another campaign (campaign_hash " + j["campaign_hash"].get<std::string>() +
+      total = this_total;
+      columns = this_columns;
+    } else if (this_software != software) {
+      throw std::invalid_argument(where + ": written by " + this_software + ", the first folder by " + software);
+    } else if (this_hash != hash) {
+      throw std::invalid_argument(where + ": another campaign (campaign_hash " + this_hash +
                                   ", the first folder's is " + hash + ")");
     } else if (s.count != count) {
-      throw std::invalid_argument(where + ": shard " + j["shard"].get<std::string>() + " of another split (the first is of " +
+      throw std::invalid_argument(where + ": shard " + shard_text + " of another split (the first is of " +
                                   std::to_string(count) + ")");
     }
     if (!seen.insert(s.index).second) throw std::invalid_argument(where + ": shard " + std::to_string(s.index) + " given twice");
@@ -845,6 +923,16 @@ void MergeCampaignResults(const std::string& dir, const std::vector<std::string>
   if (c.hash != hash) {
     throw std::invalid_argument(campaign_path + ": changed since the shards ran (campaign_hash " + c.hash + ", theirs " +
                                 hash + ")");
+  }
+  // Each row must be the run it says: its case, seed index and varied values
+  // as the campaign gives them for its run index.
+  for (const CampaignRow& r : rows) {
+    std::vector<std::string> values;
+    RunScenarioText(c, r.run, &values);
+    if (r.case_index != r.run / c.seeds || r.seed_index != r.run % c.seeds || r.values != values) {
+      throw std::invalid_argument("merge: run " + std::to_string(r.run) +
+                                  ": its case, seed index or values are not what the campaign gives for that run");
+    }
   }
   WriteAll(dir, c, Shard{}, rows, CampaignJson(c, Shard{1, 1}, rows.size()), report);
 }

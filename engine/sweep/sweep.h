@@ -48,7 +48,8 @@ struct CampaignRow {
 struct Shard {
   int index = 1, count = 1;  // 1-based: runs r with r % count == index - 1
 };
-Shard ParseShard(const std::string& text);  // "I/N"; throws std::invalid_argument
+// "I/N"; throws std::invalid_argument naming `label` (the option or file).
+Shard ParseShard(const std::string& text, const std::string& label = "--shard");
 
 // Runs this shard's runs on `jobs` threads; progress(done, total) is called
 // from the calling thread about five times a second and at the end.

@@ -143,7 +143,8 @@ TEST(ImplicitSuperTwistingTest, FollowsMinusDWithoutTheSamplingChatter) {
   // scenario's Delta~ + epsilon = 0.65 over-bounds its own
   const SuperTwistingGains k = LevantGains(4.0 * amplitude * omega);
   const LoopFigures imp = RunLoop(ImplicitSuperTwisting(1.0, k.k1, k.k2, kPeriod_s, g), g, amplitude, omega);
-  const LoopFigures exp = RunLoop(SuperTwisting(1.0, k.k1 / std::sqrt(g), k.k2, kPeriod_s), g, amplitude, omega);
+  // (the same k1 and k2: both act on s, whose input weight is g)
+  const LoopFigures exp = RunLoop(SuperTwisting(1.0, k.k1, k.k2, kPeriod_s), g, amplitude, omega);
   std::printf("TV(u): implicit %.4f, explicit %.4f, TV(d) %.4f per s; max |s|: %.2e, %.2e\n", imp.tv_u_per_s,
               exp.tv_u_per_s, tv_d, imp.max_s_late, exp.max_s_late);
   // THEN the implicit u follows -d one period late (|u + d| <= A w T plus
@@ -175,11 +176,15 @@ TEST(ImplicitSuperTwistingTest, EachStepSolvesTheImplicitEquations) {
       const double s_hat = s + g * kPeriod_s * u;
       const double sgn = -out.u_mps2[l] / k2;
       ASSERT_LE(std::abs(sgn), 1.0 + 1e-12);
-      if (std::abs(s_hat) > 1e-12) {
-        ASSERT_DOUBLE_EQ(sgn, Sign(s_hat)) << n;
-      }
       ASSERT_NEAR(v_next, state.sta_v_mps2[l] - k2 * kPeriod_s * sgn, 1e-12) << n;
-      ASSERT_NEAR(u, -k1 * std::sqrt(std::abs(s_hat)) * Sign(s_hat) + v_next, 1e-9) << n;
+      if (std::abs(sgn) < 1.0) {
+        // the set-valued branch: s^ = 0 (to round-off of s), u = v+
+        ASSERT_NEAR(s_hat, 0.0, 1e-15 + 1e-13 * std::abs(s)) << n;
+        ASSERT_EQ(u, v_next) << n;
+      } else {
+        ASSERT_DOUBLE_EQ(sgn, Sign(s_hat)) << n;
+        ASSERT_NEAR(u, -k1 * std::sqrt(std::abs(s_hat)) * Sign(s_hat) + v_next, 1e-9) << n;
+      }
     }
   }
 }
@@ -191,7 +196,10 @@ TEST(SuperTwistingTest, RejectsBadGains) {
     EXPECT_THROW(SuperTwisting(0.25, 1.2, bad, kPeriod_s), std::invalid_argument);
     EXPECT_THROW(SuperTwisting(0.25, 1.2, 0.7, bad), std::invalid_argument);
     EXPECT_THROW(LevantGains(bad), std::invalid_argument);
+    EXPECT_THROW(ImplicitSuperTwisting(bad, 1.2, 0.7, kPeriod_s, 1.0), std::invalid_argument);
     EXPECT_THROW(ImplicitSuperTwisting(0.25, bad, 0.7, kPeriod_s, 1.0), std::invalid_argument);
+    EXPECT_THROW(ImplicitSuperTwisting(0.25, 1.2, bad, kPeriod_s, 1.0), std::invalid_argument);
+    EXPECT_THROW(ImplicitSuperTwisting(0.25, 1.2, 0.7, bad, 1.0), std::invalid_argument);
     EXPECT_THROW(ImplicitSuperTwisting(0.25, 1.2, 0.7, kPeriod_s, bad), std::invalid_argument);
   }
   try {

@@ -185,6 +185,22 @@ TEST_F(SweepTest, RowsDoNotDependOnWorkersAndMergedShardsEqualTheWholeRun) {
   const std::string o2 = (dir_ / "o2").string();
   WriteCampaignResults(o2, LoadCampaignFile(other), Shard{2, 2}, {});
   EXPECT_NE(merge_error({s1, o2}).find("another campaign"), std::string::npos) << merge_error({s1, o2});
+  // A shard whose rows are not the campaign's runs (a value edited) is refused.
+  const std::string s2bad = (dir_ / "s2bad").string();
+  fs::copy(s2, s2bad);
+  std::string csv = Read(s2bad + "/runs.csv");
+  const size_t comma = csv.find(",LPF_SMC,");
+  ASSERT_NE(comma, std::string::npos);
+  csv.replace(comma, 9, ",SMC,");
+  std::ofstream(s2bad + "/runs.csv") << csv;
+  EXPECT_NE(merge_error({s1, s2bad}).find("are not what the campaign gives for that run"), std::string::npos)
+      << merge_error({s1, s2bad});
+  // A campaign.json without its fields is named.
+  const std::string s2json = (dir_ / "s2json").string();
+  fs::copy(s2, s2json);
+  std::ofstream(s2json + "/campaign.json") << "{\"shard\": 2}\n";
+  EXPECT_NE(merge_error({s1, s2json}).find(s2json + "/campaign.json: expected software"), std::string::npos)
+      << merge_error({s1, s2json});
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "runs.csv"));
 }
 
@@ -235,7 +251,21 @@ TEST_F(SweepTest, BadCampaignsNameFileLineAndField) {
       {"base: \"P\"\nseeds: 2\nseed_field: \"controller.lpf_smc.eta\"\n", ":3: seed_field[0] 'controller.lpf_smc.eta'"},
       // A value the scenario loader refuses: named with the case and the loader's field.
       {"base: \"P\"\nseeds: 2\ngrid { field: \"controller.lpf_smc.eta\" value: [\"1\", \"-1\"] }\n",
-       "case 1 is not a valid scenario: "},
+       ":3: case 1 (controller.lpf_smc.eta = -1), seed index 0 is not a valid scenario: controller.lpf_smc.eta: "
+       "expected a number in (0, 1e+06], got -1"},
+      // A draw whose range leaves the loader's: found at load, at the range's end.
+      {"base: \"P\"\nseeds: 4\ndraw { field: \"vehicle[2].zeta\" min: -1 max: 2 }\n",
+       ":1: case 0, seed index 0, every draw at its min is not a valid scenario: vehicle[2].zeta: "},
+      {"base: \"P\"\nseeds: 2\ndraw { field: \"vehicle[2].zeta\" min: 1 }\n", ":3: draw[0]: expected both min and max"},
+      // runs.csv holds one run per line.
+      {"base: \"P\"\nseeds: 2\ngrid { field: \"disturbance\" value: \"paper {\\n amplitude_mps2: 0.1 }\" }\n",
+       "expected one line"},
+      // A draw on a block that one case replaces: the cases would draw different fields.
+      {"base: \"P\"\nseeds: 2\ngrid { field: \"disturbance\" value: [\"paper { }\", \"dryden { }\"] }\n"
+       "draw { field: \"disturbance.dryden.altitude_m\" min: 50 max: 60 }\n",
+       "every case must have the fields a draw names"},
+      // A seed field that no case has.
+      {"base: \"P\"\nseeds: 2\nseed_field: \"disturbance.dryden.seed\"\n", ":3: seed_field[0] 'disturbance.dryden.seed': no case has"},
       {"base: \"P\"\nseeds: 2\nnot_a_field: 1\n", ":3:12: Message type \"swarm.config.Campaign\" has no field named"},
   };
   for (const Bad& b : cases) {
