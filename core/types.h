@@ -25,6 +25,19 @@ inline uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// The SplitMix64 generator as a stream from a seed: outputs
+// SplitMix64(seed + k * 0x9E3779B97F4A7C15), k = 0, 1, ... (the reference
+// generator's sequence; campaign draws, generated scenarios).
+struct SplitMix64Stream {
+  uint64_t state;
+  uint64_t Next() {
+    const uint64_t r = SplitMix64(state);
+    state += 0x9E3779B97F4A7C15ull;
+    return r;
+  }
+  double Uniform01() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }  // [0, 1), 53 bits
+};
+
 // Broken internal invariant: abort with file and line. Not for bad user input
 // (that is std::invalid_argument, raised where the input is checked).
 [[noreturn]] inline void AssertFail(const char* expr, const char* file, int line) {

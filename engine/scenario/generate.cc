@@ -11,19 +11,16 @@
 #include <vector>
 
 #include "core/constants.h"
+#include "core/types.h"
 
 namespace swarm::engine {
 namespace {
 
 // A small deterministic generator (splitmix64), the same on every platform.
 struct Rng {
-  uint64_t s;
-  uint64_t Next() {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  core::SplitMix64Stream stream;
+  explicit Rng(uint64_t seed) : stream{seed} {}
+  uint64_t Next() { return stream.Next(); }
   int Below(int n) { return static_cast<int>(Next() % static_cast<uint64_t>(n)); }
 };
 

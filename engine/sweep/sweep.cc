@@ -228,18 +228,6 @@ void SetDouble(const Leaf& l, double v) {
   l.index >= 0 ? r->SetRepeatedDouble(l.msg, l.field, l.index, v) : r->SetDouble(l.msg, l.field, v);
 }
 
-// SplitMix64 (Steele, Lea & Flood 2014): the draws of seed index j come from
-// this generator seeded with the campaign's seed and j, in a fixed order.
-struct SplitMix {
-  uint64_t x;
-  uint64_t Next() {
-    uint64_t z = (x += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double Uniform01() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-};
 
 // The campaign file's line of field `name` (element index) of msg.
 int LineOf(const pb::TextFormat::ParseInfoTree& tree, const pb::Message& msg, const std::string& name, int index) {
@@ -274,7 +262,9 @@ config::Scenario Apply(const LoadedCampaign& c, long run, std::vector<std::strin
     values->push_back(v);
     if (columns) columns->push_back(p.grid(g).field());
   }
-  SplitMix rng{p.seed() * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(j) + 1};
+  // The draws of seed index j: SplitMix64 (Steele, Lea & Flood 2014) seeded
+  // with the campaign's seed and j, in a fixed order.
+  core::SplitMix64Stream rng{p.seed() * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(j) + 1};
   for (const auto& d : p.draw()) {
     for (const Leaf& l : ResolvePath(&s, d.field(), false)) {
       const double r = rng.Uniform01();  // drawn in every mode: the sequence stays the same

@@ -898,27 +898,26 @@ else
 fi
 # 10b. Dryden turbulence (docs/wind.md): the plant's gusts are the engine's,
 # bit for bit (20 s of scenarios/paper_turbulence.pbtxt, the default layout).
+# sim_equals_run NAME WHAT: $tmp/NAME.pbtxt by swarm sim and by swarm run
+# (default layout): the run exits 0 and its timeseries.csv is sim's bit for bit.
+sim_equals_run() {
+  local name=$1 what=$2 rc
+  "$swarm" sim "$tmp/$name.pbtxt" --out "$tmp/$name-sim" > /dev/null 2>&1 || bad "swarm sim $what failed"
+  "$swarm" run "$tmp/$name.pbtxt" --out "$tmp/$name-dds" > "$tmp/$name-dds.log" 2>&1
+  rc=$?
+  if [ $rc -eq 0 ] && cmp -s "$tmp/$name-sim/timeseries.csv" "$tmp/$name-dds/timeseries.csv"; then
+    ok "$what over DDS: exit 0, timeseries.csv equal to swarm sim's bit for bit"
+  else
+    bad "$what over DDS: exit $rc, timeseries equal: $(cmp -s "$tmp/$name-sim/timeseries.csv" "$tmp/$name-dds/timeseries.csv" && echo yes || echo no); $(tail -n 2 "$tmp/$name-dds.log")"
+  fi
+}
 sed 's/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper_turbulence.pbtxt" > "$tmp/turb.pbtxt"
-"$swarm" sim "$tmp/turb.pbtxt" --out "$tmp/turb-sim" > /dev/null 2>&1 || bad "swarm sim paper_turbulence failed"
-"$swarm" run "$tmp/turb.pbtxt" --out "$tmp/turb-dds" > "$tmp/turb-dds.log" 2>&1
-rc=$?
-if [ $rc -eq 0 ] && cmp -s "$tmp/turb-sim/timeseries.csv" "$tmp/turb-dds/timeseries.csv"; then
-  ok "paper_turbulence (Dryden gusts) over DDS: exit 0, timeseries.csv equal to swarm sim's bit for bit"
-else
-  bad "paper_turbulence over DDS: exit $rc, timeseries equal: $(cmp -s "$tmp/turb-sim/timeseries.csv" "$tmp/turb-dds/timeseries.csv" && echo yes || echo no); $(tail -n 2 "$tmp/turb-dds.log")"
-fi
+sim_equals_run turb "paper_turbulence (Dryden gusts)"
 # 10c. The implicit super-twisting controller (core/implicit_super_twisting.h)
 # keeps state across periods and weighs its input by h_ii from the graph:
 # over DDS its run is the engine's bit for bit (20 s of the paper scenario).
 sed 's/  type: LPF_SMC/  type: IMPLICIT_SUPER_TWISTING/; s/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper.pbtxt" > "$tmp/ist.pbtxt"
-"$swarm" sim "$tmp/ist.pbtxt" --out "$tmp/ist-sim" > /dev/null 2>&1 || bad "swarm sim implicit_super_twisting failed"
-"$swarm" run "$tmp/ist.pbtxt" --out "$tmp/ist-dds" > "$tmp/ist-dds.log" 2>&1
-rc=$?
-if [ $rc -eq 0 ] && cmp -s "$tmp/ist-sim/timeseries.csv" "$tmp/ist-dds/timeseries.csv"; then
-  ok "implicit_super_twisting over DDS: exit 0, timeseries.csv equal to swarm sim's bit for bit"
-else
-  bad "implicit_super_twisting over DDS: exit $rc; $(tail -n 2 "$tmp/ist-dds.log")"
-fi
+sim_equals_run ist "implicit_super_twisting"
 vl="$tmp/paper_vehicle_loss-dds1/logs"
 if grep -qE "${L}agent 3: failed: .* from step 4000$" "$vl/agent3.log" &&
    grep -qE "${L}agent 3: rejoins .* from step 7000$" "$vl/agent3.log" &&
