@@ -29,27 +29,36 @@ bool ControllerSpec::Has(ControllerType t) const {
   return false;
 }
 
+const char* ControllerSpec::Blocks(ControllerType t) {
+  switch (t) {
+    case ControllerType::kLpfSmc: return "gains { kp kd } and lpf_smc { eta zeta }";
+    case ControllerType::kPd: return "gains { kp kd }";
+    case ControllerType::kSmc: return "smc { slope eta }";
+    case ControllerType::kSatSmc: return "sat_smc { slope eta boundary_layer }";
+    case ControllerType::kSuperTwisting:
+    case ControllerType::kImplicitSuperTwisting: return "super_twisting { slope k1 k2 }";
+  }
+  return "";
+}
+
 std::unique_ptr<Controller> MakeController(const Scenario& s, int index) {
   const ControllerSpec& c = s.controller;
   const double zeta = s.vehicles.at(index).zeta;
+  if (!c.Has(c.type)) {
+    throw std::invalid_argument(ControllerName(c.type) + " needs " + ControllerSpec::Blocks(c.type));
+  }
   switch (c.type) {
     case ControllerType::kLpfSmc:
-      if (!c.has_lpf || !c.has_pd) throw std::invalid_argument("lpf_smc needs gains {kp kd} and lpf_smc {eta}");
       return std::make_unique<LpfSmc>(c.kp, c.kd, c.eta_lpf, zeta, s.timing.control_period_s);
     case ControllerType::kPd:
-      if (!c.has_pd) throw std::invalid_argument("pd needs gains {kp kd}");
       return std::make_unique<Pd>(c.kp, c.kd);
     case ControllerType::kSmc:
-      if (!c.has_smc) throw std::invalid_argument("smc needs smc {slope eta}");
       return std::make_unique<Smc>(c.smc_slope, c.smc_eta);
     case ControllerType::kSatSmc:
-      if (!c.has_sat) throw std::invalid_argument("sat_smc needs sat_smc {slope eta boundary_layer}");
       return std::make_unique<SatSmc>(c.sat_slope, c.sat_eta, c.sat_boundary);
     case ControllerType::kSuperTwisting:
-      if (!c.has_sta) throw std::invalid_argument("super_twisting needs super_twisting {slope k1 k2}");
       return std::make_unique<SuperTwisting>(c.sta_slope, c.sta_k1, c.sta_k2, s.timing.control_period_s);
     case ControllerType::kImplicitSuperTwisting:
-      if (!c.has_sta) throw std::invalid_argument("implicit_super_twisting needs super_twisting {slope k1 k2}");
       // h_ii = lambda_i + sum_j a_ij: the weight of u_i in s_i' (Eq. 28).
       return std::make_unique<ImplicitSuperTwisting>(c.sta_slope, c.sta_k1, c.sta_k2, s.timing.control_period_s,
                                                      s.graph->HDiagonal(index));

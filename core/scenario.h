@@ -33,8 +33,11 @@ struct ControllerSpec {
   double sat_slope = 0.0, sat_eta = 0.0, sat_boundary = 0.0;
   double sta_slope = 0.0, sta_k1 = 0.0, sta_k2 = 0.0;  // core/super_twisting.h
   bool has_lpf = false, has_pd = false, has_smc = false, has_sat = false, has_sta = false;
-  // Whether the scenario gives `type`'s gains block.
+  // Whether the scenario gives `type`'s gains blocks, and which they are
+  // ("smc { slope eta }", ...), for the messages of the loader and of
+  // MakeController.
   bool Has(ControllerType type) const;
+  static const char* Blocks(ControllerType type);
 };
 
 struct Timing {

@@ -526,16 +526,10 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
     cs.sta_k2 = Positive(wm, "k2", st.has_k2(), st.k2(), kMaxGain);
     cs.has_sta = true;
   }
-  const char* needs = nullptr;
-  if (cs.type == core::ControllerType::kLpfSmc && !(cs.has_pd && cs.has_lpf)) needs = "gains { kp kd } and lpf_smc { eta zeta }";
-  if (cs.type == core::ControllerType::kPd && !cs.has_pd) needs = "gains { kp kd }";
-  if (cs.type == core::ControllerType::kSmc && !cs.has_smc) needs = "smc { slope eta }";
-  if (cs.type == core::ControllerType::kSatSmc && !cs.has_sat) needs = "sat_smc { slope eta boundary_layer }";
-  if ((cs.type == core::ControllerType::kSuperTwisting || cs.type == core::ControllerType::kImplicitSuperTwisting) &&
-      !cs.has_sta) {
-    needs = "super_twisting { slope k1 k2 }";
+  if (!cs.Has(cs.type)) {
+    wc.Fail("type", -1,
+            std::string("controller ") + core::ControllerName(cs.type) + " expects " + core::ControllerSpec::Blocks(cs.type));
   }
-  if (needs) wc.Fail("type", -1, std::string("controller ") + core::ControllerName(cs.type) + " expects " + needs);
 
   // Vehicles.
   const int n = p.vehicle_size();

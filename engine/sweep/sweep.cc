@@ -284,6 +284,16 @@ config::Scenario Apply(const LoadedCampaign& c, long run, std::vector<std::strin
   return s;
 }
 
+// A scenario in text format, for the loader (doubles print in their shortest
+// round-trip form).
+std::string PrintScenario(const config::Scenario& s) {
+  std::string text;
+  pb::TextFormat::Printer printer;
+  printer.SetUseShortRepeatedPrimitives(true);
+  if (!printer.PrintToString(s, &text)) throw std::runtime_error("cannot print a campaign run's scenario");
+  return text;
+}
+
 std::string ScenarioName(const LoadedCampaign& c, long run) {
   return c.path + " run " + std::to_string(run) + " (case " + std::to_string(run / c.seeds) + ", seed index " +
          std::to_string(run % c.seeds) + ")";
@@ -458,33 +468,49 @@ double Quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - lo) * (v[hi] - v[lo]);
 }
 
-// Per case: its values, runs, fractions, and p5/median/p95 of each figure
-// over the runs that did not diverge.
+bool Ran(const CampaignRow& r) { return r.status != "diverged" && r.status != "invalid"; }
+
+// One case's rows counted by status, and each figure's values over the runs
+// that ran (neither diverged nor invalid; the settle time over those that
+// settled). cases.csv and report.md are both made from these.
+struct CaseStats {
+  std::vector<const CampaignRow*> rows;
+  long converged = 0, not_converged = 0, diverged = 0, invalid = 0;
+  std::vector<double> figures[6];
+};
+
+std::map<long, CaseStats> ByCase(const std::vector<CampaignRow>& rows) {
+  std::map<long, CaseStats> out;
+  for (const CampaignRow& r : rows) {
+    CaseStats& s = out[r.case_index];
+    s.rows.push_back(&r);
+    (r.status == "converged" ? s.converged
+     : r.status == "diverged" ? s.diverged
+     : r.status == "invalid"  ? s.invalid
+                              : s.not_converged)++;
+    if (!Ran(r)) continue;
+    for (int k = 0; k < 6; ++k) {
+      const double x = Figure(r, k);
+      if (k == 2 && x < 0.0) continue;  // never settled
+      s.figures[k].push_back(x);
+    }
+  }
+  return out;
+}
+
+// Per case: its values, runs, counts, and p5/median/p95 of each figure.
 std::string CasesCsv(const LoadedCampaign& c, const std::vector<CampaignRow>& rows) {
-  std::map<long, std::vector<const CampaignRow*>> by_case;
-  for (const CampaignRow& r : rows) by_case[r.case_index].push_back(&r);
   std::ostringstream o;
   o << "case";
   for (int g = 0; g < c.proto.grid_size(); ++g) o << "," << Cell(c.columns[g]);
   o << ",runs,converged,not_converged,diverged,invalid";
   for (const char* f : kFigureColumns) o << "," << f << "_p05," << f << "_median," << f << "_p95";
   o << "\n";
-  for (const auto& [ci, rs] : by_case) {
+  for (const auto& [ci, s] : ByCase(rows)) {
     o << ci;
-    for (int g = 0; g < c.proto.grid_size(); ++g) o << "," << Cell(rs.front()->values[g]);
-    long conv = 0, notc = 0, div = 0, inv = 0;
-    for (const CampaignRow* r : rs) {
-      (r->status == "converged" ? conv : r->status == "diverged" ? div : r->status == "invalid" ? inv : notc)++;
-    }
-    o << "," << rs.size() << "," << conv << "," << notc << "," << div << "," << inv;
-    for (int k = 0; k < 6; ++k) {
-      std::vector<double> v;
-      for (const CampaignRow* r : rs) {
-        if (r->status == "diverged" || r->status == "invalid") continue;
-        const double x = Figure(*r, k);
-        if (k == 2 && x < 0.0) continue;  // never settled
-        v.push_back(x);
-      }
+    for (int g = 0; g < c.proto.grid_size(); ++g) o << "," << Cell(s.rows.front()->values[g]);
+    o << "," << s.rows.size() << "," << s.converged << "," << s.not_converged << "," << s.diverged << "," << s.invalid;
+    for (const std::vector<double>& v : s.figures) {
       o << "," << Num(Quantile(v, 0.05)) << "," << Num(Quantile(v, 0.5)) << "," << Num(Quantile(v, 0.95));
     }
     o << "\n";
@@ -527,8 +553,7 @@ std::string GnuplotString(std::string s) {
 // report.md with a table per case and box plots of the steady RMS error and
 // of TV(tau) per case (gnuplot), from the rows that did not diverge.
 void WriteReport(const std::string& dir, const LoadedCampaign& c, Shard shard, const std::vector<CampaignRow>& rows) {
-  std::map<long, std::vector<const CampaignRow*>> by_case;
-  for (const CampaignRow& r : rows) by_case[r.case_index].push_back(&r);
+  const std::map<long, CaseStats> by_case = ByCase(rows);
   MakeRunDirectories(dir, dir + "/plot");
   std::ostringstream md, gp, xtics;
   md << "# Campaign `" << c.path << "`\n\n"
@@ -542,36 +567,28 @@ void WriteReport(const std::string& dir, const LoadedCampaign& c, Shard shard, c
         "TV(tau) [1/s]: median (p05-p95) | settle [s]: median |\n|---|";
   for (int g = 0; g < c.proto.grid_size(); ++g) md << "---|";
   md << "---|---|---|---|---|---|---|---|\n";
-  auto q = [](std::vector<double> v, double p) {
+  auto q = [](const std::vector<double>& v, double p) {
     char b[32];
-    std::snprintf(b, sizeof b, "%.3g", Quantile(std::move(v), p));
+    std::snprintf(b, sizeof b, "%.3g", Quantile(v, p));
     return std::string(b);
   };
   std::string plots_rms, plots_tv;
-  for (const auto& [ci, rs] : by_case) {
-    std::vector<double> rms, tail, tv, settle;
-    long conv = 0, div = 0;
-    std::ostringstream dat;
-    for (const CampaignRow* r : rs) {
-      conv += r->status == "converged";
-      if (r->status == "diverged" || r->status == "invalid") {  // invalid: none unless the campaign changed under us
-        ++div;
-        continue;
-      }
-      rms.push_back(r->rms_e_steady_m);
-      tail.push_back(r->max_abs_e_tail_m);
-      tv.push_back(r->mean_tv_tau_per_s);
-      if (r->settle_time_s >= 0.0) settle.push_back(r->settle_time_s);
-      dat << Num(r->rms_e_steady_m) << " " << Num(r->mean_tv_tau_per_s) << "\n";
-    }
+  for (const auto& [ci, s] : by_case) {
+    const std::vector<double>&rms = s.figures[0], &tail = s.figures[1], &settle = s.figures[2], &tv = s.figures[4];
+    // invalid runs (none unless the campaign changed under us) are counted with the diverged
+    const long div = s.diverged + s.invalid;
     md << "| " << ci << " |";
-    for (int g = 0; g < c.proto.grid_size(); ++g) md << " `" << rs.front()->values[g] << "` |";
-    md << " " << rs.size() << " | " << conv << " | " << rs.size() - conv - div << " | " << div << " | " << q(rms, 0.5)
-       << " (" << q(rms, 0.05) << "-" << q(rms, 0.95) << ") | " << q(tail, 0.5) << " | " << q(tv, 0.5) << " ("
-       << q(tv, 0.05) << "-" << q(tv, 0.95) << ") | " << (settle.empty() ? std::string("never") : q(settle, 0.5))
+    for (int g = 0; g < c.proto.grid_size(); ++g) md << " `" << s.rows.front()->values[g] << "` |";
+    md << " " << s.rows.size() << " | " << s.converged << " | " << s.not_converged << " | " << div << " | "
+       << q(rms, 0.5) << " (" << q(rms, 0.05) << "-" << q(rms, 0.95) << ") | " << q(tail, 0.5) << " | " << q(tv, 0.5)
+       << " (" << q(tv, 0.05) << "-" << q(tv, 0.95) << ") | " << (settle.empty() ? std::string("never") : q(settle, 0.5))
        << " |\n";
-    xtics << (xtics.tellp() ? ", " : "") << GnuplotString(CaseLabel(c, *rs.front())) << " " << ci;
+    xtics << (xtics.tellp() ? ", " : "") << GnuplotString(CaseLabel(c, *s.rows.front())) << " " << ci;
     if (rms.empty()) continue;
+    std::ostringstream dat;  // one line per run that ran: RMS e, TV(tau)
+    for (const CampaignRow* r : s.rows) {
+      if (Ran(*r)) dat << Num(r->rms_e_steady_m) << " " << Num(r->mean_tv_tau_per_s) << "\n";
+    }
     const std::string file = "plot/case_" + std::to_string(ci) + ".dat";
     WriteFileAtomically(dir + "/" + file, dat.str());
     const std::string x = "(" + std::to_string(ci) + ")";
@@ -719,12 +736,9 @@ LoadedCampaign LoadCampaignFile(const std::string& path) {
             config::Scenario copy = s;
             seeded[f] += !ResolvePath(&copy, p.seed_field(f), false).empty();
           }
-          pb::TextFormat::Printer printer;
-          std::string text;
-          printer.PrintToString(s, &text);
           const std::string name = ScenarioName(c, run);
           try {
-            LoadScenarioText(text, name);
+            LoadScenarioText(PrintScenario(s), name);
           } catch (const ScenarioError& e) {
             // The loader names a line of the generated text: keep its field and message.
             std::string m = e.what();
@@ -752,13 +766,7 @@ LoadedCampaign LoadCampaignFile(const std::string& path) {
 }
 
 std::string RunScenarioText(const LoadedCampaign& c, long run, std::vector<std::string>* values) {
-  const config::Scenario s = Apply(c, run, values);
-  std::string text;
-  pb::TextFormat::Printer printer;
-  printer.SetUseShortRepeatedPrimitives(true);
-  // Doubles print round-trip exactly (Protobuf uses the shortest form).
-  if (!printer.PrintToString(s, &text)) throw std::runtime_error("cannot print the scenario of run " + std::to_string(run));
-  return text;
+  return PrintScenario(Apply(c, run, values));
 }
 
 Shard ParseShard(const std::string& text, const std::string& label) {
@@ -918,7 +926,7 @@ void MergeCampaignResults(const std::string& dir, const std::vector<std::string>
   // as the campaign gives them for its run index.
   for (const CampaignRow& r : rows) {
     std::vector<std::string> values;
-    RunScenarioText(c, r.run, &values);
+    Apply(c, r.run, &values);  // the values alone: no need to print the scenario
     if (r.case_index != r.run / c.seeds || r.seed_index != r.run % c.seeds || r.values != values) {
       throw std::invalid_argument("merge: run " + std::to_string(r.run) +
                                   ": its case, seed index or values are not what the campaign gives for that run");
