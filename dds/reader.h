@@ -10,9 +10,14 @@
 //   swarm::dds::Reader<swarm::msg::Clock, swarm::msg::ClockPubSubType>
 //       clock_sub(participant, swarm::dds::ClockTopic(),
 //                 [&](const swarm::msg::Clock& clock) { ... });
+//
+// A callback may also take the sample's writer (WriterId: its GUID), to
+// tell one writer's samples from another's on the same topic.
 #ifndef SWARM_DDS_READER_H_
 #define SWARM_DDS_READER_H_
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -35,14 +40,27 @@
 namespace swarm {
 namespace dds {
 
+// The writer of a sample: its GUID (participant prefix and entity id), as
+// SampleInfo::publication_handle carries it. Without DDS-Security anyone on
+// the domain can write a topic, but not with another writer's GUID.
+struct WriterId {
+  std::array<uint8_t, 16> value{};
+  bool operator==(const WriterId& o) const { return value == o.value; }
+  bool operator!=(const WriterId& o) const { return value != o.value; }
+};
+
 template <class T, class PubSubType>
 class Reader {
  public:
   using Callback = std::function<void(const T&)>;
+  using SourcedCallback = std::function<void(const T&, const WriterId&)>;
 
   // Throws std::invalid_argument for an empty callback or an unknown profile,
   // std::runtime_error if Fast DDS refuses the topic or the DataReader.
   Reader(Participant& participant, const std::string& topic_name, Callback callback,
+         const std::string& profile = kStreamReaderProfile)
+      : Reader(participant, topic_name, Sourced(std::move(callback), topic_name), profile) {}
+  Reader(Participant& participant, const std::string& topic_name, SourcedCallback callback,
          const std::string& profile = kStreamReaderProfile)
       : listener_(std::move(callback)), alive_(participant.alive_token()), topic_name_(topic_name) {
     namespace fdds = eprosima::fastdds::dds;
@@ -101,8 +119,13 @@ class Reader {
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
 
  private:
+  static SourcedCallback Sourced(Callback cb, const std::string& topic_name) {
+    if (!cb) throw std::invalid_argument("DDS: Reader on '" + topic_name + "' needs a callback");
+    return [cb = std::move(cb)](const T& sample, const WriterId&) { cb(sample); };
+  }
+
   struct Listener : public eprosima::fastdds::dds::DataReaderListener {
-    explicit Listener(Callback cb) : callback(std::move(cb)) {}
+    explicit Listener(SourcedCallback cb) : callback(std::move(cb)) {}
 
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
       using eprosima::fastrtps::types::ReturnCode_t;
@@ -117,8 +140,12 @@ class Reader {
         }
         if (!info.valid_data) continue;  // dispose / unregister notification
         ++received;
+        WriterId writer;
+        const eprosima::fastrtps::rtps::octet* handle = static_cast<const eprosima::fastdds::dds::SampleInfo&>(info)
+                                                            .publication_handle.value;
+        std::copy(handle, handle + writer.value.size(), writer.value.begin());
         try {
-          callback(sample);
+          callback(sample, writer);
         } catch (...) {
           ++errors;
         }
@@ -135,7 +162,7 @@ class Reader {
       matched_cv.notify_all();
     }
 
-    Callback callback;
+    SourcedCallback callback;
     std::mutex take_mutex;
     T sample;  // reused by take_next_sample, guarded by take_mutex
     std::mutex matched_mutex;

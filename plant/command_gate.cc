@@ -20,7 +20,7 @@ void CommandGate::Expect(const std::vector<char>& controlling) {
 }
 
 CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step, bool finite,
-                                        const core::AircraftInputs& inputs, bool holds) {
+                                        const core::AircraftInputs& inputs, bool holds, bool own_writer) {
   SWARM_ASSERT(index < inputs_.size());
   if (id != index + 1) {
     ++rejected_[index];  // not this vehicle's command (unknown id on its topic)
@@ -41,22 +41,19 @@ CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step
   }
   // A command that cannot be this vehicle's answer (a hold from one that
   // controls, inputs from one that does not, NaN/Inf, a negative load
-  // factor) is rejected and does not answer the step: had it answered,
-  // anyone who sent one first (a participant without DDS-Security on the
-  // domain) would have had the real command refused as a duplicate and the
-  // vehicle's inputs held. In lockstep the plant goes on waiting for a valid
-  // one, and fails at the step timeout if its agent sends none.
+  // factor) is rejected. Had any such command answered, anyone who sent one
+  // first (a participant without DDS-Security on the domain) would have had
+  // the real command refused as a duplicate and the vehicle's inputs held:
+  // only the vehicle's own agent's one answers (its agent is broken), and
+  // from anyone else the plant goes on waiting for a valid one (in lockstep
+  // it fails at the step timeout if none comes).
   if (holds != !expected_[index] || (!holds && (!finite || !(inputs.load_factor >= 0.0)))) {
     ++rejected_[index];
-    if (!invalid_[index]) {
-      invalid_[index] = 1;
-      ++invalid_pending_;
-    }
-    return Verdict::kRejected;
-  }
-  if (invalid_[index]) {
-    invalid_[index] = 0;
-    --invalid_pending_;
+    invalid_[index] = 1;
+    if (!own_writer) return Verdict::kRejected;
+    have_[index] = 1;
+    ++answered_;
+    return Verdict::kSettled;
   }
   have_[index] = 1;
   ++answered_;
@@ -70,20 +67,7 @@ void CommandGate::Advance(uint64_t next) {
   step_ = next;
   std::fill(have_.begin(), have_.end(), 0);
   std::fill(invalid_.begin(), invalid_.end(), 0);
-  invalid_pending_ = 0;
   answered_ = 0;
-}
-
-bool CommandGate::SettleInvalid() {
-  if (invalid_pending_ == 0) return false;
-  for (size_t i = 0; i < invalid_.size(); ++i) {
-    if (!invalid_[i]) continue;
-    invalid_[i] = 0;
-    have_[i] = 1;
-    ++answered_;
-  }
-  invalid_pending_ = 0;
-  return true;
 }
 
 }  // namespace swarm::plant

@@ -3,10 +3,10 @@
 // only, finite and with a load factor >= 0; everything else is refused and
 // counted (rejected: wrong id, future step, duplicate, NaN/Inf, negative
 // load factor; late: an earlier step, in real time a command that came
-// after the plant moved on). A refused command of the current step still
-// counts as that vehicle's command for it: the previous inputs stay held
-// (a NaN command is answered, not waited for). Pure logic (core types only;
-// no DDS, no clock, no lock): PlantApp feeds it under its own lock.
+// after the plant moved on). An invalid command of the current step answers
+// it (previous inputs held) only when it comes from the vehicle's own
+// agent's writer (see Offer). Pure logic (core types only; no DDS, no clock,
+// no lock): PlantApp feeds it under its own lock.
 #pragma once
 
 #include <cstddef>
@@ -19,7 +19,7 @@ namespace swarm::plant {
 
 class CommandGate {
  public:
-  enum class Verdict { kFlown, kHeld, kLate, kRejected };
+  enum class Verdict { kFlown, kHeld, kSettled, kLate, kRejected };
 
   // `vehicles` vehicles, each starting with `initial` inputs (trim).
   explicit CommandGate(const std::vector<core::AircraftInputs>& initial);
@@ -30,16 +30,20 @@ class CommandGate {
   void Close() { open_ = false; }
 
   // A command sample on vehicle `index`'s topic: its id (1-based vehicle
-  // id), its step, whether every field is finite, the inputs it carries and
+  // id), its step, whether every field is finite, the inputs it carries,
   // whether it says the vehicle does not control at the step (holds: its
-  // inputs stay). A vehicle that controls must send inputs, one that does
-  // not must hold (Expect()): anything else (and NaN/Inf, a negative load
-  // factor) is rejected and counted, and does not answer the step yet: a
-  // valid command that follows is flown (the invalid one may be anyone's on
-  // the domain), and SettleInvalid() makes it the answer, inputs held, when
-  // none does (its agent is broken).
+  // inputs stay), and whether it came from the writer whose command answered
+  // this vehicle's last answered step (its own agent, as far as the plant
+  // can tell without DDS-Security). A vehicle that controls must send
+  // inputs, one that does not must hold (Expect()): anything else (and
+  // NaN/Inf, a negative load factor) is rejected and counted. From any
+  // other writer it does not answer the step: it may be anyone's on the
+  // domain, and a valid command that follows is flown (kRejected). From its
+  // own agent's writer it is that agent's answer, and a broken one: the step
+  // is answered with the previous inputs held (kSettled). No timing decides
+  // which: in lockstep the result never depends on when a sample came.
   Verdict Offer(size_t index, uint32_t id, uint64_t step, bool finite, const core::AircraftInputs& inputs,
-                bool holds = false);
+                bool holds = false, bool own_writer = false);
 
   // Which vehicles control at the current step (core::FleetModes); the
   // others' inputs stay held (the failure policy, docs/network.md) and
@@ -52,11 +56,9 @@ class CommandGate {
   size_t answered() const { return answered_; }
   bool all_answered() const { return answered_ == inputs_.size(); }
   bool answered(size_t index) const { return have_[index] != 0; }
-  // Whether an invalid command of the open step waits for settling.
-  bool invalid_pending() const { return invalid_pending_ > 0; }
-  // Every vehicle whose only commands of the open step were invalid now
-  // answers it with its previous inputs held. True if any did.
-  bool SettleInvalid();
+  // Whether vehicle `index` is unanswered at the open step with only
+  // invalid commands so far (for the plant's message at the step timeout).
+  bool only_invalid(size_t index) const { return invalid_[index] != 0 && !have_[index]; }
   // On to step `next` (> step()): every vehicle unanswered again; the held
   // inputs stay. In real time, the vehicles that did not answer step() are
   // counted as missed by the caller (answered()). Call Expect() after it.
@@ -72,8 +74,7 @@ class CommandGate {
   size_t answered_ = 0;
   std::vector<core::AircraftInputs> inputs_;
   std::vector<char> have_;
-  std::vector<char> invalid_;  // an invalid command of the open step came, no answer yet
-  size_t invalid_pending_ = 0;
+  std::vector<char> invalid_;  // an invalid command of the open step came
   std::vector<char> expected_;
   std::vector<uint64_t> rejected_, late_;
 };

@@ -38,6 +38,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   loss_silence_s_ = runtime::LossSilenceS(o_, s_.scenario.timing.control_period_s);
   patience_ = runtime::WritePatience(o_, s_.scenario.timing.control_period_s);
   heard_from_.assign(n_, Clock::now());
+  answering_writer_.assign(n_, std::nullopt);
   runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout_));
   participant_ = std::make_unique<dds::Participant>(runtime::MakeParticipantConfig(o_, "swarm_plant", runtime::kPlantIdentity));
   status_ = std::make_unique<runtime::StatusBoard>(*participant_, runtime::kPlantStatusId, runtime::Role::kPlant,
@@ -67,7 +68,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   }
   for (size_t g = 0; g < layout_.size(); ++g) {
     command_subs_.push_back(std::make_unique<dds::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>>(
-        *participant_, dds::CommandsTopic(layout_.Name(g)), [this, g](const msg::CommandBatch& b) { OnCommands(g, b); }));
+        *participant_, dds::CommandsTopic(layout_.Name(g)), [this, g](const msg::CommandBatch& b, const dds::WriterId& writer) { OnCommands(g, b, writer); }));
   }
 }
 
@@ -158,7 +159,7 @@ bool PlantApp::StepPhysics() {
   return true;
 }
 
-void PlantApp::OnCommands(size_t g, const msg::CommandBatch& b) {
+void PlantApp::OnCommands(size_t g, const msg::CommandBatch& b, const dds::WriterId& writer) {
   std::lock_guard<std::mutex> lock(mu_);
   const size_t first = layout_.Name(g) - 1;
   if (b.commands().empty()) gate_->Offer(first, 0, 0, false, {}, false);  // carries nothing: rejected, counted
@@ -168,45 +169,34 @@ void PlantApp::OnCommands(size_t g, const msg::CommandBatch& b) {
       gate_->Offer(first, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m), m.holds());
       continue;
     }
-    OnCommand(m.id() - 1, m);
+    OnCommand(m.id() - 1, m, writer);
   }
 }
 
-void PlantApp::OnCommand(size_t i, const msg::Command& m) {
-  heard_from_[i] = Clock::now();  // even a rejected sample says its writer lives
-  if (lost_[i]) {
-    // Real time: its agent is back (restarted, or thawed after a freeze).
+void PlantApp::OnCommand(size_t i, const msg::Command& m, const dds::WriterId& writer) {
+  // Its own agent's writer: the one whose command answered its last
+  // answered step (none yet before its first). Another writer's rejected
+  // sample (anyone's on the domain, or a restarted agent's before its first
+  // answer) neither says that the agent lives nor answers for it.
+  const bool own = answering_writer_[i] && *answering_writer_[i] == writer;
+  const CommandGate::Verdict v =
+      gate_->Offer(i, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m), m.holds(), own);
+  const bool answered = v == CommandGate::Verdict::kFlown || v == CommandGate::Verdict::kHeld;
+  if (own || answered || !answering_writer_[i]) heard_from_[i] = Clock::now();
+  if (answered) answering_writer_[i] = writer;
+  if (lost_[i] && (own || answered)) {
+    // Real time: its agent is back (thawed after a freeze, or restarted).
     lost_[i] = 0;
     engine::log::Info("plant: vehicle " + std::to_string(i + 1) + " back at step " + std::to_string(step_) +
                       ": its commands are flown again");
   }
-  const CommandGate::Verdict v =
-      gate_->Offer(i, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m), m.holds());
   if (v == CommandGate::Verdict::kRejected || v == CommandGate::Verdict::kLate) return;
+  if (v == CommandGate::Verdict::kSettled) {
+    engine::log::Info("plant: vehicle " + std::to_string(i + 1) + "'s agent sent an invalid command for step " +
+                      std::to_string(step_) + ": rejected, its previous inputs held");
+  }
   if (o_.realtime_factor > 0.0 || !gate_->all_answered()) return;
   Answered();
-}
-
-void PlantApp::SettleInvalidCommands() {
-  // An invalid command (NaN, a wrong hold) does not answer the step at once:
-  // it may be a forgery sent before the real command (CommandGate). If no
-  // valid command of that vehicle follows within kInvalidCommandGrace, its
-  // agent is taken to be broken: the invalid one answers, inputs held (the
-  // run is degraded: the rejection is counted).
-  if (!gate_->invalid_pending()) {
-    invalid_since_.reset();
-    return;
-  }
-  const auto now = Clock::now();
-  if (!invalid_since_ || invalid_step_ != gate_->step()) {
-    invalid_since_ = now;
-    invalid_step_ = gate_->step();
-    return;
-  }
-  const auto grace = std::min<Clock::duration>(kInvalidCommandGrace, runtime::Ms(o_.step_timeout_s) / 2);
-  if (now - *invalid_since_ < grace) return;
-  invalid_since_.reset();
-  if (gate_->SettleInvalid() && gate_->all_answered()) Answered();
 }
 
 void PlantApp::Answered() {
@@ -246,6 +236,9 @@ std::string PlantApp::MissingCommands() const {
   for (size_t i = 0; i < n_; ++i) {
     if (gate_->expected(i) && !gate_->answered(i)) {
       o << (first ? " " : ", ") << i + 1;
+      // An invalid command from a writer that never answered for it (its
+      // agent's first step, or another participant) does not answer.
+      if (gate_->only_invalid(i)) o << " (only invalid commands, none from its agent's known writer)";
       first = false;
     }
   }
@@ -365,7 +358,6 @@ int PlantApp::Run() {
     } else {
       cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return step_due_ || finished_ || !failure_.empty(); });
       if (finished_ || !failure_.empty()) break;
-      if (!step_due_) SettleInvalidCommands();
       if (step_due_) {
         step_due_ = false;
         if (!NextStep()) break;

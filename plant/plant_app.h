@@ -42,8 +42,8 @@ class PlantApp {
   int Run();
 
  private:
-  void OnCommands(size_t g, const msg::CommandBatch& b);
-  void OnCommand(size_t g, const msg::Command& m);  // with mu_ held
+  void OnCommands(size_t g, const msg::CommandBatch& b, const dds::WriterId& writer);
+  void OnCommand(size_t i, const msg::Command& m, const dds::WriterId& writer);  // with mu_ held
   void PublishStep();         // state k and clock k, with mu_ held
   void SendFleet();           // the fleet steps collected so far, as one sample, with mu_ held
   bool StepPhysics();         // advance every vehicle by one period, with mu_ held
@@ -89,13 +89,10 @@ class PlantApp {
   uint64_t losses_ = 0;
   double loss_silence_s_ = 0.0;
   std::chrono::milliseconds patience_{5000};  // runtime::WritePatience
-  void SettleInvalidCommands();  // main thread, under mu_
-  static constexpr std::chrono::milliseconds kInvalidCommandGrace{1000};
   runtime::Clock::time_point last_progress_;
-  // Lockstep: when the main loop first saw an invalid command of the open
-  // step waiting (CommandGate::SettleInvalid), and of which step.
-  uint64_t invalid_step_ = 0;
-  std::optional<runtime::Clock::time_point> invalid_since_;
+  // Per vehicle, the writer whose command answered its last answered step
+  // (its agent's, CommandGate::Offer), if any yet.
+  std::vector<std::optional<dds::WriterId>> answering_writer_;
   std::vector<runtime::Clock::time_point> heard_from_;  // last command sample per vehicle
   // When an agent was first seen gone (see LostAgents).
   std::optional<runtime::Clock::time_point> lost_since_;

@@ -281,8 +281,9 @@ int Flood(int argc, char** argv) {
   while (std::chrono::steady_clock::now() < end && !final_seen) {
     const uint64_t k = clock_step;
     ++rounds;
-    // Commands for the plant (vehicle 2's topic): unknown id, NaN, far
-    // ahead, stale, and a batch of 256 commands of vehicles that are not 2.
+    // Commands for the plant (vehicle 2's topic): unknown id, NaN (for the
+    // next and the current step), a hold, far ahead, stale, and a batch of
+    // 256 commands of vehicles that are not 2.
     if (on("commands")) {
       msg::CommandBatch b;
       b.commands().emplace_back().id(7);
@@ -290,10 +291,25 @@ int Flood(int argc, char** argv) {
       b.commands().emplace_back().id(2);
       b.commands().back().step(k + 1);
       b.commands().back().load_factor(nan);
+      // The step the plant waits on: a NaN one and a hold (vehicle 2
+      // controls), both invalid; neither may answer for it, however late its
+      // real command comes (the test freezes agent 2 meanwhile).
+      b.commands().emplace_back().id(2);
+      b.commands().back().step(k);
+      b.commands().back().load_factor(nan);
+      b.commands().emplace_back().id(2);
+      b.commands().back().step(k);
+      b.commands().back().holds(true);
       b.commands().emplace_back().id(2);
       b.commands().back().step(k + far);
-      b.commands().emplace_back().id(2);
-      b.commands().back().step(0);
+      if (k > 0) {
+        // Stale: an earlier step. (Step 0 itself is no forgery of a stale
+        // command while the plant is still at step 0: it is a valid command
+        // for the open step, which the plant cannot tell from the real one
+        // without DDS-Security, and it once came first.)
+        b.commands().emplace_back().id(2);
+        b.commands().back().step(k - 1);
+      }
       w(commands_2, b);
       msg::CommandBatch full;
       for (uint32_t i = 0; i < 256; ++i) full.commands().emplace_back().id(1000 + i);

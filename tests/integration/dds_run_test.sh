@@ -17,7 +17,8 @@
 #   5b. Ctrl-C (SIGINT) to `swarm run` stops every child;
 #   5c. the leader can forward a real vehicle's state (non-virtual leader);
 #   5d. a slow start-up (one agent 5 s late) is not taken for a stall;
-#   6. a NaN command is rejected and counted by the plant and never flown;
+#   6. a NaN command is rejected and counted by the plant and never flown
+#      (as an agent's first command, the run fails at the step timeout, named);
 #   7. real-time mode is paced by the wall clock, and at a pace the agents
 #      cannot follow the run still completes, counting missed commands;
 #   8. eth0 sent no packet during the DDS runs (loopback-only profile);
@@ -511,6 +512,16 @@ if "$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --inject-nan-at 2:50 -
   fi
 else
   bad "run with a NaN command failed: $(tail -n 2 "$tmp/nan.log")"
+fi
+# A NaN as an agent's very first command: no writer has answered for the
+# vehicle yet, so the plant cannot tell it from anyone else's; the run fails
+# at the step timeout, naming the vehicle and why.
+"$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --inject-nan-at 2:0 --step-timeout 2 --out "$tmp/nan0" > "$tmp/nan0.log" 2>&1
+rc=$?
+if [ $rc -eq 1 ] && grep -q "no command for step 0 within 2 s from vehicle 2 (only invalid commands" "$tmp/nan0.log"; then
+  ok "a NaN first command fails the run at the step timeout, named: $(grep -o 'plant: no command.*' "$tmp/nan0.log" | head -n 1)"
+else
+  bad "a NaN first command: exit $rc, $(grep '^swarm run:' "$tmp/nan0.log" | sed -n 2p)"
 fi
 
 # 7. Real-time mode.

@@ -12,7 +12,9 @@
 #   2f. a flooding participant (rogue_publisher flood) on every topic of a
 #      plain run of one process per agent, for the whole run, as fast as it
 #      can: out-of-range, NaN, wrong-id, full-bound and replayed samples, a
-#      forged clock and other runs' statuses. The run completes equal to the
+#      forged clock and other runs' statuses, and NaN commands and holds for
+#      the step the plant waits on while agent 2 is frozen for 1.5 s (longer
+#      than any grace a timing rule could give). The run completes equal to the
 #      engine bit for bit, says it is degraded (exit 3), and summary.json
 #      counts rejections of every kind; against a --secure=sign run of one
 #      process per agent the same flood never matches, and that run is
@@ -118,8 +120,28 @@ flood_domain=$(( 100 + ($$ + 25) % 50 ))
 "$swarm" run "$scenario" --agents-per-process 1 --domain $flood_domain --run-id "flood-$$" --out "$tmp/flooded" > "$tmp/flooded.log" 2>&1 &
 launcher=$!
 pids+=("$launcher")
-"$rogue" flood $flood_domain "flood-$$" 300 > "$tmp/flood.log" 2>&1
-flood_rc=$?
+"$rogue" flood $flood_domain "flood-$$" 300 > "$tmp/flood.log" 2>&1 &
+flooder=$!
+pids+=("$flooder")
+# Meanwhile agent 2 freezes for 1.5 s (less than the 3 s after which a silent
+# process is named gone): the plant then waits on its command while the flood
+# sends NaN commands and holds for that very step. None may answer for it,
+# however late the real one comes (a 1 s grace once let one: the result
+# changed under a flood on a loaded CI host).
+frozen=""
+for _ in $(seq 1 100); do
+  sleep 0.1
+  frozen=$(pgrep -P "$launcher" -f 'swarm_agent --id 2 ')
+  [ -n "$frozen" ] && grep -q "lockstep from step 0" "$tmp/flooded/logs/plant.log" 2>/dev/null && break
+done
+sleep 2
+if [ -n "$frozen" ] && kill -STOP "$frozen" 2>/dev/null; then
+  sleep 1.5
+  kill -CONT "$frozen"
+else
+  frozen=""
+fi
+wait "$flooder"; flood_rc=$?
 wait "$launcher"; rc=$?
 j() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['health'][sys.argv[2]])" "$tmp/flooded/summary.json" "$1" 2>/dev/null; }
 counts=""
@@ -131,11 +153,11 @@ for field in plant_rejected_commands plant_late_commands agents_rejected_samples
   [ "${v:-0}" -gt 0 ] 2>/dev/null || missing="$missing $field"
 done
 sent=$(sed -n 's/.*flood: \([0-9]*\) samples written.*/\1/p' "$tmp/flood.log")
-if [ $rc -eq 3 ] && [ $flood_rc -eq 0 ] && cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && [ -z "$missing" ] &&
+if [ -n "$frozen" ] && [ $rc -eq 3 ] && [ $flood_rc -eq 0 ] && cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && [ -z "$missing" ] &&
    [ "${sent:-0}" -gt 10000 ] && grep -q '"status": "degraded"' "$tmp/flooded/summary.json"; then
-  ok "flooded plain run: exit 3 (degraded), identical to the engine; $(cut -d: -f2 "$tmp/flood.log" | cut -d, -f1-2); counted:$counts"
+  ok "flooded plain run, agent 2 frozen 1.5 s in it: exit 3 (degraded), identical to the engine; $(cut -d: -f2 "$tmp/flood.log" | cut -d, -f1-2); counted:$counts"
 else
-  bad "flooded plain run: exit $rc, flood exit $flood_rc ($(cat "$tmp/flood.log")), identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && echo yes || echo no), not counted:$missing;$counts"
+  bad "flooded plain run: agent 2 frozen: ${frozen:-no (not found)}, exit $rc, flood exit $flood_rc ($(cat "$tmp/flood.log")), identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && echo yes || echo no), not counted:$missing;$counts"
 fi
 "$swarm" run "$scenario" --secure=sign --agents-per-process 1 --domain $flood_domain --run-id "sflood-$$" --out "$tmp/sflooded" > "$tmp/sflooded.log" 2>&1 &
 launcher=$!

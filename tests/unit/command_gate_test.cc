@@ -1,7 +1,8 @@
 // plant::CommandGate: which command each vehicle flies, from samples in any
 // order: one per vehicle and step, the current step only, finite, load
 // factor >= 0; refused ones counted as rejected or late; a bad command of
-// the current step answers it with the previous inputs held. Pure logic.
+// the current step from the vehicle's own agent's writer answers it with the
+// previous inputs held. Pure logic.
 #include "plant/command_gate.h"
 
 #include <cmath>
@@ -87,30 +88,37 @@ TEST_F(CommandGateTest, ANonFiniteOrNegativeCommandIsRejectedWithoutAnsweringThe
   EXPECT_EQ(gate.inputs(1).load_factor, 1.3);
 }
 
-// GIVEN a vehicle whose only command of the open step was NaN (its agent is
-// broken: no valid one follows) WHEN the plant settles the invalid commands
-// THEN that vehicle answers with its previous inputs held, the step can
-// complete, and the next step starts with nothing pending.
-TEST_F(CommandGateTest, SettlingMakesAnInvalidCommandTheAnswerWithTheInputsHeld) {
+// GIVEN a vehicle whose command of the open step is NaN and comes from its
+// own agent's writer (the one that answered its last step) WHEN it is
+// offered THEN it is rejected, counted, and answers the step with the
+// previous inputs held (the agent is broken); a valid command that follows
+// (anyone's) is a duplicate. The same NaN from any other writer leaves the
+// step open, whenever it comes: no timing decides.
+TEST_F(CommandGateTest, OnlyTheOwnWritersInvalidCommandAnswersWithTheInputsHeld) {
   gate.Open();
-  EXPECT_FALSE(gate.SettleInvalid());  // nothing pending
-  EXPECT_EQ(gate.Offer(1, 2, 0, /*finite=*/false, In(1.5)), V::kRejected);
-  EXPECT_TRUE(gate.invalid_pending());
-  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(1.2)), V::kFlown);
-  EXPECT_FALSE(gate.all_answered());
-  EXPECT_TRUE(gate.SettleInvalid());
-  EXPECT_TRUE(gate.all_answered());
-  EXPECT_FALSE(gate.invalid_pending());
-  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);  // held
-  EXPECT_EQ(gate.rejected(1), 1u);
-  gate.Advance(1);
-  EXPECT_FALSE(gate.invalid_pending());
+  EXPECT_EQ(gate.Offer(1, 2, 0, /*finite=*/false, In(1.5), false, /*own_writer=*/false), V::kRejected);
+  EXPECT_TRUE(gate.only_invalid(1));
   EXPECT_FALSE(gate.answered(1));
-  // A valid command after an invalid one clears the pending one.
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(1.2)), V::kFlown);
+  EXPECT_EQ(gate.Offer(1, 2, 0, /*finite=*/false, In(1.5), false, /*own_writer=*/true), V::kSettled);
+  EXPECT_TRUE(gate.all_answered());
+  EXPECT_FALSE(gate.only_invalid(1));
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);  // held
+  EXPECT_EQ(gate.rejected(1), 2u);
+  EXPECT_EQ(gate.Offer(1, 2, 0, true, In(1.6)), V::kRejected);  // duplicate
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
+  gate.Advance(1);
+  EXPECT_FALSE(gate.only_invalid(1));
+  EXPECT_FALSE(gate.answered(1));
+  // A wrong hold from its own writer settles too; a valid command after
+  // another writer's invalid one is flown.
+  gate.Expect({1, 1});
+  EXPECT_EQ(gate.Offer(0, 1, 1, true, core::AircraftInputs{}, /*holds=*/true, /*own_writer=*/true), V::kSettled);
   EXPECT_EQ(gate.Offer(1, 2, 1, false, In(1.5)), V::kRejected);
-  EXPECT_EQ(gate.Offer(1, 2, 1, true, In(1.6)), V::kFlown);
-  EXPECT_FALSE(gate.invalid_pending());
-  EXPECT_FALSE(gate.SettleInvalid());
+  EXPECT_EQ(gate.Offer(1, 2, 1, true, In(1.6), false, /*own_writer=*/true), V::kFlown);
+  EXPECT_TRUE(gate.all_answered());
+  EXPECT_EQ(gate.inputs(0).load_factor, 1.2);
+  EXPECT_EQ(gate.inputs(1).load_factor, 1.6);
 }
 
 TEST_F(CommandGateTest, AfterTheLastStepNothingIsFlown) {
