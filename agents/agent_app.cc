@@ -35,7 +35,8 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
       steps_(scenario.scenario.network, static_cast<int>(id) - 1, agent_.neighbour_indices(),
              scenario.scenario.timing.control_period_s,
              StepAssembler::Limits{static_cast<uint64_t>(last_step_), kLockstepAhead, dds::kLeaderLeadSteps,
-                                   options.realtime_factor > 0.0}) {
+                                   options.realtime_factor > 0.0}),
+      sensors_(scenario.scenario.sensors, static_cast<int>(id), scenario.scenario.timing.control_period_s) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
   neighbour_silence_s_ = runtime::NeighbourSilenceS(o_, s_.scenario.timing.control_period_s);
@@ -145,7 +146,9 @@ void AgentApp::Advance() {
     }
     const bool running = mode == core::VehicleMode::kRunning;
     if (running && steps_.track() == nullptr) {
-      steps_.SetTrack(agent_.Track(state, *steps_.leader()));
+      // What its own sensors read (the truth when perfect), as the engine.
+      sensed_ = sensors_.Sense(static_cast<long>(k), state);
+      steps_.SetTrack(agent_.Track(sensed_, *steps_.leader()));
       errors_out_.push_back(runtime::ToMsg(id_, k, k * period_, steps_.track()->error, state.p_m));
     }
     if (!steps_.NeighboursReady()) return;
@@ -171,7 +174,7 @@ void AgentApp::Advance() {
       links.lost = steps_.lost();
       links.late = steps_.late();
       const core::TrackResult& track = *steps_.track();
-      const core::ControlResult c = agent_.Control(cstate_, track, live, state);
+      const core::ControlResult c = agent_.Control(cstate_, track, live, sensed_);
       const double t = k * period_;
       msg::Command cmd = runtime::ToMsg(id_, k, t, c.inputs, c.out.tau_mps2);
       if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k &&
@@ -183,7 +186,9 @@ void AgentApp::Advance() {
       tm.id(id_);
       tm.step(k);
       tm.t_s(t);
-      runtime::SetSignals(engine::SampleOf(state, track, c), &tm);
+      // Logged: the true errors (the controller's are of what it measured).
+      runtime::SetSignals(
+          engine::SampleOf(state, sensors_.perfect() ? track : agent_.Track(state, *steps_.leader()), c), &tm);
       runtime::SetLinks(links, neighbour_ids_, &tm);
       tm.rejected_samples(Rejected());
       cstate_ = c.out.next;

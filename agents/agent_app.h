@@ -30,6 +30,7 @@
 #include "agents/local_bus.h"
 #include "agents/step_assembler.h"
 #include "core/agent.h"
+#include "core/sensors.h"
 #include "runtime/process.h"
 
 namespace swarm::agents {
@@ -102,6 +103,8 @@ class AgentApp {
   int in_flight_ = 0;      // Sends between their unlock and their Post (guarded by mu_)
   std::string failure_;
   core::ControllerState cstate_;
+  core::Sensors sensors_;   // its own sensors (core/sensors.h)
+  core::Measurement sensed_;  // what they read at the current step (set with its track)
   core::VehicleMode mode_ = core::VehicleMode::kRunning;  // as last logged
   std::vector<uint32_t> dropped_;  // neighbours whose edge is dropped, as last logged
   bool leader_lost_ = false;       // as last logged

@@ -59,6 +59,7 @@ const char* kUsage =
     "                                    write the run as MCAP, with a 3-D scene (Foxglove)\n"
     "  sweep CAMPAIGN --out DIR [--jobs N] [--shard I/N] [--report]\n"
     "                                    run a Monte Carlo campaign in-process, one row per run\n"
+    "  sweep CAMPAIGN --print-run R      print run R's scenario (swarm sim repeats the run)\n"
     "  sweep merge --out DIR SHARD_DIR...  join the shards of a campaign\n"
     "  run-id                            print a new run id (for processes started by hand)\n"
     "  keys SCENARIO --out DIR [--layout SPEC] [--domain N] [--run-id ID] [--protection encrypt|sign]\n"
@@ -363,7 +364,13 @@ int Sweep(const std::vector<std::string>& args) {
   std::string campaign, out, shard_text = "1/1";
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   app.add_option("CAMPAIGN", campaign, "campaign file")->required();
-  engine::AddOutOption(app, &out, "the campaign's result folder")->required();
+  engine::AddOutOption(app, &out, "the campaign's result folder (required unless --print-run)");
+  long print_run = -1;
+  app.add_option("--print-run", print_run,
+                 "print run R's scenario (its case's grid values and its seed index's draws applied) on\n"
+                 "standard output and exit, running nothing: `swarm sim` of that text repeats the run")
+      ->type_name("R")
+      ->check(Number("--print-run", "an integer >= 0", [](double v) { return v >= 0 && v == std::floor(v); }));
   app.add_option("--jobs", jobs, "worker threads (default: the machine's cores)")
       ->check(Number("--jobs", "an integer in [1, 256]", [](double v) { return v >= 1 && v <= 256 && v == std::floor(v); }));
   app.add_option("--shard", shard_text, "run only slice I of N (runs r with r % N == I - 1); join with sweep merge");
@@ -371,7 +378,20 @@ int Sweep(const std::vector<std::string>& args) {
   app.add_flag("--report", report, "also write report.md and its box plots (gnuplot)");
   if (!engine::ParseCommandLine(app, args)) return kOk;
   const engine::Shard shard = engine::ParseShard(shard_text);
+  if (print_run < 0 && out.empty()) throw BadUsage("sweep: --out DIR is required (or --print-run R)");
   const engine::LoadedCampaign c = engine::LoadCampaignFile(campaign);
+  if (print_run >= 0) {
+    if (print_run >= c.runs()) {
+      throw BadUsage("--print-run: " + std::to_string(print_run) + " is not a run of " + campaign + " (runs 0.." +
+                     std::to_string(c.runs() - 1) + ")");
+    }
+    std::vector<std::string> values;
+    const std::string text = engine::RunScenarioText(c, print_run, &values);
+    std::cout << "# run " << print_run << " of " << campaign << ":";
+    for (size_t k = 0; k < values.size(); ++k) std::cout << (k ? ", " : " ") << c.columns[k] << " = " << values[k];
+    std::cout << "\n" << text;
+    return kOk;
+  }
   const bool tty = isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   long last_tenth = -1;

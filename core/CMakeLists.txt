@@ -16,6 +16,7 @@ add_library(swarm_core STATIC
   plant.cc
   scenario.cc
   signal.cc
+  sensors.cc
   super_twisting.cc
   wind.cc
 )

@@ -13,6 +13,7 @@
 #include "core/graph.h"
 #include "core/leader.h"
 #include "core/network.h"
+#include "core/sensors.h"
 
 namespace swarm::core {
 
@@ -60,6 +61,7 @@ struct Scenario {
   double epsilon = 0.0;
   Timing timing;
   NetworkSpec network;  // links and faults (core/network.h); perfect by default
+  SensorSpec sensors;   // the vehicles' own sensors (core/sensors.h); perfect by default
 };
 
 // The controller of vehicle index i. Throws std::invalid_argument when the

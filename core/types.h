@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +38,16 @@ struct SplitMix64Stream {
   }
   double Uniform01() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }  // [0, 1), 53 bits
 };
+
+// A standard normal draw that depends on (seed, key) only (Box-Muller from
+// two counter-based uniforms): turbulence and sensor noise.
+inline double NormalDraw(uint64_t seed, uint64_t key) {
+  const uint64_t h1 = SplitMix64(seed ^ SplitMix64(key));
+  const uint64_t h2 = SplitMix64(h1);
+  const double u1 = (static_cast<double>(h1 >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
+  const double u2 = static_cast<double>(h2 >> 11) * 0x1.0p-53;          // [0, 1)
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586476925 * u2);
+}
 
 // Broken internal invariant: abort with file and line. Not for bad user input
 // (that is std::invalid_argument, raised where the input is checked).

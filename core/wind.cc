@@ -12,7 +12,6 @@ namespace {
 
 constexpr double kFeetPerMetre = 1.0 / 0.3048;
 constexpr double kMetresPerSecondPerKnot = 1852.0 / 3600.0;
-constexpr double kTwoPi = 6.283185307179586476925;
 constexpr size_t kKeptSamples = 256;
 
 Eigen::Matrix2d LowerCholesky(const Eigen::Matrix2d& m, const char* what) {
@@ -95,13 +94,9 @@ DrydenTurbulence::DrydenTurbulence(const DrydenParameters& p, double airspeed_mp
 }
 
 double DrydenTurbulence::Normal(int axis, int component, long k) const {
-  // Box-Muller from two counter-based uniforms: a draw of (seed, axis, component, k) only.
+  // A draw of (seed, axis, component, k) only.
   const uint64_t key = static_cast<uint64_t>(k) * 8u + static_cast<uint64_t>(axis) * 2u + static_cast<uint64_t>(component);
-  const uint64_t h1 = SplitMix64(seed_ ^ SplitMix64(key));
-  const uint64_t h2 = SplitMix64(h1);
-  const double u1 = (static_cast<double>(h1 >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
-  const double u2 = static_cast<double>(h2 >> 11) * 0x1.0p-53;          // [0, 1)
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+  return NormalDraw(seed_, key);
 }
 
 Vec3 DrydenTurbulence::Sample(long k) const {

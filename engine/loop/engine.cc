@@ -43,7 +43,10 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
     feeds.emplace_back(net, static_cast<int>(i), period);
     links.emplace_back(net, static_cast<int>(i), agents_[i].neighbour_indices(), period);
   }
-  std::vector<core::Measurement> meas(n);
+  std::vector<core::Measurement> meas(n), sensed(n);
+  std::vector<core::Sensors> sensors;
+  for (size_t i = 0; i < n; ++i) sensors.emplace_back(s_.sensors, s_.vehicles[i].id, period);
+  std::vector<core::LeaderBroadcast> seen_leader(n);
   std::vector<core::TrackResult> track(n);
   std::vector<core::VehicleMode> mode(n);
   StepRecord rec;
@@ -62,8 +65,12 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
       }
       meas[i] = plants_[i].Measure(t, x[i], inputs[i]);
       if (mode[i] == core::VehicleMode::kRunning) {
+        // What its own sensors read (core/sensors.h; the truth when perfect),
+        // sampled only at steps it runs, as in an agent process.
+        sensed[i] = sensors[i].Sense(k, meas[i]);
         const core::Inbox<core::LeaderBroadcast>::Entry& l = *feeds[i].newest();
-        track[i] = agents_[i].Track(meas[i], core::ExtrapolateLeader(l.value, k - l.sent, period));
+        seen_leader[i] = core::ExtrapolateLeader(l.value, k - l.sent, period);
+        track[i] = agents_[i].Track(sensed[i], seen_leader[i]);
       }
     }
     rec.step = k;
@@ -90,8 +97,9 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
       vl.delivered = links[i].counts().delivered + feeds[i].counts().delivered;
       vl.lost = links[i].counts().lost + feeds[i].counts().lost;
       vl.late = links[i].counts().late + feeds[i].counts().late;
-      const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, meas[i]);
-      rec.vehicles[i] = SampleOf(meas[i], track[i], c);
+      const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, sensed[i]);
+      // Logged: the true errors (the controller's are of what it measured).
+      rec.vehicles[i] = SampleOf(meas[i], sensors[i].perfect() ? track[i] : agents_[i].Track(meas[i], seen_leader[i]), c);
       cstate[i] = c.out.next;
       inputs[i] = c.inputs;
     }

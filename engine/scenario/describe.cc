@@ -51,6 +51,28 @@ std::string DescribeScenario(const LoadedScenario& ls) {
     if (c.has_smc) o << "; configured " << c.smc_eta;
     o << "\n";
   }
+  const core::SensorSpec& ss = s.sensors;
+  if (ss.perfect()) {
+    o << "  sensors: perfect (the paper)\n";
+  } else {
+    const double T = s.timing.control_period_s;
+    o << "  sensors (docs/sensors.md): position sigma " << ss.position_sigma_m << " m every "
+      << ss.interval_steps[0] * T << " s (dead-reckoned between fixes), velocity sigma " << ss.velocity_sigma_mps
+      << " m/s every " << ss.interval_steps[1] * T << " s, acceleration sigma " << ss.accel_sigma_mps2
+      << " m/s^2 every " << ss.interval_steps[2] * T << " s, bias ";
+    if (ss.has_accel_bias) {
+      o << "[" << ss.accel_bias_mps2.transpose() << "] m/s^2 (given)";
+    } else {
+      o << "sigma " << ss.accel_bias_sigma_mps2 << " m/s^2 (drawn per vehicle and axis)";
+    }
+    o << ", seed " << ss.seed << "\n";
+    if (c.has_pd && (ss.has_accel_bias || ss.accel_bias_sigma_mps2 > 0.0)) {
+      const double b = ss.has_accel_bias ? ss.accel_bias_mps2.cwiseAbs().maxCoeff() : ss.accel_bias_sigma_mps2;
+      o << "    an accelerometer bias b gives a steady error of about b / kp = " << b / c.kp
+        << " m on the second-order surface (Eq. 31; " << (ss.has_accel_bias ? "its largest axis" : "one sigma")
+        << ")\n";
+    }
+  }
   for (const std::string& w : core::BoundWarnings(s)) o << "  warning: " << w << "\n";
   return o.str();
 }

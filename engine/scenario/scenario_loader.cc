@@ -315,6 +315,36 @@ core::LinkModel ToLink(const Where& w, const config::Link& l, bool leader) {
 }
 
 // The network and faults blocks, checked against the graph and the horizon.
+core::SensorSpec ToSensors(const Where& w, const config::Sensors& c, double period) {
+  core::SensorSpec s;
+  const auto sigma = [&](const char* name, double v, double max) { return Within(w, name, v, 0.0, max); };
+  s.position_sigma_m = sigma("position_sigma_m", c.position_sigma_m(), kMaxLength_m);
+  s.velocity_sigma_mps = sigma("velocity_sigma_mps", c.velocity_sigma_mps(), kMaxSpeed_mps);
+  s.accel_sigma_mps2 = sigma("accel_sigma_mps2", c.accel_sigma_mps2(), kMaxAccel_mps2);
+  s.accel_bias_sigma_mps2 = sigma("accel_bias_sigma_mps2", c.accel_bias_sigma_mps2(), kMaxAccel_mps2);
+  if (c.accel_bias_mps2_size() > 0) {
+    if (c.has_accel_bias_sigma_mps2()) {
+      w.Fail("accel_bias_mps2", -1, "given with accel_bias_sigma_mps2; expected one of them (a given or a drawn bias)");
+    }
+    s.has_accel_bias = true;
+    s.accel_bias_mps2 = Vec(w, "accel_bias_mps2", c.accel_bias_mps2(), kMaxAccel_mps2);
+  }
+  // Sample intervals: whole numbers of control periods.
+  const auto interval = [&](const char* name, bool has, double v) -> long {
+    if (!has) return 1;
+    const double steps = Positive(w, name, true, v, kMaxHorizon_s) / period;
+    if (steps < 1.0 - 1e-9 || std::abs(steps - std::round(steps)) > 1e-6) {
+      w.Fail(name, -1, "expected a whole multiple of the control period (" + Num(period) + " s), got " + Num(v));
+    }
+    return static_cast<long>(std::round(steps));
+  };
+  s.interval_steps = {interval("position_interval_s", c.has_position_interval_s(), c.position_interval_s()),
+                      interval("velocity_interval_s", c.has_velocity_interval_s(), c.velocity_interval_s()),
+                      interval("accel_interval_s", c.has_accel_interval_s(), c.accel_interval_s())};
+  s.seed = c.seed();
+  return s;
+}
+
 void ToNetwork(const Where& w, const config::Scenario& p, core::Scenario* s) {
   core::NetworkSpec& net = s->network;
   const int n = static_cast<int>(s->vehicles.size());
@@ -624,6 +654,7 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
     s.epsilon = Positive(wb, "epsilon", p.bounds().has_epsilon(), p.bounds().epsilon(), kMaxGain);
   }
   ToNetwork(w, p, &s);
+  if (p.has_sensors()) s.sensors = ToSensors(w.Child("sensors", p.sensors()), p.sensors(), s.timing.control_period_s);
   return s;
 }
 

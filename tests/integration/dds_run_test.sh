@@ -34,6 +34,7 @@
 #      bit (timeseries, network figures, network.csv), with one agent per
 #      process and with all five in one; the faults are logged as they happen;
 #      Dryden turbulence (paper_turbulence) equals the engine bit for bit (10b),
+#      as do noisy sensors (paper_sensors, 10d),
 #      and so does the implicit super-twisting controller (10c).
 set -u
 build=$(cd "$1" && pwd)
@@ -929,6 +930,10 @@ sim_equals_run turb "paper_turbulence (Dryden gusts)"
 # over DDS its run is the engine's bit for bit (20 s of the paper scenario).
 sed 's/  type: LPF_SMC/  type: IMPLICIT_SUPER_TWISTING/; s/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper.pbtxt" > "$tmp/ist.pbtxt"
 sim_equals_run ist "implicit_super_twisting"
+# 10d. Sensor noise, holds and biases (core/sensors.h) are drawn in each agent
+# process as in the engine: 20 s of scenarios/paper_sensors.pbtxt bit for bit.
+sed 's/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper_sensors.pbtxt" > "$tmp/sens.pbtxt"
+sim_equals_run sens "paper_sensors (noisy, held and biased sensors)"
 vl="$tmp/paper_vehicle_loss-dds1/logs"
 if grep -qE "${L}agent 3: failed: .* from step 4000$" "$vl/agent3.log" &&
    grep -qE "${L}agent 3: rejoins .* from step 7000$" "$vl/agent3.log" &&

@@ -231,5 +231,68 @@ TEST(ControllerGoalTest, ImplicitSuperTwistingMeetsBothTargetsAndTheExplicitOneO
   }
 }
 
+// ---- Sensors (core/sensors.h, docs/sensors.md) --------------------------------
+
+// GIVEN the paper scenario with an empty sensors block WHEN run THEN it is
+// the paper's run bit for bit (perfect sensors).
+// GIVEN the same accelerometer bias b = 0.02 m/s^2 down on every vehicle
+// THEN each vehicle's steady error is the offset the second-order surface
+// predicts: s = e'' + b + kd e' + kp e held at 0 gives e_z = -b / kp =
+// -0.32 m (kp = 0.0625; every vehicle the same, so the coupling (H e) adds
+// nothing), within 10 % (measured -0.30 to -0.31: the cosine disturbance's
+// residue), and no offset along x.
+// GIVEN paper_sensors (RTK GNSS at 10 Hz, a biased MEMS accelerometer) THEN
+// the logged error is the true one (exactly p - p_d of the true position),
+// the noise costs precision and smoothness (RMS error and TV(tau) above the
+// perfect run's), and the formation stays within 1 m.
+TEST(SensorsClosedLoopTest, PerfectSensorsChangeNothingABiasGivesThePredictedOffsetAndTheTruthIsLogged) {
+  const auto run = [](const std::string& text, std::vector<StepRecord>* out) {
+    const LoadedScenario s = LoadScenarioText(text, "sensors.pbtxt");
+    std::vector<StepRecord> records;
+    Engine(s.scenario).Run([&](const StepRecord& r) { records.push_back(r); });
+    const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario));
+    *out = std::move(records);
+    return sum;
+  };
+  const auto with = [](const std::string& block) {
+    std::string text = PaperText();
+    text.replace(text.find("timing {"), 8, block + " timing {");
+    return text;
+  };
+  std::vector<StepRecord> perfect, empty, biased, noisy;
+  const Summary sp = run(PaperText(), &perfect);
+  run(with("sensors { seed: 4 }"), &empty);
+  ASSERT_EQ(perfect.size(), empty.size());
+  for (size_t k = 0; k < perfect.size(); k += 97) {
+    for (size_t i = 0; i < perfect[k].vehicles.size(); ++i) {
+      EXPECT_EQ(perfect[k].vehicles[i].tau_mps2, empty[k].vehicles[i].tau_mps2);
+      EXPECT_EQ(perfect[k].vehicles[i].p_m, empty[k].vehicles[i].p_m);
+    }
+  }
+  run(with("sensors { accel_bias_mps2: [0, 0, 0.02] }"), &biased);
+  for (size_t i = 0; i < biased.front().vehicles.size(); ++i) {
+    double ez = 0.0, ex = 0.0;
+    long count = 0;
+    for (const StepRecord& r : biased) {
+      if (r.t_s < 60.0) continue;
+      ez += r.vehicles[i].e_m.z();
+      ex += r.vehicles[i].e_m.x();
+      ++count;
+    }
+    EXPECT_NEAR(ez / count, -0.02 / 0.0625, 0.1 * 0.32) << "vehicle " << i + 1;
+    EXPECT_LT(std::abs(ex / count), 0.02) << "vehicle " << i + 1;
+  }
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/scenarios/paper_sensors.pbtxt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const Summary sn = run(ss.str(), &noisy);
+  for (const StepRecord& r : noisy) {
+    for (const VehicleSample& v : r.vehicles) ASSERT_EQ(v.e_m, v.p_m - v.pd_m) << r.step;
+  }
+  EXPECT_GT(sn.rms_e_steady_m, sp.rms_e_steady_m);
+  EXPECT_GT(sn.mean_tv_tau_per_s, sp.mean_tv_tau_per_s);
+  EXPECT_LT(sn.max_abs_e_tail_m, 1.0);
+}
+
 }  // namespace
 }  // namespace swarm::engine

@@ -34,7 +34,8 @@ const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/scenarios/";
 
 TEST(ScenarioLoaderTest, ShippedScenariosLoad) {
   for (const char* name : {"paper.pbtxt", "paper_smc.pbtxt", "paper_printed_gains.pbtxt", "paper_lossy.pbtxt",
-                           "paper_vehicle_loss.pbtxt", "paper_turbulence.pbtxt"}) {
+                           "paper_vehicle_loss.pbtxt", "paper_turbulence.pbtxt",
+                           "paper_sensors.pbtxt"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(LoadScenarioFile(kScenarios + name));
   }
@@ -636,6 +637,14 @@ const RangeCase kOutOfRange[] = {
     {"k1: 1.21", "k1: 0", "controller.super_twisting.k1"},
     {"k2: 0.72", "k2: nan", "controller.super_twisting.k2"},
     {"super_twisting { slope: 0.25", "super_twisting { slope: -1", "controller.super_twisting.slope"},
+    {"timing {", "sensors { position_sigma_m: -1 } timing {", "sensors.position_sigma_m"},
+    {"timing {", "sensors { velocity_sigma_mps: nan } timing {", "sensors.velocity_sigma_mps"},
+    {"timing {", "sensors { accel_sigma_mps2: 1e300 } timing {", "sensors.accel_sigma_mps2"},
+    {"timing {", "sensors { accel_interval_s: 0.015 } timing {", "sensors.accel_interval_s"},
+    {"timing {", "sensors { position_interval_s: 0.005 } timing {", "sensors.position_interval_s"},
+    {"timing {", "sensors { velocity_interval_s: 0 } timing {", "sensors.velocity_interval_s"},
+    {"timing {", "sensors { accel_bias_sigma_mps2: 0.1 accel_bias_mps2: [0, 0, 0.1] } timing {", "sensors.accel_bias_mps2"},
+    {"timing {", "sensors { accel_bias_mps2: [0, 0] } timing {", "sensors.accel_bias_mps2"},
 };
 
 TEST(ScenarioLoaderTest, EveryNumericFieldOutOfItsRangeIsRefusedWithFileLineAndField) {
@@ -696,6 +705,46 @@ TEST(ScenarioLoaderTest, AFolderIsNotAScenario) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
   }
+}
+
+// GIVEN a small campaign (2 controllers x 2 seeds, drawn positions, 4 s)
+// WHEN `swarm sweep --print-run 3` prints run 3's scenario and `swarm sim`
+// runs that text THEN its steady RMS error and TV(tau) are the campaign
+// row's, exactly; a run index out of range and a sweep with neither --out
+// nor --print-run are refused (exit 2).
+TEST(CliTest, SweepPrintRunGivesAScenarioThatRepeatsTheRun) {
+  const TempDir dir;
+  const std::string campaign = dir.Write(
+      "c.pbtxt", "base: \"" + kScenarios + "paper.pbtxt\"\nseeds: 2\nseed: 5\n"
+                 "grid { field: \"controller.type\" value: [\"LPF_SMC\", \"PD\"] }\n"
+                 "draw { field: \"vehicle[*].position_m[0]\" min: -20 max: 20 add: true }\nhorizon_s: 4\n");
+  ASSERT_EQ(RunCli("sweep " + campaign + " --out " + (dir.path() / "sw").string(), dir), 0);
+  const std::string run3 = (dir.path() / "run3.pbtxt").string();
+  ASSERT_EQ(std::system((std::string(SWARM_CLI_PATH) + " sweep " + campaign + " --print-run 3 > " + run3).c_str()), 0);
+  ASSERT_EQ(RunCli("sim " + run3 + " --out " + (dir.path() / "sim3").string(), dir), 0);
+  std::ifstream in(dir.path() / "sim3" / "summary.json");
+  const Json summary = Json::parse(in);
+  // Row of run 3 in runs.csv, by its header.
+  std::ifstream csv(dir.path() / "sw" / "runs.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  std::vector<std::string> names, row;
+  for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
+  while (std::getline(csv, line)) {
+    if (line.rfind("3,", 0) == 0) break;
+  }
+  for (std::stringstream r(line); std::getline(r, header, ',');) row.push_back(header);
+  ASSERT_GE(row.size(), names.size() - 1);  // the message column may be empty
+  const auto column = [&](const std::string& name) {
+    const size_t k = std::find(names.begin(), names.end(), name) - names.begin();
+    EXPECT_LT(k, row.size()) << name;
+    return k < row.size() ? std::stod(row[k]) : std::nan("");
+  };
+  EXPECT_EQ(column("rms_e_steady_m"), summary["fleet"]["rms_e_steady_m"].get<double>());
+  EXPECT_EQ(column("mean_tv_tau_per_s"), summary["fleet"]["mean_tv_tau_per_s"].get<double>());
+  EXPECT_EQ(summary["controller"]["type"], "pd");  // run 3: case 1 (PD), seed index 1
+  EXPECT_EQ(RunCli("sweep " + campaign + " --print-run 4", dir), 2);
+  EXPECT_EQ(RunCli("sweep " + campaign, dir), 2);
 }
 
 }  // namespace

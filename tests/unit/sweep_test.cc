@@ -68,6 +68,8 @@ TEST_F(SweepTest, TheExampleCampaignLoads) {
   EXPECT_EQ(p.cases, 1);
   EXPECT_EQ(p.runs(), 1000);
   EXPECT_EQ(p.columns.size(), 15u);
+  const LoadedCampaign q = LoadCampaignFile(std::string(SWARM_SOURCE_DIR) + "/scenarios/campaigns/sensors.pbtxt");
+  EXPECT_EQ(q.runs(), 5 * 4 * 50);
 }
 
 TEST_F(SweepTest, ARunCarriesItsCaseAndTheDrawsOfItsSeedIndexTheSameInEveryCase) {
