@@ -321,7 +321,7 @@ int AgentApp::Run() {
   // start-up timeout. The step timeout then counts from that first state
   // (OnState resets last_progress_), not from this agent's own start: with a
   // slow start-up the two can lie more than a step timeout apart.
-  const auto limit = [&] { return have_first_state_ ? o_.step_timeout_s : o_.startup_timeout_s; };
+  const auto limit = [&] { return have_first_state_ ? o_.step_timeout_s + runtime::kPlantSpeaksFirst_s : o_.startup_timeout_s; };
   // The listeners compute each step (pure: StepAssembler, core) and write its
   // error and command with one try each, which never sleeps; a write that
   // finds no room, and all telemetry (a writer that may block 5 s), is this

@@ -357,7 +357,9 @@ int MonitorApp::Run() {
   const double batch_wall_s = o_.realtime_factor > 0.0 ? 2.0 * dds::kTelemetryBatchSteps *
                                                              s_.scenario.timing.control_period_s / o_.realtime_factor
                                                        : 0.0;
-  const auto limit = [&] { return rows_.next() > 0 ? std::max(o_.step_timeout_s, batch_wall_s) : o_.startup_timeout_s; };
+  const auto limit = [&] {
+    return rows_.next() > 0 ? std::max(o_.step_timeout_s + runtime::kPlantSpeaksFirst_s, batch_wall_s) : o_.startup_timeout_s;
+  };
   const auto stalled = [&] {
     std::ostringstream msg;
     msg << "monitor: no complete telemetry for step " << rows_.next() << " within " << limit() << " s; missing vehicle";

@@ -43,6 +43,12 @@ std::string CheckRunId(const std::string& opt, const std::string& id);
 // The DDS partition of run `run_id`: every entity of a run's processes is in it.
 std::string RunPartition(const std::string& run_id);
 
+// Lockstep: the plant knows which vehicles a stalled step waits on, and
+// says so when the step timeout passes (PlantApp::MissingCommands). The
+// processes that wait on it (leader, agents, monitor) give it this much
+// longer, so that the cause, not "no clock from the plant", ends the run.
+inline constexpr double kPlantSpeaksFirst_s = 1.0;
+
 struct Options {
   std::string scenario;
   std::string run_id;              // --run-id, else $SWARM_RUN_ID; required
