@@ -379,6 +379,7 @@ int Sweep(const std::vector<std::string>& args) {
   if (!engine::ParseCommandLine(app, args)) return kOk;
   const engine::Shard shard = engine::ParseShard(shard_text);
   if (print_run < 0 && out.empty()) throw BadUsage("sweep: --out DIR is required (or --print-run R)");
+  if (print_run >= 0 && !out.empty()) throw BadUsage("sweep: --print-run runs nothing and writes no folder: drop --out");
   const engine::LoadedCampaign c = engine::LoadCampaignFile(campaign);
   if (print_run >= 0) {
     if (print_run >= c.runs()) {

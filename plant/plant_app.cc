@@ -175,9 +175,12 @@ void PlantApp::OnCommands(size_t g, const msg::CommandBatch& b, const dds::Write
 
 void PlantApp::OnCommand(size_t i, const msg::Command& m, const dds::WriterId& writer) {
   // Its own agent's writer: the one whose command answered its last
-  // answered step (none yet before its first). Another writer's rejected
-  // sample (anyone's on the domain, or a restarted agent's before its first
-  // answer) neither says that the agent lives nor answers for it.
+  // answered step (none yet before its first). Once there is one, another
+  // writer's rejected sample (anyone's on the domain, or a restarted agent's
+  // before its first answer) neither says that the agent lives nor answers
+  // for it; before the first answer any sample counts as a sign of life (the
+  // plant cannot tell yet). Without DDS-Security a forger whose valid command
+  // answers a step becomes the writer (docs/security.md, Limits).
   const bool own = answering_writer_[i] && *answering_writer_[i] == writer;
   const CommandGate::Verdict v =
       gate_->Offer(i, m.id(), m.step(), runtime::Finite(m), runtime::InputsFromMsg(m), m.holds(), own);

@@ -66,7 +66,8 @@ std::string DescribeScenario(const LoadedScenario& ls) {
       o << "sigma " << ss.accel_bias_sigma_mps2 << " m/s^2 (drawn per vehicle and axis)";
     }
     o << ", seed " << ss.seed << "\n";
-    if (c.has_pd && (ss.has_accel_bias || ss.accel_bias_sigma_mps2 > 0.0)) {
+    // Only the LPF-SMC's second-order surface (Eq. 31) reads the acceleration.
+    if (c.type == core::ControllerType::kLpfSmc && c.has_pd && (ss.has_accel_bias || ss.accel_bias_sigma_mps2 > 0.0)) {
       const double b = ss.has_accel_bias ? ss.accel_bias_mps2.cwiseAbs().maxCoeff() : ss.accel_bias_sigma_mps2;
       o << "    an accelerometer bias b gives a steady error of about b / kp = " << b / c.kp
         << " m on the second-order surface (Eq. 31; " << (ss.has_accel_bias ? "its largest axis" : "one sigma")

@@ -314,7 +314,7 @@ core::LinkModel ToLink(const Where& w, const config::Link& l, bool leader) {
   return m;
 }
 
-// The network and faults blocks, checked against the graph and the horizon.
+// The sensors block; sample intervals in whole control periods.
 core::SensorSpec ToSensors(const Where& w, const config::Sensors& c, double period) {
   core::SensorSpec s;
   const auto sigma = [&](const char* name, double v, double max) { return Within(w, name, v, 0.0, max); };
@@ -345,6 +345,7 @@ core::SensorSpec ToSensors(const Where& w, const config::Sensors& c, double peri
   return s;
 }
 
+// The network and faults blocks, checked against the graph and the horizon.
 void ToNetwork(const Where& w, const config::Scenario& p, core::Scenario* s) {
   core::NetworkSpec& net = s->network;
   const int n = static_cast<int>(s->vehicles.size());

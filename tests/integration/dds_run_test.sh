@@ -514,6 +514,17 @@ if "$swarm" run "$tmp/short.pbtxt" --agents-per-process 1 --inject-nan-at 2:50 -
 else
   bad "run with a NaN command failed: $(tail -n 2 "$tmp/nan.log")"
 fi
+# All five agents in one process (one command writer for five vehicles): the
+# same NaN is rejected, counted and answered with vehicle 2's inputs held,
+# and the run is otherwise unchanged (degraded, completed).
+"$swarm" run "$tmp/short.pbtxt" --agents-per-process 5 --inject-nan-at 2:50 --allow-degraded --out "$tmp/nan5" > "$tmp/nan5.log" 2>&1
+rc=$?
+if [ $rc -eq 0 ] && grep -q "vehicle 2's agent sent an invalid command for step 50" "$tmp/nan5/logs/plant.log" &&
+   [ "$(jq_of "$tmp/nan5/summary.json" '.health.vehicles[] | select(.id == 2) | .plant_rejected_commands')" = 1 ]; then
+  ok "one writer for five vehicles: agent 2's NaN at step 50 answers with its inputs held, counted once"
+else
+  bad "NaN with five agents in one process: exit $rc, $(grep 'invalid command' "$tmp/nan5/logs/plant.log" | head -n 1)"
+fi
 # A NaN as an agent's very first command: no writer has answered for the
 # vehicle yet, so the plant cannot tell it from anyone else's; the run fails
 # at the step timeout, naming the vehicle and why.
@@ -801,7 +812,9 @@ for role in plant leader monitor; do
   if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ $took -lt 8000 ] && no_outputs "$tmp/hk-$role/out"; then
     ok "by hand, $role killed -9: the 7 others exit 1 within $took ms, each naming the $role; no outputs"
   else
-    bad "by hand, $role killed -9: codes$codes after $took ms; not naming it:$unnamed"
+    said=""
+    for f in $unnamed; do said="$said; $f: $(grep -E 'failed|stopping|error' "$tmp/hk-$role/$f.log" | tail -n 1 | cut -c1-200)"; done
+    bad "by hand, $role killed -9: codes$codes after $took ms; not naming it:$unnamed$said"
   fi
   k=$((k + 1))
 done

@@ -710,8 +710,8 @@ TEST(ScenarioLoaderTest, AFolderIsNotAScenario) {
 // GIVEN a small campaign (2 controllers x 2 seeds, drawn positions, 4 s)
 // WHEN `swarm sweep --print-run 3` prints run 3's scenario and `swarm sim`
 // runs that text THEN its steady RMS error and TV(tau) are the campaign
-// row's, exactly; a run index out of range and a sweep with neither --out
-// nor --print-run are refused (exit 2).
+// row's, exactly; a run index out of range, a sweep with neither --out nor
+// --print-run, and --print-run with --out are refused (exit 2).
 TEST(CliTest, SweepPrintRunGivesAScenarioThatRepeatsTheRun) {
   const TempDir dir;
   const std::string campaign = dir.Write(
@@ -745,6 +745,8 @@ TEST(CliTest, SweepPrintRunGivesAScenarioThatRepeatsTheRun) {
   EXPECT_EQ(summary["controller"]["type"], "pd");  // run 3: case 1 (PD), seed index 1
   EXPECT_EQ(RunCli("sweep " + campaign + " --print-run 4", dir), 2);
   EXPECT_EQ(RunCli("sweep " + campaign, dir), 2);
+  EXPECT_EQ(RunCli("sweep " + campaign + " --print-run 1 --out " + (dir.path() / "x").string(), dir), 2);
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
 }
 
 }  // namespace

@@ -123,7 +123,8 @@ TEST(SensorsTest, BetweenSamplesVelocityIsHeldAndPositionDeadReckoned) {
 // GIVEN a drawn accelerometer bias of sigma 0.05 m/s^2 WHEN 4000 vehicles are
 // made THEN each keeps its bias at every step (noise-free here), and over
 // the vehicles the biases have mean within 4 standard errors of 0 and a
-// standard deviation within 5 % of 0.05 (standard error 1.1 %); the same
+// standard deviation within 5 % of 0.05 (12000 draws: standard error
+// 0.65 %); the same
 // vehicle and seed give the same bias, another seed another one; a given
 // bias is used as it is.
 TEST(SensorsTest, TheAccelerometerBiasIsConstantPerVehicleWithTheAskedSpread) {
