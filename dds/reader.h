@@ -59,7 +59,7 @@ class Reader {
   // std::runtime_error if Fast DDS refuses the topic or the DataReader.
   Reader(Participant& participant, const std::string& topic_name, Callback callback,
          const std::string& profile = kStreamReaderProfile)
-      : Reader(participant, topic_name, Sourced(std::move(callback), topic_name), profile) {}
+      : Reader(participant, topic_name, Sourced(std::move(callback)), profile) {}
   Reader(Participant& participant, const std::string& topic_name, SourcedCallback callback,
          const std::string& profile = kStreamReaderProfile)
       : listener_(std::move(callback)), alive_(participant.alive_token()), topic_name_(topic_name) {
@@ -119,8 +119,9 @@ class Reader {
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
 
  private:
-  static SourcedCallback Sourced(Callback cb, const std::string& topic_name) {
-    if (!cb) throw std::invalid_argument("DDS: Reader on '" + topic_name + "' needs a callback");
+  // Empty stays empty: the constructor refuses it.
+  static SourcedCallback Sourced(Callback cb) {
+    if (!cb) return {};
     return [cb = std::move(cb)](const T& sample, const WriterId&) { cb(sample); };
   }
 

@@ -416,6 +416,8 @@ std::string RunsCsv(const std::vector<std::string>& columns, const std::vector<C
   return o.str();
 }
 
+}  // namespace
+
 std::vector<CampaignRow> ParseRunsCsv(const std::string& path, size_t n_columns) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open");
@@ -458,6 +460,8 @@ std::vector<CampaignRow> ParseRunsCsv(const std::string& path, size_t n_columns)
   }
   return rows;
 }
+
+namespace {
 
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");

@@ -45,6 +45,11 @@ struct CampaignRow {
          mean_tv_tau_per_s = 0.0, rms_formation_error_steady_m = 0.0;
 };
 
+// The rows of a runs.csv that WriteCampaignResults wrote for a campaign of
+// n_columns varied values. Throws std::invalid_argument (file, line, what)
+// for anything else.
+std::vector<CampaignRow> ParseRunsCsv(const std::string& path, size_t n_columns);
+
 struct Shard {
   int index = 1, count = 1;  // 1-based: runs r with r % count == index - 1
 };

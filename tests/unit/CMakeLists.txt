@@ -41,6 +41,8 @@ swarm_unit_test(log_test swarm_cmdline log_test.cc)
 swarm_unit_test(summary_json_test swarm_engine summary_json_test.cc)
 swarm_unit_test(closed_loop_test swarm_engine closed_loop_test.cc)
 swarm_unit_test(sweep_test swarm_sweep sweep_test.cc)
+target_compile_definitions(sweep_test PRIVATE SWARM_CLI_PATH="$<TARGET_FILE:swarm>")
+add_dependencies(sweep_test swarm)
 swarm_unit_test(assumptions_test swarm_engine assumptions_test.cc)
 
 # The processes' logic: the leader's schedule, the agent's steps, the plant's command gate, the monitor's rows

@@ -707,47 +707,5 @@ TEST(ScenarioLoaderTest, AFolderIsNotAScenario) {
   }
 }
 
-// GIVEN a small campaign (2 controllers x 2 seeds, drawn positions, 4 s)
-// WHEN `swarm sweep --print-run 3` prints run 3's scenario and `swarm sim`
-// runs that text THEN its steady RMS error and TV(tau) are the campaign
-// row's, exactly; a run index out of range, a sweep with neither --out nor
-// --print-run, and --print-run with --out are refused (exit 2).
-TEST(CliTest, SweepPrintRunGivesAScenarioThatRepeatsTheRun) {
-  const TempDir dir;
-  const std::string campaign = dir.Write(
-      "c.pbtxt", "base: \"" + kScenarios + "paper.pbtxt\"\nseeds: 2\nseed: 5\n"
-                 "grid { field: \"controller.type\" value: [\"LPF_SMC\", \"PD\"] }\n"
-                 "draw { field: \"vehicle[*].position_m[0]\" min: -20 max: 20 add: true }\nhorizon_s: 4\n");
-  ASSERT_EQ(RunCli("sweep " + campaign + " --out " + (dir.path() / "sw").string(), dir), 0);
-  const std::string run3 = (dir.path() / "run3.pbtxt").string();
-  ASSERT_EQ(std::system((std::string(SWARM_CLI_PATH) + " sweep " + campaign + " --print-run 3 > " + run3).c_str()), 0);
-  ASSERT_EQ(RunCli("sim " + run3 + " --out " + (dir.path() / "sim3").string(), dir), 0);
-  std::ifstream in(dir.path() / "sim3" / "summary.json");
-  const Json summary = Json::parse(in);
-  // Row of run 3 in runs.csv, by its header.
-  std::ifstream csv(dir.path() / "sw" / "runs.csv");
-  std::string header, line;
-  std::getline(csv, header);
-  std::vector<std::string> names, row;
-  for (std::stringstream h(header); std::getline(h, line, ',');) names.push_back(line);
-  while (std::getline(csv, line)) {
-    if (line.rfind("3,", 0) == 0) break;
-  }
-  for (std::stringstream r(line); std::getline(r, header, ',');) row.push_back(header);
-  ASSERT_GE(row.size(), names.size() - 1);  // the message column may be empty
-  const auto column = [&](const std::string& name) {
-    const size_t k = std::find(names.begin(), names.end(), name) - names.begin();
-    EXPECT_LT(k, row.size()) << name;
-    return k < row.size() ? std::stod(row[k]) : std::nan("");
-  };
-  EXPECT_EQ(column("rms_e_steady_m"), summary["fleet"]["rms_e_steady_m"].get<double>());
-  EXPECT_EQ(column("mean_tv_tau_per_s"), summary["fleet"]["mean_tv_tau_per_s"].get<double>());
-  EXPECT_EQ(summary["controller"]["type"], "pd");  // run 3: case 1 (PD), seed index 1
-  EXPECT_EQ(RunCli("sweep " + campaign + " --print-run 4", dir), 2);
-  EXPECT_EQ(RunCli("sweep " + campaign, dir), 2);
-  EXPECT_EQ(RunCli("sweep " + campaign + " --print-run 1 --out " + (dir.path() / "x").string(), dir), 2);
-  EXPECT_FALSE(fs::exists(dir.path() / "x"));
-}
-
 }  // namespace
 }  // namespace swarm::engine

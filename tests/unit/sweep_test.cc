@@ -5,9 +5,14 @@
 // byte); bad campaigns and bad merges fail naming file, line and field.
 #include "engine/sweep/sweep.h"
 
+#include "engine/outputs/summary.h"
+
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -288,6 +293,39 @@ TEST_F(SweepTest, BadCampaignsNameFileLineAndField) {
   EXPECT_THROW(ParseShard("3/2"), std::invalid_argument);
   EXPECT_THROW(ParseShard("1-2"), std::invalid_argument);
   EXPECT_EQ(ParseShard("2/3").index, 2);
+}
+
+// Runs the swarm binary with `args`; returns its exit code.
+int RunCli(const std::string& args) {
+  const int status = std::system((std::string(SWARM_CLI_PATH) + " " + args).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// GIVEN the small campaign WHEN `swarm sweep --print-run 3` prints run 3's
+// scenario and `swarm sim` runs that text THEN its steady RMS error and
+// TV(tau) are the campaign row's, exactly; a run index out of range, a
+// sweep with neither --out nor --print-run, and --print-run with --out are
+// refused (exit 2, nothing written).
+TEST_F(SweepTest, PrintRunGivesAScenarioThatRepeatsTheRun) {
+  const std::string campaign = Small();
+  const std::string quiet = " > " + (dir_ / "cli.log").string() + " 2>&1";
+  ASSERT_EQ(RunCli("sweep " + campaign + " --out " + (dir_ / "sw").string() + quiet), 0);
+  const std::string run3 = (dir_ / "run3.pbtxt").string();
+  ASSERT_EQ(RunCli("sweep " + campaign + " --print-run 3 > " + run3), 0);
+  ASSERT_EQ(RunCli("sim " + run3 + " --out " + (dir_ / "sim3").string() + quiet), 0);
+  std::ifstream in(dir_ / "sim3" / "summary.json");
+  const Json summary = Json::parse(in);
+  const std::vector<CampaignRow> rows =
+      ParseRunsCsv((dir_ / "sw" / "runs.csv").string(), LoadCampaignFile(campaign).columns.size());
+  ASSERT_EQ(rows.size(), 6u);
+  ASSERT_EQ(rows[3].run, 3);
+  EXPECT_EQ(rows[3].rms_e_steady_m, summary["fleet"]["rms_e_steady_m"].get<double>());
+  EXPECT_EQ(rows[3].mean_tv_tau_per_s, summary["fleet"]["mean_tv_tau_per_s"].get<double>());
+  EXPECT_EQ(summary["controller"]["type"], "implicit_super_twisting");  // run 3: case 1, seed index 0
+  EXPECT_EQ(RunCli("sweep " + campaign + " --print-run 6" + quiet), 2);
+  EXPECT_EQ(RunCli("sweep " + campaign + quiet), 2);
+  EXPECT_EQ(RunCli("sweep " + campaign + " --print-run 1 --out " + (dir_ / "x").string() + quiet), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 
 }  // namespace
