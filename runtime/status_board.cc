@@ -63,7 +63,9 @@ StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, Identit
       notify_(std::move(notify)),
       status_pub_(p, dds::StatusTopic(), dds::kStatusWriterProfile),
       own_hub_(hub == nullptr ? std::make_unique<StatusHub>(p) : nullptr),
-      hub_(hub == nullptr ? own_hub_.get() : hub) {
+      hub_(hub == nullptr ? own_hub_.get() : hub),
+      last_wake_ns_(Clock::now().time_since_epoch().count()),
+      awake_since_ns_(last_wake_ns_.load()) {
   hub_->Add(this);
   Write(RunState::kStarting, "");
   beat_thread_ = std::thread([this] { BeatLoop(); });
@@ -110,6 +112,7 @@ void StatusBoard::BeatLoop() {
   std::unique_lock<std::mutex> lock(beat_mu_);
   for (;;) {
     if (beat_cv_.wait_for(lock, kBeatPeriod, [this] { return stop_beat_; })) return;
+    Woke(Clock::now());
     if (beat_due_ && !beat_due_()) continue;
     const RunState state = last_state_;
     const std::string message = last_message_;
@@ -117,6 +120,21 @@ void StatusBoard::BeatLoop() {
     Write(state, message);
     lock.lock();
   }
+}
+
+void StatusBoard::Woke(Clock::time_point now) {
+  const int64_t at = now.time_since_epoch().count();
+  const int64_t before = last_wake_ns_.load();
+  if (at <= before) return;
+  if (std::chrono::nanoseconds(at - before) > kBeatPeriod + kOwnStallSlack) awake_since_ns_.store(at);
+  last_wake_ns_.store(at);
+}
+
+Clock::time_point StatusBoard::AwakeSince() const {
+  const Clock::time_point now = Clock::now();
+  const Clock::time_point last_wake{Clock::duration(last_wake_ns_.load())};
+  if (now - last_wake > kBeatPeriod + kOwnStallSlack) return now;
+  return Clock::time_point{Clock::duration(awake_since_ns_.load())};
 }
 
 void StatusBoard::SetMembers(size_t members) {
@@ -246,12 +264,13 @@ void StatusBoard::Alive(uint32_t id) {
 }
 
 std::string StatusBoard::Gone(Clock::time_point now) const {
+  const Clock::time_point awake = AwakeSince();
   std::lock_guard<std::mutex> lock(mu_);
   std::string gone;
   for (uint32_t id : watched_) {
     const auto it = seen_.find(id);
     if (it == seen_.end() || it->second.status.state() == static_cast<uint32_t>(RunState::kDone)) continue;
-    if (now - it->second.at > kSilentLimit) {
+    if (now - std::max(it->second.at, awake) > kSilentLimit) {
       gone += (gone.empty() ? "" : ", ") + std::string(id >= kLeaderStatusId ? "the " : "") + StatusName(id);
     }
   }
@@ -306,7 +325,7 @@ std::vector<uint32_t> StatusBoard::Agreeing() const {
 
 bool Silent(const StatusBoard& status, uint32_t id, Clock::time_point last_sample, Clock::time_point now) {
   const std::optional<Clock::time_point> heard = status.LastHeard(id);
-  const Clock::time_point last = heard ? std::max(last_sample, *heard) : last_sample;
+  const Clock::time_point last = std::max(heard ? std::max(last_sample, *heard) : last_sample, status.AwakeSince());
   return now - last > kSilentLimit;
 }
 

@@ -4,6 +4,7 @@
 // failure, a mismatch, a process gone silent.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -54,6 +55,15 @@ inline constexpr std::chrono::seconds kSilentLimit{3};
 // kSilentLimit, so one fault that takes several is named whole: a dead
 // process is named 4.2 s (at most about 4.3 s) after its last heartbeat.
 inline constexpr std::chrono::milliseconds kGoneGrace{1200};
+// A process can only judge others by what it heard while it ran. When its
+// own beat thread wakes more than kOwnStallSlack after its period (the
+// process was frozen, or not scheduled), it was deaf meanwhile, and what
+// reached it then may still wait in its receive queues: every process it
+// follows gets a fresh kSilentLimit from that moment, and while its beat
+// thread is that late it names nobody gone. Without this an agent frozen for
+// 4.5 s (or for 1.5 s under a flood that filled its queues) named the plant,
+// the leader and the monitor gone on waking, instead of being named itself.
+inline constexpr std::chrono::milliseconds kOwnStallSlack{500};
 
 class StatusBoard;
 
@@ -114,6 +124,15 @@ class StatusBoard {
   // A data sample from process `id` (its telemetry, its command): it lives,
   // as if it had sent a status (Silent, Gone).
   void Alive(uint32_t id);
+  // The beat thread woke at `now` (public for tests): a wake later than
+  // kBeatPeriod + kOwnStallSlack after the previous one marks an own stall
+  // (kOwnStallSlack).
+  void Woke(Clock::time_point now);
+  // Since when this process has been awake without an own stall (its
+  // construction, or the end of its latest stall): nobody it follows can have
+  // been silent, as far as it knows, for longer than since then. While its
+  // beat thread is overdue (a stall in progress, or just over) it is now.
+  Clock::time_point AwakeSince() const;
   // The processes this one depends on (status ids); Gone() watches them.
   void Watch(std::vector<uint32_t> ids);
   // "the plant, the monitor": the watched processes heard at least once,
@@ -167,11 +186,16 @@ class StatusBoard {
   dds::Writer<msg::Status, msg::StatusPubSubType> status_pub_;
   std::unique_ptr<StatusHub> own_hub_;  // when no hub was given
   StatusHub* hub_;
+  // Steady-clock nanoseconds: the beat thread's latest wake, and the end of
+  // the latest own stall (or construction).
+  std::atomic<int64_t> last_wake_ns_;
+  std::atomic<int64_t> awake_since_ns_;
   std::thread beat_thread_;
 };
 
 // True when process `id` has been silent for more than kSilentLimit at `now`:
-// no sample of its own since `last_sample` and no status (heartbeat) either.
+// no sample of its own since `last_sample`, no status (heartbeat) either, and
+// not since `status`'s own process last stalled (StatusBoard::AwakeSince).
 bool Silent(const StatusBoard& status, uint32_t id, Clock::time_point last_sample, Clock::time_point now);
 
 }  // namespace swarm::runtime

@@ -87,6 +87,29 @@ TEST_F(StatusBoardTest, AWatchedProcessThatStopsBeatingIsGoneAfterTheLimit) {
   EXPECT_NE(plant->Trouble().find("agent 5 is gone"), std::string::npos) << plant->Trouble();
 }
 
+TEST_F(StatusBoardTest, AfterItsOwnStallAProcessGivesEveryoneAFreshLimit) {
+  ASSERT_NO_FATAL_FAILURE(StartHeard(5));
+  plant->Watch({5});
+  agent.reset();  // agent 5 beats no more
+  const Clock::time_point last = *plant->LastHeard(5);
+  ASSERT_EQ(plant->Gone(last + kSilentLimit + milliseconds(100)), "agent 5");
+  // GIVEN the plant's own beat thread wakes 5 s after the last status of
+  // agent 5 (its previous wake was at most one period before that status:
+  // the plant was frozen about 4 s and heard nothing meanwhile), THEN nobody
+  // is silent, to it, for longer than since it woke...
+  const Clock::time_point woke = last + std::chrono::seconds(5);
+  plant->Woke(woke);
+  EXPECT_EQ(plant->AwakeSince(), woke);
+  EXPECT_EQ(plant->Gone(woke + kSilentLimit - milliseconds(100)), "");
+  EXPECT_FALSE(Silent(*plant, 5, last, woke + kSilentLimit - milliseconds(100)));
+  // ...and a process that stays silent is named the limit after the wake.
+  EXPECT_EQ(plant->Gone(woke + kSilentLimit + milliseconds(100)), "agent 5");
+  EXPECT_TRUE(Silent(*plant, 5, last, woke + kSilentLimit + milliseconds(100)));
+  // A wake on time (kBeatPeriod + a little) is no stall.
+  plant->Woke(woke + kBeatPeriod + kOwnStallSlack - milliseconds(10));
+  EXPECT_EQ(plant->AwakeSince(), woke);
+}
+
 TEST_F(StatusBoardTest, AProcessThatSaidDoneMayLeave) {
   ASSERT_NO_FATAL_FAILURE(StartHeard(2));
   plant->Watch({2});

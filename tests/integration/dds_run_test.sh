@@ -23,8 +23,9 @@
 #      cannot follow the run still completes, counting missed commands;
 #   8. eth0 sent no packet during the DDS runs (loopback-only profile);
 #   9. run integrity: two runs on one domain never mix (9a); a process with
-#      another scenario is refused (9b); a frozen agent in real time makes the
-#      run degraded, exit 3 (9c); kill -9 of the plant, leader or monitor is
+#      another scenario is refused (9b); an agent frozen in lockstep longer
+#      than the silence limit blames nobody on waking (9c0); a frozen agent in
+#      real time makes the run degraded, exit 3 (9c); kill -9 of the plant, leader or monitor is
 #      named, by the launcher and by hand (9d, 9e); SIGTERM is said (9f);
 #      out-of-range input is exit 2 (9g); in real time a killed agent is a
 #      lost vehicle, the run goes on degraded (9h), and with --restart-agents
@@ -678,6 +679,34 @@ else
   bad "scenario mismatch: exit codes$codes; not naming agent 3 and both hashes ($hash_ok, $hash_kp):$unnamed; $first: $(tail -n 2 "$tmp/mism/$first.log" 2>/dev/null | head -c 400)"
 fi
 
+# 9c0. A frozen agent in lockstep (SIGSTOP for 4.5 s, more than the 3 s after
+#      which a silent process is named gone): on waking it must not name the
+#      plant, the leader or the monitor gone (it heard nothing because it was
+#      frozen itself: runtime::kOwnStallSlack); the run either goes on, equal
+#      to the engine, or fails naming agent 2, and nobody else is blamed.
+"$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --out "$tmp/frozenls" > "$tmp/frozenls.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+wait_for_t "$tmp/frozenls.log" "t =    5"
+victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 2 ')
+kill -STOP "$victim"; sleep 4.5; kill -CONT "$victim"
+wait "$launcher"
+rc=$?
+# What each process waited for when the launcher stopped it ("(at the stop:
+# ... agent 1 is gone)": it had been stopped by then) is a report, not blame.
+blamed=$(grep -hE "(the plant|the leader|the monitor|agent [13-9][0-9]*)( is| are|,) .*gone|vehicles? [13-9][0-9]* .*gone" "$tmp/frozenls/logs/"*.log "$tmp/frozenls.log" 2>/dev/null | grep -v "(at the stop: " | head -n 2 | cut -c1-200)
+outcome=""
+if [ $rc -eq 1 ] && grep -qE "^swarm run: .*(agent 2 is gone|agent of vehicle 2 is gone|vehicle 2 lost)" "$tmp/frozenls.log"; then
+  outcome="failed naming agent 2"
+elif { [ $rc -eq 0 ] || [ $rc -eq 3 ]; } && cmp -s "$tmp/p20-sim/timeseries.csv" "$tmp/frozenls/timeseries.csv"; then
+  outcome="went on, equal to the engine"
+fi
+if [ -n "$victim" ] && [ -n "$outcome" ] && [ -z "$blamed" ]; then
+  ok "an agent frozen 4.5 s in lockstep blames nobody on waking: the run $outcome (exit $rc)"
+else
+  bad "an agent frozen 4.5 s in lockstep (pid ${victim:-not found}): exit $rc; blamed: ${blamed:-nobody}; $(grep -E '^swarm run:' "$tmp/frozenls.log" | tail -n 2 | cut -c1-300)"
+fi
+
 # 9c. A frozen agent in real time (SIGSTOP for 1.5 s at 5x): the run completes,
 #     says it is degraded on the console and in summary.json, and exits 3; the
 #     plant counts vehicle 3 lost while frozen and takes it back after SIGCONT.
@@ -809,12 +838,33 @@ for role in plant leader monitor; do
     [ $f = $role ] && continue
     grep -qE "${L}swarm_[a-z]+: failed: .*the $role is gone" "$tmp/hk-$role/$f.log" || unnamed="$unnamed $f"
   done
-  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ $took -lt 8000 ] && no_outputs "$tmp/hk-$role/out"; then
-    ok "by hand, $role killed -9: the 7 others exit 1 within $took ms, each naming the $role; no outputs"
+  # When each named it, from its log's time stamp: a dead process is named
+  # at most about 4.3 s after its last heartbeat (runtime/status_board.h);
+  # 7 s leaves a loaded host 2.7 s. Exiting takes DDS teardown on top, which
+  # a loaded host stretches: 15 s only asks that nobody hangs on.
+  named=$(python3 - "$start" "$role" "$tmp/hk-$role" <<'PY'
+import datetime, os, re, sys
+start_ms, role, d = int(sys.argv[1]) // 1000000, sys.argv[2], sys.argv[3]
+worst, who = -1, ""
+for f in ["plant", "leader", "monitor"] + ["agent%d" % i for i in range(1, 6)]:
+    if f == role: continue
+    for line in open(os.path.join(d, f + ".log"), errors="replace"):
+        m = re.match(r"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d+)Z \w+ swarm_\w+: failed: .*the %s is gone" % role, line)
+        if m:
+            t = datetime.datetime.fromisoformat(m.group(1)).replace(tzinfo=datetime.timezone.utc).timestamp() * 1000
+            if t - start_ms > worst: worst, who = int(t - start_ms), f
+            break
+print(worst, who)
+PY
+)
+  named_ms=${named%% *}
+  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ "${named_ms:--1}" -ge 0 ] && [ "$named_ms" -lt 7000 ] && [ $took -lt 15000 ] &&
+     no_outputs "$tmp/hk-$role/out"; then
+    ok "by hand, $role killed -9: the 7 others name the $role within $named_ms ms (last: ${named#* }) and exit 1 within $took ms; no outputs"
   else
     said=""
     for f in $unnamed; do said="$said; $f: $(grep -E 'failed|stopping|error' "$tmp/hk-$role/$f.log" | tail -n 1 | cut -c1-200)"; done
-    bad "by hand, $role killed -9: codes$codes after $took ms; not naming it:$unnamed$said"
+    bad "by hand, $role killed -9: codes$codes after $took ms, all named it after ${named_ms:-?} ms (last: ${named#* }); not naming it:$unnamed$said"
   fi
   k=$((k + 1))
 done

@@ -157,7 +157,7 @@ if [ -n "$frozen" ] && [ $rc -eq 3 ] && [ $flood_rc -eq 0 ] && cmp -s "$tmp/sim/
    [ "${sent:-0}" -gt 10000 ] && grep -q '"status": "degraded"' "$tmp/flooded/summary.json"; then
   ok "flooded plain run, agent 2 frozen 1.5 s in it: exit 3 (degraded), identical to the engine; $(cut -d: -f2 "$tmp/flood.log" | cut -d, -f1-2); counted:$counts"
 else
-  bad "flooded plain run: agent 2 frozen: ${frozen:-no (not found)}, exit $rc, flood exit $flood_rc ($(cat "$tmp/flood.log")), identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && echo yes || echo no), not counted:$missing;$counts"
+  bad "flooded plain run: agent 2 frozen: ${frozen:-no (not found)}, exit $rc, flood exit $flood_rc ($(cat "$tmp/flood.log")), identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && echo yes || echo no), not counted:$missing;$counts; $(grep -E '^swarm run:' "$tmp/flooded.log" | tail -n 3 | cut -c1-300)"
 fi
 "$swarm" run "$scenario" --secure=sign --agents-per-process 1 --domain $flood_domain --run-id "sflood-$$" --out "$tmp/sflooded" > "$tmp/sflooded.log" 2>&1 &
 launcher=$!
