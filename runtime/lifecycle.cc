@@ -9,6 +9,8 @@ namespace swarm::runtime {
 namespace {
 
 std::atomic<int> g_stop{0};
+// RunMain's process name ("swarm_plant"), for last words said where they arise.
+std::string g_program;  // NOLINT: set once by RunMain, before any thread that fails
 
 void OnSignal(int sig) { g_stop.store(sig); }
 
@@ -37,8 +39,11 @@ int RunMain(const std::string& name, const std::function<int()>& body) {
   // The last words, one log line each (the launcher appends to the same log):
   // "<name>: bad input: ...", "<name>: failed: ...", "<name>: stopped by ...".
   const auto say = [&](const std::string& kind, const std::string& what) { engine::log::Error(name + ": " + kind + what); };
+  g_program = name;
   try {
     return body();
+  } catch (const Said&) {
+    return kExitRuntime;  // Fail() logged it when it arose, before the teardown
   } catch (const BadUsage& e) {
     say("bad input: ", std::string(e.what()) + " (see --help)");
     return kExitBadInput;
@@ -54,9 +59,14 @@ int RunMain(const std::string& name, const std::function<int()>& body) {
   }
 }
 
+void SayFailed(const std::string& message) {
+  engine::log::Error((g_program.empty() ? std::string() : g_program + ": ") + "failed: " + message);
+}
+
 void Fail(StatusBoard& status, const std::string& message) {
   status.Publish(RunState::kFailed, message);
-  throw std::runtime_error(message);
+  SayFailed(message);
+  throw Said(message);
 }
 
 Party MatchedAtLeast(std::function<int()> matched, int want, std::string who) {
@@ -79,9 +89,10 @@ namespace {
 // (the beat thread repeats it) before this process leaves.
 [[noreturn]] void FailAtStartup(StatusBoard& status, const std::string& message) {
   status.Publish(RunState::kFailed, message);
+  SayFailed(message);
   const auto until = Clock::now() + kStartupFailureLinger;
   while (Clock::now() < until && !StopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  throw std::runtime_error(message);
+  throw Said(message);
 }
 }  // namespace
 

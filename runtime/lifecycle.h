@@ -33,7 +33,14 @@ struct StopRequest : std::runtime_error {
 // Runs body(), mapping exceptions to exit codes with a one-line message.
 int RunMain(const std::string& name, const std::function<int()>& body);
 
-// Publishes `failed` with the message, then throws it as std::runtime_error.
+// A failure whose last words were logged where it arose (Fail): RunMain
+// returns 1 for it without saying it again.
+struct Said : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// Publishes `failed` with the message, logs "<name>: failed: <message>" at
+// once (not after the teardown, which takes seconds: the log's time stamp is
+// when the process knew), then throws it as Said.
 [[noreturn]] void Fail(StatusBoard& status, const std::string& message);
 
 // A party a process waits for at start-up: returns "" when ready, otherwise

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dds/topics.h"
+#include "engine/cmdline/log.h"
 
 namespace swarm::runtime {
 namespace {
@@ -126,8 +127,13 @@ void StatusBoard::Woke(Clock::time_point now) {
   const int64_t at = now.time_since_epoch().count();
   const int64_t before = last_wake_ns_.load();
   if (at <= before) return;
-  if (std::chrono::nanoseconds(at - before) > kBeatPeriod + kOwnStallSlack) awake_since_ns_.store(at);
   last_wake_ns_.store(at);
+  const auto gap = std::chrono::nanoseconds(at - before);
+  if (gap <= kBeatPeriod + kOwnStallSlack) return;
+  awake_since_ns_.store(at);
+  engine::log::Info(StatusName(my_id_) + ": own stall: its heartbeat thread woke " +
+                    std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(gap - kBeatPeriod).count()) +
+                    " ms late; everyone it watches gets a fresh " + std::to_string(kSilentLimit.count()) + " s");
 }
 
 Clock::time_point StatusBoard::AwakeSince() const {

@@ -838,10 +838,14 @@ for role in plant leader monitor; do
     [ $f = $role ] && continue
     grep -qE "${L}swarm_[a-z]+: failed: .*the $role is gone" "$tmp/hk-$role/$f.log" || unnamed="$unnamed $f"
   done
-  # When each named it, from its log's time stamp: a dead process is named
-  # at most about 4.3 s after its last heartbeat (runtime/status_board.h);
-  # 7 s leaves a loaded host 2.7 s. Exiting takes DDS teardown on top, which
-  # a loaded host stretches: 15 s only asks that nobody hangs on.
+  # When each named it, from its log's time stamp (runtime::Fail logs where
+  # the failure arises, before the teardown): the first names a dead process
+  # 4.2 s after its last heartbeat at the earliest; measured here 5.5-6.2 s
+  # after the kill, and the others, who relay it, up to 7.7 s (a process
+  # that is done first waits 2 s for the dead monitor to acknowledge its
+  # last samples). 9 s leaves a loaded host 1.3 s more. Exiting takes the DDS
+  # teardown on top, which a loaded host stretches (9 s in one CI run): 15 s
+  # only asks that nobody hangs on.
   named=$(python3 - "$start" "$role" "$tmp/hk-$role" <<'PY'
 import datetime, os, re, sys
 start_ms, role, d = int(sys.argv[1]) // 1000000, sys.argv[2], sys.argv[3]
@@ -858,7 +862,7 @@ print(worst, who)
 PY
 )
   named_ms=${named%% *}
-  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ "${named_ms:--1}" -ge 0 ] && [ "$named_ms" -lt 7000 ] && [ $took -lt 15000 ] &&
+  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ "${named_ms:--1}" -ge 0 ] && [ "$named_ms" -lt 9000 ] && [ $took -lt 15000 ] &&
      no_outputs "$tmp/hk-$role/out"; then
     ok "by hand, $role killed -9: the 7 others name the $role within $named_ms ms (last: ${named#* }) and exit 1 within $took ms; no outputs"
   else
