@@ -188,7 +188,7 @@ void AgentApp::Advance() {
       tm.t_s(t);
       // Logged: the true errors (the controller's are of what it measured).
       runtime::SetSignals(
-          engine::SampleOf(state, sensors_.perfect() ? track : agent_.Track(state, *steps_.leader()), c), &tm);
+          engine::SampleOf(state, agent_.LoggedTrack(track, sensors_.perfect(), state, *steps_.leader()), c), &tm);
       runtime::SetLinks(links, neighbour_ids_, &tm);
       tm.rejected_samples(Rejected());
       cstate_ = c.out.next;
@@ -321,7 +321,7 @@ int AgentApp::Run() {
   // start-up timeout. The step timeout then counts from that first state
   // (OnState resets last_progress_), not from this agent's own start: with a
   // slow start-up the two can lie more than a step timeout apart.
-  const auto limit = [&] { return have_first_state_ ? o_.step_timeout_s + runtime::kPlantSpeaksFirst_s : o_.startup_timeout_s; };
+  const auto limit = [&] { return have_first_state_ ? runtime::WaiterStepTimeout_s(o_) : o_.startup_timeout_s; };
   // The listeners compute each step (pure: StepAssembler, core) and write its
   // error and command with one try each, which never sleeps; a write that
   // finds no room, and all telemetry (a writer that may block 5 s), is this

@@ -44,6 +44,13 @@ class Agent {
         std::vector<int> neighbour_indices, std::shared_ptr<const Controller> controller);
 
   TrackResult Track(const Measurement& own, const LeaderBroadcast& leader) const;
+  // What is logged: the track of the true state. `measured` (Track of what
+  // the sensors gave) is that already when the sensors are perfect, then
+  // truth and measurement are one; otherwise Track(truth, leader).
+  TrackResult LoggedTrack(const TrackResult& measured, bool perfect_sensors, const Measurement& truth,
+                          const LeaderBroadcast& leader) const {
+    return perfect_sensors ? measured : Track(truth, leader);
+  }
   ControlResult Control(const ControllerState& state, const TrackResult& track,
                         const std::vector<ErrorTriple>& neighbour_errors, const Measurement& own) const;
   // The same with some edges dropped (core/network.h): a null error leaves

@@ -161,7 +161,7 @@ int LeaderApp::Run() {
   status_->Publish(runtime::RunState::kReady);
   std::unique_lock<std::mutex> lock(mu_);
   // Once the plant has started (a clock came, and OnClock set last_progress_): the step timeout.
-  const auto limit = [&] { return clock_step_ >= 0 ? o_.step_timeout_s + runtime::kPlantSpeaksFirst_s : o_.startup_timeout_s; };
+  const auto limit = [&] { return clock_step_ >= 0 ? runtime::WaiterStepTimeout_s(o_) : o_.startup_timeout_s; };
   const auto stalled = [&] {
     const double quiet = std::chrono::duration<double>(Clock::now() - last_progress_).count();
     char line[160];

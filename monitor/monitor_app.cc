@@ -358,7 +358,7 @@ int MonitorApp::Run() {
                                                              s_.scenario.timing.control_period_s / o_.realtime_factor
                                                        : 0.0;
   const auto limit = [&] {
-    return rows_.next() > 0 ? std::max(o_.step_timeout_s + runtime::kPlantSpeaksFirst_s, batch_wall_s) : o_.startup_timeout_s;
+    return rows_.next() > 0 ? std::max(runtime::WaiterStepTimeout_s(o_), batch_wall_s) : o_.startup_timeout_s;
   };
   const auto stalled = [&] {
     std::ostringstream msg;

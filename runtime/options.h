@@ -70,6 +70,10 @@ struct Options {
   engine::SummaryOptions summary;  // monitor: --steady-from, --tail-from, --band
 };
 
+// Lockstep: how long the leader, the agents and the monitor wait without
+// progress before they fail (the step timeout plus kPlantSpeaksFirst_s).
+inline double WaiterStepTimeout_s(const Options& o) { return o.step_timeout_s + kPlantSpeaksFirst_s; }
+
 // The checks of engine/cmdline/run_options.h, throwing BadUsage.
 // --realtime's value: a number in [kRealtimeMin, kRealtimeMax]; throws BadUsage.
 double ParseRealtimeFactor(const std::string& opt, const std::string& v);

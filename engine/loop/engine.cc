@@ -99,7 +99,8 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
       vl.late = links[i].counts().late + feeds[i].counts().late;
       const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, sensed[i]);
       // Logged: the true errors (the controller's are of what it measured).
-      rec.vehicles[i] = SampleOf(meas[i], sensors[i].perfect() ? track[i] : agents_[i].Track(meas[i], seen_leader[i]), c);
+      rec.vehicles[i] =
+          SampleOf(meas[i], agents_[i].LoggedTrack(track[i], sensors[i].perfect(), meas[i], seen_leader[i]), c);
       cstate[i] = c.out.next;
       inputs[i] = c.inputs;
     }
