@@ -364,7 +364,7 @@ int PlantApp::Run() {
       if (step_due_) {
         step_due_ = false;
         if (!NextStep()) break;
-      } else if (Clock::now() - last_progress_ > runtime::Ms(o_.step_timeout_s)) {
+      } else if (Clock::now() - last_progress_ - status_->DeafSince(last_progress_) > runtime::Ms(o_.step_timeout_s)) {
         failure_ = MissingCommands();
       }
     }

@@ -1,5 +1,6 @@
 #include "runtime/lifecycle.h"
 
+#include <algorithm>
 #include <csignal>
 #include <thread>
 
@@ -10,7 +11,7 @@ namespace {
 
 std::atomic<int> g_stop{0};
 // RunMain's process name ("swarm_plant"), for last words said where they arise.
-std::string g_program;  // NOLINT: set once by RunMain, before any thread that fails
+std::string g_program;  // NOLINT: set once, by the process's outer RunMain, before any thread starts
 
 void OnSignal(int sig) { g_stop.store(sig); }
 
@@ -39,7 +40,7 @@ int RunMain(const std::string& name, const std::function<int()>& body) {
   // The last words, one log line each (the launcher appends to the same log):
   // "<name>: bad input: ...", "<name>: failed: ...", "<name>: stopped by ...".
   const auto say = [&](const std::string& kind, const std::string& what) { engine::log::Error(name + ": " + kind + what); };
-  g_program = name;
+  if (g_program.empty()) g_program = name;  // the process's outer RunMain, before any thread (agents nest one per controller)
   try {
     return body();
   } catch (const Said&) {
@@ -64,8 +65,8 @@ void SayFailed(const std::string& message) {
 }
 
 void Fail(StatusBoard& status, const std::string& message) {
+  SayFailed(message);  // first: Publish may wait up to 2 s for a dead reader's acknowledgement
   status.Publish(RunState::kFailed, message);
-  SayFailed(message);
   throw Said(message);
 }
 
@@ -88,8 +89,8 @@ namespace {
 // instead. So the failed status stays announced for kStartupFailureLinger
 // (the beat thread repeats it) before this process leaves.
 [[noreturn]] void FailAtStartup(StatusBoard& status, const std::string& message) {
-  status.Publish(RunState::kFailed, message);
   SayFailed(message);
+  status.Publish(RunState::kFailed, message);
   const auto until = Clock::now() + kStartupFailureLinger;
   while (Clock::now() < until && !StopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   throw Said(message);
@@ -130,7 +131,9 @@ void WatchOnce(StatusBoard& status, const std::function<double()>& limit_s, cons
     engine::log::Warn("(at the stop: " + stalled() + ")");
     Fail(status, trouble);
   }
-  if (Clock::now() - last_progress > Ms(limit_s())) Fail(status, stalled());
+  // Not counting the time this process was deaf itself (StatusBoard::DeafSince):
+  // frozen, it could not progress either.
+  if (Clock::now() - last_progress - status.DeafSince(last_progress) > Ms(limit_s())) Fail(status, stalled());
 }
 
 void Watch(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, StatusBoard& status,

@@ -38,9 +38,9 @@ int RunMain(const std::string& name, const std::function<int()>& body);
 struct Said : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-// Publishes `failed` with the message, logs "<name>: failed: <message>" at
-// once (not after the teardown, which takes seconds: the log's time stamp is
-// when the process knew), then throws it as Said.
+// Logs "<name>: failed: <message>" at once (not after the teardown, which
+// takes seconds: the log's time stamp is when the process knew), publishes
+// `failed` with the message, then throws it as Said.
 [[noreturn]] void Fail(StatusBoard& status, const std::string& message);
 
 // A party a process waits for at start-up: returns "" when ready, otherwise
@@ -65,7 +65,9 @@ void WaitForParties(const std::vector<Party>& parties, StatusBoard& status, cons
 // With `lock` held on the mutex the listeners use (they notify `cv` on
 // progress and update `last_progress`), waits until done(). Throws
 // StopRequest on SIGINT/SIGTERM; fails on status.Trouble(); when nothing has
-// progressed for limit_s() seconds, fails with stalled(). Returns once done().
+// progressed for limit_s() seconds (not counting the time the process was
+// deaf itself, StatusBoard::DeafSince), fails with stalled().
+// Returns once done().
 // One look of Watch: stop requested, trouble, or no progress for limit_s().
 void WatchOnce(StatusBoard& status, const std::function<double()>& limit_s,
                const std::chrono::steady_clock::time_point& last_progress, const std::function<std::string()>& stalled);

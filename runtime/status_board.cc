@@ -65,8 +65,7 @@ StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, Identit
       status_pub_(p, dds::StatusTopic(), dds::kStatusWriterProfile),
       own_hub_(hub == nullptr ? std::make_unique<StatusHub>(p) : nullptr),
       hub_(hub == nullptr ? own_hub_.get() : hub),
-      last_wake_ns_(Clock::now().time_since_epoch().count()),
-      awake_since_ns_(last_wake_ns_.load()) {
+      due_ticks_((Clock::now() + kBeatPeriod).time_since_epoch().count()) {
   hub_->Add(this);
   Write(RunState::kStarting, "");
   beat_thread_ = std::thread([this] { BeatLoop(); });
@@ -112,8 +111,10 @@ StatusBoard::~StatusBoard() {
 void StatusBoard::BeatLoop() {
   std::unique_lock<std::mutex> lock(beat_mu_);
   for (;;) {
-    if (beat_cv_.wait_for(lock, kBeatPeriod, [this] { return stop_beat_; })) return;
-    Woke(Clock::now());
+    const Clock::time_point due = Clock::now() + kBeatPeriod;
+    due_ticks_.store(due.time_since_epoch().count());
+    if (beat_cv_.wait_until(lock, due, [this] { return stop_beat_; })) return;
+    Woke(due, Clock::now());
     if (beat_due_ && !beat_due_()) continue;
     const RunState state = last_state_;
     const std::string message = last_message_;
@@ -123,24 +124,29 @@ void StatusBoard::BeatLoop() {
   }
 }
 
-void StatusBoard::Woke(Clock::time_point now) {
-  const int64_t at = now.time_since_epoch().count();
-  const int64_t before = last_wake_ns_.load();
-  if (at <= before) return;
-  last_wake_ns_.store(at);
-  const auto gap = std::chrono::nanoseconds(at - before);
-  if (gap <= kBeatPeriod + kOwnStallSlack) return;
-  awake_since_ns_.store(at);
+void StatusBoard::Woke(Clock::time_point due, Clock::time_point now) {
+  const Clock::duration late = now - due;
+  if (late <= kOwnStallSlack) return;
+  {
+    std::lock_guard<std::mutex> lock(stall_mu_);
+    stalls_.emplace_back(now, late);
+    if (stalls_.size() > kStallsKept) stalls_.pop_front();
+  }
   engine::log::Info(StatusName(my_id_) + ": own stall: its heartbeat thread woke " +
-                    std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(gap - kBeatPeriod).count()) +
-                    " ms late; everyone it watches gets a fresh " + std::to_string(kSilentLimit.count()) + " s");
+                    std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(late).count()) +
+                    " ms late; that time is not counted against the processes it watches");
 }
 
-Clock::time_point StatusBoard::AwakeSince() const {
+Clock::duration StatusBoard::DeafSince(Clock::time_point since) const {
   const Clock::time_point now = Clock::now();
-  const Clock::time_point last_wake{Clock::duration(last_wake_ns_.load())};
-  if (now - last_wake > kBeatPeriod + kOwnStallSlack) return now;
-  return Clock::time_point{Clock::duration(awake_since_ns_.load())};
+  const Clock::time_point due{Clock::duration(due_ticks_.load())};
+  Clock::duration deaf = Clock::duration::zero();
+  if (now - due > kOwnStallSlack && now > since) deaf = now - std::max(due, since);  // overdue right now
+  std::lock_guard<std::mutex> lock(stall_mu_);
+  for (auto it = stalls_.rbegin(); it != stalls_.rend() && it->first > since; ++it) {
+    deaf += std::min(it->second, it->first - since);
+  }
+  return deaf;
 }
 
 void StatusBoard::SetMembers(size_t members) {
@@ -270,13 +276,18 @@ void StatusBoard::Alive(uint32_t id) {
 }
 
 std::string StatusBoard::Gone(Clock::time_point now) const {
-  const Clock::time_point awake = AwakeSince();
-  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<std::pair<uint32_t, Clock::time_point>> heard;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (uint32_t id : watched_) {
+      const auto it = seen_.find(id);
+      if (it == seen_.end() || it->second.status.state() == static_cast<uint32_t>(RunState::kDone)) continue;
+      heard.emplace_back(id, it->second.at);
+    }
+  }
   std::string gone;
-  for (uint32_t id : watched_) {
-    const auto it = seen_.find(id);
-    if (it == seen_.end() || it->second.status.state() == static_cast<uint32_t>(RunState::kDone)) continue;
-    if (now - std::max(it->second.at, awake) > kSilentLimit) {
+  for (const auto& [id, at] : heard) {
+    if (now - at - DeafSince(at) > kSilentLimit) {
       gone += (gone.empty() ? "" : ", ") + std::string(id >= kLeaderStatusId ? "the " : "") + StatusName(id);
     }
   }
@@ -331,8 +342,8 @@ std::vector<uint32_t> StatusBoard::Agreeing() const {
 
 bool Silent(const StatusBoard& status, uint32_t id, Clock::time_point last_sample, Clock::time_point now) {
   const std::optional<Clock::time_point> heard = status.LastHeard(id);
-  const Clock::time_point last = std::max(heard ? std::max(last_sample, *heard) : last_sample, status.AwakeSince());
-  return now - last > kSilentLimit;
+  const Clock::time_point last = heard ? std::max(last_sample, *heard) : last_sample;
+  return now - last - status.DeafSince(last) > kSilentLimit;
 }
 
 }  // namespace swarm::runtime

@@ -8,12 +8,14 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "dds/participant.h"
@@ -56,14 +58,16 @@ inline constexpr std::chrono::seconds kSilentLimit{3};
 // process is named 4.2 s (at most about 4.3 s) after its last heartbeat.
 inline constexpr std::chrono::milliseconds kGoneGrace{1200};
 // A process can only judge others by what it heard while it ran. When its
-// own beat thread wakes more than kOwnStallSlack after its period (the
-// process was frozen, or not scheduled), it was deaf meanwhile, and what
-// reached it then may still wait in its receive queues: every process it
-// follows gets a fresh kSilentLimit from that moment, and while its beat
-// thread is that late it names nobody gone. Without this an agent frozen for
-// 4.5 s (or for 1.5 s under a flood that filled its queues) named the plant,
-// the leader and the monitor gone on waking, instead of being named itself.
-inline constexpr std::chrono::milliseconds kOwnStallSlack{500};
+// own beat thread wakes more than kOwnStallSlack after it was due (the
+// process was frozen, or not scheduled), it was deaf for that long: the
+// silence of the processes it follows, and its own lack of progress, are
+// counted without that time (StatusBoard::DeafSince), and without the time
+// its beat thread is overdue right now. Only what was lost is given back, so
+// a process that stalls often still names a dead peer after kSilentLimit of
+// its own awake time. Without this an agent frozen for 4.5 s (or for 1.5 s
+// under a flood that filled its queues) named the plant, the leader and the
+// monitor gone on waking, instead of being named itself.
+inline constexpr std::chrono::milliseconds kOwnStallSlack{200};
 
 class StatusBoard;
 
@@ -124,15 +128,13 @@ class StatusBoard {
   // A data sample from process `id` (its telemetry, its command): it lives,
   // as if it had sent a status (Silent, Gone).
   void Alive(uint32_t id);
-  // The beat thread woke at `now` (public for tests): a wake later than
-  // kBeatPeriod + kOwnStallSlack after the previous one marks an own stall
-  // (kOwnStallSlack).
-  void Woke(Clock::time_point now);
-  // Since when this process has been awake without an own stall (its
-  // construction, or the end of its latest stall): nobody it follows can have
-  // been silent, as far as it knows, for longer than since then. While its
-  // beat thread is overdue (a stall in progress, or just over) it is now.
-  Clock::time_point AwakeSince() const;
+  // The beat thread, due at `due`, woke at `now` (public for tests): more
+  // than kOwnStallSlack late is an own stall of that length, ending at `now`.
+  void Woke(Clock::time_point due, Clock::time_point now);
+  // How long this process was deaf (its own stalls, kOwnStallSlack) after
+  // `since`: the part of each stall after `since`, plus how long its beat
+  // thread is overdue at this moment (a stall in progress, or just over).
+  Clock::duration DeafSince(Clock::time_point since) const;
   // The processes this one depends on (status ids); Gone() watches them.
   void Watch(std::vector<uint32_t> ids);
   // "the plant, the monitor": the watched processes heard at least once,
@@ -186,16 +188,18 @@ class StatusBoard {
   dds::Writer<msg::Status, msg::StatusPubSubType> status_pub_;
   std::unique_ptr<StatusHub> own_hub_;  // when no hub was given
   StatusHub* hub_;
-  // Steady-clock nanoseconds: the beat thread's latest wake, and the end of
-  // the latest own stall (or construction).
-  std::atomic<int64_t> last_wake_ns_;
-  std::atomic<int64_t> awake_since_ns_;
+  // When the beat thread is next due (steady-clock ticks), and the latest
+  // own stalls (end, length), the newest last; at most kStallsKept.
+  static constexpr size_t kStallsKept = 32;
+  std::atomic<Clock::rep> due_ticks_;
+  mutable std::mutex stall_mu_;
+  std::deque<std::pair<Clock::time_point, Clock::duration>> stalls_;
   std::thread beat_thread_;
 };
 
 // True when process `id` has been silent for more than kSilentLimit at `now`:
-// no sample of its own since `last_sample`, no status (heartbeat) either, and
-// not since `status`'s own process last stalled (StatusBoard::AwakeSince).
+// no sample of its own since `last_sample` and no status (heartbeat) either,
+// not counting the time `status`'s own process was deaf (DeafSince).
 bool Silent(const StatusBoard& status, uint32_t id, Clock::time_point last_sample, Clock::time_point now);
 
 }  // namespace swarm::runtime

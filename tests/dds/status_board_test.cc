@@ -62,12 +62,12 @@ TEST_F(StatusBoardTest, SilentCountsFromTheLatestOfSampleAndHeartbeat) {
   // A heartbeat keeps a process whose last sample is old alive...
   EXPECT_FALSE(Silent(*plant, 3, long_ago, heard + kSilentLimit - milliseconds(100)));
   // ...until it, too, is older than the limit.
-  EXPECT_TRUE(Silent(*plant, 3, long_ago, heard + kSilentLimit + milliseconds(100)));
+  EXPECT_TRUE(Silent(*plant, 3, long_ago, heard + plant->DeafSince(heard) + kSilentLimit + milliseconds(100)));
   // A recent sample counts as much as a heartbeat.
   EXPECT_FALSE(Silent(*plant, 3, heard + std::chrono::seconds(10), heard + std::chrono::seconds(12)));
   // Never heard on the status topic: only the sample counts.
   EXPECT_FALSE(Silent(*plant, 4, heard, heard + kSilentLimit - milliseconds(100)));
-  EXPECT_TRUE(Silent(*plant, 4, heard, heard + kSilentLimit + milliseconds(100)));
+  EXPECT_TRUE(Silent(*plant, 4, heard, heard + plant->DeafSince(heard) + kSilentLimit + milliseconds(100)));
 }
 
 TEST_F(StatusBoardTest, AWatchedProcessThatStopsBeatingIsGoneAfterTheLimit) {
@@ -81,33 +81,37 @@ TEST_F(StatusBoardTest, AWatchedProcessThatStopsBeatingIsGoneAfterTheLimit) {
   // THEN it is named once it has been silent for the limit.
   agent.reset();
   const Clock::time_point last = *plant->LastHeard(5);
+  // (plus any time the plant itself was deaf since: a loaded host, StatusBoard::DeafSince)
   EXPECT_EQ(plant->Gone(last + kSilentLimit - milliseconds(100)), "");
-  EXPECT_EQ(plant->Gone(last + kSilentLimit + milliseconds(100)), "agent 5");
+  EXPECT_EQ(plant->Gone(last + plant->DeafSince(last) + kSilentLimit + milliseconds(100)), "agent 5");
   ASSERT_TRUE(WaitUntil([&] { return !plant->Trouble().empty(); }, kSilentLimit + std::chrono::seconds(2)));
   EXPECT_NE(plant->Trouble().find("agent 5 is gone"), std::string::npos) << plant->Trouble();
 }
 
-TEST_F(StatusBoardTest, AfterItsOwnStallAProcessGivesEveryoneAFreshLimit) {
+TEST_F(StatusBoardTest, TheTimeAProcessWasFrozenItselfIsNotCountedAgainstOthers) {
   ASSERT_NO_FATAL_FAILURE(StartHeard(5));
   plant->Watch({5});
   agent.reset();  // agent 5 beats no more
   const Clock::time_point last = *plant->LastHeard(5);
-  ASSERT_EQ(plant->Gone(last + kSilentLimit + milliseconds(100)), "agent 5");
-  // GIVEN the plant's own beat thread wakes 5 s after the last status of
-  // agent 5 (its previous wake was at most one period before that status:
-  // the plant was frozen about 4 s and heard nothing meanwhile), THEN nobody
-  // is silent, to it, for longer than since it woke...
+  const Clock::duration base = plant->DeafSince(last);  // zero unless this host stalled the plant meanwhile
+  // GIVEN the plant's own beat thread, due 1 s after agent 5's last status,
+  // woke only 4 s later (the plant was frozen 4 s and heard nothing)...
   const Clock::time_point woke = last + std::chrono::seconds(5);
-  plant->Woke(woke);
-  EXPECT_EQ(plant->AwakeSince(), woke);
-  EXPECT_EQ(plant->Gone(woke + kSilentLimit - milliseconds(100)), "");
-  EXPECT_FALSE(Silent(*plant, 5, last, woke + kSilentLimit - milliseconds(100)));
-  // ...and a process that stays silent is named the limit after the wake.
-  EXPECT_EQ(plant->Gone(woke + kSilentLimit + milliseconds(100)), "agent 5");
-  EXPECT_TRUE(Silent(*plant, 5, last, woke + kSilentLimit + milliseconds(100)));
-  // A wake on time (kBeatPeriod + a little) is no stall.
-  plant->Woke(woke + kBeatPeriod + kOwnStallSlack - milliseconds(10));
-  EXPECT_EQ(plant->AwakeSince(), woke);
+  plant->Woke(last + std::chrono::seconds(1), woke);
+  EXPECT_EQ(plant->DeafSince(last), base + std::chrono::seconds(4));
+  EXPECT_EQ(plant->DeafSince(woke - std::chrono::seconds(1)), std::chrono::seconds(1)) << "only the part after `since`";
+  EXPECT_EQ(plant->DeafSince(woke), Clock::duration::zero()) << "a stall before `since` does not count";
+  // THEN agent 5's silence counts those 4 s out: 2 s at `woke` + 1 s...
+  EXPECT_EQ(plant->Gone(woke + std::chrono::seconds(1)), "");
+  EXPECT_FALSE(Silent(*plant, 5, last, woke + std::chrono::seconds(1)));
+  // ...and it is named once it has been silent for the limit of the plant's
+  // own awake time: 7 s + 100 ms after its last status.
+  const Clock::time_point named = last + base + std::chrono::seconds(4) + kSilentLimit + milliseconds(100);
+  EXPECT_EQ(plant->Gone(named), "agent 5");
+  EXPECT_TRUE(Silent(*plant, 5, last, named));
+  // A wake less than kOwnStallSlack late is no stall.
+  plant->Woke(woke + kBeatPeriod, woke + kBeatPeriod + kOwnStallSlack - milliseconds(10));
+  EXPECT_EQ(plant->DeafSince(last), base + std::chrono::seconds(4));
 }
 
 TEST_F(StatusBoardTest, AProcessThatSaidDoneMayLeave) {

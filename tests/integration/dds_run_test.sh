@@ -25,7 +25,8 @@
 #   9. run integrity: two runs on one domain never mix (9a); a process with
 #      another scenario is refused (9b); an agent frozen in lockstep longer
 #      than the silence limit blames nobody on waking (9c0); a frozen agent in
-#      real time makes the run degraded, exit 3 (9c); kill -9 of the plant, leader or monitor is
+#      real time makes the run degraded, exit 3 (9c), and one frozen longer
+#      than its own step watchdog rejoins (9c1); kill -9 of the plant, leader or monitor is
 #      named, by the launcher and by hand (9d, 9e); SIGTERM is said (9f);
 #      out-of-range input is exit 2 (9g); in real time a killed agent is a
 #      lost vehicle, the run goes on degraded (9h), and with --restart-agents
@@ -692,9 +693,15 @@ victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 2 ')
 kill -STOP "$victim"; sleep 4.5; kill -CONT "$victim"
 wait "$launcher"
 rc=$?
-# What each process waited for when the launcher stopped it ("(at the stop:
-# ... agent 1 is gone)": it had been stopped by then) is a report, not blame.
-blamed=$(grep -hE "(the plant|the leader|the monitor|agent [13-9][0-9]*)( is| are|,) .*gone|vehicles? [13-9][0-9]* .*gone" "$tmp/frozenls/logs/"*.log "$tmp/frozenls.log" 2>/dev/null | grep -v "(at the stop: " | head -n 2 | cut -c1-200)
+# Blame: a "gone" verdict whose list of names holds anyone but agent 2
+# ("agent 2: the plant, the leader, the monitor are gone", "the agent of
+# vehicle 1, 2 is gone"). What each process waited for when the launcher
+# stopped it ("(at the stop: ... agent 1 is gone)": it had been stopped by
+# then) is a report, not blame.
+blamed=$(grep -hE "(is|are) gone" "$tmp/frozenls/logs/"*.log "$tmp/frozenls.log" 2>/dev/null | grep -v "(at the stop: " |
+         grep -oE "(((the (plant|leader|monitor))|agent [0-9]+)(, )?)+ (is|are) gone|vehicles? [0-9, ]+ is gone" |
+         grep -vE "^(agent 2|vehicle 2) is gone$" | head -n 2 | tr '\n' ';')
+blamed_lines=$(grep -hE "(is|are) gone" "$tmp/frozenls/logs/"*.log 2>/dev/null | grep -v "(at the stop: " | cut -c1-200 | head -n 3)
 outcome=""
 if [ $rc -eq 1 ] && grep -qE "^swarm run: .*(agent 2 is gone|agent of vehicle 2 is gone|vehicle 2 lost)" "$tmp/frozenls.log"; then
   outcome="failed naming agent 2"
@@ -704,7 +711,7 @@ fi
 if [ -n "$victim" ] && [ -n "$outcome" ] && [ -z "$blamed" ]; then
   ok "an agent frozen 4.5 s in lockstep blames nobody on waking: the run $outcome (exit $rc)"
 else
-  bad "an agent frozen 4.5 s in lockstep (pid ${victim:-not found}): exit $rc; blamed: ${blamed:-nobody}; $(grep -E '^swarm run:' "$tmp/frozenls.log" | tail -n 2 | cut -c1-300)"
+  bad "an agent frozen 4.5 s in lockstep (pid ${victim:-not found}): exit $rc; blamed: ${blamed:-nobody} ($blamed_lines); $(grep -E '^swarm run:' "$tmp/frozenls.log" | tail -n 2 | cut -c1-300)"
 fi
 
 # 9c. A frozen agent in real time (SIGSTOP for 1.5 s at 5x): the run completes,
@@ -723,9 +730,29 @@ if [ $rc -eq 3 ] && grep -q '"status": "degraded"' "$tmp/frozen/summary.json" &&
    grep -q "swarm run: the run is DEGRADED: .*commands missed by the plant" "$tmp/frozen.log" &&
    grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/frozen.log" &&
    grep -qE "${L}plant: vehicle 3 back at step" "$tmp/frozen/logs/plant.log"; then
-  ok "an agent frozen 1.5 s at 5x real time: exit 3, degraded ($missed missed commands; $(grep -o 'vehicle 3 lost from t = [0-9.]* s[^;]*back at t = [0-9.]* s' "$tmp/frozen.log")) on the console and in summary.json"
+  ok "an agent frozen 1.5 s at 5x real time: exit 3, degraded ($missed missed commands; $(grep -oE 'vehicle 3 lost from t = [0-9.]+ s( \([^)]*\))?, back at t = [0-9.]+ s' "$tmp/frozen.log")) on the console and in summary.json"
 else
   bad "frozen agent: exit $rc, missed '$missed', $(grep -E 'DEGRADED|swarm run:' "$tmp/frozen.log" | tail -n 2)"
+fi
+
+# 9c1. The same at 1x for 12 s, longer than the agent's own step watchdog
+#      (10 s + 1 s): on waking it does not fail by that watchdog (its own
+#      stall restarts it, runtime::WatchOnce) but rejoins; exit 3, vehicle 3
+#      lost and back, nobody failed.
+"$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --realtime=1 --out "$tmp/frozen12" > "$tmp/frozen12.log" 2>&1 &
+launcher=$!
+launched+=("$launcher")
+wait_for_t "$tmp/frozen12.log" "t =    5"
+victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
+kill -STOP "$victim"; sleep 12; kill -CONT "$victim"
+wait "$launcher"
+rc=$?
+if [ -n "$victim" ] && [ $rc -eq 3 ] && grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/frozen12.log" &&
+   grep -qE "${L}agent 3: own stall: its heartbeat thread woke [0-9]+ ms late" "$tmp/frozen12/logs/agent3.log" &&
+   ! grep -qE "${L}swarm_[a-z]+: failed:" "$tmp/frozen12/logs/"*.log; then
+  ok "an agent frozen 12 s at 1x real time rejoins, not failed by its own watchdog: exit 3 ($(grep -oE 'vehicle 3 lost from t = [0-9.]+ s( \([^)]*\))?, back at t = [0-9.]+ s' "$tmp/frozen12.log"))"
+else
+  bad "agent frozen 12 s at 1x (pid ${victim:-not found}): exit $rc; $(grep -hE 'failed:|^swarm run:' "$tmp/frozen12.log" "$tmp/frozen12/logs/"*.log 2>/dev/null | tail -n 3 | cut -c1-300)"
 fi
 
 # 9h. Real time: kill -9 of agent 3 mid-run. The run goes on without it (the
@@ -794,7 +821,7 @@ elif ! grep -q "vehicle 3 lost" "$tmp/rtre/logs/plant.log" 2>/dev/null && grep -
   lost_and_back="never lost (restarted within the plant's loss limit)"
 fi
 if [ $rc -eq 3 ] && grep -q "swarm run: agent 3 restarted" "$tmp/rtre.log" && [ "$lost_and_back" != no ] && [ "$tail_ok" = yes ]; then
-  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(grep -o 'vehicle 3 lost from t = [0-9.]* s[^;]*back at t = [0-9.]* s' "$tmp/rtre.log" || echo "$lost_and_back")), controlling at the horizon; exit 3"
+  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(grep -oE 'vehicle 3 lost from t = [0-9.]+ s( \([^)]*\))?, back at t = [0-9.]+ s' "$tmp/rtre.log" || echo "$lost_and_back")), controlling at the horizon; exit 3"
 else
   bad "--restart-agents: exit $rc, vehicle 3 at the end: $tail_ok; $(grep -E '^swarm run:' "$tmp/rtre.log" | tail -n 3)"
 fi
@@ -839,13 +866,14 @@ for role in plant leader monitor; do
     grep -qE "${L}swarm_[a-z]+: failed: .*the $role is gone" "$tmp/hk-$role/$f.log" || unnamed="$unnamed $f"
   done
   # When each named it, from its log's time stamp (runtime::Fail logs where
-  # the failure arises, before the teardown): the first names a dead process
-  # 4.2 s after its last heartbeat at the earliest; measured here 5.5-6.2 s
-  # after the kill, and the others, who relay it, up to 7.7 s (a process
-  # that is done first waits 2 s for the dead monitor to acknowledge its
-  # last samples). 9 s leaves a loaded host 1.3 s more. Exiting takes the DDS
-  # teardown on top, which a loaded host stretches (9 s in one CI run): 15 s
-  # only asks that nobody hangs on.
+  # the failure arises, before it publishes and tears down): the first names
+  # a dead process 4.2 s after its last heartbeat, 3.2-4.3 s after the kill
+  # (measured 3.9-4.3 s); the others relay it at once, or, when they had
+  # finished their steps first, after waiting 2 s for the dead monitor to
+  # acknowledge their last samples (measured 5.9 s). 8 s leaves a loaded
+  # host 2 s more. Exiting takes the teardown on top (acknowledgement waits
+  # of up to 2 s each), which a loaded host stretches (9 s in one CI run):
+  # 15 s only asks that nobody hangs on.
   named=$(python3 - "$start" "$role" "$tmp/hk-$role" <<'PY'
 import datetime, os, re, sys
 start_ms, role, d = int(sys.argv[1]) // 1000000, sys.argv[2], sys.argv[3]
@@ -862,7 +890,7 @@ print(worst, who)
 PY
 )
   named_ms=${named%% *}
-  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ "${named_ms:--1}" -ge 0 ] && [ "$named_ms" -lt 9000 ] && [ $took -lt 15000 ] &&
+  if [ "$codes" = " 1 1 1 1 1 1 1" ] && [ -z "$unnamed" ] && [ "${named_ms:--1}" -ge 0 ] && [ "$named_ms" -lt 8000 ] && [ $took -lt 15000 ] &&
      no_outputs "$tmp/hk-$role/out"; then
     ok "by hand, $role killed -9: the 7 others name the $role within $named_ms ms (last: ${named#* }) and exit 1 within $took ms; no outputs"
   else
