@@ -64,8 +64,8 @@ inline constexpr std::chrono::milliseconds kGoneGrace{1200};
 // counted without that time (StatusBoard::DeafSince), and without the time
 // its beat thread is overdue right now. Only what was lost is given back, so
 // a process that stalls often still names a dead peer after kSilentLimit of
-// its own awake time. Without this an agent frozen for 4.5 s (or for 1.5 s
-// under a flood that filled its queues) named the plant, the leader and the
+// its own awake time. Without this an agent frozen for 4.5 s (or for 4 s under a
+// flood that filled its queues) named the plant, the leader and the
 // monitor gone on waking, instead of being named itself.
 inline constexpr std::chrono::milliseconds kOwnStallSlack{200};
 

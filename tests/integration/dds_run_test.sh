@@ -623,6 +623,23 @@ hand_wait() {
 }
 # Waits until file $1 shows simulated time $2 (as printed: "t =    5").
 wait_for_t() { for _ in $(seq 1 600); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1; }
+# Runs `swarm run` of p20 with one process per agent and the extra flags
+# $4..., output in $tmp/$1; at t = 5 s freezes agent $2 for $3 s (SIGSTOP,
+# then SIGCONT). Sets `victim` (its pid, empty if not found) and `rc`.
+freeze_agent_run() {
+  local name=$1 id=$2 seconds=$3
+  shift 3
+  "$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
+  local launcher=$!
+  launched+=("$launcher")
+  wait_for_t "$tmp/$name.log" "t =    5"
+  victim=$(pgrep -P "$launcher" -f "swarm_agent --id $id ")
+  if [ -n "$victim" ]; then kill -STOP "$victim"; sleep "$seconds"; kill -CONT "$victim"; fi
+  wait "$launcher"
+  rc=$?
+}
+# "vehicle 3 lost from t = 5.1 s (...), back at t = 9.4 s" from a launcher's log $1.
+lost_and_back_of() { grep -oE 'vehicle 3 lost from t = [0-9.]+ s( \([^)]*\))?, back at t = [0-9.]+ s' "$1"; }
 # No outputs that pretend to be complete. `swarm run` also removes the *.partial
 # files a killed monitor leaves; by hand they stay, named as such.
 no_outputs() { [ ! -e "$1/timeseries.csv" ] && [ ! -e "$1/summary.json" ] && [ ! -e "$1/report.md" ]; }
@@ -685,14 +702,7 @@ fi
 #      plant, the leader or the monitor gone (it heard nothing because it was
 #      frozen itself: runtime::kOwnStallSlack); the run either goes on, equal
 #      to the engine, or fails naming agent 2, and nobody else is blamed.
-"$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --out "$tmp/frozenls" > "$tmp/frozenls.log" 2>&1 &
-launcher=$!
-launched+=("$launcher")
-wait_for_t "$tmp/frozenls.log" "t =    5"
-victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 2 ')
-kill -STOP "$victim"; sleep 4.5; kill -CONT "$victim"
-wait "$launcher"
-rc=$?
+freeze_agent_run frozenls 2 4.5
 # Blame: a "gone" verdict whose list of names holds anyone but agent 2
 # ("agent 2: the plant, the leader, the monitor are gone", "the agent of
 # vehicle 1, 2 is gone"). What each process waited for when the launcher
@@ -717,20 +727,13 @@ fi
 # 9c. A frozen agent in real time (SIGSTOP for 1.5 s at 5x): the run completes,
 #     says it is degraded on the console and in summary.json, and exits 3; the
 #     plant counts vehicle 3 lost while frozen and takes it back after SIGCONT.
-"$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --realtime=5 --out "$tmp/frozen" > "$tmp/frozen.log" 2>&1 &
-launcher=$!
-launched+=("$launcher")
-wait_for_t "$tmp/frozen.log" "t =    5"
-victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
-kill -STOP "$victim"; sleep 1.5; kill -CONT "$victim"
-wait "$launcher"
-rc=$?
+freeze_agent_run frozen 3 1.5 --realtime=5
 missed=$(jq_of "$tmp/frozen/summary.json" .health.plant_missed_commands)
 if [ $rc -eq 3 ] && grep -q '"status": "degraded"' "$tmp/frozen/summary.json" && [ "${missed:-0}" -gt 0 ] &&
    grep -q "swarm run: the run is DEGRADED: .*commands missed by the plant" "$tmp/frozen.log" &&
    grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/frozen.log" &&
    grep -qE "${L}plant: vehicle 3 back at step" "$tmp/frozen/logs/plant.log"; then
-  ok "an agent frozen 1.5 s at 5x real time: exit 3, degraded ($missed missed commands; $(grep -oE 'vehicle 3 lost from t = [0-9.]+ s( \([^)]*\))?, back at t = [0-9.]+ s' "$tmp/frozen.log")) on the console and in summary.json"
+  ok "an agent frozen 1.5 s at 5x real time: exit 3, degraded ($missed missed commands; $(lost_and_back_of "$tmp/frozen.log")) on the console and in summary.json"
 else
   bad "frozen agent: exit $rc, missed '$missed', $(grep -E 'DEGRADED|swarm run:' "$tmp/frozen.log" | tail -n 2)"
 fi
@@ -739,18 +742,11 @@ fi
 #      (10 s + 1 s): on waking it does not fail by that watchdog (its own
 #      stall restarts it, runtime::WatchOnce) but rejoins; exit 3, vehicle 3
 #      lost and back, nobody failed.
-"$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --realtime=1 --out "$tmp/frozen12" > "$tmp/frozen12.log" 2>&1 &
-launcher=$!
-launched+=("$launcher")
-wait_for_t "$tmp/frozen12.log" "t =    5"
-victim=$(pgrep -P "$launcher" -f 'swarm_agent --id 3 ')
-kill -STOP "$victim"; sleep 12; kill -CONT "$victim"
-wait "$launcher"
-rc=$?
+freeze_agent_run frozen12 3 12 --realtime=1
 if [ -n "$victim" ] && [ $rc -eq 3 ] && grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/frozen12.log" &&
    grep -qE "${L}agent 3: own stall: its heartbeat thread woke [0-9]+ ms late" "$tmp/frozen12/logs/agent3.log" &&
    ! grep -qE "${L}swarm_[a-z]+: failed:" "$tmp/frozen12/logs/"*.log; then
-  ok "an agent frozen 12 s at 1x real time rejoins, not failed by its own watchdog: exit 3 ($(grep -oE 'vehicle 3 lost from t = [0-9.]+ s( \([^)]*\))?, back at t = [0-9.]+ s' "$tmp/frozen12.log"))"
+  ok "an agent frozen 12 s at 1x real time rejoins, not failed by its own watchdog: exit 3 ($(lost_and_back_of "$tmp/frozen12.log"))"
 else
   bad "agent frozen 12 s at 1x (pid ${victim:-not found}): exit $rc; $(grep -hE 'failed:|^swarm run:' "$tmp/frozen12.log" "$tmp/frozen12/logs/"*.log 2>/dev/null | tail -n 3 | cut -c1-300)"
 fi
@@ -821,7 +817,7 @@ elif ! grep -q "vehicle 3 lost" "$tmp/rtre/logs/plant.log" 2>/dev/null && grep -
   lost_and_back="never lost (restarted within the plant's loss limit)"
 fi
 if [ $rc -eq 3 ] && grep -q "swarm run: agent 3 restarted" "$tmp/rtre.log" && [ "$lost_and_back" != no ] && [ "$tail_ok" = yes ]; then
-  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(grep -oE 'vehicle 3 lost from t = [0-9.]+ s( \([^)]*\))?, back at t = [0-9.]+ s' "$tmp/rtre.log" || echo "$lost_and_back")), controlling at the horizon; exit 3"
+  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(lost_and_back_of "$tmp/rtre.log" || echo "$lost_and_back")), controlling at the horizon; exit 3"
 else
   bad "--restart-agents: exit $rc, vehicle 3 at the end: $tail_ok; $(grep -E '^swarm run:' "$tmp/rtre.log" | tail -n 3)"
 fi
@@ -868,7 +864,7 @@ for role in plant leader monitor; do
   # When each named it, from its log's time stamp (runtime::Fail logs where
   # the failure arises, before it publishes and tears down): the first names
   # a dead process 4.2 s after its last heartbeat, 3.2-4.3 s after the kill
-  # (measured 3.9-4.3 s); the others relay it at once, or, when they had
+  # (measured 3.7-4.3 s); the others relay it at once, or, when they had
   # finished their steps first, after waiting 2 s for the dead monitor to
   # acknowledge their last samples (measured 5.9 s). 8 s leaves a loaded
   # host 2 s more. Exiting takes the teardown on top (acknowledgement waits
