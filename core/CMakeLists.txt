@@ -1,6 +1,7 @@
 # Pure math: Eigen only. No I/O library, no Fast DDS, no Protobuf may be linked
 # here; tests/unit/core_purity_test checks that no such header is included.
 add_library(swarm_core STATIC
+  actuators.cc
   agent.cc
   bounds.cc
   chattering.cc

@@ -13,14 +13,18 @@ LeaderBroadcast MakeBroadcast(const LeaderState& s, FrameType frame) {
 }
 
 Agent::Agent(Clearance clearance, double lambda, std::vector<NeighbourError> neighbour_weights,
-             std::vector<int> neighbour_indices, std::shared_ptr<const Controller> controller)
+             std::vector<int> neighbour_indices, std::shared_ptr<const Controller> controller,
+             ActuatorLimits limits, double period_s)
     : clearance_(std::move(clearance)),
       lambda_(lambda),
       neighbours_(std::move(neighbour_weights)),
       neighbour_indices_(std::move(neighbour_indices)),
-      controller_(std::move(controller)) {
+      controller_(std::move(controller)),
+      limits_(limits),
+      period_s_(period_s) {
   SWARM_ASSERT(neighbours_.size() == neighbour_indices_.size());
   SWARM_ASSERT(controller_ != nullptr);
+  SWARM_ASSERT(!limits_.enabled || period_s_ > 0.0);
 }
 
 TrackResult Agent::Track(const Measurement& own, const LeaderBroadcast& leader) const {
@@ -31,17 +35,17 @@ TrackResult Agent::Track(const Measurement& own, const LeaderBroadcast& leader) 
 }
 
 ControlResult Agent::Control(const ControllerState& state, const TrackResult& track,
-                             const std::vector<ErrorTriple>& neighbour_errors,
-                             const Measurement& own) const {
+                             const std::vector<ErrorTriple>& neighbour_errors, const Measurement& own,
+                             const AircraftInputs* previous) const {
   std::vector<const ErrorTriple*> live;
   live.reserve(neighbour_errors.size());
   for (const ErrorTriple& e : neighbour_errors) live.push_back(&e);
-  return Control(state, track, live, own);
+  return Control(state, track, live, own, previous);
 }
 
 ControlResult Agent::Control(const ControllerState& state, const TrackResult& track,
-                             const std::vector<const ErrorTriple*>& neighbour_errors,
-                             const Measurement& own) const {
+                             const std::vector<const ErrorTriple*>& neighbour_errors, const Measurement& own,
+                             const AircraftInputs* previous) const {
   SWARM_ASSERT(neighbour_errors.size() == neighbours_.size());
   std::vector<NeighbourError> nb;
   nb.reserve(neighbours_.size());
@@ -53,7 +57,20 @@ ControlResult Agent::Control(const ControllerState& state, const TrackResult& tr
   ControllerInput in{track.desired, track.error, r.coupled};
   r.out = controller_->Step(state, in);
   // Eq. (13) with the wind frame of the measured velocity, then Eq. (7).
-  r.inputs = InputsFromTau(WindToNed(own.chi_rad, own.gamma_rad), r.out.tau_mps2);
+  const Mat3 r_wind = WindToNed(own.chi_rad, own.gamma_rad);
+  r.commanded = InputsFromTau(r_wind, r.out.tau_mps2);
+  r.inputs = r.commanded;
+  r.tau_applied_mps2 = r.out.tau_mps2;
+  if (limits_.enabled) {
+    SWARM_ASSERT(previous != nullptr);
+    const LimitedInputs l = LimitInputs(limits_, r.commanded, *previous, period_s_);
+    if (l.saturated != 0) {
+      r.inputs = l.applied;
+      r.saturated = l.saturated;
+      r.tau_applied_mps2 = TauFromInputs(r_wind, l.applied);
+      if (limits_.anti_windup) r.out.next = ClampWindup(state, r.out.next, r.tau_applied_mps2 - r.out.tau_mps2);
+    }
+  }
   return r;
 }
 

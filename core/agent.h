@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/actuators.h"
 #include "core/controller.h"
 #include "core/errors.h"
 #include "core/formation.h"
@@ -33,15 +34,21 @@ struct TrackResult {
 
 struct ControlResult {
   ErrorTriple coupled;
-  ControllerOutput out;
-  AircraftInputs inputs;  // NLDI of tau with the vehicle's own wind frame
+  ControllerOutput out;         // out.next already unwound (ClampWindup) when a limit cut the command
+  AircraftInputs commanded;     // NLDI of tau with the vehicle's own wind frame
+  AircraftInputs inputs;        // what is sent: `commanded` within the actuator limits (core/actuators.h)
+  uint32_t saturated = 0;       // SaturationBit mask of the limits that cut it; 0: inputs == commanded
+  Vec3 tau_applied_mps2 = Vec3::Zero();  // Eq. (10) of `inputs` in the same wind frame; tau itself when not cut
 };
 
 class Agent {
  public:
   // neighbours: (index, a_ij) pairs, the order in which Control() expects errors.
+  // limits: the vehicle's actuators (disabled: ideal, the paper), with the
+  // control period its rates are per.
   Agent(Clearance clearance, double lambda, std::vector<NeighbourError> neighbour_weights,
-        std::vector<int> neighbour_indices, std::shared_ptr<const Controller> controller);
+        std::vector<int> neighbour_indices, std::shared_ptr<const Controller> controller,
+        ActuatorLimits limits = {}, double period_s = 0.0);
 
   TrackResult Track(const Measurement& own, const LeaderBroadcast& leader) const;
   // What is logged: the track of the true state. `measured` (Track of what
@@ -51,12 +58,17 @@ class Agent {
                           const LeaderBroadcast& leader) const {
     return perfect_sensors ? measured : Track(truth, leader);
   }
+  // `previous`: the inputs applied over the last control period (trim
+  // before the first command, InitialInputs), which the rate limits start
+  // from; required when the limits are enabled.
   ControlResult Control(const ControllerState& state, const TrackResult& track,
-                        const std::vector<ErrorTriple>& neighbour_errors, const Measurement& own) const;
+                        const std::vector<ErrorTriple>& neighbour_errors, const Measurement& own,
+                        const AircraftInputs* previous = nullptr) const;
   // The same with some edges dropped (core/network.h): a null error leaves
   // its neighbour out of the coupled error (Eq. 46); the others keep a_ij.
   ControlResult Control(const ControllerState& state, const TrackResult& track,
-                        const std::vector<const ErrorTriple*>& neighbour_errors, const Measurement& own) const;
+                        const std::vector<const ErrorTriple*>& neighbour_errors, const Measurement& own,
+                        const AircraftInputs* previous = nullptr) const;
 
   const std::vector<int>& neighbour_indices() const { return neighbour_indices_; }
 
@@ -66,6 +78,8 @@ class Agent {
   std::vector<NeighbourError> neighbours_;  // weights; errors filled per step
   std::vector<int> neighbour_indices_;
   std::shared_ptr<const Controller> controller_;
+  ActuatorLimits limits_;
+  double period_s_;
 };
 
 }  // namespace swarm::core

@@ -58,6 +58,15 @@ LpfSmc::LpfSmc(double kp, double kd, double eta, double zeta, double period_s)
   gain_ = -std::expm1(-zeta * period_s) / zeta;  // (1 - e^{-zeta T}) / zeta
 }
 
+ControllerState ClampWindup(const ControllerState& state, const ControllerState& next, const Vec3& excess_mps2) {
+  ControllerState r = next;
+  for (int l = 0; l < 3; ++l) {
+    if ((next.tau_f_mps2[l] - state.tau_f_mps2[l]) * excess_mps2[l] < 0.0) r.tau_f_mps2[l] = state.tau_f_mps2[l];
+    if ((next.sta_v_mps2[l] - state.sta_v_mps2[l]) * excess_mps2[l] < 0.0) r.sta_v_mps2[l] = state.sta_v_mps2[l];
+  }
+  return r;
+}
+
 ControllerOutput LpfSmc::Step(const ControllerState& state, const ControllerInput& in) const {
   ControllerOutput out;
   out.s = SecondOrderSurface(in.coupled, kp_, kd_);                             // Eq. (31)

@@ -46,6 +46,16 @@ std::string ControllerName(ControllerType type);               // "lpf_smc", ...
 void RequirePositiveGain(const char* controller, const char* what, double value);
 bool ParseControllerName(const std::string& name, ControllerType* type);
 
+// Anti-windup by conditional integration (clamping; e.g. Visioli 2006,
+// Practical PID Control, Sec. 3.4; docs/actuators.md): at a step whose
+// output the actuators cut, tau + excess applied instead of tau, every
+// component of the controller's state (the LPF's tau^f, the super-twisting
+// integral v) that would move further in the direction that was cut is held
+// at its value: next_l = state_l where (next_l - state_l) excess_l < 0. The
+// rest of `next` is returned as it is. One rule for every controller:
+// the state fields a controller does not use stay zero either way.
+ControllerState ClampWindup(const ControllerState& state, const ControllerState& next, const Vec3& excess_mps2);
+
 class Controller {
  public:
   virtual ~Controller() = default;

@@ -41,6 +41,10 @@ const char* ControllerSpec::Blocks(ControllerType t) {
   return "";
 }
 
+AircraftInputs InitialInputs(const VehicleSpec& v) {
+  return PointMassPlant::TrimInputs(StateFromPositionVelocity(v.p0_m, v.v0_mps));
+}
+
 std::unique_ptr<Controller> MakeController(const Scenario& s, int index) {
   const ControllerSpec& c = s.controller;
   const double zeta = s.vehicles.at(index).zeta;

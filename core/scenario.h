@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/actuators.h"
 #include "core/bounds.h"
 #include "core/controller.h"
 #include "core/disturbance.h"
@@ -62,7 +63,12 @@ struct Scenario {
   Timing timing;
   NetworkSpec network;  // links and faults (core/network.h); perfect by default
   SensorSpec sensors;   // the vehicles' own sensors (core/sensors.h); perfect by default
+  ActuatorLimits actuators;  // every vehicle's (core/actuators.h); ideal by default
 };
+
+// The inputs held before vehicle `v`'s first command: trim for its initial
+// state (PointMassPlant::TrimInputs), where the rate limits start from.
+AircraftInputs InitialInputs(const VehicleSpec& v);
 
 // The controller of vehicle index i. Throws std::invalid_argument when the
 // chosen controller's parameters are missing.

@@ -6,13 +6,19 @@
 
 namespace swarm::plant {
 
-CommandGate::CommandGate(const std::vector<core::AircraftInputs>& initial)
+CommandGate::CommandGate(const std::vector<core::AircraftInputs>& initial, const core::ActuatorLimits& limits,
+                         double period_s)
     : inputs_(initial),
       have_(initial.size(), 0),
       invalid_(initial.size(), 0),
       expected_(initial.size(), 1),
       rejected_(initial.size(), 0),
-      late_(initial.size(), 0) {}
+      late_(initial.size(), 0),
+      limited_(initial.size(), 0),
+      limits_(limits),
+      period_s_(period_s) {
+  SWARM_ASSERT(!limits_.enabled || period_s_ > 0.0);
+}
 
 void CommandGate::Expect(const std::vector<char>& controlling) {
   SWARM_ASSERT(controlling.size() == expected_.size() && answered_ == 0);
@@ -58,7 +64,9 @@ CommandGate::Verdict CommandGate::Offer(size_t index, uint32_t id, uint64_t step
   have_[index] = 1;
   ++answered_;
   if (holds) return Verdict::kHeld;  // a vehicle that does not control: its inputs stay
-  inputs_[index] = inputs;
+  const core::LimitedInputs l = core::LimitInputs(limits_, inputs, inputs_[index], period_s_);
+  if (l.saturated != 0) ++limited_[index];
+  inputs_[index] = l.applied;
   return Verdict::kFlown;
 }
 

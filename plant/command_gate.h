@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/actuators.h"
 #include "core/nldi.h"
 
 namespace swarm::plant {
@@ -21,8 +22,13 @@ class CommandGate {
  public:
   enum class Verdict { kFlown, kHeld, kSettled, kLate, kRejected };
 
-  // `vehicles` vehicles, each starting with `initial` inputs (trim).
-  explicit CommandGate(const std::vector<core::AircraftInputs>& initial);
+  // `vehicles` vehicles, each starting with `initial` inputs (trim). A
+  // flown command is flown within the actuator limits (core/actuators.h,
+  // from the inputs flown the step before, control period `period_s`): an
+  // agent's own command is already, so only an agent without the limits
+  // (or a broken one) is cut, and counted (limited()).
+  explicit CommandGate(const std::vector<core::AircraftInputs>& initial, const core::ActuatorLimits& limits = {},
+                       double period_s = 0.0);
 
   // Gates are closed before Open() and after Close(): every sample then
   // counts as rejected (or late, for an earlier step).
@@ -67,6 +73,7 @@ class CommandGate {
   const core::AircraftInputs& inputs(size_t index) const { return inputs_[index]; }
   uint64_t rejected(size_t index) const { return rejected_[index]; }
   uint64_t late(size_t index) const { return late_[index]; }
+  uint64_t limited(size_t index) const { return limited_[index]; }  // flown commands the plant had to cut
 
  private:
   bool open_ = false;
@@ -76,7 +83,9 @@ class CommandGate {
   std::vector<char> have_;
   std::vector<char> invalid_;  // an invalid command of the open step came
   std::vector<char> expected_;
-  std::vector<uint64_t> rejected_, late_;
+  std::vector<uint64_t> rejected_, late_, limited_;
+  core::ActuatorLimits limits_;
+  double period_s_;
 };
 
 }  // namespace swarm::plant

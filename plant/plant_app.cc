@@ -30,7 +30,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
     x_.push_back(core::StateFromPositionVelocity(v.p0_m, v.v0_mps));
     trim.push_back(core::PointMassPlant::TrimInputs(x_.back()));
   }
-  gate_ = std::make_unique<CommandGate>(trim);
+  gate_ = std::make_unique<CommandGate>(trim, s_.scenario.actuators, s_.scenario.timing.control_period_s);
   left_.assign(n_, 0);
   ExpectStep();
   missed_.assign(n_, 0);
@@ -388,7 +388,13 @@ int PlantApp::Run() {
   const std::string failure = failure_;
   const auto total = [](const std::vector<uint64_t>& v) { return std::accumulate(v.begin(), v.end(), uint64_t{0}); };
   uint64_t rejected = 0, late = 0;
-  for (size_t i = 0; i < n_; ++i) rejected += gate_->rejected(i), late += gate_->late(i);
+  std::string limited;  // vehicles whose agents sent commands beyond the actuator limits
+  for (size_t i = 0; i < n_; ++i) {
+    rejected += gate_->rejected(i), late += gate_->late(i);
+    if (gate_->limited(i) > 0) {
+      limited += (limited.empty() ? "" : ", ") + std::to_string(i + 1) + " (" + std::to_string(gate_->limited(i)) + ")";
+    }
+  }
   const uint64_t missed = total(missed_);
   const uint64_t losses = losses_;
   std::vector<float> step_us = step_us_;
@@ -398,6 +404,16 @@ int PlantApp::Run() {
   if (follow_pub_) retries += follow_pub_->retries(), failed_writes += follow_pub_->failures();
   (failed_writes > 0 ? engine::log::Warn : engine::log::Info)("plant: write retries " + std::to_string(retries) +
                                                               ", failed writes " + std::to_string(failed_writes));
+  if (!limited.empty()) {
+    // Its agents limit their own commands from their own last one: in
+    // lockstep a cut here means an agent that does not (another build, a
+    // broken one); in real time also a command that came after a missed
+    // one (the plant flew an older command than the agent's last).
+    engine::log::Warn("plant: commands beyond the actuator limits (from the inputs flown before), flown cut to them, "
+                      "from vehicle (count) " +
+                      limited +
+                      (o_.realtime_factor > 0.0 ? " (in real time: after missed commands, docs/actuators.md)" : ""));
+  }
   if (stopped) runtime::Stopped(*status_);
   if (!failure.empty()) runtime::Fail(*status_, failure);
   // Stay until the last states and clock are acknowledged: a lost sample can

@@ -15,7 +15,7 @@ core::Agent MakeAgent(const core::Scenario& s, int index) {
   std::vector<core::NeighbourError> weights;
   for (int j : g.neighbours(index)) weights.push_back({g.weight(index, j), {}});
   return core::Agent(s.vehicles[index].clearance, g.lambda(index), weights, g.neighbours(index),
-                     core::MakeController(s, index));
+                     core::MakeController(s, index), s.actuators, s.timing.control_period_s);
 }
 
 Engine::Engine(const core::Scenario& scenario) : s_(scenario) {
@@ -39,7 +39,7 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
   std::vector<core::NeighbourLinks> links;
   for (size_t i = 0; i < n; ++i) {
     x[i] = core::StateFromPositionVelocity(s_.vehicles[i].p0_m, s_.vehicles[i].v0_mps);
-    inputs[i] = core::PointMassPlant::TrimInputs(x[i]);
+    inputs[i] = core::InitialInputs(s_.vehicles[i]);  // trim, as the DDS plant
     feeds.emplace_back(net, static_cast<int>(i), period);
     links.emplace_back(net, static_cast<int>(i), agents_[i].neighbour_indices(), period);
   }
@@ -97,12 +97,16 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
       vl.delivered = links[i].counts().delivered + feeds[i].counts().delivered;
       vl.lost = links[i].counts().lost + feeds[i].counts().lost;
       vl.late = links[i].counts().late + feeds[i].counts().late;
-      const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, sensed[i]);
+      // The previous inputs: what the plant applied (in a DDS agent its own
+      // last command, the same when every command arrives).
+      const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, sensed[i], &inputs[i]);
       // Logged: the true errors (the controller's are of what it measured).
       rec.vehicles[i] =
           SampleOf(meas[i], agents_[i].LoggedTrack(track[i], sensors[i].perfect(), meas[i], seen_leader[i]), c);
       cstate[i] = c.out.next;
-      inputs[i] = c.inputs;
+      // The plant limits what it flies as the DDS plant does (a command
+      // within the limits is flown as it is).
+      inputs[i] = core::LimitInputs(s_.actuators, c.inputs, inputs[i], period).applied;
     }
     sink(rec);
     if (k == steps) break;

@@ -22,6 +22,7 @@ VehicleSample SampleOf(const core::Measurement& own, const core::TrackResult& tr
   v.tau_s_mps2 = c.out.tau_s_mps2;
   v.tau_f_mps2 = c.out.tau_f_mps2;
   v.u_mps2 = c.out.u_mps2;
+  v.tau_applied_mps2 = c.tau_applied_mps2;
   return v;
 }
 

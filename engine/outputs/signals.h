@@ -22,4 +22,5 @@
   X(tau_mps2, "tau", "m/s^2", "controller output tau = tau^s + tau^f (Eq. 33)")                     \
   X(tau_s_mps2, "tau_s", "m/s^2", "smooth nominal term tau^s (Eq. 34)")                             \
   X(tau_f_mps2, "tau_f", "m/s^2", "robust term as applied (LPF-SMC: filtered switching, Eq. 35)")   \
-  X(u_mps2, "u", "m/s^2", "switching signal u (Eq. 36), before any filter")
+  X(u_mps2, "u", "m/s^2", "switching signal u (Eq. 36), before any filter")                        \
+  X(tau_applied_mps2, "tau_a", "m/s^2", "tau of the inputs flown (Eq. 10): tau unless an actuator limit cut it")

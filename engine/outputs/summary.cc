@@ -200,7 +200,7 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
   const double eps = 1e-9;
   double sum_sq_all = 0.0;
   long count_all = 0;
-  double sum_tv = 0, sum_tvu = 0, sum_sc = 0, sum_rip = 0, sum_hf = 0;
+  double sum_tv = 0, sum_tvu = 0, sum_tva = 0, sum_sc = 0, sum_rip = 0, sum_hf = 0, sum_sat = 0;
   for (size_t i = 0; i < n; ++i) {
     VehicleFigures f;
     f.id = static_cast<int>(i + 1);
@@ -208,8 +208,9 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     long count = 0;
     double last_outside = -1.0;
     bool ever_outside = false;
-    std::vector<double> tau[3], u[3];
+    std::vector<double> tau[3], u[3], tau_a[3];
     bool survivor = true;
+    long saturated_steps = 0;
     for (const StepRecord& r : rec) {
       const VehicleSample& v = r.vehicles[i];
       if (IsInactive(v)) {
@@ -219,6 +220,8 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
         continue;
       }
       f.peak_abs_tau_mps2 = std::max(f.peak_abs_tau_mps2, v.tau_mps2.cwiseAbs().maxCoeff());
+      // Bit for bit: tau_a is tau itself unless a limit cut the command (core::Agent::Control).
+      if (v.tau_applied_mps2 != v.tau_mps2) ++saturated_steps;
       if (v.e_m.cwiseAbs().maxCoeff() > o.band_m) {
         last_outside = r.t_s;
         ever_outside = true;
@@ -230,14 +233,17 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
         for (int a = 0; a < 3; ++a) {
           tau[a].push_back(v.tau_mps2[a]);
           u[a].push_back(v.u_mps2[a]);
+          tau_a[a].push_back(v.tau_applied_mps2[a]);
         }
       }
     }
+    f.saturated_s = static_cast<double>(saturated_steps) * period;
     f.rms_e_steady_m = count ? std::sqrt(sum_sq / count) : 0.0;
     f.settle_time_s = !ever_outside ? 0.0 : (last_outside >= horizon - eps ? -1.0 : last_outside + period);
     for (int a = 0; a < 3; ++a) {
       f.tau[a] = core::ComputeChattering(tau[a], period, o.ripple_window_s, o.cutoff_hz);
       f.u[a] = core::ComputeChattering(u[a], period, o.ripple_window_s, o.cutoff_hz);
+      f.tau_a[a] = core::ComputeChattering(tau_a[a], period, o.ripple_window_s, o.cutoff_hz);
     }
     out.vehicles.push_back(f);
     if (!survivor) continue;  // the fleet's figures: the survivors'
@@ -245,12 +251,14 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
     for (int a = 0; a < 3; ++a) {
       sum_tv += f.tau[a].total_variation_per_s;
       sum_tvu += f.u[a].total_variation_per_s;
+      sum_tva += f.tau_a[a].total_variation_per_s;
       sum_sc += f.tau[a].sign_changes_per_s;
       sum_rip += f.tau[a].ripple_rms;
       sum_hf += f.tau[a].high_frequency_fraction;
     }
     sum_sq_all += sum_sq;
     count_all += count;
+    sum_sat += f.saturated_s;
     out.max_abs_e_tail_m = std::max(out.max_abs_e_tail_m, f.max_abs_e_tail_m);
     out.peak_abs_tau_mps2 = std::max(out.peak_abs_tau_mps2, f.peak_abs_tau_mps2);
     if (f.settle_time_s < 0.0 || out.settle_time_s == -2.0) {
@@ -264,9 +272,11 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
   const double m = 3.0 * static_cast<double>(std::max<size_t>(out.network.survivors.size(), 1));
   out.mean_tv_tau_per_s = sum_tv / m;
   out.mean_tv_u_per_s = sum_tvu / m;
+  out.mean_tv_tau_a_per_s = sum_tva / m;
   out.mean_sign_changes_tau_per_s = sum_sc / m;
   out.mean_ripple_tau = sum_rip / m;
   out.mean_hf_fraction_tau = sum_hf / m;
+  out.mean_saturated_s = sum_sat / (m / 3.0);  // over the survivors, as the others
   double edge_sq = 0.0;
   long edge_count = 0;
   for (const auto& [a, b] : edges) {
@@ -325,7 +335,9 @@ Json SummaryToJson(const Summary& s) {
                 {"mean_tv_u_per_s", Num(s.mean_tv_u_per_s)},
                 {"mean_sign_changes_tau_per_s", Num(s.mean_sign_changes_tau_per_s)},
                 {"mean_ripple_tau", Num(s.mean_ripple_tau)},
-                {"mean_hf_fraction_tau", Num(s.mean_hf_fraction_tau)}};
+                {"mean_hf_fraction_tau", Num(s.mean_hf_fraction_tau)},
+                {"mean_tv_tau_a_per_s", Num(s.mean_tv_tau_a_per_s)},
+                {"mean_saturated_s", Num(s.mean_saturated_s)}};
   Json edges = Json::array();
   for (const EdgeFigures& e : s.edges) {
     edges.push_back({{"a", e.a}, {"b", e.b}, {"max_abs_tail_m", Num(e.max_abs_tail_m)}, {"rms_steady_m", Num(e.rms_steady_m)}});
@@ -336,18 +348,21 @@ Json SummaryToJson(const Summary& s) {
   Json vehicles = Json::array();
   const char* axes[] = {"x", "y", "z"};
   for (const VehicleFigures& f : s.vehicles) {
-    Json tau, u;
+    Json tau, u, tau_a;
     for (int a = 0; a < 3; ++a) {
       tau[axes[a]] = Metrics(f.tau[a]);
       u[axes[a]] = Metrics(f.u[a]);
+      tau_a[axes[a]] = Metrics(f.tau_a[a]);
     }
     vehicles.push_back({{"id", f.id},
                         {"max_abs_e_tail_m", Num(f.max_abs_e_tail_m)},
                         {"rms_e_steady_m", Num(f.rms_e_steady_m)},
                         {"settle_time_s", Settle(f.settle_time_s)},
                         {"peak_abs_tau_mps2", Num(f.peak_abs_tau_mps2)},
+                        {"saturated_s", Num(f.saturated_s)},
                         {"tau", tau},
-                        {"u", u}});
+                        {"u", u},
+                        {"tau_a", tau_a}});
   }
   o["vehicles"] = vehicles;
   const NetworkFigures& nf = s.network;

@@ -39,8 +39,10 @@ struct VehicleFigures {
   double rms_e_steady_m = 0.0;        // RMS of all e components, steady window
   double settle_time_s = -1.0;        // every |e_l| <= band from then on; -1: never
   double peak_abs_tau_mps2 = 0.0;     // whole run
+  double saturated_s = 0.0;           // whole run: time an actuator limit cut its command (tau_a != tau)
   core::ChatteringMetrics tau[3];     // steady window, per axis
   core::ChatteringMetrics u[3];
+  core::ChatteringMetrics tau_a[3];   // of tau_a, what the actuators flew (tau unless cut)
 };
 
 // Formation error of one graph edge: Delta e_ij = e_i - e_j (Eq. 27).
@@ -119,6 +121,8 @@ struct Summary {
   double mean_sign_changes_tau_per_s = 0.0;
   double mean_ripple_tau = 0.0;
   double mean_hf_fraction_tau = 0.0;
+  double mean_tv_tau_a_per_s = 0.0;  // TV of tau_a: the variation the actuators flew
+  double mean_saturated_s = 0.0;    // mean over vehicles of saturated_s
   // Formation (relative position) error over the graph's edges.
   std::vector<EdgeFigures> edges;
   double max_formation_error_tail_m = 0.0;

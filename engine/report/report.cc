@@ -286,15 +286,17 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   }
   md << "## Metrics\n\nSteady window " << Num(s.steady_from_s) << "-" << Num(horizon) << " s, tail window "
      << Num(s.tail_from_s) << "-" << Num(horizon) << " s, band " << Num(s.band_m) << " m.\n\n";
-  md << "| | max \\|e\\| tail [m] | RMS e steady [m] | settles at [s] | peak \\|tau\\| [m/s^2] | TV(tau) [m/s^2/s] | sign changes/s | ripple RMS | HF fraction |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+  md << "| | max \\|e\\| tail [m] | RMS e steady [m] | settles at [s] | peak \\|tau\\| [m/s^2] | TV(tau) [m/s^2/s] | sign changes/s | ripple RMS | HF fraction | TV(tau_a) [m/s^2/s] | saturated [s] |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   md << "| fleet | " << Num(s.max_abs_e_tail_m) << " | " << Num(s.rms_e_steady_m) << " | "
      << (s.settle_time_s < 0 ? "never" : Num(s.settle_time_s)) << " | " << Num(s.peak_abs_tau_mps2) << " | "
      << Num(s.mean_tv_tau_per_s) << " | " << Num(s.mean_sign_changes_tau_per_s) << " | " << Num(s.mean_ripple_tau)
-     << " | " << Num(s.mean_hf_fraction_tau) << " |\n";
+     << " | " << Num(s.mean_hf_fraction_tau) << " | " << Num(s.mean_tv_tau_a_per_s) << " | "
+     << Num(s.mean_saturated_s) << " |\n";
   for (const VehicleFigures& v : s.vehicles) {
-    double tv = 0, sc = 0, rip = 0, hf = 0;
+    double tv = 0, sc = 0, rip = 0, hf = 0, tva = 0;
     for (int a = 0; a < 3; ++a) {
+      tva += v.tau_a[a].total_variation_per_s / 3;
       tv += v.tau[a].total_variation_per_s / 3;
       sc += v.tau[a].sign_changes_per_s / 3;
       rip += v.tau[a].ripple_rms / 3;
@@ -302,7 +304,8 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     }
     md << "| UAV " << v.id << " | " << Num(v.max_abs_e_tail_m) << " | " << Num(v.rms_e_steady_m) << " | "
        << (v.settle_time_s < 0 ? "never" : Num(v.settle_time_s)) << " | " << Num(v.peak_abs_tau_mps2) << " | "
-       << Num(tv) << " | " << Num(sc) << " | " << Num(rip) << " | " << Num(hf) << " |\n";
+       << Num(tv) << " | " << Num(sc) << " | " << Num(rip) << " | " << Num(hf) << " | " << Num(tva) << " | "
+       << Num(v.saturated_s) << " |\n";
   }
   if (!s.edges.empty()) {
     md << "\nFormation error Delta e_ij = e_i - e_j over the graph's edges (Eq. 27): max "
@@ -368,6 +371,8 @@ void WriteComparison(const std::string& out, const std::vector<ComparedRun>& run
       {"sign changes of tau/s", [](const Summary& s) { return s.mean_sign_changes_tau_per_s; }},
       {"ripple RMS of tau", [](const Summary& s) { return s.mean_ripple_tau; }},
       {"HF fraction of tau", [](const Summary& s) { return s.mean_hf_fraction_tau; }},
+      {"TV(tau_a) [m/s^2/s]", [](const Summary& s) { return s.mean_tv_tau_a_per_s; }},
+      {"saturated [s]", [](const Summary& s) { return s.mean_saturated_s; }},
       {"formation error RMS [m]", [](const Summary& s) { return s.rms_formation_error_steady_m; }},
   };
   for (const Row& row : rows) {

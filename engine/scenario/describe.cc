@@ -51,6 +51,17 @@ std::string DescribeScenario(const LoadedScenario& ls) {
     if (c.has_smc) o << "; configured " << c.smc_eta;
     o << "\n";
   }
+  const core::ActuatorLimits& a = s.actuators;
+  if (!a.enabled) {
+    o << "  actuators: ideal (the paper)\n";
+  } else {
+    constexpr double kDeg = 57.295779513082321;
+    o << "  actuators (docs/actuators.md): (T-D)/m in [" << a.thrust_minus_drag_min_mps2 << ", "
+      << a.thrust_minus_drag_max_mps2 << "] m/s^2 at " << a.thrust_minus_drag_rate_mps3 << " m/s^3, n in ["
+      << a.load_factor_min << ", " << a.load_factor_max << "] at " << a.load_factor_rate_per_s << " /s, |phi| <= "
+      << a.bank_max_rad * kDeg << " deg at " << a.bank_rate_radps * kDeg << " deg/s; anti-windup "
+      << (a.anti_windup ? "on (conditional integration)" : "off") << "\n";
+  }
   const core::SensorSpec& ss = s.sensors;
   if (ss.perfect()) {
     o << "  sensors: perfect (the paper)\n";

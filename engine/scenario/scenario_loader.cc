@@ -345,6 +345,57 @@ core::SensorSpec ToSensors(const Where& w, const config::Sensors& c, double peri
   return s;
 }
 
+// The actuators block (docs/actuators.md): bounds that admit every
+// vehicle's trim at its initial state (the inputs held before its first
+// command), rates > 0 or inf.
+core::ActuatorLimits ToActuators(const Where& w, const config::Actuators& c, const core::Scenario& s) {
+  constexpr double kDeg = 0.017453292519943295;
+  constexpr double kMaxLoadFactor = 100.0;
+  core::ActuatorLimits a;
+  a.enabled = true;
+  a.thrust_minus_drag_min_mps2 = Finite(w, "thrust_minus_drag_min_mps2", c.thrust_minus_drag_min_mps2(), kMaxAccel_mps2);
+  a.thrust_minus_drag_max_mps2 = Finite(w, "thrust_minus_drag_max_mps2", c.thrust_minus_drag_max_mps2(), kMaxAccel_mps2);
+  if (!(a.thrust_minus_drag_max_mps2 > a.thrust_minus_drag_min_mps2)) {
+    w.Fail("thrust_minus_drag_max_mps2", -1,
+           "expected a number > thrust_minus_drag_min_mps2 (" + Num(a.thrust_minus_drag_min_mps2) + "), got " +
+               Num(a.thrust_minus_drag_max_mps2));
+  }
+  a.load_factor_min = Within(w, "load_factor_min", c.load_factor_min(), 0.0, kMaxLoadFactor);
+  a.load_factor_max = Within(w, "load_factor_max", c.load_factor_max(), 0.0, kMaxLoadFactor);
+  if (!(a.load_factor_max > a.load_factor_min)) {
+    w.Fail("load_factor_max", -1,
+           "expected a number > load_factor_min (" + Num(a.load_factor_min) + "), got " + Num(a.load_factor_max));
+  }
+  a.bank_max_rad = Positive(w, "bank_max_deg", true, c.bank_max_deg(), 90.0) * kDeg;
+  const auto rate = [&](const char* name, double v) {
+    if (!(v > 0.0)) w.Fail(name, -1, "expected a number > 0 (inf: no rate limit), got " + Num(v));
+    return v;
+  };
+  a.thrust_minus_drag_rate_mps3 = rate("thrust_minus_drag_rate_mps3", c.thrust_minus_drag_rate_mps3());
+  a.load_factor_rate_per_s = rate("load_factor_rate_per_s", c.load_factor_rate_per_s());
+  a.bank_rate_radps = rate("bank_rate_degps", c.bank_rate_degps()) * kDeg;
+  a.anti_windup = c.anti_windup();
+  // Every vehicle starts from its trim: the bounds must admit it.
+  for (const core::VehicleSpec& v : s.vehicles) {
+    const core::AircraftInputs t = core::InitialInputs(v);
+    const auto outside = [&](const char* field, const char* what, double value) {
+      w.Fail(field, -1,
+             "expected bounds that admit vehicle " + std::to_string(v.id) + "'s trim at its initial state (" + what +
+                 " = " + Num(value) + ")");
+    };
+    if (t.thrust_minus_drag_per_mass_mps2 < a.thrust_minus_drag_min_mps2) {
+      outside("thrust_minus_drag_min_mps2", "(T-D)/m", t.thrust_minus_drag_per_mass_mps2);
+    }
+    if (t.thrust_minus_drag_per_mass_mps2 > a.thrust_minus_drag_max_mps2) {
+      outside("thrust_minus_drag_max_mps2", "(T-D)/m", t.thrust_minus_drag_per_mass_mps2);
+    }
+    if (t.load_factor < a.load_factor_min) outside("load_factor_min", "n", t.load_factor);
+    if (t.load_factor > a.load_factor_max) outside("load_factor_max", "n", t.load_factor);
+    if (std::abs(t.bank_rad) > a.bank_max_rad) outside("bank_max_deg", "phi [deg]", t.bank_rad / kDeg);
+  }
+  return a;
+}
+
 // The network and faults blocks, checked against the graph and the horizon.
 void ToNetwork(const Where& w, const config::Scenario& p, core::Scenario* s) {
   core::NetworkSpec& net = s->network;
@@ -656,6 +707,7 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
   }
   ToNetwork(w, p, &s);
   if (p.has_sensors()) s.sensors = ToSensors(w.Child("sensors", p.sensors()), p.sensors(), s.timing.control_period_s);
+  if (p.has_actuators()) s.actuators = ToActuators(w.Child("actuators", p.actuators()), p.actuators(), s);
   return s;
 }
 

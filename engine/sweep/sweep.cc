@@ -299,6 +299,14 @@ std::string ScenarioName(const LoadedCampaign& c, long run) {
          std::to_string(run % c.seeds) + ")";
 }
 
+// A run without figures (invalid, diverged): every figure but the settle
+// time NaN.
+void SetFiguresNan(CampaignRow* row) {
+  for (const CampaignFigure& f : kCampaignFigures) {
+    if (f.field != &CampaignRow::settle_time_s) row->*f.field = std::nan("");
+  }
+}
+
 CampaignRow RunOne(const LoadedCampaign& c, long run) {
   CampaignRow row;
   row.run = run;
@@ -310,8 +318,7 @@ CampaignRow RunOne(const LoadedCampaign& c, long run) {
   } catch (const std::invalid_argument& e) {  // ScenarioError, or a value SetFromText refused
     row.status = "invalid";
     row.message = e.what();
-    row.rms_e_steady_m = row.max_abs_e_tail_m = row.peak_abs_tau_mps2 = row.mean_tv_tau_per_s =
-        row.rms_formation_error_steady_m = std::nan("");
+    SetFiguresNan(&row);
     return row;
   }
   std::vector<StepRecord> records;
@@ -321,8 +328,7 @@ CampaignRow RunOne(const LoadedCampaign& c, long run) {
   } catch (const std::runtime_error& e) {
     row.status = "diverged";
     row.message = e.what();
-    row.rms_e_steady_m = row.max_abs_e_tail_m = row.peak_abs_tau_mps2 = row.mean_tv_tau_per_s =
-        row.rms_formation_error_steady_m = std::nan("");
+    SetFiguresNan(&row);
     return row;
   }
   SummaryOptions options;
@@ -335,32 +341,10 @@ CampaignRow RunOne(const LoadedCampaign& c, long run) {
   row.peak_abs_tau_mps2 = sum.peak_abs_tau_mps2;
   row.mean_tv_tau_per_s = sum.mean_tv_tau_per_s;
   row.rms_formation_error_steady_m = sum.rms_formation_error_steady_m;
+  row.mean_saturated_s = sum.mean_saturated_s;
+  row.mean_tv_tau_a_per_s = sum.mean_tv_tau_a_per_s;
   row.status = sum.settle_time_s >= 0.0 ? "converged" : "not_converged";
   return row;
-}
-
-const char* kFigureColumns[] = {"rms_e_steady_m",    "max_abs_e_tail_m",  "settle_time_s",
-                                "peak_abs_tau_mps2", "mean_tv_tau_per_s", "rms_formation_error_steady_m"};
-
-double Figure(const CampaignRow& r, int k) {
-  switch (k) {
-    case 0: return r.rms_e_steady_m;
-    case 1: return r.max_abs_e_tail_m;
-    case 2: return r.settle_time_s;
-    case 3: return r.peak_abs_tau_mps2;
-    case 4: return r.mean_tv_tau_per_s;
-    default: return r.rms_formation_error_steady_m;
-  }
-}
-double* FigureRef(CampaignRow& r, int k) {
-  switch (k) {
-    case 0: return &r.rms_e_steady_m;
-    case 1: return &r.max_abs_e_tail_m;
-    case 2: return &r.settle_time_s;
-    case 3: return &r.peak_abs_tau_mps2;
-    case 4: return &r.mean_tv_tau_per_s;
-    default: return &r.rms_formation_error_steady_m;
-  }
 }
 
 // CSV cell: quoted when it holds a comma, quote or newline.
@@ -404,13 +388,13 @@ std::string RunsCsv(const std::vector<std::string>& columns, const std::vector<C
   o << "run,case,seed_index";
   for (const std::string& c : columns) o << "," << Cell(c);
   o << ",status";
-  for (const char* f : kFigureColumns) o << "," << f;
+  for (const CampaignFigure& f : kCampaignFigures) o << "," << f.column;
   o << ",message\n";
   for (const CampaignRow& r : rows) {
     o << r.run << "," << r.case_index << "," << r.seed_index;
     for (const std::string& v : r.values) o << "," << Cell(v);
     o << "," << r.status;
-    for (int k = 0; k < 6; ++k) o << "," << Num(Figure(r, k));
+    for (const CampaignFigure& f : kCampaignFigures) o << "," << Num(r.*f.field);
     o << "," << Cell(r.message) << "\n";
   }
   return o.str();
@@ -423,7 +407,7 @@ std::vector<CampaignRow> ParseRunsCsv(const std::string& path, size_t n_columns)
   if (!in) throw std::invalid_argument(path + ": cannot open");
   std::string line;
   std::getline(in, line);
-  const size_t want = 3 + n_columns + 1 + 6 + 1;
+  const size_t want = 3 + n_columns + 1 + kCampaignFigureCount + 1;
   if (SplitCsvLine(line).size() != want) {
     throw std::invalid_argument(path + ":1: expected " + std::to_string(want) + " columns");
   }
@@ -444,9 +428,9 @@ std::vector<CampaignRow> ParseRunsCsv(const std::string& path, size_t n_columns)
       r.seed_index = ParseNumber<int>(cells[2], "a seed index");
       for (size_t k = 0; k < n_columns; ++k) r.values.push_back(cells[3 + k]);
       r.status = cells[3 + n_columns];
-      for (int k = 0; k < 6; ++k) {
+      for (size_t k = 0; k < kCampaignFigureCount; ++k) {
         const std::string& cell = cells[4 + n_columns + k];
-        *FigureRef(r, k) = cell == "nan" ? std::nan("") : ParseNumber<double>(cell, "a number or nan");
+        r.*kCampaignFigures[k].field = cell == "nan" ? std::nan("") : ParseNumber<double>(cell, "a number or nan");
       }
       r.message = cells.back();
     } catch (const std::invalid_argument& e) {
@@ -480,7 +464,7 @@ bool Ran(const CampaignRow& r) { return r.status != "diverged" && r.status != "i
 struct CaseStats {
   std::vector<const CampaignRow*> rows;
   long converged = 0, not_converged = 0, diverged = 0, invalid = 0;
-  std::vector<double> figures[6];
+  std::vector<double> figures[kCampaignFigureCount];
 };
 
 std::map<long, CaseStats> ByCase(const std::vector<CampaignRow>& rows) {
@@ -493,9 +477,9 @@ std::map<long, CaseStats> ByCase(const std::vector<CampaignRow>& rows) {
      : r.status == "invalid"  ? s.invalid
                               : s.not_converged)++;
     if (!Ran(r)) continue;
-    for (int k = 0; k < 6; ++k) {
-      const double x = Figure(r, k);
-      if (k == 2 && x < 0.0) continue;  // never settled
+    for (size_t k = 0; k < kCampaignFigureCount; ++k) {
+      const double x = r.*kCampaignFigures[k].field;
+      if (kCampaignFigures[k].field == &CampaignRow::settle_time_s && x < 0.0) continue;  // never settled
       s.figures[k].push_back(x);
     }
   }
@@ -508,7 +492,9 @@ std::string CasesCsv(const LoadedCampaign& c, const std::vector<CampaignRow>& ro
   o << "case";
   for (int g = 0; g < c.proto.grid_size(); ++g) o << "," << Cell(c.columns[g]);
   o << ",runs,converged,not_converged,diverged,invalid";
-  for (const char* f : kFigureColumns) o << "," << f << "_p05," << f << "_median," << f << "_p95";
+  for (const CampaignFigure& f : kCampaignFigures) {
+    o << "," << f.column << "_p05," << f.column << "_median," << f.column << "_p95";
+  }
   o << "\n";
   for (const auto& [ci, s] : ByCase(rows)) {
     o << ci;
@@ -568,9 +554,9 @@ void WriteReport(const std::string& dir, const LoadedCampaign& c, Shard shard, c
      << "| case |";
   for (int g = 0; g < c.proto.grid_size(); ++g) md << " " << c.columns[g] << " |";
   md << " runs | converged | not | diverged | RMS e, steady [m]: median (p05-p95) | max \\|e\\|, tail [m]: median | "
-        "TV(tau) [1/s]: median (p05-p95) | settle [s]: median |\n|---|";
+        "TV(tau) [1/s]: median (p05-p95) | settle [s]: median | saturated [s]: median |\n|---|";
   for (int g = 0; g < c.proto.grid_size(); ++g) md << "---|";
-  md << "---|---|---|---|---|---|---|---|\n";
+  md << "---|---|---|---|---|---|---|---|---|\n";
   auto q = [](const std::vector<double>& v, double p) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3g", Quantile(v, p));
@@ -578,7 +564,13 @@ void WriteReport(const std::string& dir, const LoadedCampaign& c, Shard shard, c
   };
   std::string plots_rms, plots_tv;
   for (const auto& [ci, s] : by_case) {
-    const std::vector<double>&rms = s.figures[0], &tail = s.figures[1], &settle = s.figures[2], &tv = s.figures[4];
+    const std::vector<double>&rms = s.figures[0], &tail = s.figures[1], &settle = s.figures[2], &tv = s.figures[4],
+                              &saturated = s.figures[6];
+    static_assert(kCampaignFigures[0].field == &CampaignRow::rms_e_steady_m &&
+                  kCampaignFigures[1].field == &CampaignRow::max_abs_e_tail_m &&
+                  kCampaignFigures[2].field == &CampaignRow::settle_time_s &&
+                  kCampaignFigures[4].field == &CampaignRow::mean_tv_tau_per_s &&
+                  kCampaignFigures[6].field == &CampaignRow::mean_saturated_s);
     // invalid runs (none unless the campaign changed under us) are counted with the diverged
     const long div = s.diverged + s.invalid;
     md << "| " << ci << " |";
@@ -586,7 +578,7 @@ void WriteReport(const std::string& dir, const LoadedCampaign& c, Shard shard, c
     md << " " << s.rows.size() << " | " << s.converged << " | " << s.not_converged << " | " << div << " | "
        << q(rms, 0.5) << " (" << q(rms, 0.05) << "-" << q(rms, 0.95) << ") | " << q(tail, 0.5) << " | " << q(tv, 0.5)
        << " (" << q(tv, 0.05) << "-" << q(tv, 0.95) << ") | " << (settle.empty() ? std::string("never") : q(settle, 0.5))
-       << " |\n";
+       << " | " << q(saturated, 0.5) << " |\n";
     xtics << (xtics.tellp() ? ", " : "") << GnuplotString(CaseLabel(c, *s.rows.front())) << " " << ci;
     if (rms.empty()) continue;
     std::ostringstream dat;  // one line per run that ran: RMS e, TV(tau)

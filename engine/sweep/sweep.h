@@ -42,8 +42,26 @@ struct CampaignRow {
   std::string status;   // "converged", "not_converged" (never within the band), "diverged" (left the domain)
   std::string message;  // diverged: the engine's message
   double rms_e_steady_m = 0.0, max_abs_e_tail_m = 0.0, settle_time_s = -1.0, peak_abs_tau_mps2 = 0.0,
-         mean_tv_tau_per_s = 0.0, rms_formation_error_steady_m = 0.0;
+         mean_tv_tau_per_s = 0.0, rms_formation_error_steady_m = 0.0, mean_saturated_s = 0.0,
+         mean_tv_tau_a_per_s = 0.0;
 };
+
+// The figures of a row, in the columns' order (runs.csv, cases.csv).
+struct CampaignFigure {
+  const char* column;
+  double CampaignRow::*field;
+};
+inline constexpr CampaignFigure kCampaignFigures[] = {
+    {"rms_e_steady_m", &CampaignRow::rms_e_steady_m},
+    {"max_abs_e_tail_m", &CampaignRow::max_abs_e_tail_m},
+    {"settle_time_s", &CampaignRow::settle_time_s},
+    {"peak_abs_tau_mps2", &CampaignRow::peak_abs_tau_mps2},
+    {"mean_tv_tau_per_s", &CampaignRow::mean_tv_tau_per_s},
+    {"rms_formation_error_steady_m", &CampaignRow::rms_formation_error_steady_m},
+    {"mean_saturated_s", &CampaignRow::mean_saturated_s},  // docs/actuators.md
+    {"mean_tv_tau_a_per_s", &CampaignRow::mean_tv_tau_a_per_s},
+};
+inline constexpr size_t kCampaignFigureCount = sizeof kCampaignFigures / sizeof kCampaignFigures[0];
 
 // The rows of a runs.csv that WriteCampaignResults wrote for a campaign of
 // n_columns varied values. Throws std::invalid_argument (file, line, what)

@@ -36,7 +36,7 @@
 #      bit (timeseries, network figures, network.csv), with one agent per
 #      process and with all five in one; the faults are logged as they happen;
 #      Dryden turbulence (paper_turbulence) equals the engine bit for bit (10b),
-#      as do noisy sensors (paper_sensors, 10d),
+#      as do noisy sensors (paper_sensors, 10d) and actuator limits (10e),
 #      and so does the implicit super-twisting controller (10c).
 set -u
 build=$(cd "$1" && pwd)
@@ -1025,6 +1025,20 @@ sim_equals_run ist "implicit_super_twisting"
 # process as in the engine: 20 s of scenarios/paper_sensors.pbtxt bit for bit.
 sed 's/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper_sensors.pbtxt" > "$tmp/sens.pbtxt"
 sim_equals_run sens "paper_sensors (noisy, held and biased sensors)"
+# 10e. Actuator limits (core/actuators.h): each agent limits its own command
+# from its last one and unwinds its controller's state, the plant limits what
+# it flies; 20 s of paper_actuators with the super-twisting controller (its
+# integral is the state the anti-windup holds; cut 0.9 s per vehicle) equal
+# the engine bit for bit, and the plant never had to cut a command itself.
+sed 's/  type: LPF_SMC/  type: SUPER_TWISTING/; s/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper_actuators.pbtxt" > "$tmp/act.pbtxt"
+sim_equals_run act "paper_actuators (bounds, rates, anti-windup)"
+sat=$(python3 -c "import json; print(json.load(open('$tmp/act-dds/summary.json'))['fleet']['mean_saturated_s'])" 2>&1)
+if python3 -c "import sys; sys.exit(0 if float('$sat') > 0.1 else 1)" 2>/dev/null &&
+   ! grep -q "beyond the actuator limits" "$tmp/act-dds/logs/plant.log"; then
+  ok "paper_actuators over DDS: commands cut $sat s per vehicle, by the agents; the plant cut none"
+else
+  bad "paper_actuators over DDS: mean_saturated_s '$sat'; plant: $(grep 'actuator' "$tmp/act-dds/logs/plant.log")"
+fi
 vl="$tmp/paper_vehicle_loss-dds1/logs"
 if grep -qE "${L}agent 3: failed: .* from step 4000$" "$vl/agent3.log" &&
    grep -qE "${L}agent 3: rejoins .* from step 7000$" "$vl/agent3.log" &&

@@ -108,8 +108,8 @@ def main():
         if msg.log_time != round(t.t_s * 1e9):
             fail("telemetry step %d stamped %d ns, t_s = %r" % (t.step, msg.log_time, t.t_s))
         by_step[t.step] = t
-    fields = ["p_m", "pd_m", "e_m", "ec_m", "s", "tau_mps2", "tau_s_mps2", "tau_f_mps2", "u_mps2"]
-    columns = ["p", "pd", "e", "ec", "s", "tau", "tau_s", "tau_f", "u"]
+    fields = ["p_m", "pd_m", "e_m", "ec_m", "s", "tau_mps2", "tau_s_mps2", "tau_f_mps2", "u_mps2", "tau_applied_mps2"]
+    columns = ["p", "pd", "e", "ec", "s", "tau", "tau_s", "tau_f", "u", "tau_a"]
     for k, row in enumerate(rows):
         t = by_step.get(k)
         if t is None:

@@ -294,5 +294,80 @@ TEST(SensorsClosedLoopTest, PerfectSensorsChangeNothingABiasGivesThePredictedOff
   EXPECT_LT(sn.max_abs_e_tail_m, 1.0);
 }
 
+// ---- Actuators (core/actuators.h, docs/actuators.md) ---------------------------
+
+std::vector<StepRecord> RunText(const std::string& text, const char* controller, Summary* sum) {
+  LoadedScenario s = LoadScenarioText(text, "actuators.pbtxt");
+  if (*controller) {
+    core::ControllerType type;
+    EXPECT_TRUE(core::ParseControllerName(controller, &type));
+    OverrideController(&s, type);
+  }
+  std::vector<StepRecord> records;
+  Engine(s.scenario).Run([&](const StepRecord& r) { records.push_back(r); });
+  *sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario));
+  return records;
+}
+
+// The last time a limit cut some vehicle's command (tau_a != tau), -1: never.
+double LastCut(const std::vector<StepRecord>& records) {
+  double last = -1.0;
+  for (const StepRecord& r : records) {
+    for (const VehicleSample& v : r.vehicles) {
+      if (v.tau_applied_mps2 != v.tau_mps2) last = r.t_s;
+    }
+  }
+  return last;
+}
+
+// GIVEN the paper scenario with ideal actuators THEN nothing is ever cut
+// (tau_a is tau, bit for bit, and no saturation time). GIVEN
+// scenarios/paper_actuators.pbtxt (a small fixed-wing UAV's bounds and
+// rates) THEN the LPF-SMC's initial transient is cut (it asks for more bank
+// and bank rate than the vehicle has; measured: the first 0.5 s, 0.26 s per
+// vehicle on average), nothing after the first 2 s, and the formation
+// converges as well as with ideal actuators (tail error 0.079 m, ideal 0.08).
+TEST(ActuatorsClosedLoopTest, IdealActuatorsCutNothingAndTheUavsLimitsOnlyCutTheTransient) {
+  Summary ideal, limited;
+  EXPECT_EQ(LastCut(RunText(PaperText(), "", &ideal)), -1.0);
+  EXPECT_EQ(ideal.mean_saturated_s, 0.0);
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/scenarios/paper_actuators.pbtxt");
+  std::stringstream text;
+  text << in.rdbuf();
+  const double last = LastCut(RunText(text.str(), "", &limited));
+  std::printf("paper_actuators: last cut at %.2f s, mean saturated %.2f s, tail error %.4f m (ideal %.4f)\n", last,
+              limited.mean_saturated_s, limited.max_abs_e_tail_m, ideal.max_abs_e_tail_m);
+  EXPECT_GE(last, 0.0);
+  EXPECT_LT(last, 2.0);
+  EXPECT_GT(limited.mean_saturated_s, 0.0);
+  EXPECT_LT(limited.max_abs_e_tail_m, 0.25);
+}
+
+// GIVEN tight limits (30 deg of bank at 20 deg/s, n at 0.5 /s, (T-D)/m up
+// to 2 m/s^2) and a super-twisting controller, whose integral term v winds
+// up while the command is cut, THEN with the anti-windup (conditional
+// integration) the formation settles within 0.1 m at least 5 s earlier
+// than without (measured: explicit 31.9 s against 43.0 s, implicit 32.1 s
+// against 42.8 s), and it converges either way.
+TEST(ActuatorsClosedLoopTest, AntiWindupShortensTheSuperTwistingsRecoveryFromSaturation) {
+  const auto tight = [](bool anti_windup) {
+    return PaperText() + "actuators { bank_max_deg: 30 bank_rate_degps: 20 load_factor_rate_per_s: 0.5 "
+                         "thrust_minus_drag_max_mps2: 2 anti_windup: " +
+           std::string(anti_windup ? "true" : "false") + " }\n";
+  };
+  for (const char* controller : {"super_twisting", "implicit_super_twisting"}) {
+    SCOPED_TRACE(controller);
+    Summary on, off;
+    RunText(tight(true), controller, &on);
+    RunText(tight(false), controller, &off);
+    std::printf("%s: settled at %.2f s with anti-windup, %.2f s without; saturated %.2f s, %.2f s\n", controller,
+                on.settle_time_s, off.settle_time_s, on.mean_saturated_s, off.mean_saturated_s);
+    ASSERT_GE(on.settle_time_s, 0.0);
+    ASSERT_GE(off.settle_time_s, 0.0);
+    EXPECT_LT(on.settle_time_s, off.settle_time_s - 5.0);
+    EXPECT_LT(on.max_abs_e_tail_m, 0.25);
+  }
+}
+
 }  // namespace
 }  // namespace swarm::engine

@@ -129,6 +129,25 @@ TEST_F(CommandGateTest, AfterTheLastStepNothingIsFlown) {
   EXPECT_EQ(gate.inputs(1).load_factor, 1.0);
 }
 
+// With actuator limits (core/actuators.h) the plant flies a command within
+// them, from the inputs it flew the step before, and counts the ones it cut:
+// its own agents' commands are within them already and pass unchanged.
+TEST(CommandGateLimitsTest, ACommandBeyondTheActuatorLimitsIsFlownCutAndCounted) {
+  core::ActuatorLimits limits;
+  limits.enabled = true;  // n in [0, 3.5] at 2 /s, (T-D)/m in [-3, 5] at 10 m/s^3
+  CommandGate gate({In(1.0)}, limits, 0.01);
+  gate.Open();
+  EXPECT_EQ(gate.Offer(0, 1, 0, true, In(1.01)), V::kFlown);  // within: flown as it is
+  EXPECT_EQ(gate.inputs(0).load_factor, 1.01);
+  EXPECT_EQ(gate.limited(0), 0u);
+  gate.Advance(1);
+  gate.Open();
+  EXPECT_EQ(gate.Offer(0, 1, 1, true, In(9.0)), V::kFlown);  // n 9 g: 0.02 more at 2 /s
+  EXPECT_DOUBLE_EQ(gate.inputs(0).load_factor, 1.03);
+  EXPECT_DOUBLE_EQ(gate.inputs(0).thrust_minus_drag_per_mass_mps2, 0.101 + 0.1);  // 0.9 asked, 10 m/s^3
+  EXPECT_EQ(gate.limited(0), 1u);
+}
+
 TEST(CommandGateDeathTest, MisuseIsAnInvariantViolation) {
   CommandGate gate({In(1.0)});
   EXPECT_DEATH(gate.Offer(1, 2, 0, true, In(1.0)), "");  // no vehicle index 1

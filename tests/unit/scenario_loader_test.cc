@@ -35,7 +35,7 @@ const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/scenarios/";
 TEST(ScenarioLoaderTest, ShippedScenariosLoad) {
   for (const char* name : {"paper.pbtxt", "paper_smc.pbtxt", "paper_printed_gains.pbtxt", "paper_lossy.pbtxt",
                            "paper_vehicle_loss.pbtxt", "paper_turbulence.pbtxt",
-                           "paper_sensors.pbtxt"}) {
+                           "paper_sensors.pbtxt", "paper_actuators.pbtxt"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(LoadScenarioFile(kScenarios + name));
   }
@@ -645,6 +645,18 @@ const RangeCase kOutOfRange[] = {
     {"timing {", "sensors { velocity_interval_s: 0 } timing {", "sensors.velocity_interval_s"},
     {"timing {", "sensors { accel_bias_sigma_mps2: 0.1 accel_bias_mps2: [0, 0, 0.1] } timing {", "sensors.accel_bias_mps2"},
     {"timing {", "sensors { accel_bias_mps2: [0, 0] } timing {", "sensors.accel_bias_mps2"},
+    {"timing {", "actuators { thrust_minus_drag_min_mps2: nan } timing {", "actuators.thrust_minus_drag_min_mps2"},
+    {"timing {", "actuators { thrust_minus_drag_max_mps2: -4 } timing {", "actuators.thrust_minus_drag_max_mps2"},
+    {"timing {", "actuators { load_factor_min: -0.5 } timing {", "actuators.load_factor_min"},
+    {"timing {", "actuators { load_factor_max: 0 } timing {", "actuators.load_factor_max"},
+    {"timing {", "actuators { bank_max_deg: 95 } timing {", "actuators.bank_max_deg"},
+    {"timing {", "actuators { bank_max_deg: 0 } timing {", "actuators.bank_max_deg"},
+    {"timing {", "actuators { bank_rate_degps: 0 } timing {", "actuators.bank_rate_degps"},
+    {"timing {", "actuators { load_factor_rate_per_s: -1 } timing {", "actuators.load_factor_rate_per_s"},
+    {"timing {", "actuators { thrust_minus_drag_rate_mps3: nan } timing {", "actuators.thrust_minus_drag_rate_mps3"},
+    // The vehicles start level: trim is (T-D)/m = 0, n = 1, which the bounds must admit.
+    {"timing {", "actuators { thrust_minus_drag_min_mps2: 0.5 } timing {", "actuators.thrust_minus_drag_min_mps2"},
+    {"timing {", "actuators { load_factor_min: 1.5 } timing {", "actuators.load_factor_min"},
 };
 
 TEST(ScenarioLoaderTest, EveryNumericFieldOutOfItsRangeIsRefusedWithFileLineAndField) {
