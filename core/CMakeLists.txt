@@ -20,6 +20,7 @@ add_library(swarm_core STATIC
   sensors.cc
   super_twisting.cc
   wind.cc
+  wind_field.cc
 )
 target_include_directories(swarm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_core PUBLIC Eigen3::Eigen)

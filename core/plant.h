@@ -17,6 +17,7 @@
 #include "core/disturbance.h"
 #include "core/nldi.h"
 #include "core/types.h"
+#include "core/wind_field.h"
 
 namespace swarm::core {
 
@@ -37,14 +38,23 @@ struct Measurement {
 PlantState StateFromPositionVelocity(const Vec3& p_m, const Vec3& v_mps);
 Mat3 WindFrame(const PlantState& x);  // R_i of Eq. (2)
 
+// In the wind, the least airspeed of the model's domain: below it the
+// air-relative frame R_a turns over within a physics step (a vehicle
+// decelerating in a tailwind flies backwards through the air).
+inline constexpr double kMinAirspeed_mps = 1.0;
+
 class PointMassPlant {
  public:
-  explicit PointMassPlant(std::shared_ptr<const Disturbance> disturbance);
+  // wind: the wind fixed in NED (core/wind_field.h); null or disabled:
+  // still air, Eq. (9) as the paper writes it.
+  explicit PointMassPlant(std::shared_ptr<const Disturbance> disturbance,
+                          std::shared_ptr<const WindField> wind = nullptr);
 
   PlantState Derivative(double t_s, const PlantState& x, const Vec3& gamma) const;
   // Advances by `steps` RK4 steps of h_s with the inputs held. Returns false
   // (and leaves x as it was at the failing step) if the state leaves the
-  // model's domain: non-finite, V <= 0 or |gamma| >= pi/2.
+  // model's domain: non-finite, V <= 0 or |gamma| >= pi/2, or in the wind
+  // an airspeed below kMinAirspeed_mps.
   bool Advance(double t_s, double h_s, int steps, const AircraftInputs& inputs, PlantState* x) const;
   // Sensors at time t with the inputs currently held.
   Measurement Measure(double t_s, const PlantState& x, const AircraftInputs& inputs) const;
@@ -53,10 +63,16 @@ class PointMassPlant {
   static AircraftInputs TrimInputs(const PlantState& x);
 
   static bool InDomain(const PlantState& x);
+  // The airspeed |v - w| at x (the ground speed in still air).
+  double Airspeed(const PlantState& x) const;
 
  private:
   static PlantState DerivativeWith(const PlantState& x, const Vec3& gamma, const Vec3& b);
+  // p'' (NED) in the wind: Eq. (9) with the air-relative frame and the gusts.
+  Vec3 AccelerationInWind(const PlantState& x, const Vec3& gamma, const Vec3& b) const;
+  PlantState DerivativeIn(const PlantState& x, const Vec3& gamma, const Vec3& b) const;
   std::shared_ptr<const Disturbance> disturbance_;
+  std::shared_ptr<const WindField> wind_;  // null: still air
 };
 
 }  // namespace swarm::core

@@ -64,6 +64,7 @@ struct Scenario {
   NetworkSpec network;  // links and faults (core/network.h); perfect by default
   SensorSpec sensors;   // the vehicles' own sensors (core/sensors.h); perfect by default
   ActuatorLimits actuators;  // every vehicle's (core/actuators.h); ideal by default
+  std::shared_ptr<const WindField> wind;  // fixed in NED (core/wind_field.h); null: still air
 };
 
 // The inputs held before vehicle `v`'s first command: trim for its initial

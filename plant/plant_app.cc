@@ -26,7 +26,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
              scenario.scenario.timing.control_period_s) {
   std::vector<core::AircraftInputs> trim;
   for (const core::VehicleSpec& v : s_.scenario.vehicles) {
-    plants_.emplace_back(v.disturbance);
+    plants_.emplace_back(v.disturbance, s_.scenario.wind);
     x_.push_back(core::StateFromPositionVelocity(v.p0_m, v.v0_mps));
     trim.push_back(core::PointMassPlant::TrimInputs(x_.back()));
   }

@@ -21,7 +21,7 @@ core::Agent MakeAgent(const core::Scenario& s, int index) {
 Engine::Engine(const core::Scenario& scenario) : s_(scenario) {
   for (int i = 0; i < static_cast<int>(s_.vehicles.size()); ++i) {
     agents_.push_back(MakeAgent(s_, i));
-    plants_.emplace_back(s_.vehicles[i].disturbance);
+    plants_.emplace_back(s_.vehicles[i].disturbance, s_.wind);
   }
 }
 

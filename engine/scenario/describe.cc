@@ -62,6 +62,17 @@ std::string DescribeScenario(const LoadedScenario& ls) {
       << a.bank_max_rad * kDeg << " deg at " << a.bank_rate_radps * kDeg << " deg/s; anti-windup "
       << (a.anti_windup ? "on (conditional integration)" : "off") << "\n";
   }
+  if (s.wind == nullptr) {
+    o << "  wind: still air (the paper)\n";
+  } else {
+    o << "  wind (docs/wind.md): steady [" << s.wind->steady_mps.transpose() << "] m/s (NED), "
+      << s.wind->gusts.size() << " discrete gust(s)";
+    for (const core::DiscreteGust& g : s.wind->gusts) {
+      o << "; [" << g.amplitude_mps.transpose() << "] m/s over 2 x " << g.gradient_m << " m from " << g.start_m
+        << " m along [" << g.normal.transpose() << "]";
+    }
+    o << "\n";
+  }
   const core::SensorSpec& ss = s.sensors;
   if (ss.perfect()) {
     o << "  sensors: perfect (the paper)\n";

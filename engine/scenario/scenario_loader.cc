@@ -159,6 +159,20 @@ core::Signal ToSignal(const Where& w, const config::Signal& s) {
 // Each vehicle draws its own sequence from the scenario's seed.
 uint64_t VehicleSeed(uint64_t seed, uint64_t vehicle_id) { return seed * 1000003ull + vehicle_id; }
 
+// The quasi-steady gust derivatives of a Dryden or a wind block (the same
+// fields in both).
+template <class Block>
+core::GustResponse ToGustResponse(const Where& w, const Block& r) {
+  core::GustResponse g;
+  g.mass_kg = Positive(w, "mass_kg", true, r.mass_kg(), 1e6);
+  g.wing_area_m2 = Positive(w, "wing_area_m2", true, r.wing_area_m2(), 1e4);
+  g.air_density_kgpm3 = Positive(w, "air_density_kgpm3", true, r.air_density_kgpm3(), 10.0);
+  g.drag_coefficient = Within(w, "drag_coefficient", r.drag_coefficient(), 0.0, 10.0);
+  g.lift_slope_per_rad = Within(w, "lift_slope_per_rad", r.lift_slope_per_rad(), 0.0, 100.0);
+  g.side_force_slope_per_rad = Within(w, "side_force_slope_per_rad", r.side_force_slope_per_rad(), -100.0, 0.0);
+  return g;
+}
+
 std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const config::Disturbance& d,
                                                         uint64_t vehicle_id) {
   using D = config::Disturbance;
@@ -211,13 +225,7 @@ std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const con
                                                                      : core::TurbulenceLevel::kModerate;
         p = core::LowAltitudeDryden(h, level);
       }
-      core::GustResponse g;
-      g.mass_kg = Positive(wd, "mass_kg", true, r.mass_kg(), 1e6);
-      g.wing_area_m2 = Positive(wd, "wing_area_m2", true, r.wing_area_m2(), 1e4);
-      g.air_density_kgpm3 = Positive(wd, "air_density_kgpm3", true, r.air_density_kgpm3(), 10.0);
-      g.drag_coefficient = Within(wd, "drag_coefficient", r.drag_coefficient(), 0.0, 10.0);
-      g.lift_slope_per_rad = Within(wd, "lift_slope_per_rad", r.lift_slope_per_rad(), 0.0, 100.0);
-      g.side_force_slope_per_rad = Within(wd, "side_force_slope_per_rad", r.side_force_slope_per_rad(), -100.0, 0.0);
+      const core::GustResponse g = ToGustResponse(wd, r);
       const double interval =
           Within(wd, "sample_interval_s", r.sample_interval_s(), 1e-4, 10.0);
       try {
@@ -394,6 +402,38 @@ core::ActuatorLimits ToActuators(const Where& w, const config::Actuators& c, con
     if (std::abs(t.bank_rad) > a.bank_max_rad) outside("bank_max_deg", "phi [deg]", t.bank_rad / kDeg);
   }
   return a;
+}
+
+// The wind block (docs/wind.md): every vehicle must start with air over its
+// wings (its initial velocity against the steady wind).
+std::shared_ptr<const core::WindField> ToWind(const Where& w, const config::Wind& c, const core::Scenario& s) {
+  auto wind = std::make_shared<core::WindField>();
+  wind->enabled = true;
+  if (c.steady_mps_size() > 0) wind->steady_mps = Vec(w, "steady_mps", c.steady_mps(), kMaxSpeed_mps);
+  for (int k = 0; k < c.gust_size(); ++k) {
+    const Where wg = w.Child("gust", c.gust(k), k);
+    const config::Wind::Gust& g = c.gust(k);
+    core::DiscreteGust d;
+    if (g.normal_size() == 0) wg.Fail("normal", -1, "missing; expected 3 values [x, y, z], not all zero");
+    d.normal = Vec(wg, "normal", g.normal(), kMaxLength_m);
+    if (!(d.normal.norm() > 0.0)) wg.Fail("normal", -1, "expected a direction, got [0, 0, 0]");
+    d.normal.normalize();
+    d.start_m = Finite(wg, "start_m", g.start_m(), kMaxLength_m);
+    d.gradient_m = Positive(wg, "gradient_m", true, g.gradient_m(), kMaxLength_m);
+    if (g.amplitude_mps_size() == 0) wg.Fail("amplitude_mps", -1, "missing; expected 3 values [x, y, z] (NED)");
+    d.amplitude_mps = Vec(wg, "amplitude_mps", g.amplitude_mps(), kMaxSpeed_mps);
+    wind->gusts.push_back(d);
+  }
+  wind->response = ToGustResponse(w, c);
+  for (const core::VehicleSpec& v : s.vehicles) {
+    const double airspeed = (v.v0_mps - wind->steady_mps).norm();
+    if (!(airspeed >= 2.0 * core::kMinAirspeed_mps)) {
+      w.Fail("steady_mps", -1,
+             "expected a wind that leaves vehicle " + std::to_string(v.id) + " air over its wings at the start (" +
+                 "airspeed " + Num(airspeed) + " m/s, at least " + Num(2.0 * core::kMinAirspeed_mps) + " m/s)");
+    }
+  }
+  return wind;
 }
 
 // The network and faults blocks, checked against the graph and the horizon.
@@ -708,6 +748,7 @@ core::Scenario Convert(const config::Scenario& p, const Where& w) {
   ToNetwork(w, p, &s);
   if (p.has_sensors()) s.sensors = ToSensors(w.Child("sensors", p.sensors()), p.sensors(), s.timing.control_period_s);
   if (p.has_actuators()) s.actuators = ToActuators(w.Child("actuators", p.actuators()), p.actuators(), s);
+  if (p.has_wind()) s.wind = ToWind(w.Child("wind", p.wind()), p.wind(), s);
   return s;
 }
 

@@ -36,7 +36,8 @@
 #      bit (timeseries, network figures, network.csv), with one agent per
 #      process and with all five in one; the faults are logged as they happen;
 #      Dryden turbulence (paper_turbulence) equals the engine bit for bit (10b),
-#      as do noisy sensors (paper_sensors, 10d) and actuator limits (10e),
+#      as do noisy sensors (paper_sensors, 10d), actuator limits (10e) and
+#      wind fixed in NED (10f),
 #      and so does the implicit super-twisting controller (10c).
 set -u
 build=$(cd "$1" && pwd)
@@ -1039,6 +1040,12 @@ if python3 -c "import sys; sys.exit(0 if float('$sat') > 0.1 else 1)" 2>/dev/nul
 else
   bad "paper_actuators over DDS: mean_saturated_s '$sat'; plant: $(grep 'actuator' "$tmp/act-dds/logs/plant.log")"
 fi
+# 10f. Wind fixed in NED (core/wind_field.h): the plant flies every vehicle
+# in the steady wind and through the gust at its own position; 20 s of
+# paper_wind with the gust's front moved to 500 m (met at 8-10 s) equal the
+# engine bit for bit.
+sed 's/horizon_s: 100/horizon_s: 20/; s/start_m: 1500/start_m: 500/' "$src/scenarios/paper_wind.pbtxt" > "$tmp/wind.pbtxt"
+sim_equals_run wind "paper_wind (steady wind, a gust front crossed by each vehicle)"
 vl="$tmp/paper_vehicle_loss-dds1/logs"
 if grep -qE "${L}agent 3: failed: .* from step 4000$" "$vl/agent3.log" &&
    grep -qE "${L}agent 3: rejoins .* from step 7000$" "$vl/agent3.log" &&

@@ -369,5 +369,46 @@ TEST(ActuatorsClosedLoopTest, AntiWindupShortensTheSuperTwistingsRecoveryFromSat
   }
 }
 
+// ---- Wind fixed in NED (core/wind_field.h, docs/wind.md) -----------------------
+
+// GIVEN scenarios/paper_wind.pbtxt (a steady 8 m/s crosswind, and a 1.5 m/s
+// downward 1-cosine gust whose front lies across the north axis at 1500 m)
+// THEN every vehicle meets the gust where the front is, at its own time:
+// its vertical acceleration (second differences of its logged position)
+// first exceeds 1 m/s^2 within 10 m past the front (the gust's rise: about
+// 4 m to get there; measured 4.4-7.0 m), the vehicles further back later;
+// and the formation holds within 0.25 m over the tail (measured 0.113 m;
+// 0.080 m in still air).
+TEST(WindClosedLoopTest, EachVehicleMeetsTheGustWhereItsFrontIsAndTheFormationHolds) {
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/scenarios/paper_wind.pbtxt");
+  std::stringstream text;
+  text << in.rdbuf();
+  Summary sum;
+  const std::vector<StepRecord> records = RunText(text.str(), "", &sum);
+  ASSERT_EQ(records.size(), 10001u);
+  EXPECT_LT(sum.max_abs_e_tail_m, 0.25);
+  const double period = 0.01;
+  std::vector<double> met_at(records.front().vehicles.size(), -1.0);
+  for (size_t i = 0; i < met_at.size(); ++i) {
+    for (size_t k = 2000; k + 1 < records.size(); ++k) {  // from 20 s: converged, before the front
+      const double a_z = (records[k + 1].vehicles[i].p_m.z() - 2.0 * records[k].vehicles[i].p_m.z() +
+                          records[k - 1].vehicles[i].p_m.z()) /
+                         (period * period);
+      if (std::abs(a_z) > 1.0) {
+        const double north = records[k].vehicles[i].p_m.x();
+        EXPECT_GE(north, 1500.0) << "vehicle " << i + 1;
+        EXPECT_LE(north, 1510.0) << "vehicle " << i + 1;
+        met_at[i] = records[k].t_s;
+        break;
+      }
+    }
+    ASSERT_GT(met_at[i], 0.0) << "vehicle " << i + 1 << " never felt the gust";
+  }
+  // Vehicle 1 flies at the leader's station, 2 and 3 40 m behind, 4 and 5 80 m.
+  EXPECT_LT(met_at[0], met_at[1]);
+  EXPECT_LT(met_at[1], met_at[3]);
+  EXPECT_LT(met_at[2], met_at[4]);
+}
+
 }  // namespace
 }  // namespace swarm::engine

@@ -35,7 +35,7 @@ const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/scenarios/";
 TEST(ScenarioLoaderTest, ShippedScenariosLoad) {
   for (const char* name : {"paper.pbtxt", "paper_smc.pbtxt", "paper_printed_gains.pbtxt", "paper_lossy.pbtxt",
                            "paper_vehicle_loss.pbtxt", "paper_turbulence.pbtxt",
-                           "paper_sensors.pbtxt", "paper_actuators.pbtxt"}) {
+                           "paper_sensors.pbtxt", "paper_actuators.pbtxt", "paper_wind.pbtxt"}) {
     SCOPED_TRACE(name);
     EXPECT_NO_THROW(LoadScenarioFile(kScenarios + name));
   }
@@ -657,6 +657,17 @@ const RangeCase kOutOfRange[] = {
     // The vehicles start level: trim is (T-D)/m = 0, n = 1, which the bounds must admit.
     {"timing {", "actuators { thrust_minus_drag_min_mps2: 0.5 } timing {", "actuators.thrust_minus_drag_min_mps2"},
     {"timing {", "actuators { load_factor_min: 1.5 } timing {", "actuators.load_factor_min"},
+    {"timing {", "wind { steady_mps: [0, 8] } timing {", "wind.steady_mps"},
+    {"timing {", "wind { steady_mps: [0, nan, 0] } timing {", "wind.steady_mps[1]"},
+    {"timing {", "wind { steady_mps: [45, 0, 0] } timing {", "wind.steady_mps"},  // vehicle 5: no air over its wings
+    {"timing {", "wind { gust { amplitude_mps: [0, 0, 1] } } timing {", "wind.gust[0].normal"},
+    {"timing {", "wind { gust { normal: [0, 0, 0] amplitude_mps: [0, 0, 1] } } timing {", "wind.gust[0].normal"},
+    {"timing {", "wind { gust { normal: [1, 0, 0] } } timing {", "wind.gust[0].amplitude_mps"},
+    {"timing {", "wind { gust { normal: [1, 0, 0] gradient_m: 0 amplitude_mps: [0, 0, 1] } } timing {",
+     "wind.gust[0].gradient_m"},
+    {"timing {", "wind { gust { normal: [1, 0, 0] start_m: inf amplitude_mps: [0, 0, 1] } } timing {",
+     "wind.gust[0].start_m"},
+    {"timing {", "wind { mass_kg: 0 } timing {", "wind.mass_kg"},
 };
 
 TEST(ScenarioLoaderTest, EveryNumericFieldOutOfItsRangeIsRefusedWithFileLineAndField) {
