@@ -39,6 +39,63 @@ DrydenParameters LowAltitudeDryden(double altitude_m, TurbulenceLevel level) {
   return p;
 }
 
+namespace {
+
+// MIL-F-8785C, Fig. 7 (p. 49): the medium/high-altitude intensity (ft/s)
+// against altitude (ft) for the probabilities of exceedance of light
+// (10^-2), moderate (10^-3) and severe (10^-5) turbulence (as tabulated
+// by JSBSim's and MATLAB's implementations of the specification too).
+constexpr double kPoeAltitude_ft[12] = {500,   1750,  3750,  7500,  15000, 25000,
+                                        35000, 45000, 55000, 65000, 75000, 80000};
+constexpr double kPoeSigma_ftps[3][12] = {
+    {6.6, 6.9, 7.4, 6.7, 4.6, 2.7, 0.4, 0.0, 0.0, 0.0, 0.0, 0.0},          // light, 10^-2
+    {8.6, 9.6, 10.6, 10.1, 8.0, 6.6, 5.0, 4.2, 2.7, 0.0, 0.0, 0.0},        // moderate, 10^-3
+    {15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1},  // severe, 10^-5
+};
+
+// The table's intensity at h (ft), linear between its altitudes.
+double PoeSigma_ftps(TurbulenceLevel level, double h_ft) {
+  const double* row = kPoeSigma_ftps[level == TurbulenceLevel::kLight ? 0 : level == TurbulenceLevel::kModerate ? 1 : 2];
+  if (h_ft <= kPoeAltitude_ft[0]) return row[0];
+  for (int k = 1; k < 12; ++k) {
+    if (h_ft <= kPoeAltitude_ft[k]) {
+      const double f = (h_ft - kPoeAltitude_ft[k - 1]) / (kPoeAltitude_ft[k] - kPoeAltitude_ft[k - 1]);
+      return row[k - 1] + f * (row[k] - row[k - 1]);
+    }
+  }
+  return row[11];
+}
+
+}  // namespace
+
+DrydenParameters DrydenAtAltitude(double altitude_m, TurbulenceLevel level) {
+  if (altitude_m < kDrydenLowAltitudeMax_m) return LowAltitudeDryden(altitude_m, level);
+  if (!(altitude_m <= kDrydenMaxAltitude_m)) {
+    throw std::invalid_argument("Dryden model: altitude " + std::to_string(altitude_m) +
+                                " m is above the specification's 24384 m (80000 ft)");
+  }
+  const double h = altitude_m * kFeetPerMetre;
+  const double poe = PoeSigma_ftps(level, h);
+  double sigma_ftps, scale_ft;
+  if (h <= 2000.0) {
+    // Between the models, linear from the low-altitude one at 1000 ft
+    // (sigma 0.1 W20 on every axis, L = 1000 ft) to the other at 2000 ft.
+    const double w20_ftps =
+        (level == TurbulenceLevel::kLight ? 15.0 : (level == TurbulenceLevel::kModerate ? 30.0 : 45.0)) *
+        kMetresPerSecondPerKnot * kFeetPerMetre;
+    const double f = (h - 1000.0) / 1000.0;
+    sigma_ftps = 0.1 * w20_ftps + f * (poe - 0.1 * w20_ftps);
+    scale_ft = 1000.0 + f * 750.0;
+  } else {
+    sigma_ftps = poe;
+    scale_ft = 1750.0;  // isotropic: L_u = L_v = L_w (MIL-F-8785C, 3.7.2.1)
+  }
+  DrydenParameters p;
+  p.sigma_mps = Vec3::Constant(sigma_ftps / kFeetPerMetre);
+  p.scale_m = Vec3::Constant(scale_ft / kFeetPerMetre);
+  return p;
+}
+
 Vec3 GustGains(const GustResponse& r, double airspeed_mps) {
   const double k = r.air_density_kgpm3 * airspeed_mps * r.wing_area_m2 / r.mass_kg;
   return Vec3(k * r.drag_coefficient, -0.5 * k * r.side_force_slope_per_rad, 0.5 * k * r.lift_slope_per_rad);

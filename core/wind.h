@@ -37,8 +37,11 @@
 // severe):
 //   L_w = h,  L_u = L_v = h / (0.177 + 0.000823 h)^1.2
 //   sigma_w = 0.1 W20,  sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4
-// Above 1000 ft the handbook's medium/high-altitude model applies, which is
-// not built in: give the intensities and scale lengths explicitly.
+// Above 2000 ft the medium/high-altitude model: isotropic, L_u = L_v = L_w =
+// 1750 ft, sigma_u = sigma_v = sigma_w from the specification's probability
+// of exceedance curves (Fig. 7) for light, moderate and severe turbulence
+// (10^-2, 10^-3, 10^-5); between 1000 and 2000 ft both linear from one
+// model to the other (DrydenAtAltitude).
 #pragma once
 
 #include <cstdint>
@@ -63,6 +66,12 @@ struct DrydenParameters {
 inline constexpr double kDrydenLowAltitudeMin_m = 3.048, kDrydenLowAltitudeMax_m = 304.8;
 // Throws std::invalid_argument outside (kDrydenLowAltitudeMin_m, kDrydenLowAltitudeMax_m).
 DrydenParameters LowAltitudeDryden(double altitude_m, TurbulenceLevel level);
+// The specification's top, 80000 ft.
+inline constexpr double kDrydenMaxAltitude_m = 24384.0;
+// Any altitude in (kDrydenLowAltitudeMin_m, kDrydenMaxAltitude_m]: the
+// low-altitude model below 1000 ft, the medium/high-altitude one above 2000
+// ft, linear between. Throws std::invalid_argument outside.
+DrydenParameters DrydenAtAltitude(double altitude_m, TurbulenceLevel level);
 
 // The aerodynamic derivatives that turn a gust into wind-frame acceleration.
 struct GustResponse {

@@ -218,12 +218,12 @@ std::shared_ptr<const core::Disturbance> ToDisturbance(const Where& w, const con
         if (!(p.scale_m.array() > 0.0).all()) wd.Fail("scale_length_m", -1, "expected scale lengths > 0");
       } else {
         using L = config::Disturbance::Dryden;
-        const double h = Within(wd, "altitude_m", r.altitude_m(), core::kDrydenLowAltitudeMin_m + 1e-9,
-                                core::kDrydenLowAltitudeMax_m - 1e-9);
+        const double h =
+            Within(wd, "altitude_m", r.altitude_m(), core::kDrydenLowAltitudeMin_m + 1e-9, core::kDrydenMaxAltitude_m);
         const core::TurbulenceLevel level = r.level() == L::LIGHT    ? core::TurbulenceLevel::kLight
                                             : r.level() == L::SEVERE ? core::TurbulenceLevel::kSevere
                                                                      : core::TurbulenceLevel::kModerate;
-        p = core::LowAltitudeDryden(h, level);
+        p = core::DrydenAtAltitude(h, level);
       }
       const core::GustResponse g = ToGustResponse(wd, r);
       const double interval =

@@ -607,7 +607,7 @@ const RangeCase kOutOfRange[] = {
     {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }",
      "disturbance { bounded_random { bound_mps2: [0.2, 0.2, 0.2] knot_interval_s: 1e300 } }",
      "disturbance.bounded_random.knot_interval_s"},
-    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }", "disturbance { dryden { altitude_m: 400 } }",
+    {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }", "disturbance { dryden { altitude_m: 25000 } }",
      "disturbance.dryden.altitude_m"},
     {"disturbance { paper { amplitude_mps2: 0.2 omega_radps: 0.5 } }", "disturbance { dryden { airspeed_mps: 0 } }",
      "disturbance.dryden.airspeed_mps"},

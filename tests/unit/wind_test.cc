@@ -35,6 +35,43 @@ TEST(WindTest, LowAltitudeIntensitiesAndScaleLengthsFollowTheHandbook) {
   EXPECT_THROW(LowAltitudeDryden(400.0, TurbulenceLevel::kLight), std::invalid_argument);
 }
 
+// Above 1000 ft (MIL-F-8785C 3.7.2.1 and Fig. 7): isotropic, L = 1750 ft,
+// sigma from the probability of exceedance curves; linear from the
+// low-altitude model between 1000 and 2000 ft, so both meet it there.
+TEST(WindTest, MediumAndHighAltitudeIntensitiesFollowTheSpecificationAndJoinTheLowAltitudeModel) {
+  constexpr double kFt = 0.3048;
+  for (TurbulenceLevel level : {TurbulenceLevel::kLight, TurbulenceLevel::kModerate, TurbulenceLevel::kSevere}) {
+    // At 1000 ft: the low-altitude model (every sigma 0.1 W20, every L 1000 ft).
+    const DrydenParameters low = LowAltitudeDryden(1000.0 * kFt - 1e-9, level);
+    const DrydenParameters at = DrydenAtAltitude(1000.0 * kFt, level);
+    EXPECT_LT((low.sigma_mps - at.sigma_mps).norm(), 1e-6);
+    EXPECT_LT((low.scale_m - at.scale_m).norm(), 1e-6);
+    // At and above 2000 ft: L = 1750 ft on every axis, the same sigma on every axis.
+    const DrydenParameters mid = DrydenAtAltitude(2000.0 * kFt, level);
+    const DrydenParameters high = DrydenAtAltitude(2000.0 * kFt + 1e-6, level);
+    EXPECT_NEAR(mid.scale_m.x(), 1750.0 * kFt, 1e-9);
+    EXPECT_LT((high.scale_m - Vec3::Constant(1750.0 * kFt)).norm(), 1e-9);
+    EXPECT_LT((mid.sigma_mps - high.sigma_mps).norm(), 1e-6);
+    EXPECT_EQ(high.sigma_mps.x(), high.sigma_mps.z());
+  }
+  // Fig. 7 at its altitudes: moderate 8.0 ft/s at 15000 ft, severe 23.6 at
+  // 7500 ft, light 0 above 45000 ft; between them linear.
+  EXPECT_NEAR(DrydenAtAltitude(15000.0 * kFt, TurbulenceLevel::kModerate).sigma_mps.z(), 8.0 * kFt, 1e-9);
+  EXPECT_NEAR(DrydenAtAltitude(7500.0 * kFt, TurbulenceLevel::kSevere).sigma_mps.z(), 23.6 * kFt, 1e-9);
+  EXPECT_EQ(DrydenAtAltitude(50000.0 * kFt, TurbulenceLevel::kLight).sigma_mps, Vec3::Zero());
+  EXPECT_NEAR(DrydenAtAltitude(20000.0 * kFt, TurbulenceLevel::kModerate).sigma_mps.z(), 0.5 * (8.0 + 6.6) * kFt, 1e-9);
+  // Severe above moderate above light, at every altitude of the table.
+  for (double h_ft = 2500.0; h_ft <= 80000.0; h_ft += 2500.0) {
+    const double l = DrydenAtAltitude(h_ft * kFt, TurbulenceLevel::kLight).sigma_mps.z();
+    const double m = DrydenAtAltitude(h_ft * kFt, TurbulenceLevel::kModerate).sigma_mps.z();
+    const double v = DrydenAtAltitude(h_ft * kFt, TurbulenceLevel::kSevere).sigma_mps.z();
+    EXPECT_LE(l, m) << h_ft;
+    EXPECT_LT(m, v) << h_ft;
+  }
+  EXPECT_THROW(DrydenAtAltitude(80001.0 * kFt, TurbulenceLevel::kLight), std::invalid_argument);
+  EXPECT_THROW(DrydenAtAltitude(2.0, TurbulenceLevel::kLight), std::invalid_argument);
+}
+
 TEST(WindTest, TheFiltersOutputHasTheStationaryVarianceSigmaSquared) {
   for (int order : {1, 2}) {
     for (double dt : {0.001, 0.01, 0.5}) {
