@@ -1,5 +1,6 @@
 #include "core/plant.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/formation.h"
@@ -35,7 +36,8 @@ Vec3 PointMassPlant::AccelerationInWind(const PlantState& x, const Vec3& gamma, 
   const Vec3 v_air = x[3] * WindFrame(x).col(0) - wind_->steady_mps;
   const double airspeed = v_air.norm();
   // R_a: Eq. (2) with the angles of the air-relative velocity (Eq. 4).
-  const Mat3 r_air = airspeed > 0.0 ? WindToNed(std::atan2(v_air.y(), v_air.x()), std::asin(-v_air.z() / airspeed))
+  const Mat3 r_air = airspeed > 0.0 ? WindToNed(std::atan2(v_air.y(), v_air.x()),
+                                              std::asin(std::clamp(-v_air.z() / airspeed, -1.0, 1.0)))
                                     : WindFrame(x);
   Vec3 b_all = b;
   if (!wind_->gusts.empty()) {

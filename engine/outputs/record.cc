@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace swarm::engine {
@@ -78,6 +79,20 @@ std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path) {
                              std::to_string(cols));
   }
   const size_t n = (cols - 1) / kColumnsPerVehicle;
+  {
+    // The very header WriteCsvHeader writes for n vehicles: a file of
+    // another signal list (an older version's) is refused, not misread.
+    std::ostringstream expected;
+    WriteCsvHeader(expected, static_cast<int>(n));
+    if (line + "\n" != expected.str()) {
+      std::istringstream got(line), want(expected.str());
+      std::string g, w;
+      size_t k = 0;
+      while (std::getline(got, g, ',') && std::getline(want, w, ',') && g == w) ++k;
+      throw std::runtime_error(path + ":1: column " + std::to_string(k + 1) + ": expected '" + w.substr(0, w.find('\n')) +
+                               "' (this version's signals, docs/output-format.md), got '" + g + "'");
+    }
+  }
   std::vector<StepRecord> out;
   std::vector<double> v(cols);
   for (long lineno = 2; std::getline(in, line); ++lineno) {

@@ -123,6 +123,9 @@ VehicleSample FromLog(const runlog::Telemetry& t) {
 #define SWARM_SIGNAL_FROM_LOG(member, column, unit, meaning) v.member = FromLog(t.member());
   SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_FROM_LOG)
 #undef SWARM_SIGNAL_FROM_LOG
+  // A log of a version before the actuator limits has no tau_a: what was
+  // flown was tau (docs/actuators.md).
+  if (!t.has_tau_applied_mps2()) v.tau_applied_mps2 = v.tau_mps2;
   return v;
 }
 

@@ -131,6 +131,33 @@ TEST(TimeseriesCsvTest, RoundTripAndMalformedLines) {
   std::filesystem::remove(path);
 }
 
+// A file of another signal list (an older version's, without tau_a, whose
+// column count could also divide by this version's) is refused at its
+// header, naming the first column that differs, not misread.
+TEST(TimeseriesCsvTest, AHeaderOfAnotherSignalListIsRefusedNotMisread) {
+  std::ostringstream csv;
+  WriteCsvHeader(csv, 10);
+  std::string header = csv.str();
+  // Drop every tau_a column: 27 signals' columns per vehicle, 270 in all,
+  // which this version would take for 9 vehicles.
+  std::string old_header;
+  std::istringstream cells(header.substr(0, header.size() - 1));
+  for (std::string c; std::getline(cells, c, ',');) {
+    if (c.rfind("tau_a", 0) != 0) old_header += (old_header.empty() ? "" : ",") + c;
+  }
+  ASSERT_EQ(std::count(old_header.begin(), old_header.end(), ','), 270);
+  const std::string path = TempPath("old.csv");
+  std::ofstream(path) << old_header << "\n";
+  try {
+    ReadTimeseriesCsv(path);
+    ADD_FAILURE() << "an old header was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":1: column "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected 'tau_a1_x'"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(TimeseriesCsvTest, ShortestFormRoundTripsEveryDoubleBitForBit) {
   // GIVEN doubles of every magnitude (fixed seed: random bit patterns, so
   // subnormals and extreme exponents too), -0 and values with short decimals
