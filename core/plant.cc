@@ -20,20 +20,22 @@ Mat3 WindFrame(const PlantState& x) { return WindToNed(x[4], x[5]); }
 PointMassPlant::PointMassPlant(std::shared_ptr<const Disturbance> disturbance, std::shared_ptr<const WindField> wind)
     : disturbance_(std::move(disturbance)), wind_(std::move(wind)) {
   SWARM_ASSERT(disturbance_ != nullptr);
-  if (wind_ != nullptr && !wind_->enabled) wind_ = nullptr;
 }
 
 PlantState PointMassPlant::Derivative(double t_s, const PlantState& x, const Vec3& gamma) const {
   return DerivativeIn(x, gamma, disturbance_->Evaluate(t_s));
 }
 
+Vec3 PointMassPlant::AirVelocity(const PlantState& x) const {
+  return x[3] * WindFrame(x).col(0) - wind_->steady_mps;
+}
+
 double PointMassPlant::Airspeed(const PlantState& x) const {
-  if (wind_ == nullptr) return x[3];
-  return (x[3] * WindFrame(x).col(0) - wind_->steady_mps).norm();
+  return wind_ == nullptr ? x[3] : AirVelocity(x).norm();
 }
 
 Vec3 PointMassPlant::AccelerationInWind(const PlantState& x, const Vec3& gamma, const Vec3& b) const {
-  const Vec3 v_air = x[3] * WindFrame(x).col(0) - wind_->steady_mps;
+  const Vec3 v_air = AirVelocity(x);
   const double airspeed = v_air.norm();
   // R_a: Eq. (2) with the angles of the air-relative velocity (Eq. 4).
   const Mat3 r_air = airspeed > 0.0 ? WindToNed(std::atan2(v_air.y(), v_air.x()),

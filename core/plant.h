@@ -45,8 +45,8 @@ inline constexpr double kMinAirspeed_mps = 1.0;
 
 class PointMassPlant {
  public:
-  // wind: the wind fixed in NED (core/wind_field.h); null or disabled:
-  // still air, Eq. (9) as the paper writes it.
+  // wind: the wind fixed in NED (core/wind_field.h); null: still air,
+  // Eq. (9) as the paper writes it.
   explicit PointMassPlant(std::shared_ptr<const Disturbance> disturbance,
                           std::shared_ptr<const WindField> wind = nullptr);
 
@@ -68,6 +68,8 @@ class PointMassPlant {
 
  private:
   static PlantState DerivativeWith(const PlantState& x, const Vec3& gamma, const Vec3& b);
+  // v - w (NED), with a wind.
+  Vec3 AirVelocity(const PlantState& x) const;
   // p'' (NED) in the wind: Eq. (9) with the air-relative frame and the gusts.
   Vec3 AccelerationInWind(const PlantState& x, const Vec3& gamma, const Vec3& b) const;
   PlantState DerivativeIn(const PlantState& x, const Vec3& gamma, const Vec3& b) const;

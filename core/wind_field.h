@@ -39,8 +39,8 @@ struct DiscreteGust {
   Vec3 At(const Vec3& p_m) const;
 };
 
+// A scenario without wind has none (a null pointer): still air, the paper.
 struct WindField {
-  bool enabled = false;  // false: still air (the paper)
   Vec3 steady_mps = Vec3::Zero();
   std::vector<DiscreteGust> gusts;
   GustResponse response;  // the gusts' conversion to acceleration

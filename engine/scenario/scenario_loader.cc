@@ -408,7 +408,6 @@ core::ActuatorLimits ToActuators(const Where& w, const config::Actuators& c, con
 // wings (its initial velocity against the steady wind).
 std::shared_ptr<const core::WindField> ToWind(const Where& w, const config::Wind& c, const core::Scenario& s) {
   auto wind = std::make_shared<core::WindField>();
-  wind->enabled = true;
   if (c.steady_mps_size() > 0) wind->steady_mps = Vec(w, "steady_mps", c.steady_mps(), kMaxSpeed_mps);
   for (int k = 0; k < c.gust_size(); ++k) {
     const Where wg = w.Child("gust", c.gust(k), k);

@@ -46,7 +46,7 @@ TEST(DiscreteGustTest, OneCosineRisesOverTheGradientAndFallsOverTheNext) {
 
 TEST(WindPlantTest, StillAirInTheWindModelIsThePapersPlant) {
   auto still = std::make_shared<WindField>();
-  still->enabled = true;  // the wind path, with no wind
+  // A wind field with nothing in it: the wind code path, with no wind.
   const PointMassPlant paper(Calm()), windy(Calm(), still);
   SplitMix64Stream rng{3};
   for (int k = 0; k < 100; ++k) {
@@ -62,7 +62,6 @@ TEST(WindPlantTest, AVehicleTrimmedInASteadyCrosswindCrabsWithoutAccelerating) {
   // GIVEN a 10 m/s wind towards the east and a vehicle flying north at 45
   // m/s through the air: its ground velocity is [45, 10, 0].
   auto wind = std::make_shared<WindField>();
-  wind->enabled = true;
   wind->steady_mps = Vec3(0.0, 10.0, 0.0);
   const PointMassPlant plant(Calm(), wind);
   const PlantState x = StateFromPositionVelocity(Vec3(0.0, 0.0, -100.0), Vec3(45.0, 10.0, 0.0));
@@ -93,7 +92,6 @@ TEST(WindPlantTest, AVehicleTrimmedInASteadyCrosswindCrabsWithoutAccelerating) {
 
 TEST(WindPlantTest, AGustIsFeltWhereTheVehicleIsAndPushesItDown) {
   auto wind = std::make_shared<WindField>();
-  wind->enabled = true;
   wind->gusts = {VerticalGust()};
   const PointMassPlant plant(Calm(), wind);
   const AircraftInputs trim = PointMassPlant::TrimInputs(StateFromPositionVelocity(Vec3::Zero(), Vec3(45, 0, 0)));
@@ -113,7 +111,6 @@ TEST(WindPlantTest, AGustIsFeltWhereTheVehicleIsAndPushesItDown) {
 
 TEST(WindPlantTest, ATailwindFasterThanTheVehicleLeavesTheDomain) {
   auto wind = std::make_shared<WindField>();
-  wind->enabled = true;
   wind->steady_mps = Vec3(20.0, 0.0, 0.0);
   const PointMassPlant plant(Calm(), wind);
   // 21 m/s over the ground, 1 m/s through the air, decelerating at 3 m/s^2.
