@@ -125,14 +125,20 @@ int Sim(const std::vector<std::string>& args) {
   for (const std::string& w : core::BoundWarnings(s.scenario)) std::cerr << "warning: " << w << "\n";
 
   engine::Engine eng(s.scenario);
+  // As the DDS monitor logs them: the first violation of each assumption of Eq. 57, per vehicle.
+  eng.set_warn([](const std::string& w) { std::cerr << "warning: " << w << "\n"; });
   std::vector<engine::StepRecord> records;
   records.reserve(s.scenario.timing.control_steps() + 1);
   eng.Run([&](const engine::StepRecord& r) { records.push_back(r); });
-  const engine::Summary sum =
-      engine::WriteRunResults(out, s, records, summary_options, engine::SummaryHeader(s, "in-process"));
+  const core::AssumptionFigures assumptions = eng.assumptions();
+  engine::Json header = engine::SummaryHeader(s, "in-process");
+  header["assumptions"] = engine::AssumptionsToJson(assumptions);
+  const engine::Summary sum = engine::WriteRunResults(out, s, records, summary_options, header);
+  if (!assumptions.held() && assumptions.checked) std::cerr << "warning: " << engine::AssumptionsSentence(assumptions) << "\n";
   if (report) {
     engine::WriteReport(out, "Run " + s.scenario.name + " (" + core::ControllerName(s.scenario.controller.type) + ")",
-                        "In-process engine, scenario `" + s.path + "`.", sum, records);
+                        "In-process engine, scenario `" + s.path + "`.\n\n" + engine::AssumptionsSentence(assumptions),
+                        sum, records);
   }
   std::cout << "sim " << s.scenario.name << " (" << core::ControllerName(s.scenario.controller.type)
             << "): max |e| over the last 20% = " << sum.max_abs_e_tail_m

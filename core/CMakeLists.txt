@@ -3,6 +3,7 @@
 add_library(swarm_core STATIC
   actuators.cc
   agent.cc
+  assumptions.cc
   bounds.cc
   chattering.cc
   controller.cc

@@ -24,7 +24,8 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
       n_(scenario.scenario.vehicles.size()),
       layout_(runtime::Layout::Parse("--layout", options.layout, static_cast<uint32_t>(n_))),
       last_step_(scenario.scenario.timing.control_steps()),
-      rows_(n_, static_cast<uint64_t>(last_step_), scenario.scenario.network, scenario.scenario.timing.control_period_s) {
+      rows_(n_, static_cast<uint64_t>(last_step_), scenario.scenario.network, scenario.scenario.timing.control_period_s),
+      assumptions_(scenario.scenario) {
   rejected_.assign(n_, 0);
   agent_rejected_now_.assign(n_, 0);
   agent_rejected_base_.assign(n_, 0);
@@ -149,11 +150,16 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
   v->set_rejected_commands(m.rejected_commands());
   v->set_late_commands(m.late_commands());
   v->set_missed_commands(m.missed_commands());
+  *v->mutable_b_wind_mps2() = engine::ToLog(runtime::FromMsg(m.b_wind_mps2()));
   log_->Write(&record_);
   log_lock.unlock();
   if (why != nullptr) {
     ++rejected_[i];
     return;
+  }
+  for (const std::string& w : assumptions_.Add(i, static_cast<long>(m.step()), m.t_s(), runtime::FromMsg(m.b_wind_mps2()),
+                                               runtime::FromMsg(m.v_mps()), runtime::FromMsg(m.a_mps2()))) {
+    engine::log::Warn("monitor: " + w);
   }
   last_state_step_[i] = std::max(last_state_step_[i], static_cast<long>(m.step()));
   rows_.SetLost(i, m.step(), m.lost());
@@ -459,6 +465,9 @@ int MonitorApp::Run() {
                       {"leader_rejected_samples", leader_rejected},
                       {"status_samples_rejected", status_rejected},
                       {"vehicles", vehicles}};
+  const core::AssumptionFigures assumptions = assumptions_.Figures();
+  header["assumptions"] = engine::AssumptionsToJson(assumptions);
+  if (assumptions.checked && !assumptions.held()) engine::log::Warn("monitor: " + engine::AssumptionsSentence(assumptions));
   const engine::Summary sum = engine::WriteRunResults(o_.out, s_, records, o_.summary, header);
   for (const std::string& w : sum.network.warnings) engine::log::Warn("monitor: " + w);
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());
@@ -473,7 +482,7 @@ int MonitorApp::Run() {
               << "`.\n\nHealth: **" << (reasons.empty() ? std::string("ok") : "DEGRADED: " + degraded) << "**. " << rows_.incomplete() << " incomplete steps; plant "
               << plant_rejected << " rejected, " << plant_late << " late, " << plant_missed
               << " missed commands; full counts in summary.json. Every sample the monitor saw is in run.swlog ("
-              << log_->written() << " records; `swarm log run.swlog`).";
+              << log_->written() << " records; `swarm log run.swlog`).\n\n" << engine::AssumptionsSentence(assumptions);
   try {
     engine::WriteReport(o_.out, "Run " + s_.scenario.name + " (" + core::ControllerName(s_.scenario.controller.type) + ")",
                         description.str(), sum, records);

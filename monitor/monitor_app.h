@@ -53,6 +53,7 @@ class MonitorApp {
   std::mutex mu_;
   std::condition_variable cv_;
   RowAssembler rows_;  // the telemetry of each step (pure, unit-tested)
+  core::AssumptionCheck assumptions_;  // Eqs. 38-39 and Omega on the plant's truth, as the engine checks them
   uint64_t flushed_next_ = 0;  // rows_.next() at the last Flush
   std::vector<engine::StepRecord> records_;
   std::vector<std::vector<uint32_t>> neighbour_ids_;  // per vehicle, ascending: the telemetry's dropped mask

@@ -131,7 +131,7 @@ bool Finite(const msg::LeaderState& m) {
 }
 bool Finite(const msg::VehicleState& m) {
   return std::isfinite(m.t_s()) && F(m.p_m()) && F(m.v_mps()) && F(m.a_mps2()) && std::isfinite(m.speed_mps()) &&
-         std::isfinite(m.chi_rad()) && std::isfinite(m.gamma_rad());
+         std::isfinite(m.chi_rad()) && std::isfinite(m.gamma_rad()) && F(m.b_wind_mps2());
 }
 bool Finite(const msg::TrackingError& m) {
   return std::isfinite(m.t_s()) && F(m.e_m()) && F(m.e_dot_mps()) && F(m.e_ddot_mps2()) && F(m.p_m());

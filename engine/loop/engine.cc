@@ -18,7 +18,7 @@ core::Agent MakeAgent(const core::Scenario& s, int index) {
                      core::MakeController(s, index), s.actuators, s.timing.control_period_s);
 }
 
-Engine::Engine(const core::Scenario& scenario) : s_(scenario) {
+Engine::Engine(const core::Scenario& scenario) : s_(scenario), check_(scenario) {
   for (int i = 0; i < static_cast<int>(s_.vehicles.size()); ++i) {
     agents_.push_back(MakeAgent(s_, i));
     plants_.emplace_back(s_.vehicles[i].disturbance, s_.wind);
@@ -64,6 +64,11 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
         cstate[i] = core::ControllerState{};
       }
       meas[i] = plants_[i].Measure(t, x[i], inputs[i]);
+      // The truth the DDS plant sends the monitor in VehicleState.b_wind_mps2.
+      for (const std::string& w :
+           check_.Add(i, k, t, core::SeenDisturbance(meas[i], inputs[i]), meas[i].v_mps, meas[i].a_mps2)) {
+        if (warn_) warn_(w);
+      }
       if (mode[i] == core::VehicleMode::kRunning) {
         // What its own sensors read (core/sensors.h; the truth when perfect),
         // sampled only at steps it runs, as in an agent process.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/agent.h"
+#include "core/assumptions.h"
 #include "core/plant.h"
 #include "core/scenario.h"
 #include "engine/outputs/record.h"
@@ -33,10 +34,19 @@ class Engine {
   // time, call for call as the DDS processes apply them.
   void Run(const std::function<void(const StepRecord&)>& sink);
 
+  // Called during Run with each first violation of an assumption of Eq. (57)
+  // (core/assumptions.h), as the DDS monitor logs them; default: none.
+  void set_warn(std::function<void(const std::string&)> warn) { warn_ = std::move(warn); }
+  // The assumptions as flown so far: the plant's truth at every control step,
+  // fed to core::AssumptionCheck exactly as the DDS monitor feeds it.
+  core::AssumptionFigures assumptions() const { return check_.Figures(); }
+
  private:
   const core::Scenario& s_;
   std::vector<core::Agent> agents_;
   std::vector<core::PointMassPlant> plants_;
+  core::AssumptionCheck check_;
+  std::function<void(const std::string&)> warn_;
 };
 
 }  // namespace swarm::engine

@@ -321,6 +321,67 @@ Json Metrics(const core::ChatteringMetrics& m) {
 Json Settle(double t) { return t < 0 ? Json(nullptr) : Num(t); }
 }  // namespace
 
+Json AssumptionsToJson(const core::AssumptionFigures& a) {
+  const auto vec = [](const core::Vec3& v) { return Json::array({Num(v.x()), Num(v.y()), Num(v.z())}); };
+  Json o;
+  o["checked"] = a.checked;
+  o["held"] = a.checked ? Json(a.held()) : Json(nullptr);
+  o["bounds"] = a.checked ? Json{{"delta_mps2", vec(a.bounds.delta)},
+                                 {"delta_dot_mps3", vec(a.bounds.delta_dot)},
+                                 {"omega_radps", Num(a.bounds.omega_radps)}}
+                          : Json(nullptr);
+  o["max_abs_b_mps2"] = vec(a.max_abs_b);
+  o["max_abs_b_dot_mps3"] = vec(a.max_abs_b_dot);
+  o["max_omega_radps"] = Num(a.max_omega_radps);
+  o["worst_ratio"] = a.checked ? Json{{"delta", Num(a.worst_b_ratio)},
+                                      {"delta_dot", Num(a.worst_b_dot_ratio)},
+                                      {"omega", Num(a.worst_omega_ratio)}}
+                               : Json(nullptr);
+  Json v = Json::array();
+  for (const core::AssumptionFigures::Violation& x : a.violations) {
+    v.push_back({{"vehicle", x.vehicle},
+                 {"bound", x.bound},
+                 {"first_t_s", Num(x.first_t_s)},
+                 {"worst_ratio", Num(x.worst)},
+                 {"seconds", Num(x.seconds)}});
+  }
+  o["violations"] = v;
+  return o;
+}
+
+std::string AssumptionsSentence(const core::AssumptionFigures& a) {
+  char buf[400];
+  if (!a.checked) {
+    std::snprintf(buf, sizeof buf,
+                  "Assumptions of Eq. 57: not checked (the scenario gives no bounds); measured max |b| = "
+                  "(%.3g, %.3g, %.3g) m/s^2, max |b'| = (%.3g, %.3g, %.3g) m/s^3, max |omega| = %.3g rad/s.",
+                  a.max_abs_b.x(), a.max_abs_b.y(), a.max_abs_b.z(), a.max_abs_b_dot.x(), a.max_abs_b_dot.y(),
+                  a.max_abs_b_dot.z(), a.max_omega_radps);
+    return buf;
+  }
+  if (a.held()) {
+    std::snprintf(buf, sizeof buf,
+                  "Assumptions of Eq. 57: held at every step (worst |b_l|/delta_l = %.3g, |b_l'|/delta~_l = %.3g, "
+                  "|omega|/Omega = %.3g).",
+                  a.worst_b_ratio, a.worst_b_dot_ratio, a.worst_omega_ratio);
+    return buf;
+  }
+  std::vector<int> vehicles;
+  double first = -1.0;
+  std::string first_bound;
+  for (const core::AssumptionFigures::Violation& v : a.violations) {
+    if (std::find(vehicles.begin(), vehicles.end(), v.vehicle) == vehicles.end()) vehicles.push_back(v.vehicle);
+    if (first < 0.0 || v.first_t_s < first) first = v.first_t_s, first_bound = v.bound;
+  }
+  std::snprintf(buf, sizeof buf,
+                "Assumptions of Eq. 57: VIOLATED (by %zu vehicles), first (%s) at t = %.6g s (worst |b_l|/delta_l "
+                "= %.3g, |b_l'|/delta~_l = %.3g, |omega|/Omega = %.3g): the guarantee does not cover this run; "
+                "summary.json lists each violation.",
+                vehicles.size(), first_bound.c_str(), first, a.worst_b_ratio, a.worst_b_dot_ratio,
+                a.worst_omega_ratio);
+  return buf;
+}
+
 Json SummaryToJson(const Summary& s) {
   Json o;
   o["windows"] = {{"horizon_s", Num(s.horizon_s)},

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/assumptions.h"
 #include "core/chattering.h"
 #include "core/network.h"
 #include "engine/outputs/record.h"
@@ -152,6 +153,13 @@ Json SummaryToJson(const Summary& s);
 // controller, and for DDS runs run_id, processes_agreed, health) first, then
 // SummaryToJson(s); two-space indented, ending in a newline.
 std::string SummaryJson(const Summary& s, const Json& header);
+
+// summary.json's "assumptions" (docs/output-format.md): the check of
+// Eqs. 38-39 and Omega along the run, written by swarm sim and the monitor.
+Json AssumptionsToJson(const core::AssumptionFigures& a);
+// One sentence for report.md and the console: held, violated (how, where
+// first) or not checked.
+std::string AssumptionsSentence(const core::AssumptionFigures& a);
 
 // network.csv (docs/output-format.md): the events and every change of the
 // live graph, in time order, one row each.

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -323,8 +324,9 @@ CampaignRow RunOne(const LoadedCampaign& c, long run) {
   }
   std::vector<StepRecord> records;
   records.reserve(s.scenario.timing.control_steps() + 1);
+  Engine engine(s.scenario);
   try {
-    Engine(s.scenario).Run([&](const StepRecord& r) { records.push_back(r); });
+    engine.Run([&](const StepRecord& r) { records.push_back(r); });
   } catch (const std::runtime_error& e) {
     row.status = "diverged";
     row.message = e.what();
@@ -343,6 +345,8 @@ CampaignRow RunOne(const LoadedCampaign& c, long run) {
   row.rms_formation_error_steady_m = sum.rms_formation_error_steady_m;
   row.mean_saturated_s = sum.mean_saturated_s;
   row.mean_tv_tau_a_per_s = sum.mean_tv_tau_a_per_s;
+  const core::AssumptionFigures a = engine.assumptions();
+  row.worst_assumption_ratio = a.checked ? a.worst_ratio() : std::numeric_limits<double>::quiet_NaN();
   row.status = sum.settle_time_s >= 0.0 ? "converged" : "not_converged";
   return row;
 }

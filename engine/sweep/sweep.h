@@ -44,6 +44,10 @@ struct CampaignRow {
   double rms_e_steady_m = 0.0, max_abs_e_tail_m = 0.0, settle_time_s = -1.0, peak_abs_tau_mps2 = 0.0,
          mean_tv_tau_per_s = 0.0, rms_formation_error_steady_m = 0.0, mean_saturated_s = 0.0,
          mean_tv_tau_a_per_s = 0.0;
+  // The largest ratio of |b_l|, |b_l'| and |omega| to its bound (Eqs. 38-39,
+  // core/assumptions.h): above 1 the Eq. 57 guarantee does not cover the
+  // run; NaN when the scenario gives no bounds.
+  double worst_assumption_ratio = 0.0;
 };
 
 // The figures of a row, in the columns' order (runs.csv, cases.csv).
@@ -60,6 +64,7 @@ inline constexpr CampaignFigure kCampaignFigures[] = {
     {"rms_formation_error_steady_m", &CampaignRow::rms_formation_error_steady_m},
     {"mean_saturated_s", &CampaignRow::mean_saturated_s},  // docs/actuators.md
     {"mean_tv_tau_a_per_s", &CampaignRow::mean_tv_tau_a_per_s},
+    {"worst_assumption_ratio", &CampaignRow::worst_assumption_ratio},  // docs/output-format.md
 };
 inline constexpr size_t kCampaignFigureCount = sizeof kCampaignFigures / sizeof kCampaignFigures[0];
 

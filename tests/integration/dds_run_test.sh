@@ -977,12 +977,12 @@ for sc in paper_lossy paper_vehicle_loss impaired; do
     same=$(python3 - "$tmp/$sc-sim/summary.json" "$out/summary.json" <<'PY'
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
-print("yes" if a["network"] == b["network"] and a["fleet"] == b["fleet"] else "no")
+print("yes" if a["network"] == b["network"] and a["fleet"] == b["fleet"] and a["assumptions"] == b["assumptions"] else "no")
 PY
 )
     if [ $rc -eq 0 ] && cmp -s "$tmp/$sc-sim/timeseries.csv" "$out/timeseries.csv" &&
        cmp -s "$tmp/$sc-sim/network.csv" "$out/network.csv" && [ "$same" = yes ]; then
-      ok "$sc over DDS ($layout agent(s) per process): exit 0, timeseries.csv, network.csv and the network figures equal swarm sim's"
+      ok "$sc over DDS ($layout agent(s) per process): exit 0, timeseries.csv, network.csv, the network figures and the assumptions' check equal swarm sim's"
     else
       bad "$sc over DDS ($layout per process): exit $rc, network figures equal: $same; $(tail -n 2 "$out.log")"
     fi
@@ -1009,10 +1009,15 @@ sim_equals_run() {
   "$swarm" sim "$tmp/$name.pbtxt" --out "$tmp/$name-sim" > /dev/null 2>&1 || bad "swarm sim $what failed"
   "$swarm" run "$tmp/$name.pbtxt" --out "$tmp/$name-dds" > "$tmp/$name-dds.log" 2>&1
   rc=$?
-  if [ $rc -eq 0 ] && cmp -s "$tmp/$name-sim/timeseries.csv" "$tmp/$name-dds/timeseries.csv"; then
-    ok "$what over DDS: exit 0, timeseries.csv equal to swarm sim's bit for bit"
+  # The check of Eqs. 38-39 (summary.json's assumptions): the monitor's, on
+  # the plant's truth, is the engine's.
+  local held
+  held=$(jq -c '[.assumptions.held, (.assumptions.violations | length)]' "$tmp/$name-dds/summary.json" 2>/dev/null)
+  if [ $rc -eq 0 ] && cmp -s "$tmp/$name-sim/timeseries.csv" "$tmp/$name-dds/timeseries.csv" &&
+     [ -n "$held" ] && [ "$(jq -S .assumptions "$tmp/$name-sim/summary.json")" = "$(jq -S .assumptions "$tmp/$name-dds/summary.json")" ]; then
+    ok "$what over DDS: exit 0, timeseries.csv equal to swarm sim's bit for bit, and the assumptions' check (held, violations: $held)"
   else
-    bad "$what over DDS: exit $rc, timeseries equal: $(cmp -s "$tmp/$name-sim/timeseries.csv" "$tmp/$name-dds/timeseries.csv" && echo yes || echo no); $(tail -n 2 "$tmp/$name-dds.log")"
+    bad "$what over DDS: exit $rc, timeseries equal: $(cmp -s "$tmp/$name-sim/timeseries.csv" "$tmp/$name-dds/timeseries.csv" && echo yes || echo no), assumptions: $held; $(tail -n 2 "$tmp/$name-dds.log")"
   fi
 }
 sed 's/horizon_s: 100/horizon_s: 20/' "$src/scenarios/paper_turbulence.pbtxt" > "$tmp/turb.pbtxt"

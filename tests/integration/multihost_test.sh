@@ -217,7 +217,9 @@ if want kill; then
     if [ "$codes" = "$want_codes" ] && [ -z "$unnamed" ] && [ ! -e "$tmp/kill-$role/summary.json" ]; then
       ok "across hosts, $role killed -9: every other process exits 1 naming the $role (exit codes$codes)"
     else
-      bad "across hosts, $role killed -9: exit codes$codes (want$want_codes); not naming it:$unnamed"
+      said=""
+      for f in $unnamed; do said="$said; $f: $(grep -E "${L}swarm_[a-z]+: failed: " "$tmp/kill-$role/logs/$f.log" | tail -n 1)"; done
+      bad "across hosts, $role killed -9: exit codes$codes (want$want_codes); not naming it:$unnamed$said"
     fi
     k=$((k + 1))
   done

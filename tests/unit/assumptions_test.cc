@@ -98,5 +98,72 @@ TEST(AssumptionsTest, TheSlidingVariableIsKeptNearZero) {
   EXPECT_LT(rms, 0.01 * early);
 }
 
+// The running check (core/assumptions.h) that swarm sim and the DDS monitor
+// write to summary.json. GIVEN the paper scenario WHEN flown THEN the
+// engine's check agrees with the first test's independent computation: the
+// bounds hold at every step, |b_l| reaches delta_l (an amplitude of 0.2 for
+// delta = 0.2: a ratio within 1e-6 of 1), |b_l'| delta~_l within 1e-3, and
+// |omega| stays below Omega; no violation is listed.
+TEST(AssumptionsTest, TheRunningCheckFindsThePaperWithinItsBounds) {
+  LoadedScenario s;
+  std::vector<std::string> warnings;
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/scenarios/paper.pbtxt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  s = LoadScenarioText(ss.str(), "paper.pbtxt");
+  Engine engine(s.scenario);
+  engine.set_warn([&](const std::string& w) { warnings.push_back(w); });
+  engine.Run([](const StepRecord&) {});
+  const core::AssumptionFigures a = engine.assumptions();
+  std::printf("check: |b|/delta %.9f, |b'|/delta~ %.6f, |omega|/Omega %.4f (max |omega| %.4f rad/s)\n",
+              a.worst_b_ratio, a.worst_b_dot_ratio, a.worst_omega_ratio, a.max_omega_radps);
+  ASSERT_TRUE(a.checked);
+  EXPECT_TRUE(a.held());
+  EXPECT_TRUE(a.violations.empty());
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_NEAR(a.worst_b_ratio, 1.0, 1e-6);
+  EXPECT_NEAR(a.worst_b_dot_ratio, 1.0, 1e-3);
+  EXPECT_GT(a.worst_omega_ratio, 0.1);  // it turns: the check sees the rate
+  EXPECT_LT(a.worst_omega_ratio, 1.0);
+  EXPECT_NEAR(a.max_abs_b.maxCoeff(), s.scenario.bounds.delta.maxCoeff(), 1e-6);
+}
+
+// GIVEN the paper scenario with bounds the flight breaks (delta_y = 0.1
+// below the amplitude 0.2, Omega = 0.01) WHEN flown THEN the check lists, for
+// every vehicle, delta and omega violated, with the first time the value
+// exceeded the bound and the time spent above it, warns once per vehicle and
+// bound as the run goes (naming the vehicle, the axis and the equation), and
+// delta_dot, still within its bound, is not listed.
+TEST(AssumptionsTest, TheRunningCheckNamesEachViolation) {
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/scenarios/paper.pbtxt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  LoadedScenario s = LoadScenarioText(ss.str(), "paper.pbtxt");
+  s.scenario.bounds.delta.y() = 0.1;
+  s.scenario.bounds.omega_radps = 0.01;
+  Engine engine(s.scenario);
+  std::vector<std::string> warnings;
+  engine.set_warn([&](const std::string& w) { warnings.push_back(w); });
+  engine.Run([](const StepRecord&) {});
+  const core::AssumptionFigures a = engine.assumptions();
+  const size_t n = s.scenario.vehicles.size();
+  EXPECT_FALSE(a.held());
+  for (const core::AssumptionFigures::Violation& v : a.violations) std::printf("violation: vehicle %d %s from %.2f s, worst %.3f, %.2f s\n", v.vehicle, v.bound.c_str(), v.first_t_s, v.worst, v.seconds);
+  ASSERT_EQ(a.violations.size(), 2 * n);
+  ASSERT_EQ(warnings.size(), 2 * n);
+  for (const core::AssumptionFigures::Violation& v : a.violations) {
+    EXPECT_TRUE(v.bound == "delta" || v.bound == "omega") << v.bound;
+    EXPECT_GT(v.worst, 1.0);
+    EXPECT_GT(v.seconds, 0.0);
+    EXPECT_LE(v.seconds, s.scenario.timing.horizon_s + 0.01);
+    EXPECT_GE(v.first_t_s, 0.0);
+  }
+  // b_y = 0.2 cos(...)-like: above 0.1 for a good part of the run, from near its start.
+  EXPECT_NEAR(a.worst_b_ratio, 2.0, 1e-5);
+  bool named = false;
+  for (const std::string& w : warnings) named = named || (w.find("|b_y|") != std::string::npos && w.find("Eq. 38") != std::string::npos);
+  EXPECT_TRUE(named) << warnings.front();
+}
+
 }  // namespace
 }  // namespace swarm::engine
