@@ -75,6 +75,33 @@ TEST_F(SweepTest, TheExampleCampaignLoads) {
   EXPECT_EQ(p.columns.size(), 15u);
   const LoadedCampaign q = LoadCampaignFile(std::string(SWARM_SOURCE_DIR) + "/scenarios/campaigns/sensors.pbtxt");
   EXPECT_EQ(q.runs(), 5 * 4 * 50);
+  const LoadedCampaign a = LoadCampaignFile(std::string(SWARM_SOURCE_DIR) + "/scenarios/campaigns/realistic.pbtxt");
+  EXPECT_EQ(a.runs(), 5 * 4 * 100);
+}
+
+// GIVEN the shipped link campaign (scenarios/campaigns/network.pbtxt) WHEN
+// its runs are made THEN the network is a campaign axis: case 2 (LPF-SMC,
+// 30% loss) sets the loss on every vehicle link and on the leader's, case 4
+// adds 50 ms +- 20 ms; the links' seed is 1 + the seed index, the same in
+// every case; the ideal case is perfect links.
+TEST_F(SweepTest, TheLinkCampaignVariesTheNetwork) {
+  const LoadedCampaign n = LoadCampaignFile(std::string(SWARM_SOURCE_DIR) + "/scenarios/campaigns/network.pbtxt");
+  ASSERT_EQ(n.runs(), 5 * 5 * 20);
+  std::vector<std::string> values;
+  const LoadedScenario ideal = LoadScenarioText(RunScenarioText(n, 0 * 20 + 3, &values), "run");
+  EXPECT_TRUE(ideal.scenario.network.link.perfect());
+  EXPECT_TRUE(ideal.scenario.network.leader.perfect());
+  const LoadedScenario lossy = LoadScenarioText(RunScenarioText(n, 2 * 20 + 3, &values), "run");
+  EXPECT_EQ(lossy.scenario.controller.type, core::ControllerType::kLpfSmc);
+  EXPECT_EQ(lossy.scenario.network.link.loss, 0.3);
+  EXPECT_EQ(lossy.scenario.network.leader.loss, 0.3);
+  EXPECT_EQ(lossy.scenario.network.seed, 4u);
+  const LoadedScenario both = LoadScenarioText(RunScenarioText(n, 24 * 20 + 3, &values), "run");
+  EXPECT_EQ(both.scenario.controller.type, core::ControllerType::kPd);
+  EXPECT_EQ(both.scenario.network.link.latency_s, 0.05);
+  EXPECT_EQ(both.scenario.network.link.jitter_s, 0.02);
+  EXPECT_EQ(both.scenario.network.leader.loss, 0.2);
+  EXPECT_EQ(both.scenario.network.seed, 4u);
 }
 
 TEST_F(SweepTest, ARunCarriesItsCaseAndTheDrawsOfItsSeedIndexTheSameInEveryCase) {
