@@ -36,8 +36,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
              scenario.scenario.timing.control_period_s,
              StepAssembler::Limits{static_cast<uint64_t>(last_step_), kLockstepAhead, dds::kLeaderLeadSteps,
                                    options.realtime_factor > 0.0}),
-      sensors_(scenario.scenario.sensors, static_cast<int>(id), scenario.scenario.timing.control_period_s),
-      last_inputs_(core::InitialInputs(scenario.scenario.vehicles[static_cast<size_t>(id) - 1])) {
+      sensors_(scenario.scenario.sensors, static_cast<int>(id), scenario.scenario.timing.control_period_s) {
   for (int j : agent_.neighbour_indices()) neighbour_ids_.push_back(static_cast<uint32_t>(j + 1));
   received_from_.assign(neighbour_ids_.size(), 0);
   neighbour_silence_s_ = runtime::NeighbourSilenceS(o_, s_.scenario.timing.control_period_s);
@@ -175,9 +174,11 @@ void AgentApp::Advance() {
       links.lost = steps_.lost();
       links.late = steps_.late();
       const core::TrackResult& track = *steps_.track();
-      // The rate limits start from its own last command (trim before the
-      // first), what the plant flew when every command arrived.
-      const core::ControlResult c = agent_.Control(cstate_, track, live, sensed_, &last_inputs_);
+      // The rate limits start from what the plant held over the last period
+      // (its state says), as in the engine: its own last command when every
+      // command arrived, trim at the start, and what the plant flies for an
+      // agent started again mid-run.
+      const core::ControlResult c = agent_.Control(cstate_, track, live, sensed_, &state.inputs_held);
       const double t = k * period_;
       msg::Command cmd = runtime::ToMsg(id_, k, t, c.inputs, c.out.tau_mps2);
       if (o_.inject_nan_step >= 0 && static_cast<uint64_t>(o_.inject_nan_step) == k &&
@@ -195,7 +196,6 @@ void AgentApp::Advance() {
       runtime::SetLinks(links, neighbour_ids_, &tm);
       tm.rejected_samples(Rejected());
       cstate_ = c.out.next;
-      last_inputs_ = c.inputs;
       ++completed_;
     }
     if (!running) {

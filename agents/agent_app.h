@@ -104,7 +104,6 @@ class AgentApp {
   std::string failure_;
   core::ControllerState cstate_;
   core::Sensors sensors_;   // its own sensors (core/sensors.h)
-  core::AircraftInputs last_inputs_;  // its last command (trim before the first): the rate limits' start
   core::Measurement sensed_;  // what they read at the current step (set with its track)
   core::VehicleMode mode_ = core::VehicleMode::kRunning;  // as last logged
   std::vector<uint32_t> dropped_;  // neighbours whose edge is dropped, as last logged

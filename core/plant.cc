@@ -110,6 +110,7 @@ Measurement PointMassPlant::Measure(double t_s, const PlantState& x, const Aircr
   m.chi_rad = x[4];
   m.gamma_rad = x[5];
   m.v_mps = x[3] * r.col(0);
+  m.inputs_held = inputs;
   // Eq. (9): p'' = R (Gamma + b) + g; in the wind with R_a and the gusts.
   if (wind_ != nullptr) {
     m.a_mps2 = AccelerationInWind(x, GammaFromInputs(inputs), disturbance_->Evaluate(t_s));

@@ -33,6 +33,12 @@ struct Measurement {
   double speed_mps = 0.0;
   double chi_rad = 0.0;
   double gamma_rad = 0.0;
+  // The inputs the vehicle held while measured (its actuators' feedback, not
+  // a sensor reading: Sensors pass it on as it is). The actuator rate limits
+  // start from it (core::Agent::Control), in the engine and in an agent
+  // process alike, so that an agent started again mid-run starts from what
+  // the plant flies, not from trim.
+  AircraftInputs inputs_held;
 };
 
 PlantState StateFromPositionVelocity(const Vec3& p_m, const Vec3& v_mps);

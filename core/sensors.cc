@@ -56,6 +56,7 @@ Measurement Sensors::Sense(long k, const Measurement& truth) {
   m.speed_mps = x[3];
   m.chi_rad = x[4];
   m.gamma_rad = x[5];
+  m.inputs_held = truth.inputs_held;  // the actuators' feedback, not a sensor reading
   return m;
 }
 

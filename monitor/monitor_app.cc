@@ -151,6 +151,9 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
   v->set_late_commands(m.late_commands());
   v->set_missed_commands(m.missed_commands());
   *v->mutable_b_wind_mps2() = engine::ToLog(runtime::FromMsg(m.b_wind_mps2()));
+  v->set_held_thrust_minus_drag_per_mass_mps2(m.held_thrust_minus_drag_per_mass_mps2());
+  v->set_held_load_factor(m.held_load_factor());
+  v->set_held_bank_rad(m.held_bank_rad());
   log_->Write(&record_);
   log_lock.unlock();
   if (why != nullptr) {

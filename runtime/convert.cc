@@ -63,6 +63,9 @@ msg::VehicleState ToMsg(uint32_t id, uint64_t step, double t_s, const core::Meas
   m.speed_mps(x.speed_mps);
   m.chi_rad(x.chi_rad);
   m.gamma_rad(x.gamma_rad);
+  m.held_thrust_minus_drag_per_mass_mps2(x.inputs_held.thrust_minus_drag_per_mass_mps2);
+  m.held_load_factor(x.inputs_held.load_factor);
+  m.held_bank_rad(x.inputs_held.bank_rad);
   return m;
 }
 
@@ -74,6 +77,7 @@ core::Measurement FromMsg(const msg::VehicleState& m) {
   x.speed_mps = m.speed_mps();
   x.chi_rad = m.chi_rad();
   x.gamma_rad = m.gamma_rad();
+  x.inputs_held = {m.held_thrust_minus_drag_per_mass_mps2(), m.held_load_factor(), m.held_bank_rad()};
   return x;
 }
 
@@ -131,7 +135,9 @@ bool Finite(const msg::LeaderState& m) {
 }
 bool Finite(const msg::VehicleState& m) {
   return std::isfinite(m.t_s()) && F(m.p_m()) && F(m.v_mps()) && F(m.a_mps2()) && std::isfinite(m.speed_mps()) &&
-         std::isfinite(m.chi_rad()) && std::isfinite(m.gamma_rad()) && F(m.b_wind_mps2());
+         std::isfinite(m.chi_rad()) && std::isfinite(m.gamma_rad()) && F(m.b_wind_mps2()) &&
+         std::isfinite(m.held_thrust_minus_drag_per_mass_mps2()) && std::isfinite(m.held_load_factor()) &&
+         std::isfinite(m.held_bank_rad());
 }
 bool Finite(const msg::TrackingError& m) {
   return std::isfinite(m.t_s()) && F(m.e_m()) && F(m.e_dot_mps()) && F(m.e_ddot_mps2()) && F(m.p_m());

@@ -102,9 +102,9 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
       vl.delivered = links[i].counts().delivered + feeds[i].counts().delivered;
       vl.lost = links[i].counts().lost + feeds[i].counts().lost;
       vl.late = links[i].counts().late + feeds[i].counts().late;
-      // The previous inputs: what the plant applied (in a DDS agent its own
-      // last command, the same when every command arrives).
-      const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, sensed[i], &inputs[i]);
+      // The previous inputs: what the plant held over the last period (a DDS
+      // agent reads them in its state).
+      const core::ControlResult c = agents_[i].Control(cstate[i], track[i], live, sensed[i], &meas[i].inputs_held);
       // Logged: the true errors (the controller's are of what it measured).
       rec.vehicles[i] =
           SampleOf(meas[i], agents_[i].LoggedTrack(track[i], sensors[i].perfect(), meas[i], seen_leader[i]), c);

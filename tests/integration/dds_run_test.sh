@@ -764,7 +764,7 @@ fi
 kill_agent3_at_5s() {
   local name=$1 factor=$2
   shift 2
-  "$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 --realtime="$factor" "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
+  "$swarm" run "${KILL_SCENARIO:-$tmp/p20.pbtxt}" --agents-per-process 1 --realtime="$factor" "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
   launcher=$!
   launched+=("$launcher")
   wait_for_t "$tmp/$name.log" "t =    5"
@@ -798,8 +798,12 @@ fi
 # 9i. Real time with --restart-agents: agent 3 killed -9 is started again by
 #     swarm run and rejoins the running simulation (a new controller); the
 #     plant takes it back at its first command; exit 3 naming the loss and the
-#     return; vehicle 3 controls again to the horizon.
-kill_agent3_at_5s rtre 1 --restart-agents  # 1x: 15 s of wall time to rejoin on a busy host
+#     return; vehicle 3 controls again to the horizon. With the actuator
+#     limits (docs/actuators.md): the restarted agent starts its rate limits
+#     from the inputs the plant holds (its state reports them), so the plant
+#     never has to cut one of its commands.
+{ cat "$tmp/p20.pbtxt"; echo "actuators { anti_windup: true }"; } > "$tmp/p20act.pbtxt"
+KILL_SCENARIO="$tmp/p20act.pbtxt" kill_agent3_at_5s rtre 1 --restart-agents  # 1x: 15 s of wall time to rejoin on a busy host
 tail_ok=$(python3 - "$tmp/rtre/timeseries.csv" <<'PY'
 import csv, math, sys
 rows = list(csv.reader(open(sys.argv[1])))
@@ -817,10 +821,11 @@ if grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.
 elif ! grep -q "vehicle 3 lost" "$tmp/rtre/logs/plant.log" 2>/dev/null && grep -q "swarm run: the run is DEGRADED: .*commands missed" "$tmp/rtre.log"; then
   lost_and_back="never lost (restarted within the plant's loss limit)"
 fi
-if [ $rc -eq 3 ] && grep -q "swarm run: agent 3 restarted" "$tmp/rtre.log" && [ "$lost_and_back" != no ] && [ "$tail_ok" = yes ]; then
-  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(lost_and_back_of "$tmp/rtre.log" || echo "$lost_and_back")), controlling at the horizon; exit 3"
+if [ $rc -eq 3 ] && grep -q "swarm run: agent 3 restarted" "$tmp/rtre.log" && [ "$lost_and_back" != no ] && [ "$tail_ok" = yes ] &&
+   ! grep -q "beyond the actuator limits" "$tmp/rtre/logs/plant.log"; then
+  ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(lost_and_back_of "$tmp/rtre.log" || echo "$lost_and_back")), controlling at the horizon, no command cut by the plant; exit 3"
 else
-  bad "--restart-agents: exit $rc, vehicle 3 at the end: $tail_ok; $(grep -E '^swarm run:' "$tmp/rtre.log" | tail -n 3)"
+  bad "--restart-agents: exit $rc, vehicle 3 at the end: $tail_ok; plant: $(grep 'actuator' "$tmp/rtre/logs/plant.log"); $(grep -E '^swarm run:' "$tmp/rtre.log" | tail -n 3)"
 fi
 
 # 9d. kill -9 of the plant, the leader and the monitor under the launcher:
