@@ -69,6 +69,7 @@ std::vector<std::string> AssumptionCheck::Add(size_t index, long step, double t_
                                               const Vec3& a_mps2) {
   SWARM_ASSERT(index < v_.size());
   PerVehicle& pv = v_[index];
+  if (step <= pv.last_step) return {};
   const bool has_rate = pv.last_step == step - 1;
   const Vec3 b_dot = has_rate ? Vec3((b - pv.last_b) / period_) : Vec3::Zero();
   pv.last_step = step;

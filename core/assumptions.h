@@ -68,7 +68,8 @@ class AssumptionCheck {
 
   // Vehicle `index` (0-based) at control step `step` (time t_s): its wind-frame
   // disturbance b (SeenDisturbance), velocity and p'' (NED). Per vehicle in
-  // step order; b' needs the step before (a gap starts afresh). Returns a
+  // step order; b' needs the step before (a gap starts afresh); a step not
+  // after the vehicle's last one (a repeated or stale sample) is ignored. Returns a
   // warning for each bound this vehicle exceeds for the first time here,
   // naming the numbers (the first kMaxWarnings of the run, then one saying
   // that Figures() has the rest); empty otherwise.

@@ -137,6 +137,11 @@ TEST(AssumptionCheckTest, NoRateIsTakenAcrossAGap) {
   ASSERT_EQ(check.Figures().violations.size(), 1u);
   EXPECT_EQ(check.Figures().violations[0].bound, "delta_dot");
   EXPECT_EQ(check.Figures().violations[0].vehicle, 7);
+  // A repeated or older step (a duplicate sample) is ignored, whatever it holds.
+  EXPECT_TRUE(check.Add(0, 6, 0.06, Vec3(5.0, 0.0, 0.0), v, a).empty());
+  EXPECT_TRUE(check.Add(0, 2, 0.02, Vec3(5.0, 0.0, 0.0), v, a).empty());
+  EXPECT_EQ(check.Figures().violations.size(), 1u);
+  EXPECT_NEAR(check.Figures().max_abs_b.x(), 0.0, 1e-15);
 }
 
 // GIVEN a wind frame turning at 0.2 rad/s (a level turn at 20 m/s with 4
