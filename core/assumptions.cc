@@ -27,9 +27,9 @@ const char* const kBoundNames[3] = {"delta", "delta_dot", "omega"};
 
 }  // namespace
 
-Vec3 SeenDisturbance(const Measurement& m, const AircraftInputs& inputs) {
-  const Mat3 r = WindToNed(m.chi_rad, m.gamma_rad);
-  return r.transpose() * (m.a_mps2 - Vec3(0.0, 0.0, kGravity_mps2)) - GammaFromInputs(inputs);
+Vec3 SeenDisturbance(const Measurement& m) {
+  // Eq. (13) with p'' for tau: the Gamma that would explain p'', less the one flown.
+  return GammaFromTau(WindToNed(m.chi_rad, m.gamma_rad), m.a_mps2) - GammaFromInputs(m.inputs_held);
 }
 
 double WindFrameRate(const Vec3& v, const Vec3& a) {

@@ -26,9 +26,9 @@
 
 namespace swarm::core {
 
-// b = R^T (a - g) - Gamma(inputs) for the measurement `m` (truth: p'', chi,
-// gamma) taken with `inputs` held.
-Vec3 SeenDisturbance(const Measurement& m, const AircraftInputs& inputs);
+// b = R^T (a - g) - Gamma(inputs held) for the measurement `m` (truth: p'',
+// chi, gamma and the inputs held while it was taken, m.inputs_held).
+Vec3 SeenDisturbance(const Measurement& m);
 
 // |omega| = sqrt(chi'^2 + gamma'^2) [rad/s], the angular rate of the frame
 // R(gamma, chi) that follows the velocity v (NED) accelerating at a; 0 when

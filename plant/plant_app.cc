@@ -89,7 +89,7 @@ void PlantApp::PublishStep() {
       const size_t i = id - 1;
       const core::Measurement m = plants_[i].Measure(t, x_[i], gate_->inputs(i));
       msg::VehicleState s = runtime::ToMsg(id, step_, t, m);
-      s.b_wind_mps2(runtime::ToMsg(core::SeenDisturbance(m, gate_->inputs(i))));  // as the engine's check
+      s.b_wind_mps2(runtime::ToMsg(core::SeenDisturbance(m)));  // as the engine's check
       s.rejected_commands(gate_->rejected(i));
       s.late_commands(gate_->late(i));
       s.missed_commands(missed_[i]);

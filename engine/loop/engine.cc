@@ -66,7 +66,7 @@ void Engine::Run(const std::function<void(const StepRecord&)>& sink) {
       meas[i] = plants_[i].Measure(t, x[i], inputs[i]);
       // The truth the DDS plant sends the monitor in VehicleState.b_wind_mps2.
       for (const std::string& w :
-           check_.Add(i, k, t, core::SeenDisturbance(meas[i], inputs[i]), meas[i].v_mps, meas[i].a_mps2)) {
+           check_.Add(i, k, t, core::SeenDisturbance(meas[i]), meas[i].v_mps, meas[i].a_mps2)) {
         if (warn_) warn_(w);
       }
       if (mode[i] == core::VehicleMode::kRunning) {

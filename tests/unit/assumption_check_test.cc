@@ -26,7 +26,7 @@ TEST(AssumptionCheckTest, TheSeenDisturbanceInStillAirIsTheDisturbance) {
         PlantState x;
         x << 10.0, -5.0, -100.0, 18.0, chi, gamma;
         const AircraftInputs in{1.5, 1.3, bank};
-        const Vec3 seen = SeenDisturbance(plant.Measure(2.0, x, in), in);
+        const Vec3 seen = SeenDisturbance(plant.Measure(2.0, x, in));
         EXPECT_LT((seen - b).cwiseAbs().maxCoeff(), 1e-12) << chi << " " << gamma << " " << bank;
       }
     }
@@ -46,9 +46,9 @@ TEST(AssumptionCheckTest, AWindIsSeenAsDisturbanceWhenTheVehicleThrusts) {
   PlantState x;
   x << 0.0, 0.0, -100.0, 20.0, 0.0, 0.0;
   const AircraftInputs level{0.0, 1.0, 0.0};
-  EXPECT_LT(SeenDisturbance(plant.Measure(0.0, x, level), level).norm(), 1e-12);
+  EXPECT_LT(SeenDisturbance(plant.Measure(0.0, x, level)).norm(), 1e-12);
   const AircraftInputs thrust{2.0, 1.0, 0.0};
-  const Vec3 seen = SeenDisturbance(plant.Measure(0.0, x, thrust), thrust);
+  const Vec3 seen = SeenDisturbance(plant.Measure(0.0, x, thrust));
   EXPECT_NEAR(seen.y(), -2.0 * 5.0 / std::sqrt(425.0), 1e-9);
   EXPECT_NEAR(seen.x(), 2.0 * 20.0 / std::sqrt(425.0) - 2.0, 1e-9);
   EXPECT_NEAR(seen.z(), 0.0, 1e-9);
