@@ -141,8 +141,8 @@ void SetDiscoveryServer(fdds::DomainParticipantQos& qos, const std::string& addr
 void SetInterface(fdds::DomainParticipantQos& qos, const std::string& ip) {
   in_addr addr{};
   if (ip.empty() || inet_pton(AF_INET, ip.c_str(), &addr) != 1) {
-    throw std::invalid_argument(std::string("Profile ") + kMulticastProfile +
-                                " needs the IPv4 address of one interface: set Config::interface_ip"
+    throw std::invalid_argument(std::string("Profiles ") + kMulticastProfile + " and " + kUnicastProfile +
+                                " need the IPv4 address of one interface: set Config::interface_ip"
                                 " or " + kEnvInterface + " (got '" + ip + "')");
   }
   for (auto& transport : qos.transport().user_transports) {
@@ -151,6 +151,48 @@ void SetInterface(fdds::DomainParticipantQos& qos, const std::string& ip) {
       copy->interfaceWhiteList = {ip};
       transport = copy;
     }
+  }
+}
+
+frtps::Locator_t Udpv4Locator(const std::string& ip) {
+  frtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  frtps::IPLocator::setIPv4(locator, ip);
+  return locator;  // port 0: Fast DDS fills in the domain's well-known ports
+}
+
+// swarm_unicast: metatraffic announced on the one interface, and the peer
+// hosts as initial peers (no multicast locator: a non-empty unicast list keeps
+// Fast DDS from adding its 239.255.0.1 default).
+void SetUnicastDiscovery(fdds::DomainParticipantQos& qos, const std::string& ip, const std::string& peers) {
+  SetInterface(qos, ip);
+  std::vector<std::string> hosts;
+  std::string item;
+  for (const char c : peers + ",") {
+    if (c == ',' || c == ' ') {
+      if (!item.empty()) hosts.push_back(item);
+      item.clear();
+    } else {
+      item += c;
+    }
+  }
+  if (hosts.empty()) {
+    throw std::invalid_argument(std::string("Profile ") + kUnicastProfile +
+                                " needs the peer hosts: set Config::peers or " + kEnvPeers +
+                                "=<ipv4>,<ipv4>...");
+  }
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.initialPeersList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(Udpv4Locator(ip));
+  for (const std::string& host : hosts) {
+    in_addr addr{};
+    if (inet_pton(AF_INET, host.c_str(), &addr) != 1) {
+      throw std::invalid_argument(std::string("Profile ") + kUnicastProfile + ": " + kEnvPeers +
+                                  " must list IPv4 addresses, got '" + host + "' in '" + peers + "'");
+    }
+    builtin.initialPeersList.push_back(Udpv4Locator(host));
   }
 }
 
@@ -200,6 +242,9 @@ Participant::Participant(const Config& config) : domain_id_(config.domain_id) {
                                                              : GetEnv(kEnvDiscoveryServer));
   } else if (profile_ == kMulticastProfile) {
     SetInterface(qos, !config.interface_ip.empty() ? config.interface_ip : GetEnv(kEnvInterface));
+  } else if (profile_ == kUnicastProfile) {
+    SetUnicastDiscovery(qos, !config.interface_ip.empty() ? config.interface_ip : GetEnv(kEnvInterface),
+                        !config.peers.empty() ? config.peers : GetEnv(kEnvPeers));
   }
   if (const std::string id = GetEnv(kEnvParticipantId); !id.empty()) {
     char* end = nullptr;
@@ -223,11 +268,12 @@ Participant::Participant(const Config& config) : domain_id_(config.domain_id) {
   // 4. Guard.
   const std::string reason = NonLoopbackReason(qos);
   loopback_only_ = reason.empty();
-  const bool multi_host_profile = profile_ == kDiscoveryServerProfile || profile_ == kMulticastProfile;
+  const bool multi_host_profile =
+      profile_ == kDiscoveryServerProfile || profile_ == kMulticastProfile || profile_ == kUnicastProfile;
   if (!loopback_only_ && !(multi_host_profile && profile_explicit)) {
     throw std::runtime_error("DDS profile '" + profile_ + "' is not loopback-only (" + reason +
                              "); refusing to create the participant. Only " +
-                             kDiscoveryServerProfile + " or " + kMulticastProfile +
+                             kDiscoveryServerProfile + ", " + kMulticastProfile + " or " + kUnicastProfile +
                              ", chosen explicitly (Config::profile or " + kEnvProfile +
                              "), may use other interfaces.");
   }

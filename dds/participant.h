@@ -45,6 +45,7 @@ namespace dds {
 inline constexpr const char* kLoopbackProfile = "swarm_loopback";
 inline constexpr const char* kDiscoveryServerProfile = "swarm_discovery_server";
 inline constexpr const char* kMulticastProfile = "swarm_multicast";
+inline constexpr const char* kUnicastProfile = "swarm_unicast";
 // Endpoint profiles of swarm_profiles.xml.
 inline constexpr const char* kStreamWriterProfile = "swarm_stream_writer";
 inline constexpr const char* kStreamReaderProfile = "swarm_stream_reader";
@@ -58,6 +59,7 @@ inline constexpr const char* kEnvProfile = "SWARM_DDS_PROFILE";
 inline constexpr const char* kEnvProfilesFile = "SWARM_DDS_PROFILES_FILE";
 inline constexpr const char* kEnvDiscoveryServer = "SWARM_DDS_DISCOVERY_SERVER";
 inline constexpr const char* kEnvInterface = "SWARM_DDS_INTERFACE";
+inline constexpr const char* kEnvPeers = "SWARM_DDS_PEERS";
 inline constexpr const char* kEnvSecurity = "SWARM_DDS_SECURITY";
 // The RTPS participant id (0..119; default: the first free one). Set by `swarm
 // run` for a restarted agent: the first free id is the dead process's, whose
@@ -87,9 +89,13 @@ struct ParticipantConfig {
   // swarm_discovery_server only: "<ipv4>[:<port>]" of the discovery server
   // (server id 0, port default 11811). Empty: $SWARM_DDS_DISCOVERY_SERVER.
   std::string discovery_server;
-  // swarm_multicast only: IPv4 address of the one interface to use.
-  // Empty: $SWARM_DDS_INTERFACE.
+  // swarm_multicast and swarm_unicast: IPv4 address of the one interface to
+  // use. Empty: $SWARM_DDS_INTERFACE.
   std::string interface_ip;
+  // swarm_unicast only: the IPv4 addresses of the hosts to discover,
+  // separated by commas or spaces ("10.0.0.1,10.0.0.2"; this host's own
+  // address too, for its other processes over UDP). Empty: $SWARM_DDS_PEERS.
+  std::string peers;
   // DDS partition of the participant's Publisher and Subscriber (so of every
   // endpoint): entities match only within one partition. Empty: the default
   // partition. The processes of one run use runtime::RunPartition(run id).

@@ -11,6 +11,8 @@
 //   swarm/commands/<g>        swarm::msg::CommandBatch   process <g> plant
 //   swarm/telemetry/<g>       swarm::msg::TelemetryBatch process <g> monitor
 //   swarm/status              swarm::msg::Status         everyone    everyone
+//   swarm/status/<identity>   swarm::msg::Status         <identity>  everyone (with DDS-Security,
+//                                                                    instead of swarm/status)
 //
 // <g>: an agent process's group of vehicles (runtime::Layout), named by its
 // first vehicle id. A process subscribes only to the groups it needs, and
@@ -60,6 +62,10 @@ inline constexpr const char* kTelemetryTopicPrefix = "swarm/telemetry/";
 inline std::string ClockTopic() { return kClockTopic; }
 inline std::string LeaderTopic() { return kLeaderTopic; }
 inline std::string StatusTopic() { return kStatusTopic; }
+// With DDS-Security each process's status has a topic of its own, which only
+// its identity ("plant", "agent-3") may write (runtime::RunGrants): on one
+// shared topic any authenticated process could forge another's status.
+inline std::string StatusTopic(const std::string& identity) { return std::string(kStatusTopic) + "/" + identity; }
 inline std::string FleetTopic() { return kFleetTopic; }
 // A vehicle's own state topic: what a following leader reads (--follow).
 inline std::string StateTopic(uint32_t id) { return kStateTopicPrefix + std::to_string(id); }

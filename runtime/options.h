@@ -36,6 +36,9 @@ struct Identity {
   std::string version;        // SWARM_VERSION
   std::string layout_hash;    // runtime::Layout::Hash() of --layout: the agent groups
   std::string layout;         // its canonical text, for messages
+  // The status ids of the agent processes (the groups' names, Layout::Name):
+  // with DDS-Security, whose status topics to read (runtime::StatusHub).
+  std::vector<uint32_t> agent_status_ids;
 };
 
 // A run id: 1..64 characters of [A-Za-z0-9._-]. Throws BadUsage.

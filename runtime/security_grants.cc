@@ -4,10 +4,24 @@
 
 #include "dds/topics.h"
 #include "runtime/options.h"
+#include "runtime/status_board.h"
 
 namespace swarm::runtime {
 
 std::string AgentIdentity(uint32_t group_name) { return "agent-" + std::to_string(group_name); }
+
+std::string StatusIdentity(uint32_t status_id) {
+  if (status_id == kPlantStatusId) return kPlantIdentity;
+  if (status_id == kLeaderStatusId) return kLeaderIdentity;
+  if (status_id == kMonitorStatusId) return kMonitorIdentity;
+  return AgentIdentity(status_id);
+}
+
+std::vector<std::string> RunIdentities(const std::vector<uint32_t>& agent_status_ids) {
+  std::vector<std::string> identities{kPlantIdentity, kLeaderIdentity, kMonitorIdentity};
+  for (uint32_t g : agent_status_ids) identities.push_back(AgentIdentity(g));
+  return identities;
+}
 
 std::vector<size_t> NeighbourGroups(const Layout& layout, const core::Graph& graph, size_t g) {
   std::set<size_t> groups;
@@ -23,10 +37,20 @@ std::vector<size_t> NeighbourGroups(const Layout& layout, const core::Graph& gra
 std::vector<dds::security::Grant> RunGrants(const core::Graph& graph, const Layout& layout,
                                             const std::string& follow_topic) {
   using dds::security::Grant;
-  const std::string status = dds::StatusTopic();
-  Grant plant{kPlantIdentity, {dds::ClockTopic(), dds::FleetTopic(), status}, {status}};
-  Grant leader{kLeaderIdentity, {dds::LeaderTopic(), status}, {dds::ClockTopic(), status}};
-  Grant monitor{kMonitorIdentity, {status}, {dds::FleetTopic(), status}};
+  // Statuses: each identity writes its own topic and reads everyone's.
+  std::vector<uint32_t> groups;
+  for (size_t g = 0; g < layout.size(); ++g) groups.push_back(layout.Name(g));
+  std::vector<std::string> statuses;
+  for (const std::string& identity : RunIdentities(groups)) statuses.push_back(dds::StatusTopic(identity));
+  auto with_statuses = [&statuses](std::vector<std::string> topics) {
+    topics.insert(topics.end(), statuses.begin(), statuses.end());
+    return topics;
+  };
+  Grant plant{kPlantIdentity, {dds::ClockTopic(), dds::FleetTopic(), dds::StatusTopic(kPlantIdentity)},
+              with_statuses({})};
+  Grant leader{kLeaderIdentity, {dds::LeaderTopic(), dds::StatusTopic(kLeaderIdentity)},
+               with_statuses({dds::ClockTopic()})};
+  Grant monitor{kMonitorIdentity, {dds::StatusTopic(kMonitorIdentity)}, with_statuses({dds::FleetTopic()})};
   if (!follow_topic.empty()) {
     plant.publish.push_back(follow_topic);
     leader.subscribe.push_back(follow_topic);
@@ -38,8 +62,8 @@ std::vector<dds::security::Grant> RunGrants(const core::Graph& graph, const Layo
     plant.subscribe.push_back(dds::CommandsTopic(name));
     monitor.subscribe.push_back(dds::TelemetryTopic(name));
     Grant agent{AgentIdentity(name),
-                {dds::CommandsTopic(name), dds::TelemetryTopic(name), status},
-                {dds::LeaderTopic(), dds::StatesTopic(name), status}};
+                {dds::CommandsTopic(name), dds::TelemetryTopic(name), dds::StatusTopic(AgentIdentity(name))},
+                with_statuses({dds::LeaderTopic(), dds::StatesTopic(name)})};
     for (size_t h : NeighbourGroups(layout, graph, g)) {
       agent.publish.push_back(dds::ErrorsTopic(name, layout.Name(h)));
       agent.subscribe.push_back(dds::ErrorsTopic(layout.Name(h), name));

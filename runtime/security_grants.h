@@ -12,7 +12,9 @@
 //              swarm/errors/<g>/<h> for every neighbour group h; reads
 //              swarm/leader, swarm/states/<g> and swarm/errors/<h>/<g>
 //   monitor    reads swarm/telemetry/<g> (every group) and swarm/fleet
-// and everyone publishes and reads swarm/status (the run's lifecycle board).
+// and each process publishes its own swarm/status/<identity> and reads every
+// process's (the run's lifecycle board; one topic per identity so that none
+// can write another's status).
 // Nobody else may write a command or a state. <g> is a group's name, its
 // first vehicle id (Layout::Name).
 #pragma once
@@ -32,6 +34,12 @@ inline constexpr const char* kLeaderIdentity = "leader";
 inline constexpr const char* kMonitorIdentity = "monitor";
 // "agent-<g>": the identity of the agent process of the group named g.
 std::string AgentIdentity(uint32_t group_name);
+// The identity whose process sends status `status_id` (runtime::kPlantStatusId
+// and so on; an agent process's is its group's name): "plant", "agent-3".
+std::string StatusIdentity(uint32_t status_id);
+// Every identity of a run whose agent processes have these status ids (the
+// groups' names): plant, leader, monitor, agent-<g>...
+std::vector<std::string> RunIdentities(const std::vector<uint32_t>& agent_status_ids);
 
 // The groups other than g that hold a graph neighbour of one of g's
 // vehicles, ascending. The graph is undirected: g hears exactly the groups

@@ -4,6 +4,7 @@
 
 #include "dds/topics.h"
 #include "engine/cmdline/log.h"
+#include "runtime/security_grants.h"
 
 namespace swarm::runtime {
 namespace {
@@ -34,17 +35,37 @@ std::string StatusName(uint32_t id) {
   return "agent " + std::to_string(id);
 }
 
-StatusHub::StatusHub(dds::Participant& p) {
-  status_sub_ = std::make_unique<dds::Reader<msg::Status, msg::StatusPubSubType>>(
-      p, dds::StatusTopic(),
-      [this](const msg::Status& s) {
-        std::lock_guard<std::mutex> lock(mu_);
-        for (StatusBoard* b : boards_) b->OnStatus(s);
-      },
-      dds::kStatusReaderProfile);
+StatusHub::StatusHub(dds::Participant& p, const std::vector<uint32_t>& agent_status_ids) {
+  using StatusReader = dds::Reader<msg::Status, msg::StatusPubSubType>;
+  if (p.security_identity().empty()) {
+    status_subs_.push_back(std::make_unique<StatusReader>(
+        p, dds::StatusTopic(), [this](const msg::Status& s) { HandOut(s); }, dds::kStatusReaderProfile));
+    return;
+  }
+  for (const std::string& identity : RunIdentities(agent_status_ids)) {
+    status_subs_.push_back(std::make_unique<StatusReader>(
+        p, dds::StatusTopic(identity),
+        [this, identity](const msg::Status& s) {
+          const Role role = s.id() == kPlantStatusId    ? Role::kPlant
+                            : s.id() == kLeaderStatusId  ? Role::kLeader
+                            : s.id() == kMonitorStatusId ? Role::kMonitor
+                                                         : Role::kAgent;
+          if (StatusIdentity(s.id()) != identity || s.role() != static_cast<uint32_t>(role)) {
+            ++forged_;  // posing as another process: never taken as its word
+            return;
+          }
+          HandOut(s);
+        },
+        dds::kStatusReaderProfile));
+  }
 }
 
-StatusHub::~StatusHub() { status_sub_.reset(); }
+void StatusHub::HandOut(const msg::Status& s) {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (StatusBoard* b : boards_) b->OnStatus(s);
+}
+
+StatusHub::~StatusHub() { status_subs_.clear(); }
 
 void StatusHub::Add(StatusBoard* board) {
   std::lock_guard<std::mutex> lock(mu_);
@@ -62,8 +83,9 @@ StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, Identit
       role_(role),
       identity_(std::move(identity)),
       notify_(std::move(notify)),
-      status_pub_(p, dds::StatusTopic(), dds::kStatusWriterProfile),
-      own_hub_(hub == nullptr ? std::make_unique<StatusHub>(p) : nullptr),
+      status_pub_(p, p.security_identity().empty() ? dds::StatusTopic() : dds::StatusTopic(p.security_identity()),
+                  dds::kStatusWriterProfile),
+      own_hub_(hub == nullptr ? std::make_unique<StatusHub>(p, identity_.agent_status_ids) : nullptr),
       hub_(hub == nullptr ? own_hub_.get() : hub),
       due_ticks_((Clock::now() + kBeatPeriod).time_since_epoch().count()) {
   hub_->Add(this);
@@ -323,7 +345,7 @@ uint64_t StatusBoard::RejectedBy(uint32_t id) const {
 
 uint64_t StatusBoard::foreign() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return foreign_;
+  return foreign_ + hub_->forged();
 }
 
 std::vector<uint32_t> StatusBoard::Agreeing() const {

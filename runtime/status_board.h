@@ -75,19 +75,33 @@ class StatusBoard;
 // controllers of one agent process share it): each sample is handed to
 // every registered board on the reader's thread. Without it, every board of
 // a 25-controller process would get every heartbeat over DDS, 25 times.
+//
+// With DDS-Security (a participant with an identity) the statuses come from
+// one topic per identity, swarm/status/<identity>, which only that identity
+// may write (runtime::RunGrants); a sample whose id is not its topic's
+// identity's (an authenticated process posing as another) is dropped and
+// counted (forged()). Without it, from swarm/status, where anyone on the
+// partition may write anything (docs/security.md, Limits).
 class StatusHub {
  public:
-  explicit StatusHub(dds::Participant& p);
+  // `agent_status_ids`: the agent processes' status ids (Identity), whose
+  // topics a secure hub reads besides the plant's, the leader's and the
+  // monitor's.
+  StatusHub(dds::Participant& p, const std::vector<uint32_t>& agent_status_ids);
   ~StatusHub();  // the reader is closed first: no sample is handed out after
   StatusHub(const StatusHub&) = delete;
   StatusHub& operator=(const StatusHub&) = delete;
   void Add(StatusBoard* board);
   void Remove(StatusBoard* board);  // waits for a hand-out in progress
+  // Secure: samples dropped because their id was not their topic's identity's.
+  uint64_t forged() const { return forged_.load(); }
 
  private:
+  void HandOut(const msg::Status& s);
   std::mutex mu_;
   std::vector<StatusBoard*> boards_;
-  std::unique_ptr<dds::Reader<msg::Status, msg::StatusPubSubType>> status_sub_;
+  std::atomic<uint64_t> forged_{0};
+  std::vector<std::unique_ptr<dds::Reader<msg::Status, msg::StatusPubSubType>>> status_subs_;
 };
 
 // Publishes this process's status and follows everyone else's.
@@ -143,7 +157,9 @@ class StatusBoard {
   // The first reason to stop: another's failure ("stopping: ..."), a
   // mismatch, or a watched process gone; "" if none. Fail with it.
   std::string Trouble() const;
-  // Status samples of other runs (another run id) rejected.
+  // Status samples rejected: of other runs (another run id), or, with
+  // DDS-Security, posing as another process (StatusHub::forged; counted by
+  // every board of the hub).
   uint64_t foreign() const;
   // What this process's statuses say it rejected (msg::Status::rejected):
   // count() (its own invalid inputs; must not block: it is called from the

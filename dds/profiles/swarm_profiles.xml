@@ -22,7 +22,11 @@
                             Participant::Config or the env var
                             SWARM_DDS_INTERFACE; the code refuses to start
                             without it.
-  The two multi-host profiles are refused by Participant unless chosen
+    swarm_unicast           several hosts, SIMPLE discovery by unicast to the
+                            peer hosts listed in SWARM_DDS_PEERS="<ip>,<ip>..."
+                            on the one interface of SWARM_DDS_INTERFACE; no
+                            multicast (docker networks, DDS-Security).
+  The three multi-host profiles are refused by Participant unless chosen
   explicitly (Config::profile or SWARM_DDS_PROFILE).
 
   Endpoint profiles ("publisher" = DataWriter, "subscriber" = DataReader; 2.9
@@ -72,6 +76,15 @@
         <transport_id>swarm_udp_multicast</transport_id>
         <type>UDPv4</type>
         <TTL>1</TTL>
+      </transport_descriptor>
+      <!-- UDPv4 for unicast discovery across hosts (swarm_unicast). Its
+           whitelist is set at run time, like swarm_udp_multicast's; an
+           initial peer without a port expands to participant ids 0..63 of
+           that host (as swarm_udp_loopback). -->
+      <transport_descriptor>
+        <transport_id>swarm_udp_unicast</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>64</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -179,6 +192,33 @@
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
             <!-- As for the discovery-server client: a lost host is noticed after 3 s. -->
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <avoid_builtin_multicast>true</avoid_builtin_multicast>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- Several hosts without multicast: SIMPLE discovery sent by unicast to a
+         list of peer hosts. Participant whitelists the one interface given at
+         run time ($SWARM_DDS_INTERFACE), announces its metatraffic on it and
+         takes the initial peers from $SWARM_DDS_PEERS (the hosts' addresses,
+         this one's too). No multicast at all: the choice for networks that do
+         not route it (docker's internal networks) and for DDS-Security across
+         hosts, whose handshakes Fast DDS 2.9.1 leaves unfinished in most
+         multicast-discovered runs (docs/known-issues.md). -->
+    <participant profile_name="swarm_unicast">
+      <rtps>
+        <name>swarm</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>swarm_shm</transport_id>
+          <transport_id>swarm_udp_unicast</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SIMPLE</discoveryProtocol>
             <leaseDuration><sec>3</sec></leaseDuration>
             <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>

@@ -212,6 +212,59 @@ TEST(ParticipantTest, MultiHostProfilesNeedTheirAddress) {
   EXPECT_EQ(NonLoopbackReason(qos), "");
 }
 
+// swarm_unicast needs its interface and its peer hosts, and refuses a peer
+// that is not an IPv4 address. Nothing is created.
+TEST(ParticipantTest, UnicastProfileNeedsItsPeers) {
+  ScopedEnv no_interface(kEnvInterface, nullptr);
+  ScopedEnv no_peers(kEnvPeers, nullptr);
+  ParticipantConfig config = LoopbackConfig("unicast_bad");
+  config.profile = kUnicastProfile;
+  config.peers = "127.0.0.1";
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);  // no interface
+  config.interface_ip = "127.0.0.1";
+  config.peers = "";
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);  // no peers
+  config.peers = " , ";
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+  config.peers = "127.0.0.1,host-2";
+  EXPECT_THROW(Participant participant(config), std::invalid_argument);
+  fdds::DomainParticipantQos qos;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  ASSERT_EQ(factory->get_participant_qos_from_profile(kUnicastProfile, qos), ReturnCode_t::RETCODE_OK);
+  EXPECT_NE(NonLoopbackReason(qos), "");  // no whitelist in the XML: only the code's makes it safe
+}
+
+// GIVEN two participants of swarm_unicast on the loopback interface, each
+//       given the peer list "127.0.0.1" (as hosts are given each other's
+//       addresses)
+// THEN they discover each other without any multicast locator, announce
+//      their metatraffic on that interface only, and a sample goes across.
+TEST(ParticipantTest, UnicastProfileDiscoversItsPeersWithoutMulticast) {
+  ParticipantConfig config = LoopbackConfig("unicast_a");
+  config.profile = kUnicastProfile;
+  config.interface_ip = "127.0.0.1";
+  config.peers = "127.0.0.1";
+  Participant a(config);
+  config.name = "unicast_b";
+  config.peers = " 127.0.0.1 ,";
+  Participant b(config);
+  EXPECT_TRUE(a.loopback_only());
+  const auto& builtin = a.get()->get_qos().wire_protocol().builtin;
+  EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
+  ASSERT_EQ(builtin.metatrafficUnicastLocatorList.size(), 1u);
+  ASSERT_EQ(builtin.initialPeersList.size(), 1u);
+  EXPECT_TRUE(AllLoopback(builtin.metatrafficUnicastLocatorList));
+  std::atomic<uint64_t> last{0};
+  ClockWriter writer(a, PrivateTopic("clock"));
+  ClockReader reader(b, PrivateTopic("clock"), [&](const msg::Clock& c) { last = c.step(); });
+  ASSERT_TRUE(writer.WaitForMatched(1, milliseconds(10000)));
+  ASSERT_TRUE(WaitUntil([&] { return reader.matched() >= 1; }, milliseconds(10000)));
+  msg::Clock clock;
+  clock.step(7);
+  ASSERT_TRUE(writer.write(clock));
+  EXPECT_TRUE(WaitUntil([&] { return last.load() == 7; }, milliseconds(5000)));
+}
+
 TEST(ParticipantTest, BadConfigurationThrowsInvalidArgument) {
   ParticipantConfig config = LoopbackConfig("bad");
   config.profile = "no_such_profile";

@@ -26,6 +26,7 @@
 #include "runtime/layout.h"
 #include "runtime/options.h"
 #include "runtime/security_grants.h"
+#include "runtime/status_board.h"
 #include "swarm_topicsPubSubTypes.h"
 #include "tests/dds/dds_test_util.h"
 
@@ -422,6 +423,62 @@ TEST_F(SecurityTest, RunGrantsEnforceTheFormationGraph) {
   EXPECT_THROW(StatesReader(monitor, StatesTopic(1), [](const msg::StateBatch&) {}), std::runtime_error);
 }
 
+// GIVEN a secure run's keys, the monitor's and the plant's status boards
+// WHEN an authenticated process (agent 1's identity) tries to pose as the
+//      plant: a writer on the plant's status topic, on the shared plain
+//      topic, and, on its own status topic, a status with the plant's id
+//      that says the plant failed
+// THEN both writers are denied, the forged status is dropped and counted, and
+//      the monitor still has the plant's own word only (running, not failed).
+TEST_F(SecurityTest, NoIdentityCanWriteAnothersStatus) {
+  const engine::LoadedScenario s = engine::LoadScenarioFile(std::string(SWARM_SOURCE_DIR) + "/scenarios/paper.pbtxt");
+  const runtime::Layout layout(static_cast<uint32_t>(s.scenario.vehicles.size()));
+  const fs::path dir = root_ / "run_keys";
+  security::WriteKeyFolder(
+      dir.string(), runtime::RunKeySpec(*s.scenario.graph, layout, "", static_cast<int>(PrivateDomainId()), ""));
+  const std::string run_id = "t" + std::to_string(getpid());
+  auto config = [&](const std::string& identity) {
+    ParticipantConfig c = Secure(dir, identity);
+    c.partition = runtime::RunPartition(run_id);
+    return c;
+  };
+  runtime::Identity id;
+  id.run_id = run_id;
+  id.scenario_hash = "0123456789abcdef";
+  id.version = "test";
+  id.agent_status_ids = {1, 2, 3, 4, 5};
+  Participant monitor_side(config(runtime::kMonitorIdentity));
+  Participant plant_side(config(runtime::kPlantIdentity));
+  Participant forger(config(runtime::AgentIdentity(1)));
+  runtime::StatusBoard monitor(monitor_side, runtime::kMonitorStatusId, runtime::Role::kMonitor, id);
+  runtime::StatusBoard plant(plant_side, runtime::kPlantStatusId, runtime::Role::kPlant, id);
+  plant.Publish(runtime::RunState::kRunning);
+  ASSERT_TRUE(WaitUntil([&] { return monitor.Seen(runtime::kPlantStatusId, runtime::RunState::kRunning); },
+                        milliseconds(20000)));
+
+  using StatusWriter = Writer<msg::Status, msg::StatusPubSubType>;
+  EXPECT_THROW(StatusWriter(forger, StatusTopic(runtime::kPlantIdentity), kStatusWriterProfile), std::runtime_error);
+  EXPECT_THROW(StatusWriter(forger, StatusTopic(), kStatusWriterProfile), std::runtime_error);
+  StatusWriter own(forger, StatusTopic(runtime::AgentIdentity(1)), kStatusWriterProfile);
+  ASSERT_TRUE(own.WaitForMatched(1, milliseconds(20000)));
+  msg::Status forged;
+  forged.id(runtime::kPlantStatusId);
+  forged.role(static_cast<uint32_t>(runtime::Role::kPlant));
+  forged.state(static_cast<uint32_t>(runtime::RunState::kFailed));
+  forged.run_id(run_id);
+  forged.scenario_hash(id.scenario_hash);
+  forged.version(id.version);
+  forged.message("plant: forged failure");
+  ASSERT_TRUE(own.write(forged));
+  forged.id(1);  // agent 1's id with the plant's role
+  ASSERT_TRUE(own.write(forged));
+  EXPECT_TRUE(WaitUntil([&] { return monitor.foreign() >= 2; }, milliseconds(10000))) << monitor.foreign();
+  EXPECT_FALSE(monitor.Failed(runtime::kPlantStatusId));
+  EXPECT_FALSE(monitor.Failed(1));
+  EXPECT_EQ(monitor.OtherFailure(), "");
+  EXPECT_TRUE(monitor.Seen(runtime::kPlantStatusId, runtime::RunState::kRunning));
+}
+
 // Groups: with agents 1-3 and 4-5 in two processes the grants follow the
 // groups (runtime::NeighbourGroups), as GroupLink opens them.
 TEST(SecurityGrantsTest, GroupsGetTheirNeighbourGroupsOnly) {
@@ -444,6 +501,19 @@ TEST(SecurityGrantsTest, GroupsGetTheirNeighbourGroupsOnly) {
   EXPECT_TRUE(has(grants[0].subscribe, CommandsTopic(4)));  // the plant reads both groups
   EXPECT_TRUE(has(grants[0].publish, StatesTopic(1)));
   EXPECT_FALSE(has(grants[0].publish, StatesTopic(2)));     // 2 is in group 1
+  // Statuses: each identity writes its own topic only, everyone reads all five.
+  const std::vector<std::string> identities = runtime::RunIdentities({1, 4});
+  ASSERT_EQ(identities.size(), grants.size());
+  for (const Grant& g : grants) {
+    EXPECT_FALSE(has(g.publish, StatusTopic())) << g.identity;
+    EXPECT_FALSE(has(g.subscribe, StatusTopic())) << g.identity;
+    for (const std::string& identity : identities) {
+      EXPECT_EQ(has(g.publish, StatusTopic(identity)), identity == g.identity) << g.identity << " " << identity;
+      EXPECT_TRUE(has(g.subscribe, StatusTopic(identity))) << g.identity << " " << identity;
+    }
+  }
+  EXPECT_EQ(runtime::StatusIdentity(runtime::kPlantStatusId), "plant");
+  EXPECT_EQ(runtime::StatusIdentity(4), "agent-4");
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ using dds::test::WaitUntil;
 using std::chrono::milliseconds;
 
 Identity Id(const std::string& run, const std::string& hash = "00112233445566ff", const std::string& version = "1.0") {
-  return Identity{run, hash, "paper.pbtxt", version, "0123456789abcdef", "1-5"};
+  return Identity{run, hash, "paper.pbtxt", version, "0123456789abcdef", "1-5", {}};
 }
 
 // Agent `id`'s status board and the plant's, on two participants; the plant

@@ -9,11 +9,17 @@
 #   1. multicast discovery on the hosts' interface: identical result;
 #   2. Fast DDS discovery server (fastdds-tools): identical result;
 #   2a. the same with agents 3-5 as one process on host 3 (swarm_agent --id 3-5);
-#   2b. (only with MULTIHOST_SECURE=1: Fast DDS 2.9 leaves a secure match
-#      across these hosts unmade in most runs, docs/known-issues.md)
-#      DDS-Security (docs/security.md): keys made once with `swarm keys`, every
-#      process given --security: identical result, and a participant without
-#      keys on host 2 for the whole run matches nothing and receives nothing;
+#   1a. unicast discovery (swarm_unicast, SWARM_DDS_PEERS, no multicast): identical;
+#   2b. DDS-Security (docs/security.md) with unicast discovery: keys made once
+#      with `swarm keys`, every process given --security: identical result, and
+#      a participant without keys on host 2 for the whole run matches nothing and
+#      receives nothing. A start-up that fails (every process stops at its
+#      start-up limit, naming what it waited for: Fast DDS 2.9.1 leaves a
+#      handshake unfinished in about one secure start in ten across hosts,
+#      docs/known-issues.md) is started once more, as the docs tell a user to,
+#      and the PASS line says so; any other failure, or two, fails.
+#      MULTIHOST_SECURE=0 skips the case; MULTIHOST_SECURE_PROFILE=swarm_multicast
+#      (or swarm_discovery_server) tries another discovery;
 #   3. 20% random packet loss on host 3's link (nftables, numgen): lockstep
 #      still identical, and how much slower;
 #   4. the same loss in real-time mode: completes, late/missed commands reported;
@@ -68,7 +74,7 @@ run() {
   [ -n "${SECURE:-}" ] && layout+=(--security "$SECURE")  # the key folder every host was given
   local common=(--run-id "${RUN_ID:-mh-$name-$$}" --domain 7 --step-timeout 8 --startup-timeout 60 "${layout[@]}" "$@" "$scen")
   envs_for() {
-    echo "SWARM_DDS_PROFILE=$profile SWARM_DDS_INTERFACE=$net.$1 SWARM_DDS_DISCOVERY_SERVER=$net.1:11811"
+    echo "SWARM_DDS_PROFILE=$profile SWARM_DDS_INTERFACE=$net.$1 SWARM_DDS_DISCOVERY_SERVER=$net.1:11811 SWARM_DDS_PEERS=$net.1,$net.2,$net.3"
   }
   local started=()
   if [ "$profile" = swarm_discovery_server ]; then
@@ -126,6 +132,16 @@ if want multicast; then
   fi
 fi
 
+# 1a. Unicast discovery (no multicast at all): each process is given the hosts' addresses.
+if want unicast; then
+  codes=$(run unicast "$scenario" swarm_unicast)
+  if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as unicast sim; then
+    ok "unicast discovery across 3 hosts (SWARM_DDS_PEERS): identical to the in-process engine ($(wall unicast) s wall)"
+  else
+    bad "unicast: exit codes$codes; identical: $(same_as unicast sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/unicast/logs/plant.log")"
+  fi
+fi
+
 # 2. Discovery server.
 if want server; then
   codes=$(run server "$scenario" swarm_discovery_server)
@@ -148,19 +164,32 @@ fi
 
 # 2b. Secure: one key folder made for the run (as a user would copy it to
 #     every machine), and an outsider without keys on host 2.
-if [ -n "${MULTIHOST_SECURE:-}" ] && want secure; then
+if [ "${MULTIHOST_SECURE:-1}" != 0 ] && want secure; then
   sec_id="mh-secure-$$"
   if "$build/cli/swarm" keys "$scenario" --out "$tmp/keys" --run-id "$sec_id" --domain 7 > "$tmp/keys.log" 2>&1; then
-    on h2 SWARM_DDS_PROFILE=swarm_multicast SWARM_DDS_INTERFACE=$net.2 "$build/tests/dds/rogue_publisher" probe 7 "$sec_id" 12 \
+    sec_profile=${MULTIHOST_SECURE_PROFILE:-swarm_unicast}
+    on h2 SWARM_DDS_PROFILE=$sec_profile SWARM_DDS_INTERFACE=$net.2 SWARM_DDS_PEERS=$net.1,$net.2,$net.3 \
+      SWARM_DDS_DISCOVERY_SERVER=$net.1:11811 \
+      "$build/tests/dds/rogue_publisher" probe 7 "$sec_id" 12 \
       > "$tmp/probe.log" 2>&1 &
     probe=$!
     pids+=("$probe")
-    codes=$(SECURE="$tmp/keys" RUN_ID="$sec_id" run secure "$scenario" swarm_multicast)
+    codes=$(SECURE="$tmp/keys" RUN_ID="$sec_id" run secure "$scenario" "$sec_profile")
     wait "$probe"; probe_rc=$?
-    if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as secure sim; then
-      ok "DDS-Security across 3 hosts (swarm keys, --security): identical to the in-process engine ($(wall secure) s wall)"
+    name=secure again=""
+    # A start-up that never completed: every process out with 1, one of them
+    # (and the others relaying it) at its start-up limit. Started once more,
+    # with a new run id and keys, as docs/security.md tells a user.
+    if [ "$codes" = " 1 1 1 1 1 1 1 1" ] && grep -q "timed out after 60 s waiting for" "$tmp/secure/logs/"*.log &&
+       "$build/cli/swarm" keys "$scenario" --out "$tmp/keys2" --run-id "$sec_id-2" --domain 7 > "$tmp/keys.log" 2>&1; then
+      again=" (on a second start: the first stopped at start-up, $(grep -ho "[a-z0-9 ]*: timed out after 60 s waiting for [^;(]*" "$tmp/secure/logs/"*.log | sed 's/^ *//; s/ *$//' | sort -u | head -n 2 | paste -sd ';' -))"
+      name=secure2
+      codes=$(SECURE="$tmp/keys2" RUN_ID="$sec_id-2" run secure2 "$scenario" "$sec_profile")
+    fi
+    if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as $name sim; then
+      ok "DDS-Security across 3 hosts ($sec_profile, swarm keys, --security): identical to the in-process engine ($(wall $name) s wall)$again"
     else
-      bad "secure: exit codes$codes; identical: $(same_as secure sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/secure/logs/plant.log")"
+      bad "secure: exit codes$codes$again; identical: $(same_as $name sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/$name/logs/plant.log")"
     fi
     if [ "$probe_rc" -eq 0 ]; then
       ok "an outsider without keys on host 2 during the secure run: $(tail -n 1 "$tmp/probe.log")"
