@@ -8,6 +8,9 @@
 # compose's network is internal, so there is no route for multicast discovery.
 # Set SWARM_DDS_PROFILE / SWARM_DDS_DISCOVERY_SERVER / SWARM_DDS_INTERFACE to
 # override (e.g. swarm_multicast on a network that routes multicast).
+# SWARM_DDS_PROFILE=swarm_unicast with SWARM_DDS_PEER_HOSTS (the services'
+# names, resolved here into SWARM_DDS_PEERS) discovers the peers by unicast,
+# without the server: what docker/compose.secure.yaml uses for DDS-Security.
 #
 # With SWARM_HOLD=1 a role that finished stays up until it is stopped, so
 # that `docker compose up --exit-code-from monitor` ends with the monitor's
@@ -43,6 +46,20 @@ if [ "${SWARM_DDS_PROFILE:-}" = swarm_discovery_server ] && [ -z "${SWARM_DDS_DI
   done
   [ -n "$ip" ] || { echo "swarm-entrypoint: cannot resolve the discovery server '$host'" >&2; exit 1; }
   export SWARM_DDS_DISCOVERY_SERVER="$ip:${SWARM_DDS_DISCOVERY_PORT:-11811}"
+fi
+if [ "${SWARM_DDS_PROFILE:-}" = swarm_unicast ] && [ -z "${SWARM_DDS_PEERS:-}" ]; then
+  peers=""
+  for host in ${SWARM_DDS_PEER_HOSTS:?set SWARM_DDS_PEER_HOSTS or SWARM_DDS_PEERS}; do
+    ip=""
+    for _ in $(seq 1 60); do  # a container's name resolves once it has started
+      ip=$(getent hosts "$host" | awk '{ print $1; exit }')
+      [ -n "$ip" ] && break
+      sleep 0.5
+    done
+    [ -n "$ip" ] || { echo "swarm-entrypoint: cannot resolve the peer '$host' (SWARM_DDS_PEER_HOSTS)" >&2; exit 1; }
+    peers="$peers${peers:+,}$ip"
+  done
+  export SWARM_DDS_PEERS="$peers"
 fi
 if [ -z "${SWARM_DDS_INTERFACE:-}" ]; then
   SWARM_DDS_INTERFACE=$(own_ip)

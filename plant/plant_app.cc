@@ -336,7 +336,11 @@ int PlantApp::Run() {
   runtime::WaitForParties(parties, *status_, "plant", o_.startup_timeout_s);
   status_->Publish(runtime::RunState::kRunning);
   engine::log::Info(std::string("plant: ") + (o_.realtime_factor > 0.0 ? "real time" : "lockstep") + " from step 0, " +
-                    std::to_string(n_) + " vehicles in " + std::to_string(layout_.size()) + " agent processes");
+                    std::to_string(n_) + " vehicles in " + std::to_string(layout_.size()) + " agent processes, DDS " +
+                    participant_->profile() +
+                    (participant_->security_identity().empty()
+                         ? std::string(", no DDS-Security")
+                         : ", DDS-Security identity '" + participant_->security_identity() + "'"));
   const auto t0 = Clock::now();
   std::unique_lock<std::mutex> lock(mu_);
   gate_->Open();

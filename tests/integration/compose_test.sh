@@ -5,7 +5,10 @@
 # internal network), and checks that the command's exit status is 0, that the
 # monitor's report and results land on the host, and that the result equals
 # the in-process engine's, and that the discovery server stops on SIGTERM (exit
-# 0, not killed after compose's 10 s). Then, for the plant, the leader, agent 3
+# 0, not killed after compose's 10 s). The same run under DDS-Security
+# (docker/compose.secure.yaml, keys made on the host with `swarm keys`,
+# unicast discovery between the services): exit 0, the engine's result, nothing
+# out of eth0. Then, for the plant, the leader, agent 3
 # and the monitor: its process killed with -9 mid-run makes `compose up` exit
 # non-zero, with the monitor's last words (or compose's own line, for the
 # monitor) naming it, and no complete outputs. Cleans up its containers and
@@ -41,6 +44,8 @@ export SWARM_RUN_ID="compose-$$"
 cleanup() {
   eth0_watch_stop
   for p in $(docker ps -aq --filter "label=com.docker.compose.project=$project"); do docker rm -f "$p" >/dev/null 2>&1; done
+  SWARM_KEYS="$tmp/keys" SWARM_RUN_DIR="$tmp/secure" "${compose[@]}" -p "$project"s -f "$src/docker/compose.yaml" \
+    -f "$src/docker/compose.secure.yaml" down -v --remove-orphans >/dev/null 2>&1
   for pr in "$project" "$project"k; do
     SWARM_RUN_DIR="$tmp/run" "${compose[@]}" -p "$pr" -f "$src/docker/compose.yaml" down -v --remove-orphans >/dev/null 2>&1
   done
@@ -62,7 +67,7 @@ eth0_watch_start
 SWARM_RUN_DIR="$tmp/run" timeout 600 "${compose[@]}" -p "$project" -f "$src/docker/compose.yaml" up \
   --exit-code-from monitor > "$tmp/up.log" 2>&1
 rc=$?
-sent=$(eth0_watch_count)
+sent=$(eth0_watch_count) what=$(eth0_watch_what)
 eth0_watch_stop
 if [ $rc -eq 0 ]; then ok "compose up --exit-code-from monitor exited 0"; else bad "compose up exited $rc: $(tail -n 5 "$tmp/up.log")"; fi
 for f in report.md summary.json timeseries.csv run.swlog fig4_trajectory_3d.png; do
@@ -74,9 +79,9 @@ else
   bad "the containers' timeseries.csv differs from the in-process engine's"
 fi
 if [ "$sent" = none ] || [ "$sent" = 0 ]; then
-  ok "no packet left by eth0 while the containers ran ($(eth0_watch_what))"
+  ok "no packet left by eth0 while the containers ran ($what)"
 else
-  bad "$sent $(eth0_watch_what) during compose up"
+  bad "$sent $what during compose up"
 fi
 published=$(docker ps -a --filter "label=com.docker.compose.project=$project" --format '{{.Ports}}' | tr -d '\n')
 [ -z "$published" ] && ok "no container port is published to the host" || bad "published ports: $published"
@@ -88,6 +93,41 @@ else
   bad "the discovery server's exit code is '$disc_rc' (137: it ignored SIGTERM and was killed)"
 fi
 SWARM_RUN_DIR="$tmp/run" "${compose[@]}" -p "$project" -f "$src/docker/compose.yaml" down -v --remove-orphans >/dev/null 2>&1
+
+# DDS-Security: the keys of this run, made on the host (as a user would), and
+# both compose files.
+secure_files=(-f "$src/docker/compose.yaml" -f "$src/docker/compose.secure.yaml")
+export SWARM_RUN_ID="compose-secure-$$"
+mkdir -p "$tmp/secure"
+if "$build/cli/swarm" keys "$src/scenarios/paper.pbtxt" --out "$tmp/keys" --run-id "$SWARM_RUN_ID" --domain 0 \
+     > "$tmp/keys.log" 2>&1; then
+  eth0_watch_start
+  SWARM_KEYS="$tmp/keys" SWARM_RUN_DIR="$tmp/secure" timeout 600 "${compose[@]}" -p "$project"s "${secure_files[@]}" up \
+    --exit-code-from monitor > "$tmp/secure-up.log" 2>&1
+  rc=$?
+  sent=$(eth0_watch_count) what=$(eth0_watch_what)
+  eth0_watch_stop
+  if [ $rc -eq 0 ] && cmp -s "$tmp/secure/timeseries.csv" "$tmp/sim/timeseries.csv"; then
+    ok "compose under DDS-Security (compose.secure.yaml, swarm keys): exit 0, equal to the in-process engine"
+  else
+    bad "secure compose: exit $rc, equal: $(cmp -s "$tmp/secure/timeseries.csv" "$tmp/sim/timeseries.csv" && echo yes || echo no): $(grep -E 'failed:|exited with' "$tmp/secure-up.log" | tail -n 3)"
+  fi
+  started=$(grep -o "lockstep from step 0.*" "$tmp/secure-up.log" | head -n 1)
+  if [[ $started == *"DDS swarm_unicast, DDS-Security identity 'plant'"* ]]; then
+    ok "the secure run's plant ran with its identity: $started"
+  else
+    bad "the secure run's plant did not say it ran secure: '$started'"
+  fi
+  if [ "$sent" = none ] || [ "$sent" = 0 ]; then
+    ok "no packet left by eth0 during the secure compose run ($what)"
+  else
+    bad "$sent $what during the secure compose run"
+  fi
+  SWARM_KEYS="$tmp/keys" SWARM_RUN_DIR="$tmp/secure" "${compose[@]}" -p "$project"s "${secure_files[@]}" down -v \
+    --remove-orphans >/dev/null 2>&1
+else
+  bad "swarm keys failed: $(cat "$tmp/keys.log")"
+fi
 
 # kill -9 of one role's process (the container's main program, a child of the
 # entrypoint) at t = 5 s of a 20 s scenario.
