@@ -122,44 +122,38 @@ wall() { sed -n 's/.* steps in \([0-9.]*\) s wall.*/\1/p' "$tmp/$1/logs/plant.lo
 # ONLY=name runs a single case (debugging).
 want() { [ -z "${ONLY:-}" ] || [ "$ONLY" = "$1" ]; }
 
+# expect_identical NAME CODES WANT_CODES WHAT: PASS if every process exited as
+# WANT_CODES says and NAME's result is the in-process engine's, FAIL saying why.
+expect_identical() {
+  local name=$1 codes=$2 want_codes=$3 what=$4
+  if [ "$codes" = "$want_codes" ] && same_as "$name" sim; then
+    ok "$what: identical to the in-process engine ($(wall "$name") s wall)"
+  else
+    bad "$what: exit codes$codes; identical: $(same_as "$name" sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/$name/logs/plant.log")"
+  fi
+}
+all8=" 0 0 0 0 0 0 0 0"
+
 # 1. Multicast discovery.
 if want multicast; then
-  codes=$(run multicast "$scenario" swarm_multicast)
-  if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as multicast sim; then
-    ok "multicast discovery across 3 hosts: identical to the in-process engine ($(wall multicast) s wall)"
-  else
-    bad "multicast: exit codes$codes; identical: $(same_as multicast sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/multicast/logs/plant.log")"
-  fi
+  expect_identical multicast "$(run multicast "$scenario" swarm_multicast)" "$all8" "multicast discovery across 3 hosts"
 fi
 
 # 1a. Unicast discovery (no multicast at all): each process is given the hosts' addresses.
 if want unicast; then
-  codes=$(run unicast "$scenario" swarm_unicast)
-  if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as unicast sim; then
-    ok "unicast discovery across 3 hosts (SWARM_DDS_PEERS): identical to the in-process engine ($(wall unicast) s wall)"
-  else
-    bad "unicast: exit codes$codes; identical: $(same_as unicast sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/unicast/logs/plant.log")"
-  fi
+  expect_identical unicast "$(run unicast "$scenario" swarm_unicast)" "$all8" \
+    "unicast discovery across 3 hosts (SWARM_DDS_PEERS)"
 fi
 
 # 2. Discovery server.
 if want server; then
-  codes=$(run server "$scenario" swarm_discovery_server)
-  if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as server sim; then
-    ok "discovery server across 3 hosts: identical to the in-process engine ($(wall server) s wall)"
-  else
-    bad "discovery server: exit codes$codes; identical: $(same_as server sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/server/logs/plant.log")"
-  fi
+  expect_identical server "$(run server "$scenario" swarm_discovery_server)" "$all8" "discovery server across 3 hosts"
 fi
 
 # 2a. Several controllers in one process on a host: the same result.
 if want grouped; then
-  codes=$(GROUPED=1 run grouped "$scenario" swarm_discovery_server)
-  if [ "$codes" = " 0 0 0 0 0 0" ] && same_as grouped sim; then
-    ok "agents 3-5 as one process on host 3: identical to the in-process engine ($(wall grouped) s wall)"
-  else
-    bad "grouped: exit codes$codes; identical: $(same_as grouped sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/grouped/logs/plant.log")"
-  fi
+  expect_identical grouped "$(GROUPED=1 run grouped "$scenario" swarm_discovery_server)" " 0 0 0 0 0 0" \
+    "agents 3-5 as one process on host 3"
 fi
 
 # 2b. Secure: one key folder made for the run (as a user would copy it to
@@ -186,11 +180,7 @@ if [ "${MULTIHOST_SECURE:-1}" != 0 ] && want secure; then
       name=secure2
       codes=$(SECURE="$tmp/keys2" RUN_ID="$sec_id-2" run secure2 "$scenario" "$sec_profile")
     fi
-    if [ "$codes" = " 0 0 0 0 0 0 0 0" ] && same_as $name sim; then
-      ok "DDS-Security across 3 hosts ($sec_profile, swarm keys, --security): identical to the in-process engine ($(wall $name) s wall)$again"
-    else
-      bad "secure: exit codes$codes$again; identical: $(same_as $name sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/$name/logs/plant.log")"
-    fi
+    expect_identical "$name" "$codes" "$all8" "DDS-Security across 3 hosts ($sec_profile, swarm keys, --security)$again"
     if [ "$probe_rc" -eq 0 ]; then
       ok "an outsider without keys on host 2 during the secure run: $(tail -n 1 "$tmp/probe.log")"
     else
