@@ -98,6 +98,12 @@ std::map<uint32_t, std::string> AgentGroupNames(const Layout& layout) {
   return names;
 }
 
+std::vector<uint32_t> Layout::Names() const {
+  std::vector<uint32_t> names;
+  for (size_t g = 0; g < size(); ++g) names.push_back(Name(g));
+  return names;
+}
+
 std::string Layout::Canonical() const {
   std::string s;
   for (const auto& g : groups_) s += (s.empty() ? "" : "/") + IdRanges(g);

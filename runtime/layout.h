@@ -35,6 +35,8 @@ class Layout {
   size_t GroupOf(uint32_t id) const { return group_of_[id - 1]; }
   // A group's name in topic names: its first (smallest) id.
   uint32_t Name(size_t g) const { return groups_[g].front(); }
+  // Every group's name, in group order: the agent processes' status ids.
+  std::vector<uint32_t> Names() const;
   uint32_t vehicles() const { return static_cast<uint32_t>(group_of_.size()); }
   // "1-3/4-5": the groups in order of their first id, each in ascending
   // ranges; the same layout always gives the same text.

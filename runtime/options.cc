@@ -186,7 +186,7 @@ Identity MakeIdentity(const engine::LoadedScenario& s, const Options& o) {
   const Layout layout = Layout::Parse("--layout", o.layout, static_cast<uint32_t>(s.scenario.vehicles.size()), o.ids);
   id.layout_hash = layout.Hash();
   id.layout = layout.Canonical();
-  for (size_t g = 0; g < layout.size(); ++g) id.agent_status_ids.push_back(layout.Name(g));
+  id.agent_status_ids = layout.Names();
   return id;
 }
 

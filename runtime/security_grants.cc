@@ -38,10 +38,8 @@ std::vector<dds::security::Grant> RunGrants(const core::Graph& graph, const Layo
                                             const std::string& follow_topic) {
   using dds::security::Grant;
   // Statuses: each identity writes its own topic and reads everyone's.
-  std::vector<uint32_t> groups;
-  for (size_t g = 0; g < layout.size(); ++g) groups.push_back(layout.Name(g));
   std::vector<std::string> statuses;
-  for (const std::string& identity : RunIdentities(groups)) statuses.push_back(dds::StatusTopic(identity));
+  for (const std::string& identity : RunIdentities(layout.Names())) statuses.push_back(dds::StatusTopic(identity));
   auto with_statuses = [&statuses](std::vector<std::string> topics) {
     topics.insert(topics.end(), statuses.begin(), statuses.end());
     return topics;

@@ -502,6 +502,7 @@ TEST(SecurityGrantsTest, GroupsGetTheirNeighbourGroupsOnly) {
   EXPECT_TRUE(has(grants[0].publish, StatesTopic(1)));
   EXPECT_FALSE(has(grants[0].publish, StatesTopic(2)));     // 2 is in group 1
   // Statuses: each identity writes its own topic only, everyone reads all five.
+  EXPECT_EQ(layout.Names(), (std::vector<uint32_t>{1, 4}));
   const std::vector<std::string> identities = runtime::RunIdentities({1, 4});
   ASSERT_EQ(identities.size(), grants.size());
   for (const Grant& g : grants) {
