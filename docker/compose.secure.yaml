@@ -6,9 +6,9 @@
 #   build/cli/swarm keys scenarios/paper.pbtxt --out keys --run-id "$SWARM_RUN_ID" --domain 0
 #   SWARM_KEYS=$PWD/keys docker-compose -f docker/compose.yaml -f docker/compose.secure.yaml up --exit-code-from monitor
 # Discovery is by unicast between the services (swarm_unicast; the discovery
-# server stays up but unused): Fast DDS 2.9.1 does not authenticate through a
-# discovery server, and leaves secure handshakes unfinished in most runs that
-# discover by multicast (docs/known-issues.md).
+# server stays up but unused): through a discovery server Fast DDS 2.9.1
+# refuses every endpoint of a secure run, and it leaves secure handshakes
+# unfinished in most runs that discover by multicast (docs/known-issues.md).
 version: "3.8"
 
 x-secure-env: &secure-env
