@@ -127,18 +127,23 @@ int Sim(const std::vector<std::string>& args) {
   engine::Engine eng(s.scenario);
   // As the DDS monitor logs them: the first violation of each assumption of Eq. 57, per vehicle.
   eng.set_warn([](const std::string& w) { std::cerr << "warning: " << w << "\n"; });
-  std::vector<engine::StepRecord> records;
-  records.reserve(s.scenario.timing.control_steps() + 1);
-  eng.Run([&](const engine::StepRecord& r) { records.push_back(r); });
+  // The records go to the result files and the report's trace as they
+  // come; none is kept (1000 vehicles would take gigabytes).
+  engine::RunResults results(out, s, summary_options);
+  engine::ReportTrace trace(static_cast<int>(s.scenario.vehicles.size()));
+  eng.Run([&](const engine::StepRecord& r) {
+    results.Add(r);
+    if (report) trace.Add(r);
+  });
   const core::AssumptionFigures assumptions = eng.assumptions();
   engine::Json header = engine::SummaryHeader(s, "in-process");
   header["assumptions"] = engine::AssumptionsToJson(assumptions);
-  const engine::Summary sum = engine::WriteRunResults(out, s, records, summary_options, header);
+  const engine::Summary sum = results.Finish(header);
   if (!assumptions.held() && assumptions.checked) std::cerr << "warning: " << engine::AssumptionsSentence(assumptions) << "\n";
   if (report) {
     engine::WriteReport(out, "Run " + s.scenario.name + " (" + core::ControllerName(s.scenario.controller.type) + ")",
                         "In-process engine, scenario `" + s.path + "`.\n\n" + engine::AssumptionsSentence(assumptions),
-                        sum, records);
+                        sum, trace);
   }
   std::cout << "sim " << s.scenario.name << " (" << core::ControllerName(s.scenario.controller.type)
             << "): max |e| over the last 20% = " << sum.max_abs_e_tail_m

@@ -49,6 +49,10 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   header.set_vehicles(static_cast<uint32_t>(n_));
   header.set_control_period_s(s_.scenario.timing.control_period_s);
   log_ = std::make_unique<engine::RunLogWriter>(o_.out + "/run.swlog", header);
+  results_ = std::make_unique<engine::RunResults>(o_.out, s_, o_.summary);
+  trace_ = std::make_unique<engine::ReportTrace>(static_cast<int>(n_));
+  const double per_second = 1.0 / s_.scenario.timing.control_period_s;  // WriteRolling's and PrintStatus's windows
+  keep_rows_ = std::max<size_t>(static_cast<size_t>(std::max(std::lround(per_second), 0L)), static_cast<size_t>(per_second)) + 1;
   rolling_ << "t,tau_tv_per_s,tau_sign_changes_per_s,tau_ripple_rms,tau_hf_fraction,"
               "u_tv_per_s,u_sign_changes_per_s,u_ripple_rms,u_hf_fraction\n";
   started_ = Clock::now();
@@ -222,10 +226,13 @@ void MonitorApp::Flush() {
   std::vector<engine::StepRecord> final_rows = rows_.TakeFinal();
   if (final_rows.empty() && rows_.next() == flushed_next_) return;
   for (engine::StepRecord& r : final_rows) {
-    // timeseries.csv is written at the end (Run): formatting numbers costs
-    // more than a step's DDS traffic and would compete with the lockstep for
-    // the CPU; the file only appears on success anyway.
+    // Its CSV row and figures now, so that no row is kept to the end (a
+    // large run's rows took gigabytes): the formatting competes with the
+    // lockstep for the CPU, but it no longer runs alone on one core after it.
+    results_->Add(r);
+    trace_->Add(r);
     records_.push_back(std::move(r));
+    while (records_.size() > keep_rows_) records_.pop_front();
     PrintStatus(records_.back());
     WriteRolling(records_.back());
     WatchLiveGraph(records_.back());
@@ -379,10 +386,6 @@ int MonitorApp::Run() {
   };
   const auto done = [&] { return rows_.done(); };
   runtime::Watch(lock, cv_, *status_, done, limit, last_progress_, stalled);
-  // Every row is in (done): the records move out, not copied; a copy doubled
-  // the monitor's peak memory at the end of a large run (docs/benchmarks.md).
-  const std::vector<engine::StepRecord> records = std::move(records_);
-  records_.clear();
   lock.unlock();
   // The plant's counts come with each vehicle's state; wait briefly for the
   // final states so the health figures are complete (lockstep sends them
@@ -471,7 +474,7 @@ int MonitorApp::Run() {
   const core::AssumptionFigures assumptions = assumptions_.Figures();
   header["assumptions"] = engine::AssumptionsToJson(assumptions);
   if (assumptions.checked && !assumptions.held()) engine::log::Warn("monitor: " + engine::AssumptionsSentence(assumptions));
-  const engine::Summary sum = engine::WriteRunResults(o_.out, s_, records, o_.summary, header);
+  const engine::Summary sum = results_->Finish(header);
   for (const std::string& w : sum.network.warnings) engine::log::Warn("monitor: " + w);
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());
   {
@@ -488,7 +491,7 @@ int MonitorApp::Run() {
               << log_->written() << " records; `swarm log run.swlog`).\n\n" << engine::AssumptionsSentence(assumptions);
   try {
     engine::WriteReport(o_.out, "Run " + s_.scenario.name + " (" + core::ControllerName(s_.scenario.controller.type) + ")",
-                        description.str(), sum, records);
+                        description.str(), sum, *trace_);
   } catch (const std::exception& e) {
     engine::log::Warn(std::string("monitor: no report: ") + e.what());  // the data files are complete
   }

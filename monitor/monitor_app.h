@@ -11,7 +11,9 @@
 //             (metrics over the last second, every second), report.md and figures.
 #pragma once
 
+#include <deque>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -19,6 +21,7 @@
 #include "engine/outputs/output.h"
 #include "engine/outputs/record.h"
 #include "engine/outputs/runlog.h"
+#include "engine/report/report.h"
 #include "monitor/row_assembler.h"
 #include "runtime/layout.h"
 #include "runtime/process.h"
@@ -55,7 +58,12 @@ class MonitorApp {
   RowAssembler rows_;  // the telemetry of each step (pure, unit-tested)
   core::AssumptionCheck assumptions_;  // Eqs. 38-39 and Omega on the plant's truth, as the engine checks them
   uint64_t flushed_next_ = 0;  // rows_.next() at the last Flush
-  std::vector<engine::StepRecord> records_;
+  // The last second's rows (the running chattering figures); every row goes
+  // to results_ and trace_ as it is final, and none is kept beyond that.
+  std::deque<engine::StepRecord> records_;
+  size_t keep_rows_ = 2;
+  std::unique_ptr<engine::RunResults> results_;  // timeseries.csv as the rows come, the summary's figures
+  std::unique_ptr<engine::ReportTrace> trace_;   // what report.md draws
   std::vector<std::vector<uint32_t>> neighbour_ids_;  // per vehicle, ascending: the telemetry's dropped mask
   void WatchLiveGraph(const engine::StepRecord& r);  // warns as the live graph changes, with mu_ held
   std::string live_key_;

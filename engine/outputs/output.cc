@@ -111,6 +111,48 @@ Json SummaryHeader(const LoadedScenario& ls, const std::string& mode) {
   return o;
 }
 
+SummaryOptions RunResults::WithScenario(const SummaryOptions& options, const LoadedScenario& s) {
+  SummaryOptions o = options;
+  o.network = &s.scenario.network;
+  o.leader_max_age_steps = s.scenario.network.leader_max_age_steps;
+  o.graph = s.scenario.graph.get();
+  return o;
+}
+
+RunResults::RunResults(const std::string& dir, const LoadedScenario& s, const SummaryOptions& options)
+    : dir_(dir),
+      o_(WithScenario(options, s)),
+      every_(std::max(1L, options.csv_every)),
+      // t = k * period at step k, as the engine's and the plant's clocks.
+      sum_(s.scenario.vehicles.size(), s.scenario.timing.control_period_s,
+           static_cast<double>(s.scenario.timing.control_steps()) * s.scenario.timing.control_period_s, GraphEdges(s.scenario),
+           o_),
+      csv_(dir, static_cast<int>(s.scenario.vehicles.size())) {}
+
+void RunResults::Add(const StepRecord& r) {
+  sum_.Add(r);
+  // timeseries.csv: every every_-th step and the last one (Finish).
+  if (r.step % every_ == 0) {
+    csv_.Write(r);
+    last_pending_ = false;
+  } else {
+    last_ = r;
+    last_pending_ = true;
+  }
+}
+
+Summary RunResults::Finish(const Json& header) {
+  if (last_pending_) csv_.Write(last_);
+  last_pending_ = false;
+  const Summary sum = sum_.Finish();
+  Json h = header;
+  h["timeseries_every"] = every_;  // timeseries.csv's rows: every N-th step and the last
+  WriteFileAtomically(dir_ + "/summary.json", SummaryJson(sum, h));
+  if (sum.network.impaired) WriteFileAtomically(dir_ + "/network.csv", NetworkCsv(sum.network));
+  csv_.Commit();
+  return sum;
+}
+
 Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const std::vector<StepRecord>& records,
                         const SummaryOptions& options, const Json& header) {
   SummaryOptions o = options;

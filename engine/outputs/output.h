@@ -38,6 +38,31 @@ Json SummaryHeader(const LoadedScenario& s, const std::string& mode);
 Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const std::vector<StepRecord>& records,
                         const SummaryOptions& options, const Json& header);
 
+// The same files as WriteRunResults, from the records as they come (swarm
+// sim, the monitor), keeping none of them: timeseries.csv's rows are written
+// as they are added (to timeseries.csv.partial), the figures are a
+// Summarizer's. Finish() writes summary.json (and network.csv) and renames
+// timeseries.csv into place; without it (a failed run) the partial file is
+// removed. The windows are the scenario's horizon's.
+class RunResults {
+ public:
+  // Throws std::invalid_argument if `dir` cannot be written.
+  RunResults(const std::string& dir, const LoadedScenario& s, const SummaryOptions& options);
+  void Add(const StepRecord& r);  // steps ascending
+  Summary Finish(const Json& header);  // once
+  size_t records() const { return sum_.records(); }
+
+ private:
+  static SummaryOptions WithScenario(const SummaryOptions& o, const LoadedScenario& s);
+  std::string dir_;
+  SummaryOptions o_;
+  long every_;
+  Summarizer sum_;
+  TimeseriesWriter csv_;
+  StepRecord last_;          // the last record added, if its row is not written yet
+  bool last_pending_ = false;
+};
+
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 void MakeDirectories(const std::string& dir);
 // MakeDirectories(path) for `path` in the run folder `out` that the user

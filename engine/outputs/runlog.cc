@@ -6,9 +6,11 @@
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/descriptor.pb.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/util/delimited_message_util.h>
 
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <algorithm>
 #include <map>
@@ -62,10 +64,30 @@ RunLogWriter::~RunLogWriter() { Abort(); }
 
 void RunLogWriter::Write(runlog::Record* r) {
   r->set_seq(seq_++);
-  pb::util::SerializeDelimitedToOstream(*r, &out_);
+  // Into one buffer, written out a megabyte at a time: a stream per record
+  // (SerializeDelimitedToOstream) cost an allocation and a small write each,
+  // two million of them for 1000 vehicles over 10 s.
+  // (Not through a StringOutputStream: it grows the string to its whole
+  // capacity, zeroing it, for every record.) The delimited form: the size
+  // as a varint, then the message.
+  const size_t size = r->ByteSizeLong();
+  SWARM_ASSERT(size <= std::numeric_limits<uint32_t>::max());
+  const uint32_t size32 = static_cast<uint32_t>(size);
+  const size_t at = buffer_.size();
+  buffer_.resize(at + pb::io::CodedOutputStream::VarintSize32(size32) + size);
+  uint8_t* p = reinterpret_cast<uint8_t*>(&buffer_[at]);
+  p = pb::io::CodedOutputStream::WriteVarint32ToArray(size32, p);
+  r->SerializeWithCachedSizesToArray(p);
+  if (buffer_.size() >= kFlushBytes) Flush();
+}
+
+void RunLogWriter::Flush() {
+  out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  buffer_.clear();
 }
 
 void RunLogWriter::Commit() {
+  Flush();
   out_.close();
   if (!out_) throw std::runtime_error("cannot write " + tmp_);
   std::error_code ec;
@@ -76,6 +98,7 @@ void RunLogWriter::Commit() {
 
 void RunLogWriter::Abort() {
   if (done_) return;
+  Flush();
   out_.close();
   // What was logged before the failure is kept, under a name that says so.
   std::error_code ec;

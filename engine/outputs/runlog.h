@@ -25,8 +25,11 @@ class RunLogWriter {
   uint64_t written() const { return seq_; }
 
  private:
+  void Flush();  // buffer_ to the file
+  static constexpr size_t kFlushBytes = 1 << 20;
   std::string path_, tmp_;
   std::ofstream out_;
+  std::string buffer_;  // delimited records not yet written
   uint64_t seq_ = 0;
   bool done_ = false;
 };

@@ -21,150 +21,6 @@ std::string Seconds(double t) {
   return b;
 }
 
-// The live graph at every step whose links changed: its connectivity, H's
-// definiteness and who is cut off from the leader, with warnings.
-void LiveGraphFigures(const std::vector<StepRecord>& rec, const core::Graph& g, double period, const SummaryOptions& o,
-                      NetworkFigures* nf) {
-  std::string last_key;
-  core::LiveGraph live;
-  double first_split = -1, first_cut = -1, first_not_pd = -1;
-  bool first = true;
-  for (const StepRecord& r : rec) {
-    const LiveGraphInputs in = LiveGraphInputsOf(r, o.leader_max_age_steps);
-    if (first || in.key != last_key) {
-      live = core::AnalyzeLiveGraph(g, in.controls, in.dropped, in.fresh);
-      nf->live_graph.push_back({r.t_s, live.vehicles, live.live_edges, static_cast<int>(live.cut_off.size()),
-                                live.algebraic_connectivity, live.min_eig_h_sym});
-      if (first || live.algebraic_connectivity < nf->min_algebraic_connectivity) {
-        nf->min_algebraic_connectivity = live.algebraic_connectivity;
-      }
-      if (first || live.min_eig_h_sym < nf->min_eig_h_sym) nf->min_eig_h_sym = live.min_eig_h_sym;
-      last_key = in.key;
-      first = false;
-    }
-    if (IsSplit(live)) nf->split_s += period, first_split = first_split < 0 ? r.t_s : first_split;
-    if (IsCutOff(live)) nf->cut_off_s += period, first_cut = first_cut < 0 ? r.t_s : first_cut;
-    if (IsNotPositiveDefinite(live)) nf->not_pd_s += period, first_not_pd = first_not_pd < 0 ? r.t_s : first_not_pd;
-  }
-  if (first_split >= 0) {
-    nf->warnings.push_back("the live graph was split (algebraic connectivity 0) for " + Seconds(nf->split_s) +
-                           " s, first at t = " + Seconds(first_split) + " s");
-  }
-  if (first_cut >= 0) {
-    nf->warnings.push_back("a controlling vehicle was cut off from the leader (no fresh leader state, nor a live path to one) for " +
-                           Seconds(nf->cut_off_s) + " s, first at t = " + Seconds(first_cut) + " s");
-  }
-  if (first_not_pd >= 0) {
-    nf->warnings.push_back("H of the live graph lost positive definiteness (symmetric part) for " + Seconds(nf->not_pd_s) +
-                           " s, first at t = " + Seconds(first_not_pd) + " s: the convergence condition of Section 3 does not hold then");
-  }
-}
-
-// The network figures from the records' links: every change of a vehicle's
-// mode, dropped edges and leader age between consecutive steps, and per
-// fault what followed.
-void SummarizeNetwork(const std::vector<StepRecord>& rec, const std::vector<std::pair<int, int>>& edges,
-                      double period, double band_m, const SummaryOptions& o, NetworkFigures* nf) {
-  if (rec.empty() || rec.front().links.size() != rec.front().vehicles.size()) return;
-  const size_t n = rec.front().vehicles.size();
-  std::vector<uint8_t> mode(n, 0);
-  std::vector<std::vector<uint32_t>> dropped(n);
-  std::vector<bool> leader_lost(n, false);
-  std::vector<VehicleLinks> last(n);
-  const auto mode_name = [](uint8_t m) {
-    static const char* names[] = {"running", "failed", "frozen", "no leader", "lost"};
-    return m < 5 ? names[m] : "?";
-  };
-  for (const StepRecord& r : rec) {
-    for (size_t i = 0; i < n; ++i) {
-      const VehicleLinks& l = r.links[i];
-      const int id = static_cast<int>(i + 1);
-      if (l.mode != mode[i] || (r.step == 0 && l.mode != 0)) AddEvent(nf, r.t_s, id, mode_name(l.mode));
-      mode[i] = l.mode;
-      if (l.mode != 0) continue;  // nothing is known of an inactive vehicle's links
-      last[i] = l;
-      for (uint32_t j : l.dropped) {
-        if (std::find(dropped[i].begin(), dropped[i].end(), j) == dropped[i].end()) {
-          ++nf->edge_drops;
-          AddEvent(nf, r.t_s, id, "edge dropped", static_cast<int>(j));
-        }
-      }
-      for (uint32_t j : dropped[i]) {
-        if (std::find(l.dropped.begin(), l.dropped.end(), j) == l.dropped.end()) {
-          ++nf->edge_recoveries;
-          AddEvent(nf, r.t_s, id, "edge back", static_cast<int>(j));
-        }
-      }
-      dropped[i] = l.dropped;
-      const bool lost = o.leader_max_age_steps >= 0 && l.leader_age_steps > o.leader_max_age_steps;
-      if (lost && !leader_lost[i]) {
-        ++nf->leader_losses;
-        AddEvent(nf, r.t_s, id, "leader lost");
-      }
-      if (!lost && leader_lost[i]) AddEvent(nf, r.t_s, id, "leader back");
-      leader_lost[i] = lost;
-    }
-  }
-  if (o.graph != nullptr && static_cast<size_t>(o.graph->size()) == n) LiveGraphFigures(rec, *o.graph, period, o, nf);
-  for (size_t i = 0; i < n; ++i) {
-    nf->delivered += last[i].delivered;
-    nf->lost += last[i].lost;
-    nf->late += last[i].late;
-  }
-  if (o.network == nullptr) return;
-  // The first record at or after a step (records may lack steps: real time).
-  const auto at = [&](long step) {
-    return static_cast<size_t>(
-        std::lower_bound(rec.begin(), rec.end(), step, [](const StepRecord& r, long s) { return r.step < s; }) -
-        rec.begin());
-  };
-  for (const core::Fault& f : o.network->faults) {
-    using Kind = core::Fault::Kind;
-    if (f.kind != Kind::kFail && f.kind != Kind::kFreeze && f.kind != Kind::kRejoin) continue;
-    FaultFigures ff;
-    ff.kind = f.kind == Kind::kFail ? "fail" : (f.kind == Kind::kFreeze ? "freeze" : "rejoin");
-    ff.vehicle = f.a + 1;
-    ff.t_s = static_cast<double>(f.from) * period;
-    if (f.kind != Kind::kRejoin) {
-      // Until every neighbour has dropped the edge to it.
-      double detect = 0.0;
-      bool all = true;
-      for (const auto& [a, b] : edges) {
-        if (a != ff.vehicle && b != ff.vehicle) continue;
-        const size_t other = static_cast<size_t>((a == ff.vehicle ? b : a) - 1);
-        double when = -1.0;
-        for (size_t k = at(f.from); k < rec.size() && (f.to < 0 || rec[k].step < f.to); ++k) {
-          const VehicleLinks& l = rec[k].links[other];
-          if (l.mode == 0 && std::find(l.dropped.begin(), l.dropped.end(), static_cast<uint32_t>(ff.vehicle)) != l.dropped.end()) {
-            when = rec[k].t_s - ff.t_s;
-            break;
-          }
-        }
-        if (when < 0.0) all = false;
-        detect = std::max(detect, when);
-      }
-      ff.detect_s = all ? detect : -1.0;
-    }
-    const long back = f.kind == Kind::kRejoin ? f.from : f.to;
-    if (back >= 0 && at(back) < rec.size()) {
-      // From its return until its error stays within the band.
-      double last_out = -1.0;
-      bool active = false;
-      for (size_t k = at(back); k < rec.size(); ++k) {
-        const VehicleSample& v = rec[k].vehicles[static_cast<size_t>(f.a)];
-        if (IsInactive(v) || v.e_m.cwiseAbs().maxCoeff() > band_m) {
-          last_out = rec[k].t_s;
-        } else {
-          active = true;
-        }
-      }
-      const double t_back = static_cast<double>(back) * period;
-      if (active && last_out < rec.back().t_s) ff.reconverge_s = last_out < 0.0 ? 0.0 : last_out + period - t_back;
-    }
-    nf->faults.push_back(ff);
-  }
-}
-
 }  // namespace
 
 LiveGraphInputs LiveGraphInputsOf(const StepRecord& r, long leader_max_age_steps) {
@@ -187,66 +43,293 @@ LiveGraphInputs LiveGraphInputsOf(const StepRecord& r, long leader_max_age_steps
   return in;
 }
 
-Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::vector<std::pair<int, int>>& edges,
-                  const SummaryOptions& o) {
-  Summary out;
-  if (rec.empty()) return out;
-  const size_t n = rec.front().vehicles.size();
-  const double horizon = rec.back().t_s;
-  out.horizon_s = horizon;
-  out.steady_from_s = o.steady_from_s >= 0.0 ? o.steady_from_s : o.steady_from_fraction * horizon;
-  out.tail_from_s = o.tail_from_s >= 0.0 ? o.tail_from_s : o.tail_from_fraction * horizon;
-  out.band_m = o.band_m;
-  const double eps = 1e-9;
-  double sum_sq_all = 0.0;
-  long count_all = 0;
-  double sum_tv = 0, sum_tvu = 0, sum_tva = 0, sum_sc = 0, sum_rip = 0, sum_hf = 0, sum_sat = 0;
-  for (size_t i = 0; i < n; ++i) {
+// What Summarizer keeps while the records stream by: per vehicle, running
+// sums and the steady window's series of tau, u and tau_a (the chattering
+// metrics need the whole window: a DFT over it); per edge, running sums; the
+// network's running state. Every figure is accumulated in record order, as a
+// pass over the stored records did, so the numbers are the same bit for bit.
+struct Summarizer::State {
+  struct Vehicle {
     VehicleFigures f;
-    f.id = static_cast<int>(i + 1);
     double sum_sq = 0.0;
     long count = 0;
     double last_outside = -1.0;
     bool ever_outside = false;
-    std::vector<double> tau[3], u[3], tau_a[3];
     bool survivor = true;
     long saturated_steps = 0;
-    for (const StepRecord& r : rec) {
-      const VehicleSample& v = r.vehicles[i];
-      if (IsInactive(v)) {
-        last_outside = r.t_s;  // not settled while it does not control
-        ever_outside = true;
-        if (r.t_s >= out.steady_from_s - eps) survivor = false;
-        continue;
+    std::vector<double> tau[3], u[3], tau_a[3];
+  };
+  struct Edge {
+    EdgeFigures f;
+    double sq = 0.0;
+    long count = 0;
+  };
+  // One fault of the scenario's faults block, followed as the records come.
+  struct Fault {
+    const core::Fault* spec = nullptr;
+    FaultFigures ff;
+    std::vector<std::pair<size_t, double>> detect;  // per neighbour (index): when it dropped the edge, -1: not yet
+    long back = -1;         // the step it is back from (rejoin, freeze end), -1: never
+    bool back_seen = false;  // a record at or after `back`
+    double last_out = -1.0;
+    bool active = false;
+  };
+
+  size_t n = 0;
+  double period = 0.0;
+  std::vector<std::pair<int, int>> edges;
+  SummaryOptions o;
+  Summary out;
+  double eps = 1e-9;
+  std::vector<Vehicle> vehicles;
+  std::vector<Edge> edge_acc;
+  size_t records = 0;
+  double last_t = 0.0;
+  bool links_impaired = false;  // some vehicle's mode was not "running" (a real-time loss)
+  // Network (the records' links), as long as every record has them.
+  bool network = true;
+  std::vector<uint8_t> mode;
+  std::vector<std::vector<uint32_t>> dropped;
+  std::vector<bool> leader_lost;
+  std::vector<VehicleLinks> last;
+  std::vector<Fault> faults;
+  // The live graph, when the graph is given.
+  bool live_graph = false;
+  bool live_first = true;
+  std::string live_key;
+  core::LiveGraph live;
+  double first_split = -1, first_cut = -1, first_not_pd = -1;
+
+  void AddVehicles(const StepRecord& r);
+  void AddEdges(const StepRecord& r);
+  void AddNetwork(const StepRecord& r);
+  void AddLiveGraph(const StepRecord& r);
+  void AddFaults(const StepRecord& r);
+};
+
+Summarizer::Summarizer(size_t vehicles, double control_period_s, double horizon_s,
+                       std::vector<std::pair<int, int>> edges, const SummaryOptions& options)
+    : st_(std::make_unique<State>()) {
+  State& s = *st_;
+  s.n = vehicles;
+  s.period = control_period_s;
+  s.edges = std::move(edges);
+  s.o = options;
+  s.out.steady_from_s = options.steady_from_s >= 0.0 ? options.steady_from_s : options.steady_from_fraction * horizon_s;
+  s.out.tail_from_s = options.tail_from_s >= 0.0 ? options.tail_from_s : options.tail_from_fraction * horizon_s;
+  s.out.band_m = options.band_m;
+  s.vehicles.resize(vehicles);
+  for (size_t i = 0; i < vehicles; ++i) s.vehicles[i].f.id = static_cast<int>(i + 1);
+  for (const auto& [a, b] : s.edges) {
+    SWARM_ASSERT(a >= 1 && b >= 1 && static_cast<size_t>(a) <= vehicles && static_cast<size_t>(b) <= vehicles);
+    State::Edge e;
+    e.f.a = a;
+    e.f.b = b;
+    s.edge_acc.push_back(e);
+  }
+  s.mode.assign(vehicles, 0);
+  s.dropped.resize(vehicles);
+  s.leader_lost.assign(vehicles, false);
+  s.last.resize(vehicles);
+  s.live_graph = options.graph != nullptr && static_cast<size_t>(options.graph->size()) == vehicles;
+  if (options.network != nullptr) {
+    using Kind = core::Fault::Kind;
+    for (const core::Fault& f : options.network->faults) {
+      if (f.kind != Kind::kFail && f.kind != Kind::kFreeze && f.kind != Kind::kRejoin) continue;
+      State::Fault x;
+      x.spec = &f;
+      x.ff.kind = f.kind == Kind::kFail ? "fail" : (f.kind == Kind::kFreeze ? "freeze" : "rejoin");
+      x.ff.vehicle = f.a + 1;
+      x.ff.t_s = static_cast<double>(f.from) * control_period_s;
+      if (f.kind != Kind::kRejoin) {
+        for (const auto& [a, b] : s.edges) {
+          if (a != x.ff.vehicle && b != x.ff.vehicle) continue;
+          x.detect.push_back({static_cast<size_t>((a == x.ff.vehicle ? b : a) - 1), -1.0});
+        }
       }
-      f.peak_abs_tau_mps2 = std::max(f.peak_abs_tau_mps2, v.tau_mps2.cwiseAbs().maxCoeff());
-      // Bit for bit: tau_a is tau itself unless a limit cut the command (core::Agent::Control).
-      if (v.tau_applied_mps2 != v.tau_mps2) ++saturated_steps;
-      if (v.e_m.cwiseAbs().maxCoeff() > o.band_m) {
-        last_outside = r.t_s;
-        ever_outside = true;
+      x.back = f.kind == Kind::kRejoin ? f.from : f.to;
+      s.faults.push_back(std::move(x));
+    }
+  }
+}
+
+Summarizer::~Summarizer() = default;
+
+size_t Summarizer::records() const { return st_->records; }
+
+void Summarizer::Add(const StepRecord& r) {
+  State& s = *st_;
+  SWARM_ASSERT(!finished_);
+  SWARM_ASSERT(r.vehicles.size() == s.n);
+  if (s.records == 0 && r.links.size() != s.n) s.network = false;  // records without links: no network figures
+  if (s.network && r.links.size() != s.n) s.network = false;
+  ++s.records;
+  s.last_t = r.t_s;
+  s.AddVehicles(r);
+  s.AddEdges(r);
+  for (const VehicleLinks& l : r.links) s.links_impaired = s.links_impaired || l.mode != 0;
+  if (!s.network) return;
+  s.AddNetwork(r);
+  if (s.live_graph) s.AddLiveGraph(r);
+  s.AddFaults(r);
+}
+
+void Summarizer::State::AddVehicles(const StepRecord& r) {
+  for (size_t i = 0; i < n; ++i) {
+    Vehicle& x = vehicles[i];
+    VehicleFigures& f = x.f;
+    const VehicleSample& v = r.vehicles[i];
+    if (IsInactive(v)) {
+      x.last_outside = r.t_s;  // not settled while it does not control
+      x.ever_outside = true;
+      if (r.t_s >= out.steady_from_s - eps) x.survivor = false;
+      continue;
+    }
+    f.peak_abs_tau_mps2 = std::max(f.peak_abs_tau_mps2, v.tau_mps2.cwiseAbs().maxCoeff());
+    // Bit for bit: tau_a is tau itself unless a limit cut the command (core::Agent::Control).
+    if (v.tau_applied_mps2 != v.tau_mps2) ++x.saturated_steps;
+    if (v.e_m.cwiseAbs().maxCoeff() > o.band_m) {
+      x.last_outside = r.t_s;
+      x.ever_outside = true;
+    }
+    if (r.t_s >= out.tail_from_s - eps) f.max_abs_e_tail_m = std::max(f.max_abs_e_tail_m, v.e_m.cwiseAbs().maxCoeff());
+    if (r.t_s >= out.steady_from_s - eps) {
+      x.sum_sq += v.e_m.squaredNorm();
+      x.count += 3;
+      for (int a = 0; a < 3; ++a) {
+        x.tau[a].push_back(v.tau_mps2[a]);
+        x.u[a].push_back(v.u_mps2[a]);
+        x.tau_a[a].push_back(v.tau_applied_mps2[a]);
       }
-      if (r.t_s >= out.tail_from_s - eps) f.max_abs_e_tail_m = std::max(f.max_abs_e_tail_m, v.e_m.cwiseAbs().maxCoeff());
-      if (r.t_s >= out.steady_from_s - eps) {
-        sum_sq += v.e_m.squaredNorm();
-        count += 3;
-        for (int a = 0; a < 3; ++a) {
-          tau[a].push_back(v.tau_mps2[a]);
-          u[a].push_back(v.u_mps2[a]);
-          tau_a[a].push_back(v.tau_applied_mps2[a]);
+    }
+  }
+}
+
+void Summarizer::State::AddEdges(const StepRecord& r) {
+  for (Edge& e : edge_acc) {
+    const size_t a = static_cast<size_t>(e.f.a - 1), b = static_cast<size_t>(e.f.b - 1);
+    if (IsInactive(r.vehicles[a]) || IsInactive(r.vehicles[b])) continue;
+    const core::Vec3 d = r.vehicles[a].e_m - r.vehicles[b].e_m;  // Eq. (27)
+    if (r.t_s >= out.tail_from_s - eps) e.f.max_abs_tail_m = std::max(e.f.max_abs_tail_m, d.cwiseAbs().maxCoeff());
+    if (r.t_s >= out.steady_from_s - eps) {
+      e.sq += d.squaredNorm();
+      e.count += 3;
+    }
+  }
+}
+
+// Every change of a vehicle's mode, dropped edges and leader age between
+// consecutive steps.
+void Summarizer::State::AddNetwork(const StepRecord& r) {
+  NetworkFigures* nf = &out.network;
+  const auto mode_name = [](uint8_t m) {
+    static const char* names[] = {"running", "failed", "frozen", "no leader", "lost"};
+    return m < 5 ? names[m] : "?";
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const VehicleLinks& l = r.links[i];
+    const int id = static_cast<int>(i + 1);
+    if (l.mode != mode[i] || (r.step == 0 && l.mode != 0)) AddEvent(nf, r.t_s, id, mode_name(l.mode));
+    mode[i] = l.mode;
+    if (l.mode != 0) continue;  // nothing is known of an inactive vehicle's links
+    last[i] = l;
+    for (uint32_t j : l.dropped) {
+      if (std::find(dropped[i].begin(), dropped[i].end(), j) == dropped[i].end()) {
+        ++nf->edge_drops;
+        AddEvent(nf, r.t_s, id, "edge dropped", static_cast<int>(j));
+      }
+    }
+    for (uint32_t j : dropped[i]) {
+      if (std::find(l.dropped.begin(), l.dropped.end(), j) == l.dropped.end()) {
+        ++nf->edge_recoveries;
+        AddEvent(nf, r.t_s, id, "edge back", static_cast<int>(j));
+      }
+    }
+    dropped[i] = l.dropped;
+    const bool lost = o.leader_max_age_steps >= 0 && l.leader_age_steps > o.leader_max_age_steps;
+    if (lost && !leader_lost[i]) {
+      ++nf->leader_losses;
+      AddEvent(nf, r.t_s, id, "leader lost");
+    }
+    if (!lost && leader_lost[i]) AddEvent(nf, r.t_s, id, "leader back");
+    leader_lost[i] = lost;
+  }
+}
+
+// The live graph at every step whose links changed: its connectivity, H's
+// definiteness and who is cut off from the leader.
+void Summarizer::State::AddLiveGraph(const StepRecord& r) {
+  NetworkFigures* nf = &out.network;
+  const LiveGraphInputs in = LiveGraphInputsOf(r, o.leader_max_age_steps);
+  if (live_first || in.key != live_key) {
+    live = core::AnalyzeLiveGraph(*o.graph, in.controls, in.dropped, in.fresh);
+    nf->live_graph.push_back({r.t_s, live.vehicles, live.live_edges, static_cast<int>(live.cut_off.size()),
+                              live.algebraic_connectivity, live.min_eig_h_sym});
+    if (live_first || live.algebraic_connectivity < nf->min_algebraic_connectivity) {
+      nf->min_algebraic_connectivity = live.algebraic_connectivity;
+    }
+    if (live_first || live.min_eig_h_sym < nf->min_eig_h_sym) nf->min_eig_h_sym = live.min_eig_h_sym;
+    live_key = in.key;
+    live_first = false;
+  }
+  if (IsSplit(live)) nf->split_s += period, first_split = first_split < 0 ? r.t_s : first_split;
+  if (IsCutOff(live)) nf->cut_off_s += period, first_cut = first_cut < 0 ? r.t_s : first_cut;
+  if (IsNotPositiveDefinite(live)) nf->not_pd_s += period, first_not_pd = first_not_pd < 0 ? r.t_s : first_not_pd;
+}
+
+// Per fault: when each neighbour dropped its edge to the faulty vehicle (its
+// detection), and from its return whether its error stays within the band.
+void Summarizer::State::AddFaults(const StepRecord& r) {
+  for (Fault& x : faults) {
+    const core::Fault& f = *x.spec;
+    if (r.step >= f.from && (f.to < 0 || r.step < f.to)) {
+      for (auto& [other, when] : x.detect) {
+        if (when >= 0.0) continue;
+        const VehicleLinks& l = r.links[other];
+        if (l.mode == 0 &&
+            std::find(l.dropped.begin(), l.dropped.end(), static_cast<uint32_t>(x.ff.vehicle)) != l.dropped.end()) {
+          when = r.t_s - x.ff.t_s;
         }
       }
     }
-    f.saturated_s = static_cast<double>(saturated_steps) * period;
-    f.rms_e_steady_m = count ? std::sqrt(sum_sq / count) : 0.0;
-    f.settle_time_s = !ever_outside ? 0.0 : (last_outside >= horizon - eps ? -1.0 : last_outside + period);
+    if (x.back >= 0 && r.step >= x.back) {
+      x.back_seen = true;
+      const VehicleSample& v = r.vehicles[static_cast<size_t>(f.a)];
+      if (IsInactive(v) || v.e_m.cwiseAbs().maxCoeff() > o.band_m) {
+        x.last_out = r.t_s;
+      } else {
+        x.active = true;
+      }
+    }
+  }
+}
+
+Summary Summarizer::Finish() {
+  State& s = *st_;
+  SWARM_ASSERT(!finished_);
+  finished_ = true;
+  Summary out = std::move(s.out);
+  if (s.records == 0) return Summary{};
+  const double horizon = s.last_t, period = s.period, eps = s.eps;
+  out.horizon_s = horizon;
+  double sum_sq_all = 0.0;
+  long count_all = 0;
+  double sum_tv = 0, sum_tvu = 0, sum_tva = 0, sum_sc = 0, sum_rip = 0, sum_hf = 0, sum_sat = 0;
+  for (State::Vehicle& x : s.vehicles) {
+    VehicleFigures& f = x.f;
+    f.saturated_s = static_cast<double>(x.saturated_steps) * period;
+    f.rms_e_steady_m = x.count ? std::sqrt(x.sum_sq / x.count) : 0.0;
+    f.settle_time_s = !x.ever_outside ? 0.0 : (x.last_outside >= horizon - eps ? -1.0 : x.last_outside + period);
     for (int a = 0; a < 3; ++a) {
-      f.tau[a] = core::ComputeChattering(tau[a], period, o.ripple_window_s, o.cutoff_hz);
-      f.u[a] = core::ComputeChattering(u[a], period, o.ripple_window_s, o.cutoff_hz);
-      f.tau_a[a] = core::ComputeChattering(tau_a[a], period, o.ripple_window_s, o.cutoff_hz);
+      f.tau[a] = core::ComputeChattering(x.tau[a], period, s.o.ripple_window_s, s.o.cutoff_hz);
+      f.u[a] = core::ComputeChattering(x.u[a], period, s.o.ripple_window_s, s.o.cutoff_hz);
+      f.tau_a[a] = core::ComputeChattering(x.tau_a[a], period, s.o.ripple_window_s, s.o.cutoff_hz);
+      std::vector<double>().swap(x.tau[a]);
+      std::vector<double>().swap(x.u[a]);
+      std::vector<double>().swap(x.tau_a[a]);
     }
     out.vehicles.push_back(f);
-    if (!survivor) continue;  // the fleet's figures: the survivors'
+    if (!x.survivor) continue;  // the fleet's figures: the survivors'
     out.network.survivors.push_back(f.id);
     for (int a = 0; a < 3; ++a) {
       sum_tv += f.tau[a].total_variation_per_s;
@@ -256,8 +339,8 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
       sum_rip += f.tau[a].ripple_rms;
       sum_hf += f.tau[a].high_frequency_fraction;
     }
-    sum_sq_all += sum_sq;
-    count_all += count;
+    sum_sq_all += x.sum_sq;
+    count_all += x.count;
     sum_sat += f.saturated_s;
     out.max_abs_e_tail_m = std::max(out.max_abs_e_tail_m, f.max_abs_e_tail_m);
     out.peak_abs_tau_mps2 = std::max(out.peak_abs_tau_mps2, f.peak_abs_tau_mps2);
@@ -279,34 +362,63 @@ Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::
   out.mean_saturated_s = sum_sat / (m / 3.0);  // over the survivors, as the others
   double edge_sq = 0.0;
   long edge_count = 0;
-  for (const auto& [a, b] : edges) {
-    EdgeFigures f;
-    f.a = a;
-    f.b = b;
-    double sq = 0.0;
-    long count = 0;
-    for (const StepRecord& r : rec) {
-      if (IsInactive(r.vehicles[a - 1]) || IsInactive(r.vehicles[b - 1])) continue;
-      const core::Vec3 d = r.vehicles[a - 1].e_m - r.vehicles[b - 1].e_m;  // Eq. (27)
-      if (r.t_s >= out.tail_from_s - eps) f.max_abs_tail_m = std::max(f.max_abs_tail_m, d.cwiseAbs().maxCoeff());
-      if (r.t_s >= out.steady_from_s - eps) {
-        sq += d.squaredNorm();
-        count += 3;
-      }
-    }
-    f.rms_steady_m = count ? std::sqrt(sq / count) : 0.0;
-    edge_sq += sq;
-    edge_count += count;
-    out.max_formation_error_tail_m = std::max(out.max_formation_error_tail_m, f.max_abs_tail_m);
-    out.edges.push_back(f);
+  for (State::Edge& e : s.edge_acc) {
+    e.f.rms_steady_m = e.count ? std::sqrt(e.sq / e.count) : 0.0;
+    edge_sq += e.sq;
+    edge_count += e.count;
+    out.max_formation_error_tail_m = std::max(out.max_formation_error_tail_m, e.f.max_abs_tail_m);
+    out.edges.push_back(e.f);
   }
   out.rms_formation_error_steady_m = edge_count ? std::sqrt(edge_sq / edge_count) : 0.0;
-  out.network.impaired = o.network != nullptr && o.network->enabled();
-  for (size_t k = 0; k < rec.size() && !out.network.impaired; ++k) {
-    for (const VehicleLinks& l : rec[k].links) out.network.impaired = out.network.impaired || l.mode != 0;  // a real-time loss
+  out.network.impaired = (s.o.network != nullptr && s.o.network->enabled()) || s.links_impaired;
+  if (!s.network) return out;
+  NetworkFigures* nf = &out.network;
+  if (s.live_graph) {
+    if (s.first_split >= 0) {
+      nf->warnings.push_back("the live graph was split (algebraic connectivity 0) for " + Seconds(nf->split_s) +
+                             " s, first at t = " + Seconds(s.first_split) + " s");
+    }
+    if (s.first_cut >= 0) {
+      nf->warnings.push_back("a controlling vehicle was cut off from the leader (no fresh leader state, nor a live path to one) for " +
+                             Seconds(nf->cut_off_s) + " s, first at t = " + Seconds(s.first_cut) + " s");
+    }
+    if (s.first_not_pd >= 0) {
+      nf->warnings.push_back("H of the live graph lost positive definiteness (symmetric part) for " + Seconds(nf->not_pd_s) +
+                             " s, first at t = " + Seconds(s.first_not_pd) +
+                             " s: the convergence condition of Section 3 does not hold then");
+    }
   }
-  SummarizeNetwork(rec, edges, period, o.band_m, o, &out.network);
+  for (size_t i = 0; i < s.n; ++i) {
+    nf->delivered += s.last[i].delivered;
+    nf->lost += s.last[i].lost;
+    nf->late += s.last[i].late;
+  }
+  for (State::Fault& x : s.faults) {
+    if (x.spec->kind != core::Fault::Kind::kRejoin) {
+      // Until every neighbour has dropped the edge to it.
+      double detect = 0.0;
+      bool all = true;
+      for (const auto& [other, when] : x.detect) {
+        if (when < 0.0) all = false;
+        detect = std::max(detect, when);
+      }
+      x.ff.detect_s = all ? detect : -1.0;
+    }
+    if (x.back_seen) {
+      const double t_back = static_cast<double>(x.back) * period;
+      if (x.active && x.last_out < horizon) x.ff.reconverge_s = x.last_out < 0.0 ? 0.0 : x.last_out + period - t_back;
+    }
+    nf->faults.push_back(x.ff);
+  }
   return out;
+}
+
+Summary Summarize(const std::vector<StepRecord>& rec, double period, const std::vector<std::pair<int, int>>& edges,
+                  const SummaryOptions& o) {
+  if (rec.empty()) return Summary{};
+  Summarizer s(rec.front().vehicles.size(), period, rec.back().t_s, edges, o);
+  for (const StepRecord& r : rec) s.Add(r);
+  return s.Finish();
 }
 
 namespace {

@@ -3,6 +3,7 @@
 // Used by `swarm sim`, the DDS monitor and the tests alike.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -129,6 +130,30 @@ struct Summary {
   double max_formation_error_tail_m = 0.0;
   double rms_formation_error_steady_m = 0.0;
   NetworkFigures network;
+};
+
+// The figures of a run from its records as they come, one at a time in step
+// order, without keeping them: what it keeps grows with vehicles x steps of
+// the steady window only (tau, u and tau_a, for the chattering metrics), not
+// with every record. `horizon_s` is the time of the run's last step, which
+// sets the windows (SummaryOptions); the figures equal Summarize's over the
+// same records bit for bit when the last record is at the horizon.
+// edges: the communication graph's edges as (id_a, id_b), ids from 1.
+class Summarizer {
+ public:
+  Summarizer(size_t vehicles, double control_period_s, double horizon_s, std::vector<std::pair<int, int>> edges,
+             const SummaryOptions& options = SummaryOptions());
+  ~Summarizer();
+  Summarizer(const Summarizer&) = delete;
+  Summarizer& operator=(const Summarizer&) = delete;
+  void Add(const StepRecord& r);  // r.vehicles.size() == vehicles; steps ascending
+  Summary Finish();               // once, after the last Add
+  size_t records() const;         // added so far
+
+ private:
+  struct State;
+  std::unique_ptr<State> st_;
+  bool finished_ = false;
 };
 
 // edges: the communication graph's edges as (id_a, id_b), ids from 1.

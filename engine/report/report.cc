@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cstring>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -57,13 +59,22 @@ std::string AxisPanels(const std::string& png, const std::string& title, size_t 
 }
 
 // Indices (0-based) of the vehicles the per-vehicle figures draw.
-std::vector<int> PlottedVehicles(const Summary& s, int n) {
+// Every vehicle up to kMaxPlotted, else kMaxPlotted spread evenly over the ids.
+std::vector<int> SpreadVehicles(int n) {
   std::vector<int> shown;
   if (n <= kMaxPlotted) {
     for (int i = 0; i < n; ++i) shown.push_back(i);
     return shown;
   }
   for (int k = 0; k < kMaxPlotted; ++k) shown.push_back(static_cast<int>(std::lround(k * (n - 1.0) / (kMaxPlotted - 1))));
+  return shown;
+}
+
+// The spread ones, and the vehicle of the largest tail error in place of a
+// middle one if it is not among them.
+std::vector<int> PlottedVehicles(const Summary& s, int n) {
+  std::vector<int> shown = SpreadVehicles(n);
+  if (n <= kMaxPlotted) return shown;
   int worst = -1;
   double worst_e = -1.0;
   for (const VehicleFigures& v : s.vehicles) {
@@ -77,6 +88,46 @@ std::vector<int> PlottedVehicles(const Summary& s, int n) {
     std::sort(shown.begin(), shown.end());
   }
   return shown;
+}
+
+// Vehicle index i's time and signals from every row of a timeseries.csv
+// (WriteCsvRow's layout), reading no other vehicle's cells.
+void ReadVehicleFromCsv(const std::string& path, int i, std::vector<double>* t, std::vector<VehicleSample>* samples) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("report: cannot read " + path);
+  std::string line;
+  std::getline(in, line);  // the header
+  const size_t first = 1 + static_cast<size_t>(i) * kColumnsPerVehicle;  // its first cell's column
+  double cells[kColumnsPerVehicle];
+  for (long row = 2; std::getline(in, line); ++row) {
+    const char* p = line.data();
+    const char* const end = line.data() + line.size();
+    const auto number = [&](double* x) {
+      const std::from_chars_result r = std::from_chars(p, end, *x);
+      if (r.ec != std::errc()) {
+        // to_chars writes nan, inf as "nan", "inf", which from_chars reads.
+        throw std::runtime_error(path + ":" + std::to_string(row) + ": expected a number for vehicle " +
+                                 std::to_string(i + 1));
+      }
+      p = r.ptr;
+    };
+    double time = 0.0;
+    number(&time);
+    // At the comma before column 1; on to the one before its first cell.
+    for (size_t c = 1; c < first && p != nullptr; ++c) {
+      p = p + 1 < end ? static_cast<const char*>(std::memchr(p + 1, ',', static_cast<size_t>(end - p - 1))) : nullptr;
+    }
+    if (p == nullptr) throw std::runtime_error(path + ":" + std::to_string(row) + ": too few columns");
+    for (size_t c = 0; c < kColumnsPerVehicle; ++c) {
+      if (p >= end || *p != ',') throw std::runtime_error(path + ":" + std::to_string(row) + ": too few columns");
+      ++p;
+      number(&cells[c]);
+    }
+    VehicleSample v;
+    for (size_t k = 0; k < kSignalCount; ++k) SignalOf(v, k) = core::Vec3(cells[3 * k], cells[3 * k + 1], cells[3 * k + 2]);
+    t->push_back(time);
+    samples->push_back(v);
+  }
 }
 
 }  // namespace
@@ -111,10 +162,37 @@ void RunGnuplot(const std::string& dir, const std::string& script, int parts) {
   }
 }
 
+ReportTrace::ReportTrace(int vehicles) : ReportTrace(vehicles, SpreadVehicles(vehicles)) {}
+
+ReportTrace::ReportTrace(int vehicles, std::vector<int> kept)
+    : n_(vehicles), kept_(std::move(kept)), samples_(kept_.size()) {
+  SWARM_ASSERT(std::is_sorted(kept_.begin(), kept_.end()));
+}
+
+void ReportTrace::Add(const StepRecord& r) {
+  SWARM_ASSERT(static_cast<int>(r.vehicles.size()) == n_);
+  t_.push_back(r.t_s);
+  for (size_t k = 0; k < kept_.size(); ++k) samples_[k].push_back(r.vehicles[static_cast<size_t>(kept_[k])]);
+}
+
+const std::vector<VehicleSample>* ReportTrace::Of(int i) const {
+  const auto it = std::lower_bound(kept_.begin(), kept_.end(), i);
+  return it == kept_.end() || *it != i ? nullptr : &samples_[static_cast<size_t>(it - kept_.begin())];
+}
+
 void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
                  const Summary& s, const std::vector<StepRecord>& records) {
   if (records.empty()) throw std::invalid_argument("report: no records");
   const int n = static_cast<int>(records.front().vehicles.size());
+  ReportTrace trace(n, PlottedVehicles(s, n));
+  for (const StepRecord& r : records) trace.Add(r);
+  WriteReport(dir, title, description, s, trace);
+}
+
+void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
+                 const Summary& s, const ReportTrace& trace) {
+  if (trace.t().empty()) throw std::invalid_argument("report: no records");
+  const int n = trace.vehicles();
   // gnuplot parses every column of a file for each curve it draws, so one
   // wide file made a 50-vehicle report take minutes: each vehicle gets its own
   // small files, plot/full_<i>.csv (the whole run at about 1000 rows, the 27
@@ -127,7 +205,6 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   // among them (the metrics table below has every vehicle).
   const std::vector<int> shown = PlottedVehicles(s, n);
   const int m = static_cast<int>(shown.size());
-  const size_t stride = std::max<size_t>(1, records.size() / 1000);
   const auto cells = [](std::ostringstream& out, const core::Vec3& x) {
     char cell[24];
     for (int a = 0; a < 3; ++a) {
@@ -136,22 +213,35 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     }
   };
   char num[32];
+  std::string read_back;  // the vehicles drawn from timeseries.csv
   for (int k = 0; k < m; ++k) {
-    const size_t i = static_cast<size_t>(shown[static_cast<size_t>(k)]);
+    const int i = shown[static_cast<size_t>(k)];
+    const std::vector<double>* t = &trace.t();
+    const std::vector<VehicleSample>* samples = trace.Of(i);
+    std::vector<double> csv_t;
+    std::vector<VehicleSample> csv_samples;
+    if (samples == nullptr) {
+      ReadVehicleFromCsv(dir + "/timeseries.csv", i, &csv_t, &csv_samples);
+      t = &csv_t;
+      samples = &csv_samples;
+      read_back += " " + std::to_string(i + 1);
+    }
+    const size_t rows = t->size();
+    const size_t stride = std::max<size_t>(1, rows / 1000);
     std::ostringstream full, window;
     full << "t";
     for (const SignalInfo& sig : kSignals) full << "," << sig.column << "_x," << sig.column << "_y," << sig.column << "_z";
     full << "\n";
     window << "t,e_x,e_y,e_z,tau_x,tau_y,tau_z\n";
-    for (size_t r = 0; r < records.size(); ++r) {
-      const VehicleSample& v = records[r].vehicles[i];
-      std::snprintf(num, sizeof num, "%.17g", records[r].t_s);
-      if (r % stride == 0 || r + 1 == records.size()) {
+    for (size_t r = 0; r < rows; ++r) {
+      const VehicleSample& v = (*samples)[r];
+      std::snprintf(num, sizeof num, "%.17g", (*t)[r]);
+      if (r % stride == 0 || r + 1 == rows) {
         full << num;
         for (const SignalInfo& sig : kSignals) cells(full, v.*sig.field);
         full << "\n";
       }
-      if (records[r].t_s < s.steady_from_s - 1e-9) continue;
+      if ((*t)[r] < s.steady_from_s - 1e-9) continue;
       window << num;
       cells(window, v.e_m);
       cells(window, v.tau_mps2);
@@ -258,7 +348,12 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   if (m < n) {
     md << "The per-vehicle figures show " << m << " of the " << n << " vehicles (UAV";
     for (int k = 0; k < m; ++k) md << (k ? ", " : " ") << shown[static_cast<size_t>(k)] + 1;
-    md << "): evenly spread over the ids, with the one of the largest tail error; the table below has all.\n\n";
+    md << "): evenly spread over the ids, with the one of the largest tail error; the table below has all.";
+    if (!read_back.empty()) {
+      md << " The curves of UAV" << read_back
+         << " are drawn from timeseries.csv, at the rows it has (every `--csv-every`-th step).";
+    }
+    md << "\n\n";
   }
   md
      << "![Fig. 4, 3D](fig4_trajectory_3d.png)\n\n![Fig. 4, top view](fig4_trajectory_top.png)\n\n"

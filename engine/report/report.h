@@ -22,6 +22,36 @@ namespace swarm::engine {
 void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
                  const Summary& summary, const std::vector<StepRecord>& records);
 
+// What a report draws of a run, kept as its records come, so that a run
+// need not keep every record: each record's time, and every signal of the
+// vehicles the report may draw without knowing the summary (every vehicle up
+// to 16, else 16 spread evenly over the ids). The report also draws the
+// vehicle with the largest tail error; when it is not among those, its
+// curves are read back from DIR/timeseries.csv (at the rows it has: every
+// --csv-every-th step), and report.md says so.
+class ReportTrace {
+ public:
+  explicit ReportTrace(int vehicles);
+  ReportTrace(int vehicles, std::vector<int> kept);  // these vehicle indices (ascending)
+  void Add(const StepRecord& r);
+  int vehicles() const { return n_; }
+  const std::vector<double>& t() const { return t_; }
+  // The samples of vehicle index i, one per record; null if not kept.
+  const std::vector<VehicleSample>* Of(int i) const;
+
+ private:
+  int n_;
+  std::vector<int> kept_;
+  std::vector<double> t_;
+  std::vector<std::vector<VehicleSample>> samples_;  // per kept vehicle
+};
+
+// As above, from a trace: swarm sim and the monitor, which do not keep
+// every record. DIR/timeseries.csv must be complete if the trace lacks a
+// plotted vehicle.
+void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
+                 const Summary& summary, const ReportTrace& trace);
+
 struct ComparedRun {
   std::string label;  // e.g. "lpf_smc (runs/paper-...)"
   std::string dir;    // holds timeseries.csv

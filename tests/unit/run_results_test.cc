@@ -1,0 +1,169 @@
+// engine::RunResults and engine::ReportTrace: a run's files written as its
+// records come, keeping none of them (swarm sim, the monitor), are the files
+// written from every stored record, byte for byte; a run that does not finish
+// leaves no result file; a report drawn from a trace that lacks a plotted
+// vehicle reads that vehicle back from timeseries.csv and draws the same.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/loop/engine.h"
+#include "engine/outputs/output.h"
+#include "engine/report/report.h"
+#include "engine/scenario/generate.h"
+
+namespace swarm::engine {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kScenarios = std::string(SWARM_SOURCE_DIR) + "/scenarios/";
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << path;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<StepRecord> Records(const LoadedScenario& s) {
+  Engine eng(s.scenario);
+  std::vector<StepRecord> records;
+  eng.Run([&](const StepRecord& r) { records.push_back(r); });
+  return records;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = (fs::temp_directory_path() / ("swarm_run_results_" + name + "_" + std::to_string(getpid()))).string();
+  fs::remove_all(dir);
+  return dir;
+}
+
+void ExpectSameFiles(const LoadedScenario& s, long csv_every) {
+  // GIVEN a run's records
+  const std::vector<StepRecord> records = Records(s);
+  SummaryOptions o;
+  o.csv_every = csv_every;
+  Json header = SummaryHeader(s, "in-process");
+  // WHEN written from all of them at once, and streamed one at a time
+  const std::string stored = TempDir("stored"), streamed = TempDir("streamed");
+  const Summary a = WriteRunResults(stored, s, records, o, header);
+  RunResults results(streamed, s, o);
+  for (const StepRecord& r : records) results.Add(r);
+  EXPECT_EQ(results.records(), records.size());
+  const Summary b = results.Finish(header);
+  // THEN the files are the same bytes, and so are the figures
+  for (const char* file : {"timeseries.csv", "summary.json", "network.csv"}) {
+    ASSERT_EQ(fs::exists(stored + "/" + file), fs::exists(streamed + "/" + file)) << file;
+    if (fs::exists(stored + "/" + file)) {
+      EXPECT_EQ(Slurp(stored + "/" + file), Slurp(streamed + "/" + file)) << file;
+    }
+  }
+  EXPECT_FALSE(fs::exists(streamed + "/timeseries.csv.partial"));
+  EXPECT_EQ(SummaryJson(a, header), SummaryJson(b, header));
+  // AND the CSV has every csv_every-th step and the last
+  const long rows = static_cast<long>(records.size());
+  const long expected = (rows - 1) / csv_every + 1 + ((rows - 1) % csv_every != 0 ? 1 : 0);
+  const std::string csv = Slurp(streamed + "/timeseries.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), expected + 1);  // and the header
+  fs::remove_all(stored);
+  fs::remove_all(streamed);
+}
+
+TEST(RunResultsTest, StreamedFilesAreTheStoredRecordsFilesForThePaperScenario) {
+  ExpectSameFiles(LoadScenarioFile(kScenarios + "paper.pbtxt"), 1);
+}
+
+TEST(RunResultsTest, StreamedFilesAreTheStoredRecordsFilesWithFaultsAndADecimatedCsv) {
+  // The vehicle-loss scenario has faults, so network.csv and the fault figures
+  // (detection, reconvergence) come from the streamed links too; 7 does not
+  // divide the step count, so the last row is written at the end.
+  const LoadedScenario s = LoadScenarioFile(kScenarios + "paper_vehicle_loss.pbtxt");
+  ASSERT_NE(s.scenario.timing.control_steps() % 7, 0);
+  ExpectSameFiles(s, 7);
+}
+
+TEST(RunResultsTest, ARunThatDoesNotFinishLeavesNoResultFile) {
+  const LoadedScenario s = LoadScenarioFile(kScenarios + "paper.pbtxt");
+  const std::string dir = TempDir("unfinished");
+  {
+    RunResults results(dir, s, SummaryOptions());
+    std::vector<StepRecord> records = Records(s);
+    records.resize(10);
+    for (const StepRecord& r : records) results.Add(r);
+    EXPECT_TRUE(fs::exists(dir + "/timeseries.csv.partial"));  // rows go out as they come
+  }
+  EXPECT_FALSE(fs::exists(dir + "/timeseries.csv.partial"));
+  EXPECT_FALSE(fs::exists(dir + "/timeseries.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/summary.json"));
+  fs::remove_all(dir);
+}
+
+TEST(ReportTraceTest, KeepsEveryVehicleUpToSixteenElseSixteenSpreadOverTheIds) {
+  StepRecord r;
+  r.vehicles.assign(5, VehicleSample{});
+  ReportTrace small(5);
+  small.Add(r);
+  for (int i = 0; i < 5; ++i) EXPECT_NE(small.Of(i), nullptr) << i;
+  r.vehicles.assign(1000, VehicleSample{});
+  ReportTrace large(1000);
+  large.Add(r);
+  large.Add(r);
+  int kept = 0;
+  for (int i = 0; i < 1000; ++i) kept += large.Of(i) != nullptr;
+  EXPECT_EQ(kept, 16);
+  EXPECT_NE(large.Of(0), nullptr);
+  EXPECT_NE(large.Of(999), nullptr);
+  EXPECT_EQ(large.Of(999)->size(), 2u);
+  EXPECT_EQ(large.t().size(), 2u);
+}
+
+TEST(ReportTraceTest, AVehicleTheTraceLacksIsDrawnFromTimeseriesCsvTheSame) {
+  // GIVEN 20 vehicles, a full-rate timeseries.csv and a trace that lacks
+  // the vehicle of the largest tail error, which the report always draws
+  GenerateOptions g;
+  g.vehicles = 20;
+  g.horizon_s = 2.0;
+  const LoadedScenario s = LoadScenarioText(GenerateScenario(g), "generated_20");
+  const std::vector<StepRecord> records = Records(s);
+  const std::string dir_records = TempDir("report_records"), dir_trace = TempDir("report_trace");
+  const Summary sum = WriteRunResults(dir_records, s, records, SummaryOptions(), Json::object());
+  WriteRunResults(dir_trace, s, records, SummaryOptions(), Json::object());
+  int worst = 0;
+  for (const VehicleFigures& v : sum.vehicles) {
+    if (v.max_abs_e_tail_m > sum.vehicles[static_cast<size_t>(worst)].max_abs_e_tail_m) worst = v.id - 1;
+  }
+  std::vector<int> kept;
+  for (int i = 0; i < 20; ++i) {
+    if (i != worst) kept.push_back(i);
+  }
+  ReportTrace trace(20, kept);
+  for (const StepRecord& r : records) trace.Add(r);
+  // WHEN the report is drawn from all records, and from the trace
+  WriteReport(dir_records, "t", "d", sum, records);
+  WriteReport(dir_trace, "t", "d", sum, trace);
+  // THEN every plotted vehicle's data files are the same bytes
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_records + "/plot")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("full_", 0) != 0 && name.rfind("steady_", 0) != 0) continue;
+    EXPECT_EQ(Slurp(e.path().string()), Slurp(dir_trace + "/plot/" + name)) << name;
+    ++files;
+  }
+  EXPECT_EQ(files, 32);  // 16 vehicles, two files each
+  // AND report.md says which vehicle came from timeseries.csv
+  EXPECT_NE(Slurp(dir_trace + "/report.md").find("The curves of UAV " + std::to_string(worst + 1) + " are drawn from timeseries.csv"),
+            std::string::npos);
+  fs::remove_all(dir_records);
+  fs::remove_all(dir_trace);
+}
+
+}  // namespace
+}  // namespace swarm::engine
