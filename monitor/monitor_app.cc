@@ -18,6 +18,14 @@ namespace swarm::monitor {
 
 using runtime::Clock;
 
+namespace {
+std::string Seconds(Clock::duration d) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", std::chrono::duration<double>(d).count());
+  return b;
+}
+}  // namespace
+
 MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Options& options)
     : s_(scenario),
       o_(options),
@@ -387,6 +395,7 @@ int MonitorApp::Run() {
   const auto done = [&] { return rows_.done(); };
   runtime::Watch(lock, cv_, *status_, done, limit, last_progress_, stalled);
   lock.unlock();
+  const Clock::time_point rows_done = Clock::now();  // what follows is the outputs' time (the last line says it)
   // The plant's counts come with each vehicle's state; wait briefly for the
   // final states so the health figures are complete (lockstep sends them
   // before the last commands can arrive).
@@ -474,6 +483,7 @@ int MonitorApp::Run() {
   const core::AssumptionFigures assumptions = assumptions_.Figures();
   header["assumptions"] = engine::AssumptionsToJson(assumptions);
   if (assumptions.checked && !assumptions.held()) engine::log::Warn("monitor: " + engine::AssumptionsSentence(assumptions));
+  const Clock::time_point summary_from = Clock::now();
   const engine::Summary sum = results_->Finish(header);
   for (const std::string& w : sum.network.warnings) engine::log::Warn("monitor: " + w);
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());
@@ -489,12 +499,14 @@ int MonitorApp::Run() {
               << plant_rejected << " rejected, " << plant_late << " late, " << plant_missed
               << " missed commands; full counts in summary.json. Every sample the monitor saw is in run.swlog ("
               << log_->written() << " records; `swarm log run.swlog`).\n\n" << engine::AssumptionsSentence(assumptions);
+  const Clock::time_point report_from = Clock::now();
   try {
     engine::WriteReport(o_.out, "Run " + s_.scenario.name + " (" + core::ControllerName(s_.scenario.controller.type) + ")",
                         description.str(), sum, *trace_);
   } catch (const std::exception& e) {
     engine::log::Warn(std::string("monitor: no report: ") + e.what());  // the data files are complete
   }
+  const Clock::time_point report_done = Clock::now();
   status_->Publish(runtime::RunState::kDone, reasons.empty() ? "" : "degraded: " + degraded);
   if (!reasons.empty()) {
     // It is the last word of a degraded run for whoever started the monitor.
@@ -504,7 +516,9 @@ int MonitorApp::Run() {
   last << "monitor: done; max |e| over the last 20% = " << sum.max_abs_e_tail_m
        << " m, RMS e over the last 40% = " << sum.rms_e_steady_m << " m, mean TV(tau) = " << sum.mean_tv_tau_per_s
        << "; wrote " << o_.out << "/timeseries.csv and summary.json (samples waiting for the monitor's work: at most "
-       << work_.peak() << ")";
+       << work_.peak() << "); after the last row: final states " << Seconds(summary_from - rows_done)
+       << " s, summary.json and files " << Seconds(report_from - summary_from) << " s, report "
+       << Seconds(report_done - report_from) << " s";
   engine::log::Info(last.str());
   return reasons.empty() || o_.allow_degraded ? runtime::kExitOk : runtime::kExitDegraded;
 }

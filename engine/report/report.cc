@@ -15,6 +15,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+#include <chrono>
 
 #include "engine/outputs/output.h"
 
@@ -134,13 +136,32 @@ void ReadVehicleFromCsv(const std::string& path, int i, std::vector<double>* t, 
 
 void RunGnuplot(const std::string& dir, const std::string& script, int parts) {
   const pid_t parent = getpid();
-  std::vector<pid_t> pids;
+  // parts > 1: `gnuplot -e part=K` draws the K-th part of the figures; as
+  // many at once as there are cores, in order, the next as one ends.
+  const int at_once = std::max(1, std::min(parts, static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<pid_t> running;
+  int worst = 0;
+  const auto reap = [&](bool block) {
+    for (;;) {
+      for (auto it = running.begin(); it != running.end(); ++it) {
+        int status = 0;
+        if (waitpid(*it, &status, WNOHANG) != *it) continue;
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) worst = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        running.erase(it);
+        return;
+      }
+      if (!block) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // only our own children: no waitpid(-1)
+    }
+  };
   for (int part = 1; part <= parts; ++part) {
-    // parts > 1: `gnuplot -e part=K` draws the K-th part of the figures,
-    // all parts at once (one per core).
+    while (static_cast<int>(running.size()) >= at_once) reap(true);
     const std::string define = "part=" + std::to_string(parts > 1 ? part : 0);
     const pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid < 0) {
+      while (!running.empty()) reap(true);
+      throw std::runtime_error("fork failed");
+    }
     if (pid == 0) {
       // gnuplot dies with us: a monitor stopped mid-report leaves no orphan.
       if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(125);
@@ -148,14 +169,9 @@ void RunGnuplot(const std::string& dir, const std::string& script, int parts) {
       execlp("gnuplot", "gnuplot", "-e", define.c_str(), script.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
-    pids.push_back(pid);
+    running.push_back(pid);
   }
-  int worst = 0;
-  for (pid_t pid : pids) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) worst = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
+  while (!running.empty()) reap(true);
   if (worst != 0) {
     throw std::runtime_error("gnuplot " + dir + "/" + script + " failed (exit " + std::to_string(worst) +
                              "; is gnuplot installed? tools/setup.sh installs gnuplot-nox)");
@@ -214,6 +230,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   };
   char num[32];
   std::string read_back;  // the vehicles drawn from timeseries.csv
+  size_t full_rows = 0, steady_rows = 0;  // of the plotted vehicles' files, at most
   for (int k = 0; k < m; ++k) {
     const int i = shown[static_cast<size_t>(k)];
     const std::vector<double>* t = &trace.t();
@@ -228,6 +245,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     }
     const size_t rows = t->size();
     const size_t stride = std::max<size_t>(1, rows / 1000);
+    size_t steady_rows_k = 0;
     std::ostringstream full, window;
     full << "t";
     for (const SignalInfo& sig : kSignals) full << "," << sig.column << "_x," << sig.column << "_y," << sig.column << "_z";
@@ -242,6 +260,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
         full << "\n";
       }
       if ((*t)[r] < s.steady_from_s - 1e-9) continue;
+      ++steady_rows_k;
       window << num;
       cells(window, v.e_m);
       cells(window, v.tau_mps2);
@@ -249,6 +268,8 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     }
     WriteFileAtomically(dir + "/plot/full_" + std::to_string(k + 1) + ".csv", full.str());
     WriteFileAtomically(dir + "/plot/steady_" + std::to_string(k + 1) + ".csv", window.str());
+    full_rows = std::max(full_rows, (rows + stride - 1) / stride);
+    steady_rows = std::max(steady_rows, steady_rows_k);
   }
   const std::string file = "full(i)", steady = "steady(i)";
   const double horizon = s.horizon_s;
@@ -265,42 +286,51 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << "array ids[" << m << "] = [";
   for (int k = 0; k < m; ++k) g << (k ? "," : "") << shown[static_cast<size_t>(k)] + 1;
   g << "]\n";
-  // Two parts, drawn at once by two gnuplot processes (RunGnuplot);
-  // `gnuplot report.gp` alone draws both.
+  // One part per core, drawn by that many gnuplot processes at once
+  // (RunGnuplot; a process per figure cost more than it saved: each one
+  // loads its fonts), the figures spread over them by their points: which
+  // figure is largest depends on the horizon and the vehicles (a fixed split
+  // of the paper scenario's figures in two gave one part twice the other's
+  // time with 16 vehicles). `gnuplot report.gp` alone draws them all.
+  std::vector<std::pair<double, std::string>> figures;  // (points, gnuplot commands)
+  const double fm = static_cast<double>(m), fr = static_cast<double>(full_rows), sr = static_cast<double>(steady_rows);
   g << "cs(i, s, a) = 2 + (i - 1) * 6 + s * 3 + a\n"
     << "if (!exists(\"part\")) part = 0\n"
-    << "if (part == 0 || part == 1) {\n";
+    // Fig. 4's markers: every tenth of the run.
+    << "stats full(1) using 1 nooutput\n"
+    << "m = int(STATS_records / 10)\nm = m < 1 ? 1 : m\n";
   // Fig. 4: desired (black) and achieved trajectories, markers every tenth of the run.
-  g << "stats full(1) using 1 nooutput\n"
-    << "m = int(STATS_records / 10)\nm = m < 1 ? 1 : m\n"
-    << "set output 'fig4_trajectory_3d.png'\n"
-    << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
-    << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
-    << "set view 60, 30\n"
-    << "splot for [i=1:" << m << "] full(i)"
-    << " using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with lines lc black notitle, \\\n"
-    << "      for [i=1:" << m << "] full(i)"
-    << " using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
-    << "      for [i=1:" << m << "] full(i)"
-    << " every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-    << "      for [i=1:" << m << "] full(i)"
-    << " every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with points pt 3 ps 1.5 lc i notitle\n"
-    << "set output 'fig4_trajectory_top.png'\n"
-    << "set title 'Fig. 4 (top view): desired (black, squares) and achieved (colour, *)'\n"
-    << "set xlabel 'north [m]'\nset ylabel 'east [m]'\n"
-    << "plot for [i=1:" << m << "] full(i) using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with lines lc black notitle, \\\n"
-    << "     for [i=1:" << m << "] full(i) using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
-    << "     for [i=1:" << m << "] full(i) every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-    << "     for [i=1:" << m << "] full(i) every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with points pt 3 ps 1.5 lc i notitle\n"
-    << "unset title\n";
-  g << AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", Index(SignalId::e_m), "e [m]", m, file)
-    << AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", Index(SignalId::ec_m), "e^c [m]", m, file)
-    << "}\nif (part == 0 || part == 2) {\n"
-    << AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", Index(SignalId::tau_mps2), "tau [m/s^2]", m, file)
-    << AxisPanels("sliding.png", "Sliding variable s", Index(SignalId::s), "s", m, file)
-    << AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", m, steady, "cs")
-    << AxisPanels("fig7_control_steady.png", "Controller output in the steady window (every control step)", 1,
-                  "tau [m/s^2]", m, steady, "cs");
+  std::ostringstream f3, top;
+  f3 << "set output 'fig4_trajectory_3d.png'\n"
+     << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
+     << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
+     << "set view 60, 30\n"
+     << "splot for [i=1:" << m << "] full(i)"
+     << " using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with lines lc black notitle, \\\n"
+     << "      for [i=1:" << m << "] full(i)"
+     << " using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
+     << "      for [i=1:" << m << "] full(i)"
+     << " every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+     << "      for [i=1:" << m << "] full(i)"
+     << " every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with points pt 3 ps 1.5 lc i notitle\n"
+     << "unset title\n";
+  top << "set output 'fig4_trajectory_top.png'\n"
+      << "set title 'Fig. 4 (top view): desired (black, squares) and achieved (colour, *)'\n"
+      << "set xlabel 'north [m]'\nset ylabel 'east [m]'\n"
+      << "plot for [i=1:" << m << "] full(i) using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with lines lc black notitle, \\\n"
+      << "     for [i=1:" << m << "] full(i) using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
+      << "     for [i=1:" << m << "] full(i) every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
+      << "     for [i=1:" << m << "] full(i) every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with points pt 3 ps 1.5 lc i notitle\n"
+      << "unset title\n";
+  figures.push_back({2.0 * fm * fr, f3.str()});
+  figures.push_back({2.0 * fm * fr, top.str()});
+  figures.push_back({3.0 * fm * fr, AxisPanels("fig5_errors.png", "Fig. 5: position errors e = p - p^d", Index(SignalId::e_m), "e [m]", m, file)});
+  figures.push_back({3.0 * fm * fr, AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", Index(SignalId::ec_m), "e^c [m]", m, file)});
+  figures.push_back({3.0 * fm * fr, AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", Index(SignalId::tau_mps2), "tau [m/s^2]", m, file)});
+  figures.push_back({3.0 * fm * fr, AxisPanels("sliding.png", "Sliding variable s", Index(SignalId::s), "s", m, file)});
+  figures.push_back({3.0 * fm * sr, AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", m, steady, "cs")});
+  figures.push_back({3.0 * fm * sr, AxisPanels("fig7_control_steady.png", "Controller output in the steady window (every control step)", 1,
+                                               "tau [m/s^2]", m, steady, "cs")});
   const NetworkFigures& nf = s.network;
   if (nf.impaired) {
     // The live graph over time (step lines) and the timeline of events.
@@ -322,7 +352,8 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     }
     WriteFileAtomically(dir + "/plot/network_graph.csv", graph.str());
     WriteFileAtomically(dir + "/plot/network_events.csv", events.str());
-    g << "stats 'plot/network_events.csv' using 1 nooutput\nevents = STATS_records\n"
+    std::ostringstream net;  // the network figure's part
+    net << "stats 'plot/network_events.csv' using 1 nooutput\nevents = STATS_records\n"
       << "set output 'fig8_network.png'\n"
       << "set multiplot layout 3,1 title 'Network and faults (docs/network.md)'\n"
       << "set xrange [0:" << horizon << "]\nset yrange [*:*]\nset autoscale y\nset key outside right top\n"
@@ -337,10 +368,23 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
          "with points pt c ps 1.2 title word('failed frozen no-leader running edge-dropped edge-back leader-lost leader-back lost', c) } "
          "else { plot NaN notitle }\n"
       << "unset multiplot\nset yrange [*:*]\nset ytics autofreq\nset xrange [*:*]\n";
+    figures.push_back({static_cast<double>(nf.live_graph.size() + nf.events.size()), net.str()});
   }
-  g << "}\n";
+  // Largest first, each to the part with the least work so far; a part's
+  // work is its figures' points and, per figure, some 25000 points' worth
+  // of fixed cost (measured: 0.1 s of a 0.15-0.5 s figure).
+  std::stable_sort(figures.begin(), figures.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  const size_t parts = std::max<size_t>(1, std::min<size_t>(figures.size(), std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<double> work(parts, 0.0);
+  std::vector<std::string> part_text(parts);
+  for (const auto& [points, text] : figures) {
+    const size_t p = static_cast<size_t>(std::min_element(work.begin(), work.end()) - work.begin());
+    work[p] += points + 25000.0;
+    part_text[p] += text;
+  }
+  for (size_t p = 0; p < parts; ++p) g << "if (part == 0 || part == " << p + 1 << ") {\n" << part_text[p] << "}\n";
   WriteFileAtomically(dir + "/report.gp", g.str());
-  RunGnuplot(dir, "report.gp", 2);
+  RunGnuplot(dir, "report.gp", static_cast<int>(parts));
 
   std::ostringstream md;
   md << "# " << title << "\n\n" << description << "\n\n";
