@@ -141,35 +141,35 @@ void RunResults::Add(const StepRecord& r) {
   }
 }
 
+namespace {
+// summary.json and network.csv, then timeseries.csv renamed into place.
+void WriteSummaryFiles(const std::string& dir, const Summary& sum, const Json& header, long every, TimeseriesWriter* csv) {
+  Json h = header;
+  h["timeseries_every"] = every;  // timeseries.csv's rows: every N-th step and the last
+  WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, h));
+  if (sum.network.impaired) WriteFileAtomically(dir + "/network.csv", NetworkCsv(sum.network));
+  csv->Commit();
+}
+}  // namespace
+
 Summary RunResults::Finish(const Json& header) {
   if (last_pending_) csv_.Write(last_);
   last_pending_ = false;
   const Summary sum = sum_.Finish();
-  Json h = header;
-  h["timeseries_every"] = every_;  // timeseries.csv's rows: every N-th step and the last
-  WriteFileAtomically(dir_ + "/summary.json", SummaryJson(sum, h));
-  if (sum.network.impaired) WriteFileAtomically(dir_ + "/network.csv", NetworkCsv(sum.network));
-  csv_.Commit();
+  WriteSummaryFiles(dir_, sum, header, every_, &csv_);
   return sum;
 }
 
 Summary WriteRunResults(const std::string& dir, const LoadedScenario& s, const std::vector<StepRecord>& records,
                         const SummaryOptions& options, const Json& header) {
-  SummaryOptions o = options;
-  o.network = &s.scenario.network;
-  o.leader_max_age_steps = s.scenario.network.leader_max_age_steps;
-  o.graph = s.scenario.graph.get();
+  const SummaryOptions o = RunResults::WithScenario(options, s);
   const Summary sum = Summarize(records, s.scenario.timing.control_period_s, GraphEdges(s.scenario), o);
   TimeseriesWriter csv(dir, static_cast<int>(s.scenario.vehicles.size()));
   const long every = std::max(1L, o.csv_every);
   for (size_t k = 0; k < records.size(); ++k) {
     if (records[k].step % every == 0 || k + 1 == records.size()) csv.Write(records[k]);
   }
-  Json h = header;
-  h["timeseries_every"] = every;  // timeseries.csv's rows: every N-th step and the last
-  WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, h));
-  if (sum.network.impaired) WriteFileAtomically(dir + "/network.csv", NetworkCsv(sum.network));
-  csv.Commit();
+  WriteSummaryFiles(dir, sum, header, every, &csv);
   return sum;
 }
 

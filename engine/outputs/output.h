@@ -51,9 +51,10 @@ class RunResults {
   void Add(const StepRecord& r);  // steps ascending
   Summary Finish(const Json& header);  // once
   size_t records() const { return sum_.records(); }
+  // `o` with the scenario's network, graph and leader age limit.
+  static SummaryOptions WithScenario(const SummaryOptions& o, const LoadedScenario& s);
 
  private:
-  static SummaryOptions WithScenario(const SummaryOptions& o, const LoadedScenario& s);
   std::string dir_;
   SummaryOptions o_;
   long every_;
