@@ -125,7 +125,7 @@ class StepAssembler {
   bool finished_ = false;
   core::LeaderFeed feed_;
   core::NeighbourLinks links_;
-  std::vector<core::LeaderFeed> neighbour_modes_;  // per slot: whether it controls at a step
+  std::vector<core::LeaderModeFeed> neighbour_modes_;  // per slot: whether it controls at a step
   std::vector<long> mode_step_;                    // per slot: the step of mode_cache_
   std::vector<core::VehicleMode> mode_cache_;
   std::map<uint64_t, core::Measurement> states_;

@@ -152,26 +152,30 @@ LeaderBroadcast ExtrapolateLeader(const LeaderBroadcast& b, long age_steps, doub
 // Streams: 1 the neighbour links, 2 the leader links.
 constexpr uint64_t kNeighbourStream = 1, kLeaderStream = 2;
 
-LeaderFeed::LeaderFeed(const NetworkSpec& net, int i, double period_s)
+template <class Payload>
+BasicLeaderFeed<Payload>::BasicLeaderFeed(const NetworkSpec& net, int i, double period_s)
     : net_(net), i_(i), channel_(net.LeaderLink(i), net.seed, kLeaderStream, 0, i, period_s) {}
 
-void LeaderFeed::Offer(long s, const LeaderBroadcast* state_s, bool sent) {
+template <class Payload>
+void BasicLeaderFeed<Payload>::Offer(long s, const Payload* state_s, bool sent) {
   SWARM_ASSERT(s == next_offer_);
   const LinkChannel::Delivery d = channel_.Send(s, sent, LeaderLost(net_, i_, s), -1.0);
   if (d.fate == LinkChannel::Fate::kDelivered) {
-    inbox_.Offer(s, d.step, state_s != nullptr ? *state_s : LeaderBroadcast{});
+    inbox_.Offer(s, d.step, state_s != nullptr ? *state_s : Payload{});
   } else if (d.fate != LinkChannel::Fate::kNotSent) {
     inbox_.OfferLost(s + channel_.min_delay_steps());
   }
   ++next_offer_;
 }
 
-VehicleMode LeaderFeed::Step(long k, const LeaderBroadcast* state_k) {
+template <class Payload>
+VehicleMode BasicLeaderFeed<Payload>::Step(long k, const Payload* state_k) {
   if (next_offer_ <= k) Offer(k, state_k);
   return StepOffered(k);
 }
 
-VehicleMode LeaderFeed::StepOffered(long k) {
+template <class Payload>
+VehicleMode BasicLeaderFeed<Payload>::StepOffered(long k) {
   SWARM_ASSERT(next_offer_ > k - channel_.min_delay_steps());
   const VehicleMode scheduled = ScheduledMode(net_, i_, k, &restarted_);
   if (restarted_) inbox_.Restart(k);
@@ -179,6 +183,9 @@ VehicleMode LeaderFeed::StepOffered(long k) {
   if (scheduled == VehicleMode::kRunning && newest_ == nullptr) return VehicleMode::kNoLeader;
   return scheduled;
 }
+
+template class BasicLeaderFeed<LeaderBroadcast>;
+template class BasicLeaderFeed<NoPayload>;
 
 FleetModes::FleetModes(const NetworkSpec& net, int n, double period_s) {
   for (int i = 0; i < n; ++i) feeds_.emplace_back(net, i, period_s);

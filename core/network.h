@@ -194,42 +194,49 @@ class Inbox {
 // angular rate (omega held). At age 0 it returns b unchanged.
 LeaderBroadcast ExtrapolateLeader(const LeaderBroadcast& b, long age_steps, double period_s);
 
+// What a feed that only needs the mode carries: nothing.
+struct NoPayload {};
+
 // Whether vehicle i controls, step by step: its faults and its leader link
 // (a vehicle with no leader state since its (re)start cannot track). Every
 // process that must know who sends at a step (the neighbours, the plant,
-// the monitor) runs one per vehicle; the vehicle's own Receiver runs the
-// same with the payload.
-class LeaderFeed {
+// the monitor) runs one per vehicle (LeaderModeFeed: the same draws and
+// modes, no leader state copied along); the vehicle's own Receiver runs the
+// same with the payload (LeaderFeed).
+template <class Payload>
+class BasicLeaderFeed {
  public:
-  LeaderFeed(const NetworkSpec& net, int i, double period_s);
+  BasicLeaderFeed(const NetworkSpec& net, int i, double period_s);
   // Step k: the leader's state of step k goes out (offered, with k's
   // decisions) unless Offer() sent it already, then the mode at k. Call
   // for k = 0, 1, ... in order. `state_k` may be null for a replica that
   // only needs the mode.
-  VehicleMode Step(long k, const LeaderBroadcast* state_k);
+  VehicleMode Step(long k, const Payload* state_k);
   // Step k when the states through at least k - min_delay_steps() were
   // offered (Offer) and the later ones may not be known yet.
   VehicleMode StepOffered(long k);
   // Messages may be offered ahead (the leader sends its states early):
   // Offer(s) for s = next_offer() in order. sent = false: nothing went
   // out at s (the draws still move on).
-  void Offer(long s, const LeaderBroadcast* state_s, bool sent = true);
+  void Offer(long s, const Payload* state_s, bool sent = true);
   long next_offer() const { return next_offer_; }
   long min_delay_steps() const { return channel_.min_delay_steps(); }
   bool restarted() const { return restarted_; }  // at the last Step
-  const Inbox<LeaderBroadcast>::Entry* newest() const { return newest_; }
+  const typename Inbox<Payload>::Entry* newest() const { return newest_; }
   const LinkCounts& counts() const { return counts_; }  // as of the last Step
 
  private:
   const NetworkSpec& net_;
   int i_;
   LinkChannel channel_;
-  Inbox<LeaderBroadcast> inbox_;
-  const Inbox<LeaderBroadcast>::Entry* newest_ = nullptr;
+  Inbox<Payload> inbox_;
+  const typename Inbox<Payload>::Entry* newest_ = nullptr;
   long next_offer_ = 0;
   bool restarted_ = false;
   LinkCounts counts_;
 };
+using LeaderFeed = BasicLeaderFeed<LeaderBroadcast>;
+using LeaderModeFeed = BasicLeaderFeed<NoPayload>;
 
 // Every vehicle's mode, step by step, for the processes that must know who
 // controls at a step without running its controller (the plant waits only
@@ -243,7 +250,7 @@ class FleetModes {
   void Forget(long before);  // steps before `before` are no longer asked for
 
  private:
-  std::vector<LeaderFeed> feeds_;
+  std::vector<LeaderModeFeed> feeds_;
   long first_ = 0;                              // step of modes_.front()
   std::deque<std::vector<VehicleMode>> modes_;  // per step kept, per vehicle
 };

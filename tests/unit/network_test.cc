@@ -177,6 +177,48 @@ TEST(LeaderFeedTest, AVehicleWithoutALeaderStateDoesNotControlUntilOneArrives) {
   EXPECT_EQ(f.newest()->sent, 0);
 }
 
+TEST(LeaderFeedTest, AModeOnlyReplicaHasTheFeedsModesAndCountsAtEveryStep) {
+  // GIVEN a lossy, jittery, bursty leader link, a leader loss, a failure
+  // with a rejoin and a freeze
+  NetworkSpec net;
+  net.seed = 7;
+  net.leader.latency_s = 0.02;
+  net.leader.jitter_s = 0.03;
+  net.leader.bursty = true;
+  net.leader.p_good_bad = 0.05;
+  net.leader.p_bad_good = 0.3;
+  net.leader.loss_good = 0.1;
+  net.faults.push_back({Fault::Kind::kLeaderLoss, 0, -1, 300, 400});
+  net.faults.push_back({Fault::Kind::kFail, 0, -1, 500, -1});
+  net.faults.push_back({Fault::Kind::kRejoin, 0, -1, 600, -1});
+  net.faults.push_back({Fault::Kind::kFreeze, 0, -1, 700, 750});
+  LeaderFeed full(net, 0, kT);
+  LeaderModeFeed replica(net, 0, kT);
+  LeaderBroadcast b;
+  int running = 0, no_leader = 0;
+  for (long k = 0; k < 1000; ++k) {
+    b.t_s = static_cast<double>(k) * kT;
+    // WHEN one carries the leader's states and the other nothing
+    const VehicleMode m = full.Step(k, &b);
+    // THEN they agree on the mode, the restart, the newest state's step and the counts
+    ASSERT_EQ(replica.Step(k, nullptr), m) << k;
+    ASSERT_EQ(replica.restarted(), full.restarted()) << k;
+    ASSERT_EQ(replica.newest() == nullptr, full.newest() == nullptr) << k;
+    if (full.newest() != nullptr) {
+      ASSERT_EQ(replica.newest()->sent, full.newest()->sent) << k;
+    }
+    ASSERT_EQ(replica.counts().delivered, full.counts().delivered) << k;
+    ASSERT_EQ(replica.counts().lost, full.counts().lost) << k;
+    ASSERT_EQ(replica.counts().late, full.counts().late) << k;
+    running += m == VehicleMode::kRunning;
+    no_leader += m == VehicleMode::kNoLeader;
+  }
+  // AND the case is not trivial: the vehicle ran, and lost its leader at times
+  EXPECT_GT(running, 500);
+  EXPECT_GT(no_leader, 0);
+  EXPECT_GT(full.counts().lost, 0u);
+}
+
 TEST(ExtrapolateLeaderTest, ConstantAccelerationAndTheFrameTurnedAtItsRate) {
   LeaderBroadcast b;
   b.t_s = 1.0;
