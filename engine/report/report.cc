@@ -104,10 +104,11 @@ void ReadVehicleFromCsv(const std::string& path, int i, std::vector<double>* t, 
   for (long row = 2; std::getline(in, line); ++row) {
     const char* p = line.data();
     const char* const end = line.data() + line.size();
+    // WriteCsvRow's to_chars writes NaN (a vehicle that does not control)
+    // as "nan" or "-nan", which from_chars reads back.
     const auto number = [&](double* x) {
       const std::from_chars_result r = std::from_chars(p, end, *x);
       if (r.ec != std::errc()) {
-        // to_chars writes nan, inf as "nan", "inf", which from_chars reads.
         throw std::runtime_error(path + ":" + std::to_string(row) + ": expected a number for vehicle " +
                                  std::to_string(i + 1));
       }
