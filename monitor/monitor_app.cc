@@ -59,8 +59,9 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   log_ = std::make_unique<engine::RunLogWriter>(o_.out + "/run.swlog", header);
   results_ = std::make_unique<engine::RunResults>(o_.out, s_, o_.summary);
   trace_ = std::make_unique<engine::ReportTrace>(static_cast<int>(n_));
-  const double per_second = 1.0 / s_.scenario.timing.control_period_s;  // WriteRolling's and PrintStatus's windows
-  keep_rows_ = std::max<size_t>(static_cast<size_t>(std::max(std::lround(per_second), 0L)), static_cast<size_t>(per_second)) + 1;
+  // WriteRolling's window, lround(1 / period) + 1 rows, is at least
+  // PrintStatus's, floor(1 / period) + 1.
+  keep_rows_ = static_cast<size_t>(std::max(std::lround(1.0 / s_.scenario.timing.control_period_s), 0L)) + 1;
   rolling_ << "t,tau_tv_per_s,tau_sign_changes_per_s,tau_ripple_rms,tau_hf_fraction,"
               "u_tv_per_s,u_sign_changes_per_s,u_ripple_rms,u_hf_fraction\n";
   started_ = Clock::now();

@@ -121,12 +121,11 @@ SummaryOptions RunResults::WithScenario(const SummaryOptions& options, const Loa
 
 RunResults::RunResults(const std::string& dir, const LoadedScenario& s, const SummaryOptions& options)
     : dir_(dir),
-      o_(WithScenario(options, s)),
       every_(std::max(1L, options.csv_every)),
       // t = k * period at step k, as the engine's and the plant's clocks.
       sum_(s.scenario.vehicles.size(), s.scenario.timing.control_period_s,
            static_cast<double>(s.scenario.timing.control_steps()) * s.scenario.timing.control_period_s, GraphEdges(s.scenario),
-           o_),
+           WithScenario(options, s)),
       csv_(dir, static_cast<int>(s.scenario.vehicles.size())) {}
 
 void RunResults::Add(const StepRecord& r) {

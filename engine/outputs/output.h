@@ -56,7 +56,6 @@ class RunResults {
 
  private:
   std::string dir_;
-  SummaryOptions o_;
   long every_;
   Summarizer sum_;
   TimeseriesWriter csv_;

@@ -161,8 +161,7 @@ void Summarizer::Add(const StepRecord& r) {
   State& s = *st_;
   SWARM_ASSERT(!finished_);
   SWARM_ASSERT(r.vehicles.size() == s.n);
-  if (s.records == 0 && r.links.size() != s.n) s.network = false;  // records without links: no network figures
-  if (s.network && r.links.size() != s.n) s.network = false;
+  if (r.links.size() != s.n) s.network = false;  // records without links: no network figures
   ++s.records;
   s.last_t = r.t_s;
   s.AddVehicles(r);

@@ -16,7 +16,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <chrono>
 
 #include "engine/outputs/output.h"
 
@@ -137,32 +136,13 @@ void ReadVehicleFromCsv(const std::string& path, int i, std::vector<double>* t, 
 
 void RunGnuplot(const std::string& dir, const std::string& script, int parts) {
   const pid_t parent = getpid();
-  // parts > 1: `gnuplot -e part=K` draws the K-th part of the figures; as
-  // many at once as there are cores, in order, the next as one ends.
-  const int at_once = std::max(1, std::min(parts, static_cast<int>(std::thread::hardware_concurrency())));
-  std::vector<pid_t> running;
-  int worst = 0;
-  const auto reap = [&](bool block) {
-    for (;;) {
-      for (auto it = running.begin(); it != running.end(); ++it) {
-        int status = 0;
-        if (waitpid(*it, &status, WNOHANG) != *it) continue;
-        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) worst = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        running.erase(it);
-        return;
-      }
-      if (!block) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // only our own children: no waitpid(-1)
-    }
-  };
+  std::vector<pid_t> pids;
   for (int part = 1; part <= parts; ++part) {
-    while (static_cast<int>(running.size()) >= at_once) reap(true);
+    // parts > 1: `gnuplot -e part=K` draws the K-th part of the figures,
+    // all parts at once (report.gp has one per core).
     const std::string define = "part=" + std::to_string(parts > 1 ? part : 0);
     const pid_t pid = fork();
-    if (pid < 0) {
-      while (!running.empty()) reap(true);
-      throw std::runtime_error("fork failed");
-    }
+    if (pid < 0) throw std::runtime_error("fork failed");
     if (pid == 0) {
       // gnuplot dies with us: a monitor stopped mid-report leaves no orphan.
       if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(125);
@@ -170,9 +150,14 @@ void RunGnuplot(const std::string& dir, const std::string& script, int parts) {
       execlp("gnuplot", "gnuplot", "-e", define.c_str(), script.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
-    running.push_back(pid);
+    pids.push_back(pid);
   }
-  while (!running.empty()) reap(true);
+  int worst = 0;
+  for (pid_t pid : pids) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) worst = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
   if (worst != 0) {
     throw std::runtime_error("gnuplot " + dir + "/" + script + " failed (exit " + std::to_string(worst) +
                              "; is gnuplot installed? tools/setup.sh installs gnuplot-nox)");
@@ -373,7 +358,8 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   }
   // Largest first, each to the part with the least work so far; a part's
   // work is its figures' points and, per figure, some 25000 points' worth
-  // of fixed cost (measured: 0.1 s of a 0.15-0.5 s figure).
+  // of fixed cost (about 0.1 s of a 0.15-0.5 s figure, estimated from the
+  // times of single figures of the paper scenario and of 1000 vehicles).
   std::stable_sort(figures.begin(), figures.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   const size_t parts = std::max<size_t>(1, std::min<size_t>(figures.size(), std::max(1u, std::thread::hardware_concurrency())));
   std::vector<double> work(parts, 0.0);

@@ -64,9 +64,8 @@ struct ComparedRun {
 void WriteComparison(const std::string& out_dir, const std::vector<ComparedRun>& runs);
 
 // Runs gnuplot on `script` in `dir`; throws std::runtime_error if it fails.
-// parts > 1: one gnuplot process per part, the K-th with part=K (the
-// script draws only its part then; report.gp has one per figure), as many
-// at once as there are cores.
+// parts > 1: that many gnuplot processes at once, the K-th with part=K (the
+// script draws only its part then; report.gp has one part per core).
 void RunGnuplot(const std::string& dir, const std::string& script, int parts = 1);
 
 }  // namespace swarm::engine
