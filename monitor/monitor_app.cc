@@ -167,6 +167,8 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
   v->set_held_thrust_minus_drag_per_mass_mps2(m.held_thrust_minus_drag_per_mass_mps2());
   v->set_held_load_factor(m.held_load_factor());
   v->set_held_bank_rad(m.held_bank_rad());
+  v->set_lost(m.lost());
+  v->set_losses(m.losses());
   log_->Write(&record_);
   log_lock.unlock();
   if (why != nullptr) {
@@ -178,7 +180,7 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
     engine::log::Warn("monitor: " + w);
   }
   last_state_step_[i] = std::max(last_state_step_[i], static_cast<long>(m.step()));
-  rows_.SetLost(i, m.step(), m.lost());
+  rows_.PlantSays(i, m.step(), m.lost(), m.losses());
   plant_health_[i] = {m.rejected_commands(), m.late_commands(), m.missed_commands()};
 }
 

@@ -27,6 +27,7 @@ RowAssembler::RowAssembler(size_t vehicles, uint64_t last_step, const core::Netw
       latest_(vehicles, -1),
       lost_(vehicles),
       lost_now_(vehicles, 0),
+      losses_of_(vehicles, 0),
       received_(vehicles, 0),
       missing_(vehicles, 0) {}
 
@@ -46,19 +47,36 @@ void RowAssembler::SetLost(size_t index, uint64_t step, bool lost) {
   if ((lost_now_[index] != 0) == lost) return;
   lost_now_[index] = lost ? 1 : 0;
   if (lost) {
-    // Gone since its last sign of life: the rows after its last telemetry.
-    const uint64_t from = std::max<uint64_t>(std::min<uint64_t>(step, static_cast<uint64_t>(latest_[index] + 1)), next_);
-    lost_[index][from] = true;
-    losses_.push_back({index, from, -1});
+    // Gone since its last sign of life: the rows after its last telemetry,
+    // but not before it was last back (it was expected again from there);
+    // the rows already final (learnt late) stay as they are.
+    uint64_t gone = std::min<uint64_t>(step, static_cast<uint64_t>(latest_[index] + 1));
+    if (!lost_[index].empty()) gone = std::max(gone, lost_[index].rbegin()->first);
+    lost_[index][std::max(gone, next_)] = true;
+    losses_.push_back({index, gone, -1});
+    ++losses_of_[index];
   } else {
     lost_[index][std::max<uint64_t>(step, next_)] = false;
     for (auto it = losses_.rbegin(); it != losses_.rend(); ++it) {
       if (it->index == index && it->back < 0) {
-        it->back = static_cast<long>(std::max<uint64_t>(step, next_));
+        it->back = static_cast<long>(step);
         break;
       }
     }
   }
+}
+
+void RowAssembler::PlantSays(size_t index, uint64_t step, bool lost, uint64_t losses) {
+  SWARM_ASSERT(index < n_);
+  // The losses the plant counted that this has not seen begin (all of them
+  // but the one still open if it says lost): each one ended by `step`.
+  const uint64_t open = lost ? 1 : 0;
+  if (lost_now_[index] != 0 && losses > losses_of_[index]) SetLost(index, step, false);  // the one seen ended
+  while (losses > losses_of_[index] + open) {
+    SetLost(index, step, true);
+    SetLost(index, step, false);
+  }
+  SetLost(index, step, lost);
 }
 
 bool RowAssembler::Has(uint64_t step, size_t index) const {

@@ -52,10 +52,12 @@ class RowAssembler {
   uint64_t missing(size_t index) const { return missing_[index]; }  // steps without this vehicle
   bool Has(uint64_t step, size_t index) const;
   bool Expected(uint64_t step, size_t index);  // it controls at that step (and is not lost)
-  // Real time: the plant's word on vehicle `index` at `step` (its lost
-  // flag). Lost: not expected from its last telemetry on; back: expected
-  // again from `step`. Calls in step order per vehicle.
-  void SetLost(size_t index, uint64_t step, bool lost);
+  // Real time: the plant's state of vehicle `index` at `step`: its lost flag and how
+  // many times it has counted the vehicle lost so far. A loss that began
+  // and ended between two states (an agent restarted within a step of the
+  // plant's loss limit) shows only in the count: it is a loss from the
+  // vehicle's last telemetry on, back at `step`. Calls in step order per vehicle.
+  void PlantSays(size_t index, uint64_t step, bool lost, uint64_t losses);
   struct Loss {
     size_t index;
     uint64_t from;   // first step without it
@@ -79,8 +81,12 @@ class RowAssembler {
   std::vector<long> latest_;  // newest step received per vehicle, -1: none
   std::vector<std::map<uint64_t, bool>> lost_;  // per vehicle: lost from step (true) / back from step (false)
   std::vector<char> lost_now_;
+  std::vector<uint64_t> losses_of_;  // per vehicle: losses recorded
   std::vector<Loss> losses_;
   bool LostAt(size_t index, uint64_t step) const;
+  // Lost: not expected from its last telemetry on (not before it was last
+  // back); back: expected again from `step`.
+  void SetLost(size_t index, uint64_t step, bool lost);
   std::vector<uint64_t> received_, missing_;
 };
 

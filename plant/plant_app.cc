@@ -35,6 +35,7 @@ PlantApp::PlantApp(const engine::LoadedScenario& scenario, const runtime::Option
   ExpectStep();
   missed_.assign(n_, 0);
   lost_.assign(n_, 0);
+  losses_of_.assign(n_, 0);
   loss_silence_s_ = runtime::LossSilenceS(o_, s_.scenario.timing.control_period_s);
   patience_ = runtime::WritePatience(o_, s_.scenario.timing.control_period_s);
   heard_from_.assign(n_, Clock::now());
@@ -94,6 +95,7 @@ void PlantApp::PublishStep() {
       s.late_commands(gate_->late(i));
       s.missed_commands(missed_[i]);
       s.lost(lost_[i] != 0);
+      s.losses(losses_of_[i]);
       if (i == followed_) follow_pub_->WriteReliably(s, patience_);
       if (o_.with_monitor) fleet_.vehicles().push_back(s);
       if (!send) continue;
@@ -282,6 +284,7 @@ void PlantApp::NoteLosses(Clock::time_point now) {
     if (!writer_left && silent <= loss_silence_s_) continue;
     lost_[i] = 1;
     ++losses_;
+    ++losses_of_[i];
     std::ostringstream o;
     o << "plant: vehicle " << id << " lost at step " << step_ << " (t = " << step_ * s_.scenario.timing.control_period_s
       << " s): " << (writer_left ? "its command writer left" : "no command for " + std::to_string(silent) + " s")

@@ -87,6 +87,7 @@ class PlantApp {
   std::vector<uint64_t> missed_;  // per vehicle, published with its state (rejected, late: gate_)
   std::vector<char> lost_;        // real time: its agent counts as lost (published with its state)
   uint64_t losses_ = 0;
+  std::vector<uint32_t> losses_of_;  // per vehicle: times counted lost (published with its state)
   double loss_silence_s_ = 0.0;
   std::chrono::milliseconds patience_{5000};  // runtime::WritePatience
   runtime::Clock::time_point last_progress_;

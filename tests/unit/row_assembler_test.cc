@@ -118,5 +118,76 @@ TEST(RowAssemblerTest, AStepAtWhichNobodyControlsIsARowOfInactiveSamples) {
   EXPECT_EQ(out[2].links[0].mode, static_cast<uint8_t>(core::VehicleMode::kFrozen));
 }
 
+TEST(RowAssemblerTest, ALossSeenInTheStatesMarksTheRowsFromTheLastTelemetryAndEndsWhenTheyAreBack) {
+  // Real time: vehicle 2's agent sent step 0 and died; the plant's states
+  // say it lost at step 3 and back at step 5.
+  RowAssembler rows(2, 6, kPerfect, 0.01);
+  for (uint64_t k = 0; k <= 6; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(k)), V::kAccepted);
+  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0.0, Sample(20)), V::kAccepted);
+  for (uint64_t k = 0; k <= 4; ++k) rows.PlantSays(1, k, /*lost=*/k >= 3, /*losses=*/k >= 3 ? 1 : 0);
+  rows.PlantSays(1, 5, false, 1);
+  for (uint64_t k = 5; k <= 6; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
+  const std::vector<engine::StepRecord> out = rows.TakeFinal();
+  ASSERT_EQ(out.size(), 7u);
+  for (int k = 1; k <= 4; ++k) EXPECT_EQ(out[k].links[1].mode, static_cast<uint8_t>(core::VehicleMode::kLost)) << k;
+  EXPECT_EQ(out[5].vehicles[1].e_m.x(), 25);
+  EXPECT_EQ(rows.incomplete(), 0u);
+  ASSERT_EQ(rows.losses().size(), 1u);
+  EXPECT_EQ(rows.losses()[0].from, 1u);
+  EXPECT_EQ(rows.losses()[0].back, 5);
+}
+
+TEST(RowAssemblerTest, ALossThatBeganAndEndedBetweenTwoStatesIsSeenInTheirCount) {
+  // The plant counted vehicle 2 lost and had it back before its next state
+  // (a restart within one step of its loss limit): the states never say
+  // lost, only the count does. The rows since its last telemetry are its
+  // loss, not incomplete, and the loss is reported.
+  RowAssembler rows(2, 6, kPerfect, 0.01);
+  for (uint64_t k = 0; k <= 6; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(k)), V::kAccepted);
+  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0.0, Sample(20)), V::kAccepted);
+  for (uint64_t k = 0; k <= 3; ++k) rows.PlantSays(1, k, false, 0);
+  rows.PlantSays(1, 4, false, 1);
+  for (uint64_t k = 4; k <= 6; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
+  const std::vector<engine::StepRecord> out = rows.TakeFinal();
+  ASSERT_EQ(out.size(), 7u);
+  for (int k = 1; k <= 3; ++k) EXPECT_EQ(out[k].links[1].mode, static_cast<uint8_t>(core::VehicleMode::kLost)) << k;
+  EXPECT_EQ(out[4].vehicles[1].e_m.x(), 24);
+  EXPECT_EQ(rows.incomplete(), 0u);
+  ASSERT_EQ(rows.losses().size(), 1u);
+  EXPECT_EQ(rows.losses()[0].from, 1u);
+  EXPECT_EQ(rows.losses()[0].back, 4);
+  // Two more between the same two states (back, lost again, back): two losses.
+  rows.PlantSays(1, 5, false, 3);
+  EXPECT_EQ(rows.losses().size(), 3u);
+  // One that ended while another began: the open one is the second.
+  RowAssembler again(1, 6, kPerfect, 0.01);
+  again.PlantSays(0, 0, true, 1);
+  again.PlantSays(0, 1, true, 2);
+  ASSERT_EQ(again.losses().size(), 2u);
+  EXPECT_EQ(again.losses()[0].back, 1);
+  EXPECT_EQ(again.losses()[1].back, -1);
+  EXPECT_FALSE(again.Expected(2, 0));
+}
+
+TEST(RowAssemblerTest, ALossLearntAfterItsRowsWereFinalLeavesThemIncompleteAndIsStillNamed) {
+  // The restarted agent's telemetry came before the plant's states that
+  // count the loss: rows 1-3 were final without vehicle 2 (incomplete); the
+  // loss is named from the plant's step, and no later row is marked lost.
+  RowAssembler rows(2, 8, kPerfect, 0.01);
+  for (uint64_t k = 0; k <= 8; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(k)), V::kAccepted);
+  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0.0, Sample(20)), V::kAccepted);
+  for (uint64_t k = 4; k <= 6; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
+  EXPECT_EQ(rows.TakeFinal().size(), 4u);  // 0, 4, 5, 6
+  EXPECT_EQ(rows.incomplete(), 3u);
+  rows.PlantSays(1, 4, false, 1);
+  ASSERT_EQ(rows.losses().size(), 1u);
+  EXPECT_EQ(rows.losses()[0].from, 4u);
+  EXPECT_EQ(rows.losses()[0].back, 4);
+  EXPECT_TRUE(rows.Expected(7, 1));
+  for (uint64_t k = 7; k <= 8; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
+  EXPECT_EQ(rows.TakeFinal().size(), 2u);
+  EXPECT_TRUE(rows.done());
+}
+
 }  // namespace
 }  // namespace swarm::monitor
