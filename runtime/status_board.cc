@@ -87,7 +87,8 @@ StatusBoard::StatusBoard(dds::Participant& p, uint32_t my_id, Role role, Identit
                   dds::kStatusWriterProfile),
       own_hub_(hub == nullptr ? std::make_unique<StatusHub>(p, identity_.agent_status_ids) : nullptr),
       hub_(hub == nullptr ? own_hub_.get() : hub),
-      due_ticks_((Clock::now() + kBeatPeriod).time_since_epoch().count()) {
+      due_ticks_((Clock::now() + kBeatPeriod).time_since_epoch().count()),
+      slept_ticks_(Clock::now().time_since_epoch().count()) {
   hub_->Add(this);
   Write(RunState::kStarting, "");
   beat_thread_ = std::thread([this] { BeatLoop(); });
@@ -133,10 +134,12 @@ StatusBoard::~StatusBoard() {
 void StatusBoard::BeatLoop() {
   std::unique_lock<std::mutex> lock(beat_mu_);
   for (;;) {
-    const Clock::time_point due = Clock::now() + kBeatPeriod;
+    const Clock::time_point slept = Clock::now();
+    const Clock::time_point due = slept + kBeatPeriod;
+    slept_ticks_.store(slept.time_since_epoch().count());
     due_ticks_.store(due.time_since_epoch().count());
     if (beat_cv_.wait_until(lock, due, [this] { return stop_beat_; })) return;
-    Woke(due, Clock::now());
+    Woke(slept, due, Clock::now());
     if (beat_due_ && !beat_due_()) continue;
     const RunState state = last_state_;
     const std::string message = last_message_;
@@ -146,12 +149,14 @@ void StatusBoard::BeatLoop() {
   }
 }
 
-void StatusBoard::Woke(Clock::time_point due, Clock::time_point now) {
+void StatusBoard::Woke(Clock::time_point slept, Clock::time_point due, Clock::time_point now) {
   const Clock::duration late = now - due;
   if (late <= kOwnStallSlack) return;
   {
+    // When in its sleep the process was frozen is unknown: the whole sleep
+    // is given back (at most kBeatPeriod more than it lost).
     std::lock_guard<std::mutex> lock(stall_mu_);
-    stalls_.emplace_back(now, late);
+    stalls_.emplace_back(now, now - slept);
     if (stalls_.size() > kStallsKept) stalls_.pop_front();
   }
   engine::log::Info(StatusName(my_id_) + ": own stall: its heartbeat thread woke " +
@@ -162,8 +167,9 @@ void StatusBoard::Woke(Clock::time_point due, Clock::time_point now) {
 Clock::duration StatusBoard::DeafSince(Clock::time_point since) const {
   const Clock::time_point now = Clock::now();
   const Clock::time_point due{Clock::duration(due_ticks_.load())};
+  const Clock::time_point slept{Clock::duration(slept_ticks_.load())};
   Clock::duration deaf = Clock::duration::zero();
-  if (now - due > kOwnStallSlack && now > since) deaf = now - std::max(due, since);  // overdue right now
+  if (now - due > kOwnStallSlack && now > since) deaf = now - std::max(slept, since);  // overdue right now: its whole sleep
   std::lock_guard<std::mutex> lock(stall_mu_);
   for (auto it = stalls_.rbegin(); it != stalls_.rend() && it->first > since; ++it) {
     deaf += std::min(it->second, it->first - since);

@@ -59,12 +59,13 @@ inline constexpr std::chrono::seconds kSilentLimit{3};
 inline constexpr std::chrono::milliseconds kGoneGrace{1200};
 // A process can only judge others by what it heard while it ran. When its
 // own beat thread wakes more than kOwnStallSlack after it was due (the
-// process was frozen, or not scheduled), it was deaf for that long: the
-// silence of the processes it follows, and its own lack of progress, are
-// counted without that time (StatusBoard::DeafSince), and without the time
-// its beat thread is overdue right now. Only what was lost is given back, so
-// a process that stalls often still names a dead peer after kSilentLimit of
-// its own awake time. Without this an agent frozen for 4.5 s (or for 4 s under a
+// process was frozen, or not scheduled), it was deaf for up to its whole
+// sleep (when in it the stall began is unknown): the silence of the
+// processes it follows, and its own lack of progress, are counted without
+// that sleep (StatusBoard::DeafSince), and without the sleep its beat thread
+// is overdue from right now. At most kBeatPeriod more than was lost is given
+// back per stall, so a process that stalls often still names a dead peer,
+// later by at most that per stall. Without this an agent frozen for 4.5 s (or for 4 s under a
 // flood that filled its queues) named the plant, the leader and the
 // monitor gone on waking, instead of being named itself.
 inline constexpr std::chrono::milliseconds kOwnStallSlack{200};
@@ -142,9 +143,11 @@ class StatusBoard {
   // A data sample from process `id` (its telemetry, its command): it lives,
   // as if it had sent a status (Silent, Gone).
   void Alive(uint32_t id);
-  // The beat thread, due at `due`, woke at `now` (public for tests): more
-  // than kOwnStallSlack late is an own stall of that length, ending at `now`.
-  void Woke(Clock::time_point due, Clock::time_point now);
+  // The beat thread, asleep from `slept` and due at `due`, woke at `now`
+  // (public for tests): more than kOwnStallSlack late is an own stall, of
+  // its whole sleep (the process may have been frozen from its start on),
+  // ending at `now`.
+  void Woke(Clock::time_point slept, Clock::time_point due, Clock::time_point now);
   // How long this process was deaf (its own stalls, kOwnStallSlack) after
   // `since`: the part of each stall after `since`, plus how long its beat
   // thread is overdue at this moment (a stall in progress, or just over).
@@ -204,10 +207,11 @@ class StatusBoard {
   dds::Writer<msg::Status, msg::StatusPubSubType> status_pub_;
   std::unique_ptr<StatusHub> own_hub_;  // when no hub was given
   StatusHub* hub_;
-  // When the beat thread is next due (steady-clock ticks), and the latest
-  // own stalls (end, length), the newest last; at most kStallsKept.
+  // When the beat thread went to sleep and is next due (steady-clock ticks),
+  // and the latest own stalls (end, length), the newest last; at most kStallsKept.
   static constexpr size_t kStallsKept = 32;
   std::atomic<Clock::rep> due_ticks_;
+  std::atomic<Clock::rep> slept_ticks_;
   mutable std::mutex stall_mu_;
   std::deque<std::pair<Clock::time_point, Clock::duration>> stalls_;
   std::thread beat_thread_;

@@ -94,24 +94,28 @@ TEST_F(StatusBoardTest, TheTimeAProcessWasFrozenItselfIsNotCountedAgainstOthers)
   agent.reset();  // agent 5 beats no more
   const Clock::time_point last = *plant->LastHeard(5);
   const Clock::duration base = plant->DeafSince(last);  // zero unless this host stalled the plant meanwhile
-  // GIVEN the plant's own beat thread, due 1 s after agent 5's last status,
-  // woke only 4 s later (the plant was frozen 4 s and heard nothing)...
-  const Clock::time_point woke = last + std::chrono::seconds(5);
-  plant->Woke(last + std::chrono::seconds(1), woke);
-  EXPECT_EQ(plant->DeafSince(last), base + std::chrono::seconds(4));
+  // GIVEN the plant's own beat thread, asleep from 1 s after agent 5's last
+  // status and due 1 s later, woke only 4 s after that (the plant was frozen
+  // at some moment of that sleep and heard nothing)...
+  const Clock::time_point slept = last + std::chrono::seconds(1);
+  const Clock::time_point woke = slept + kBeatPeriod + std::chrono::seconds(4);
+  plant->Woke(slept, slept + kBeatPeriod, woke);
+  // ...THEN its whole sleep (5 s) is given back: when in it the freeze began is unknown.
+  const Clock::duration sleep = woke - slept;
+  EXPECT_EQ(plant->DeafSince(last), base + sleep);
   EXPECT_EQ(plant->DeafSince(woke - std::chrono::seconds(1)), std::chrono::seconds(1)) << "only the part after `since`";
   EXPECT_EQ(plant->DeafSince(woke), Clock::duration::zero()) << "a stall before `since` does not count";
-  // THEN agent 5's silence counts those 4 s out: 2 s at `woke` + 1 s...
+  // AND agent 5's silence counts those 5 s out: 1 s at `woke` + 1 s...
   EXPECT_EQ(plant->Gone(woke + std::chrono::seconds(1)), "");
   EXPECT_FALSE(Silent(*plant, 5, last, woke + std::chrono::seconds(1)));
   // ...and it is named once it has been silent for the limit of the plant's
-  // own awake time: 7 s + 100 ms after its last status.
-  const Clock::time_point named = last + base + std::chrono::seconds(4) + kSilentLimit + milliseconds(100);
+  // own awake time: 8 s + 100 ms after its last status.
+  const Clock::time_point named = last + base + sleep + kSilentLimit + milliseconds(100);
   EXPECT_EQ(plant->Gone(named), "agent 5");
   EXPECT_TRUE(Silent(*plant, 5, last, named));
   // A wake less than kOwnStallSlack late is no stall.
-  plant->Woke(woke + kBeatPeriod, woke + kBeatPeriod + kOwnStallSlack - milliseconds(10));
-  EXPECT_EQ(plant->DeafSince(last), base + std::chrono::seconds(4));
+  plant->Woke(woke, woke + kBeatPeriod, woke + kBeatPeriod + kOwnStallSlack - milliseconds(10));
+  EXPECT_EQ(plant->DeafSince(last), base + sleep);
 }
 
 TEST_F(StatusBoardTest, AProcessThatSaidDoneMayLeave) {

@@ -749,7 +749,7 @@ if [ -n "$victim" ] && [ $rc -eq 3 ] && grep -q "swarm run: the run is DEGRADED:
    ! grep -qE "${L}swarm_[a-z]+: failed:" "$tmp/frozen12/logs/"*.log; then
   ok "an agent frozen 12 s at 1x real time rejoins, not failed by its own watchdog: exit 3 ($(lost_and_back_of "$tmp/frozen12.log"))"
 else
-  bad "agent frozen 12 s at 1x (pid ${victim:-not found}): exit $rc; $(grep -hE 'failed:|^swarm run:' "$tmp/frozen12.log" "$tmp/frozen12/logs/"*.log 2>/dev/null | tail -n 3 | cut -c1-300)"
+  bad "agent frozen 12 s at 1x (pid ${victim:-not found}): exit $rc; $(grep -hE 'failed:|^swarm run:' "$tmp/frozen12.log" "$tmp/frozen12/logs/"*.log 2>/dev/null | tail -n 3 | cut -c1-300); agent 3: $(grep -E 'own stall|silent for|gone' "$tmp/frozen12/logs/agent3.log" | head -n 4 | cut -c1-200 | tr '\n' ' ')"
 fi
 
 # 9h. Real time: kill -9 of agent 3 mid-run. The run goes on without it (the
@@ -825,7 +825,7 @@ if [ $rc -eq 3 ] && grep -q "swarm run: agent 3 restarted" "$tmp/rtre.log" && [ 
    ! grep -q "beyond the actuator limits" "$tmp/rtre/logs/plant.log"; then
   ok "real time, --restart-agents: agent 3 killed -9, restarted, back ($(lost_and_back_of "$tmp/rtre.log" || echo "$lost_and_back")), controlling at the horizon, no command cut by the plant; exit 3"
 else
-  bad "--restart-agents: exit $rc, vehicle 3 at the end: $tail_ok; plant: $(grep 'actuator' "$tmp/rtre/logs/plant.log"); $(grep -E '^swarm run:' "$tmp/rtre.log" | tail -n 3)"
+  bad "--restart-agents: exit $rc, vehicle 3 at the end: $tail_ok, lost and back: $lost_and_back; plant: $(grep -E 'actuator|vehicle 3 (lost|back)' "$tmp/rtre/logs/plant.log" | tr '\n' ' '); $(grep -E '^swarm run:' "$tmp/rtre.log" | tail -n 3)"
 fi
 
 # 9d. kill -9 of the plant, the leader and the monitor under the launcher:
