@@ -147,9 +147,11 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>CLIENT</discoveryProtocol>
-            <!-- A host that drops off the network is noticed after 3 s
-                 (default 20 s), so the processes waiting for it can name it. -->
-            <leaseDuration><sec>3</sec></leaseDuration>
+            <!-- Lease 1 h, as on one host (swarm_loopback): Fast DDS 2.9.1's
+                 lease race (PDP.cpp:1140) aborted an agent across hosts too.
+                 A host that drops off the network is named by its processes'
+                 silence (3 s without a sample or a status heartbeat). -->
+            <leaseDuration><sec>3600</sec></leaseDuration>
             <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
             <discoveryServersList>
               <!-- Prefix of server id 0 (fastdds discovery -i 0). Address and
@@ -191,8 +193,8 @@
                After discovery, endpoints talk unicast (avoid_builtin_multicast). -->
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
-            <!-- As for the discovery-server client: a lost host is noticed after 3 s. -->
-            <leaseDuration><sec>3</sec></leaseDuration>
+            <!-- As for the discovery-server client: lease 1 h, a lost host is named by its silence. -->
+            <leaseDuration><sec>3600</sec></leaseDuration>
             <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
           <avoid_builtin_multicast>true</avoid_builtin_multicast>
@@ -219,7 +221,8 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
-            <leaseDuration><sec>3</sec></leaseDuration>
+            <!-- As for the discovery-server client: lease 1 h, a lost host is named by its silence. -->
+            <leaseDuration><sec>3600</sec></leaseDuration>
             <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
           <avoid_builtin_multicast>true</avoid_builtin_multicast>

@@ -129,8 +129,19 @@ expect_identical() {
   if [ "$codes" = "$want_codes" ] && same_as "$name" sim; then
     ok "$what: identical to the in-process engine ($(wall "$name") s wall)"
   else
-    bad "$what: exit codes$codes; identical: $(same_as "$name" sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/$name/logs/plant.log")"
+    bad "$what: exit codes$codes; identical: $(same_as "$name" sim && echo yes || echo no); plant: $(tail -n 2 "$tmp/$name/logs/plant.log")$(unexpected_exits "$name" "$codes" "$want_codes")"
   fi
+}
+# The last lines of the log of each process that did not exit as wanted
+# (monitor plant leader agent1 ... in the order of `run`'s codes).
+unexpected_exits() {
+  local name=$1 codes=($2) want=($3) roles=(monitor plant leader agent1 agent2 agent3 agent4 agent5) k
+  for k in "${!codes[@]}"; do
+    [ "${codes[$k]}" = "${want[$k]:-}" ] && continue
+    local log="$tmp/$name/logs/${roles[$k]}.log"
+    [ -f "$log" ] || log=$(ls "$tmp/$name/logs/"agent3*.log 2>/dev/null | head -n 1)
+    printf '\n  %s exited %s; its log ends: %s' "${roles[$k]}" "${codes[$k]}" "$(tail -n 4 "$log" 2>/dev/null | cut -c1-300 | tr '\n' ' ')"
+  done
 }
 all8=" 0 0 0 0 0 0 0 0"
 
