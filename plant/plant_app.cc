@@ -283,7 +283,6 @@ void PlantApp::NoteLosses(Clock::time_point now) {
     const bool writer_left = command_subs_[layout_.GroupOf(id)]->gone();
     if (!writer_left && silent <= loss_silence_s_) continue;
     lost_[i] = 1;
-    ++losses_;
     ++losses_of_[i];
     std::ostringstream o;
     o << "plant: vehicle " << id << " lost at step " << step_ << " (t = " << step_ * s_.scenario.timing.control_period_s
@@ -404,7 +403,7 @@ int PlantApp::Run() {
     }
   }
   const uint64_t missed = total(missed_);
-  const uint64_t losses = losses_;
+  const uint64_t losses = std::accumulate(losses_of_.begin(), losses_of_.end(), uint64_t{0});
   std::vector<float> step_us = step_us_;
   lock.unlock();
   uint64_t retries = clock_pub_->retries(), failed_writes = clock_pub_->failures() + fleet_pub_->failures();

@@ -86,7 +86,6 @@ class PlantApp {
   std::string failure_;
   std::vector<uint64_t> missed_;  // per vehicle, published with its state (rejected, late: gate_)
   std::vector<char> lost_;        // real time: its agent counts as lost (published with its state)
-  uint64_t losses_ = 0;
   std::vector<uint32_t> losses_of_;  // per vehicle: times counted lost (published with its state)
   double loss_silence_s_ = 0.0;
   std::chrono::milliseconds patience_{5000};  // runtime::WritePatience

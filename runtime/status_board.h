@@ -149,8 +149,9 @@ class StatusBoard {
   // ending at `now`.
   void Woke(Clock::time_point slept, Clock::time_point due, Clock::time_point now);
   // How long this process was deaf (its own stalls, kOwnStallSlack) after
-  // `since`: the part of each stall after `since`, plus how long its beat
-  // thread is overdue at this moment (a stall in progress, or just over).
+  // `since`: the part of each stall after `since`, plus, when its beat
+  // thread is overdue at this moment (a stall in progress, or just over),
+  // its sleep since then.
   Clock::duration DeafSince(Clock::time_point since) const;
   // The processes this one depends on (status ids); Gone() watches them.
   void Watch(std::vector<uint32_t> ids);

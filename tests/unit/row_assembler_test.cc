@@ -118,12 +118,18 @@ TEST(RowAssemblerTest, AStepAtWhichNobodyControlsIsARowOfInactiveSamples) {
   EXPECT_EQ(out[2].links[0].mode, static_cast<uint8_t>(core::VehicleMode::kFrozen));
 }
 
+// Vehicle 1 sends every step through `last`; vehicle 2 only step 0 (its
+// agent then dies, freezes or restarts).
+void SilentAfterStep0(RowAssembler& rows, uint64_t last) {
+  for (uint64_t k = 0; k <= last; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(k)), V::kAccepted);
+  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0.0, Sample(20)), V::kAccepted);
+}
+
 TEST(RowAssemblerTest, ALossSeenInTheStatesMarksTheRowsFromTheLastTelemetryAndEndsWhenTheyAreBack) {
   // Real time: vehicle 2's agent sent step 0 and died; the plant's states
   // say it lost at step 3 and back at step 5.
   RowAssembler rows(2, 6, kPerfect, 0.01);
-  for (uint64_t k = 0; k <= 6; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(k)), V::kAccepted);
-  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0.0, Sample(20)), V::kAccepted);
+  ASSERT_NO_FATAL_FAILURE(SilentAfterStep0(rows, 6));
   for (uint64_t k = 0; k <= 4; ++k) rows.PlantSays(1, k, /*lost=*/k >= 3, /*losses=*/k >= 3 ? 1 : 0);
   rows.PlantSays(1, 5, false, 1);
   for (uint64_t k = 5; k <= 6; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
@@ -143,8 +149,7 @@ TEST(RowAssemblerTest, ALossThatBeganAndEndedBetweenTwoStatesIsSeenInTheirCount)
   // lost, only the count does. The rows since its last telemetry are its
   // loss, not incomplete, and the loss is reported.
   RowAssembler rows(2, 6, kPerfect, 0.01);
-  for (uint64_t k = 0; k <= 6; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(k)), V::kAccepted);
-  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0.0, Sample(20)), V::kAccepted);
+  ASSERT_NO_FATAL_FAILURE(SilentAfterStep0(rows, 6));
   for (uint64_t k = 0; k <= 3; ++k) rows.PlantSays(1, k, false, 0);
   rows.PlantSays(1, 4, false, 1);
   for (uint64_t k = 4; k <= 6; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
@@ -174,8 +179,7 @@ TEST(RowAssemblerTest, ALossLearntAfterItsRowsWereFinalLeavesThemIncompleteAndIs
   // count the loss: rows 1-3 were final without vehicle 2 (incomplete); the
   // loss is named from the plant's step, and no later row is marked lost.
   RowAssembler rows(2, 8, kPerfect, 0.01);
-  for (uint64_t k = 0; k <= 8; ++k) ASSERT_EQ(rows.Offer(0, 1, k, true, 0.01 * k, Sample(k)), V::kAccepted);
-  ASSERT_EQ(rows.Offer(1, 2, 0, true, 0.0, Sample(20)), V::kAccepted);
+  ASSERT_NO_FATAL_FAILURE(SilentAfterStep0(rows, 8));
   for (uint64_t k = 4; k <= 6; ++k) ASSERT_EQ(rows.Offer(1, 2, k, true, 0.01 * k, Sample(20 + k)), V::kAccepted);
   EXPECT_EQ(rows.TakeFinal().size(), 4u);  // 0, 4, 5, 6
   EXPECT_EQ(rows.incomplete(), 3u);
