@@ -40,11 +40,20 @@ std::string Num(double v, int digits = 4) {
   return b;
 }
 
+// The column of signal s, axis a in a plotted vehicle's file (the layout of
+// both plot/full_<k>.csv and plot/steady_<k>.csv, with their own signals,
+// and of vehicle 1 in timeseries.csv):
+// gnuplot's c(1, s, a). Figures name it as a number: `using 1:8` is read
+// straight from the parsed line, while `using 1:(column(c(1,2,0)))`
+// evaluates an expression per point (and gnuplot arms its SIGFPE handler
+// for each one), which was a quarter of the paper report's time.
+int PlotColumn(size_t signal, int axis) { return 2 + static_cast<int>(signal) * 3 + axis; }
+
 // Three stacked panels (x, y, z) of one signal for every vehicle. `file` is
-// a gnuplot expression of i naming vehicle i's data file, `column` the
-// column function of that file's layout (vehicle 1 of it).
+// a gnuplot expression of i naming vehicle i's data file; `signal` the
+// signal's index in that file's layout.
 std::string AxisPanels(const std::string& png, const std::string& title, size_t signal, const std::string& ylabel,
-                       int n, const std::string& file, const std::string& column = "c") {
+                       int n, const std::string& file) {
   std::ostringstream g;
   g << "set output '" << png << "'\n"
     << "set multiplot layout 3,1 title '" << title << "'\n";
@@ -52,8 +61,8 @@ std::string AxisPanels(const std::string& png, const std::string& title, size_t 
   for (int a = 0; a < 3; ++a) {
     g << "set ylabel '" << ylabel << " " << axes[a] << "'\n"
       << (a == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n")
-      << "plot for [i=1:" << n << "] " << file << " using 1:(column(" << column << "(1," << signal << "," << a
-      << "))) with lines lw 1.2 title (" << a << " == 0 ? sprintf('UAV %d', ids[i]) : '')\n";
+      << "plot for [i=1:" << n << "] " << file << " using 1:" << PlotColumn(signal, a)
+      << " with lines lw 1.2 title (" << a << " == 0 ? sprintf('UAV %d', ids[i]) : '')\n";
   }
   g << "unset multiplot\n";
   return g.str();
@@ -287,26 +296,30 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     << "m = int(STATS_records / 10)\nm = m < 1 ? 1 : m\n";
   // Fig. 4: desired (black) and achieved trajectories, markers every tenth of the run.
   std::ostringstream f3, top;
+  // Columns of north, east and down of p and p^d (altitude is -down).
+  const auto xyz = [](SignalId sig, bool three_d) {
+    const size_t k = Index(sig);
+    std::string u = std::to_string(PlotColumn(k, 0)) + ":" + std::to_string(PlotColumn(k, 1));
+    return three_d ? u + ":(-$" + std::to_string(PlotColumn(k, 2)) + ")" : u;
+  };
+  const std::string pd3 = xyz(SignalId::pd_m, true), p3 = xyz(SignalId::p_m, true);
+  const std::string pd2 = xyz(SignalId::pd_m, false), p2 = xyz(SignalId::p_m, false);
   f3 << "set output 'fig4_trajectory_3d.png'\n"
      << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
      << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
      << "set view 60, 30\n"
-     << "splot for [i=1:" << m << "] full(i)"
-     << " using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with lines lc black notitle, \\\n"
-     << "      for [i=1:" << m << "] full(i)"
-     << " using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
-     << "      for [i=1:" << m << "] full(i)"
-     << " every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))):(-column(c(1,sig_pd,2))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-     << "      for [i=1:" << m << "] full(i)"
-     << " every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))):(-column(c(1,sig_p,2))) with points pt 3 ps 1.5 lc i notitle\n"
+     << "splot for [i=1:" << m << "] full(i) using " << pd3 << " with lines lc black notitle, \\\n"
+     << "      for [i=1:" << m << "] full(i) using " << p3 << " with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
+     << "      for [i=1:" << m << "] full(i) every m using " << pd3 << " with points pt 4 ps 1.5 lc black notitle, \\\n"
+     << "      for [i=1:" << m << "] full(i) every m using " << p3 << " with points pt 3 ps 1.5 lc i notitle\n"
      << "unset title\n";
   top << "set output 'fig4_trajectory_top.png'\n"
       << "set title 'Fig. 4 (top view): desired (black, squares) and achieved (colour, *)'\n"
       << "set xlabel 'north [m]'\nset ylabel 'east [m]'\n"
-      << "plot for [i=1:" << m << "] full(i) using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with lines lc black notitle, \\\n"
-      << "     for [i=1:" << m << "] full(i) using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
-      << "     for [i=1:" << m << "] full(i) every m using (column(c(1,sig_pd,0))):(column(c(1,sig_pd,1))) with points pt 4 ps 1.5 lc black notitle, \\\n"
-      << "     for [i=1:" << m << "] full(i) every m using (column(c(1,sig_p,0))):(column(c(1,sig_p,1))) with points pt 3 ps 1.5 lc i notitle\n"
+      << "plot for [i=1:" << m << "] full(i) using " << pd2 << " with lines lc black notitle, \\\n"
+      << "     for [i=1:" << m << "] full(i) using " << p2 << " with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
+      << "     for [i=1:" << m << "] full(i) every m using " << pd2 << " with points pt 4 ps 1.5 lc black notitle, \\\n"
+      << "     for [i=1:" << m << "] full(i) every m using " << p2 << " with points pt 3 ps 1.5 lc i notitle\n"
       << "unset title\n";
   figures.push_back({2.0 * fm * fr, f3.str()});
   figures.push_back({2.0 * fm * fr, top.str()});
@@ -314,9 +327,9 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   figures.push_back({3.0 * fm * fr, AxisPanels("fig6_coupled_errors.png", "Fig. 6: coupled errors e^c (Eq. 46)", Index(SignalId::ec_m), "e^c [m]", m, file)});
   figures.push_back({3.0 * fm * fr, AxisPanels("fig7_control.png", "Fig. 7: controller output tau = tau_s + tau_f", Index(SignalId::tau_mps2), "tau [m/s^2]", m, file)});
   figures.push_back({3.0 * fm * fr, AxisPanels("sliding.png", "Sliding variable s", Index(SignalId::s), "s", m, file)});
-  figures.push_back({3.0 * fm * sr, AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", m, steady, "cs")});
+  figures.push_back({3.0 * fm * sr, AxisPanels("fig5_errors_steady.png", "Position errors in the steady window", 0, "e [m]", m, steady)});
   figures.push_back({3.0 * fm * sr, AxisPanels("fig7_control_steady.png", "Controller output in the steady window (every control step)", 1,
-                                               "tau [m/s^2]", m, steady, "cs")});
+                                               "tau [m/s^2]", m, steady)});
   const NetworkFigures& nf = s.network;
   if (nf.impaired) {
     // The live graph over time (step lines) and the timeline of events.
@@ -458,8 +471,8 @@ void WriteComparison(const std::string& out, const std::vector<ComparedRun>& run
     p << "plot ";
     for (size_t k = 0; k < runs.size(); ++k) {
       const std::string csv = std::filesystem::absolute(runs[k].dir + "/timeseries.csv").string();
-      p << (k ? ", \\\n     " : "") << "'" << csv << "' using 1:(column(c(1," << Index(signal) << "," << axis
-        << "))) with lines lw 1.2 title '" << runs[k].label << "'";
+      p << (k ? ", \\\n     " : "") << "'" << csv << "' using 1:" << PlotColumn(Index(signal), axis)
+        << " with lines lw 1.2 title '" << runs[k].label << "'";
     }
     return p.str() + "\n";
   };
