@@ -22,10 +22,12 @@
 namespace swarm::engine {
 namespace {
 
-// gnuplot column of (vehicle i from 1, signal s, axis a) in timeseries.csv.
-// gnuplot's column of signal s (SignalId), axis a of vehicle i in plot/full_<i>.csv.
-// Each signal's index is a gnuplot variable too: sig_p = 0, sig_pd = 1, ...
 constexpr int kMaxPlotted = 16;
+
+// report.gp's gnuplot function c(1, s, a): the column of signal s
+// (SignalId), axis a of vehicle 1 in timeseries.csv and in plot/full_<k>.bin.
+// Each signal's index is a gnuplot variable too: sig_p = 0, sig_pd = 1, ...
+// (for users' own figures; the report's name columns by number, PlotColumn).
 
 std::string ColumnFunction() {
   std::string f = "c(i, s, a) = 2 + s * 3 + a\n";
@@ -41,7 +43,7 @@ std::string Num(double v, int digits = 4) {
 }
 
 // The column of signal s, axis a in a plotted vehicle's file (the layout of
-// both plot/full_<k>.csv and plot/steady_<k>.csv, with their own signals,
+// both plot/full_<k>.bin and plot/steady_<k>.bin, with their own signals,
 // and of vehicle 1 in timeseries.csv):
 // gnuplot's c(1, s, a). Figures name it as a number: `using 1:8` is read
 // straight from the parsed line, while `using 1:(column(c(1,2,0)))`
@@ -204,11 +206,13 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
                  const Summary& s, const ReportTrace& trace) {
   if (trace.t().empty()) throw std::invalid_argument("report: no records");
   const int n = trace.vehicles();
-  // gnuplot parses every column of a file for each curve it draws, so one
-  // wide file made a 50-vehicle report take minutes: each vehicle gets its own
-  // small files, plot/full_<i>.csv (the whole run at about 1000 rows, the 27
-  // signals of timeseries.csv) and plot/steady_<i>.csv (the steady window at
-  // every control step: t, e, tau), at 9 significant digits.
+  // gnuplot reads a file once per curve, so one wide file made a 50-vehicle
+  // report take minutes: each plotted vehicle gets its own small files,
+  // plot/full_<k>.bin (the whole run at about 1000 rows: t and the signals of
+  // timeseries.csv) and plot/steady_<k>.bin (the steady window at every
+  // control step: t, e, tau), as little-endian doubles, which gnuplot reads
+  // without parsing text (a third of the report's time with 16 vehicles
+  // when they were CSV, and the formatting of them another tenth).
   MakeDirectories(dir + "/plot");
   // A figure with a hundred curves shows nothing and takes gnuplot seconds
   // per figure: the per-vehicle figures draw at most kMaxPlotted vehicles,
@@ -216,14 +220,16 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   // among them (the metrics table below has every vehicle).
   const std::vector<int> shown = PlottedVehicles(s, n);
   const int m = static_cast<int>(shown.size());
-  const auto cells = [](std::ostringstream& out, const core::Vec3& x) {
-    char cell[24];
-    for (int a = 0; a < 3; ++a) {
-      std::snprintf(cell, sizeof cell, ",%.9g", x[a]);
-      out << cell;
-    }
+  const auto number = [](std::string& out, double x) {
+    uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    char bytes[8];
+    for (int b = 0; b < 8; ++b) bytes[b] = static_cast<char>((bits >> (8 * b)) & 0xff);
+    out.append(bytes, 8);
   };
-  char num[32];
+  const auto cells = [&number](std::string& out, const core::Vec3& x) {
+    for (int a = 0; a < 3; ++a) number(out, x[a]);
+  };
   std::string read_back;  // the vehicles drawn from timeseries.csv
   size_t full_rows = 0, steady_rows = 0;  // of the plotted vehicles' files, at most
   for (int k = 0; k < m; ++k) {
@@ -241,42 +247,37 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     const size_t rows = t->size();
     const size_t stride = std::max<size_t>(1, rows / 1000);
     size_t steady_rows_k = 0;
-    std::ostringstream full, window;
-    full << "t";
-    for (const SignalInfo& sig : kSignals) full << "," << sig.column << "_x," << sig.column << "_y," << sig.column << "_z";
-    full << "\n";
-    window << "t,e_x,e_y,e_z,tau_x,tau_y,tau_z\n";
+    std::string full, window;
     for (size_t r = 0; r < rows; ++r) {
       const VehicleSample& v = (*samples)[r];
-      std::snprintf(num, sizeof num, "%.17g", (*t)[r]);
       if (r % stride == 0 || r + 1 == rows) {
-        full << num;
+        number(full, (*t)[r]);
         for (const SignalInfo& sig : kSignals) cells(full, v.*sig.field);
-        full << "\n";
       }
       if ((*t)[r] < s.steady_from_s - 1e-9) continue;
       ++steady_rows_k;
-      window << num;
+      number(window, (*t)[r]);
       cells(window, v.e_m);
       cells(window, v.tau_mps2);
-      window << "\n";
     }
-    WriteFileAtomically(dir + "/plot/full_" + std::to_string(k + 1) + ".csv", full.str());
-    WriteFileAtomically(dir + "/plot/steady_" + std::to_string(k + 1) + ".csv", window.str());
+    WriteFileAtomically(dir + "/plot/full_" + std::to_string(k + 1) + ".bin", full);
+    WriteFileAtomically(dir + "/plot/steady_" + std::to_string(k + 1) + ".bin", window);
     full_rows = std::max(full_rows, (rows + stride - 1) / stride);
     steady_rows = std::max(steady_rows, steady_rows_k);
   }
-  const std::string file = "full(i)", steady = "steady(i)";
+  // A file's records: its columns (docs/output-format.md), native to gnuplot.
+  const std::string full_format = " binary format='%" + std::to_string(1 + 3 * kSignalCount) + "double' endian=little";
+  const std::string file = "full(i)" + full_format, steady = "steady(i) binary format='%7double' endian=little";
   const double horizon = s.horizon_s;
   std::ostringstream g;
-  g << "# Figures of the run, from plot/full_<k>.csv and plot/steady_<k>.csv of the k-th plotted vehicle,\n"
+  g << "# Figures of the run, from plot/full_<k>.bin and plot/steady_<k>.bin of the k-th plotted vehicle,\n"
     << "# vehicle ids[k] (columns: docs/output-format.md).\n"
     << "set datafile separator ','\n"
     << "set key outside right top\n"
     << "set grid\n"
     << ColumnFunction()
-    << "full(i) = sprintf('plot/full_%d.csv', i)\n"
-    << "steady(i) = sprintf('plot/steady_%d.csv', i)\n"
+    << "full(i) = sprintf('plot/full_%d.bin', i)\n"
+    << "steady(i) = sprintf('plot/steady_%d.bin', i)\n"
     << "set terminal pngcairo size 1100,800 font ',10'\n"
     << "array ids[" << m << "] = [";
   for (int k = 0; k < m; ++k) g << (k ? "," : "") << shown[static_cast<size_t>(k)] + 1;
@@ -292,7 +293,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   g << "cs(i, s, a) = 2 + (i - 1) * 6 + s * 3 + a\n"
     << "if (!exists(\"part\")) part = 0\n"
     // Fig. 4's markers: every tenth of the run.
-    << "stats full(1) using 1 nooutput\n"
+    << "stats full(1)" << full_format << " using 1 nooutput\n"
     << "m = int(STATS_records / 10)\nm = m < 1 ? 1 : m\n";
   // Fig. 4: desired (black) and achieved trajectories, markers every tenth of the run.
   std::ostringstream f3, top;
@@ -308,18 +309,18 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
      << "set title 'Fig. 4: desired (black, squares) and achieved (colour, *) trajectories'\n"
      << "set xlabel 'north [m]'\nset ylabel 'east [m]'\nset zlabel 'altitude [m]' rotate\n"
      << "set view 60, 30\n"
-     << "splot for [i=1:" << m << "] full(i) using " << pd3 << " with lines lc black notitle, \\\n"
-     << "      for [i=1:" << m << "] full(i) using " << p3 << " with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
-     << "      for [i=1:" << m << "] full(i) every m using " << pd3 << " with points pt 4 ps 1.5 lc black notitle, \\\n"
-     << "      for [i=1:" << m << "] full(i) every m using " << p3 << " with points pt 3 ps 1.5 lc i notitle\n"
+     << "splot for [i=1:" << m << "] " << file << " using " << pd3 << " with lines lc black notitle, \\\n"
+     << "      for [i=1:" << m << "] " << file << " using " << p3 << " with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
+     << "      for [i=1:" << m << "] " << file << " every m using " << pd3 << " with points pt 4 ps 1.5 lc black notitle, \\\n"
+     << "      for [i=1:" << m << "] " << file << " every m using " << p3 << " with points pt 3 ps 1.5 lc i notitle\n"
      << "unset title\n";
   top << "set output 'fig4_trajectory_top.png'\n"
       << "set title 'Fig. 4 (top view): desired (black, squares) and achieved (colour, *)'\n"
       << "set xlabel 'north [m]'\nset ylabel 'east [m]'\n"
-      << "plot for [i=1:" << m << "] full(i) using " << pd2 << " with lines lc black notitle, \\\n"
-      << "     for [i=1:" << m << "] full(i) using " << p2 << " with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
-      << "     for [i=1:" << m << "] full(i) every m using " << pd2 << " with points pt 4 ps 1.5 lc black notitle, \\\n"
-      << "     for [i=1:" << m << "] full(i) every m using " << p2 << " with points pt 3 ps 1.5 lc i notitle\n"
+      << "plot for [i=1:" << m << "] " << file << " using " << pd2 << " with lines lc black notitle, \\\n"
+      << "     for [i=1:" << m << "] " << file << " using " << p2 << " with lines lw 1.5 lc i title sprintf('UAV %d', ids[i]), \\\n"
+      << "     for [i=1:" << m << "] " << file << " every m using " << pd2 << " with points pt 4 ps 1.5 lc black notitle, \\\n"
+      << "     for [i=1:" << m << "] " << file << " every m using " << p2 << " with points pt 3 ps 1.5 lc i notitle\n"
       << "unset title\n";
   figures.push_back({2.0 * fm * fr, f3.str()});
   figures.push_back({2.0 * fm * fr, top.str()});

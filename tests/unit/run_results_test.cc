@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -163,6 +164,67 @@ TEST(ReportTraceTest, AVehicleTheTraceLacksIsDrawnFromTimeseriesCsvTheSame) {
             std::string::npos);
   fs::remove_all(dir_records);
   fs::remove_all(dir_trace);
+}
+
+// Little-endian doubles, as docs/output-format.md says (what gnuplot's
+// `endian=little` reads on any host).
+std::vector<double> Doubles(const std::string& bytes) {
+  std::vector<double> out(bytes.size() / 8);
+  for (size_t k = 0; k < out.size(); ++k) {
+    uint64_t bits = 0;
+    for (int b = 0; b < 8; ++b) bits |= static_cast<uint64_t>(static_cast<unsigned char>(bytes[8 * k + b])) << (8 * b);
+    std::memcpy(&out[k], &bits, sizeof bits);
+  }
+  return out;
+}
+
+TEST(ReportTest, PlotFilesHoldTheRecordsExactlyAsRowsOfDoubles) {
+  // GIVEN a 3-vehicle run of 2 s at 100 Hz (201 records)
+  GenerateOptions g;
+  g.vehicles = 3;
+  g.horizon_s = 2.0;
+  const LoadedScenario s = LoadScenarioText(GenerateScenario(g), "generated_3");
+  const std::vector<StepRecord> records = Records(s);
+  const std::string dir = TempDir("report_binary");
+  const Summary sum = WriteRunResults(dir, s, records, SummaryOptions(), Json::object());
+  // WHEN its report is drawn
+  WriteReport(dir, "t", "d", sum, records);
+  // THEN plot/full_<k>.bin has every record (fewer than 1000: no stride) as
+  // t and the 10 signals' 30 cells in timeseries.csv's order, bit for bit
+  constexpr size_t kFull = 1 + 3 * kSignalCount;
+  ASSERT_EQ(kFull, 31u);
+  for (int k = 1; k <= 3; ++k) {
+    const std::vector<double> full = Doubles(Slurp(dir + "/plot/full_" + std::to_string(k) + ".bin"));
+    ASSERT_EQ(full.size(), records.size() * kFull) << k;
+    for (size_t r = 0; r < records.size(); ++r) {
+      const VehicleSample& v = records[r].vehicles[static_cast<size_t>(k - 1)];
+      ASSERT_EQ(full[r * kFull], records[r].t_s) << r;
+      for (size_t sig = 0; sig < kSignalCount; ++sig) {
+        for (int a = 0; a < 3; ++a) ASSERT_EQ(full[r * kFull + 1 + 3 * sig + a], SignalOf(v, sig)[a]) << r << " " << sig;
+      }
+    }
+    // AND plot/steady_<k>.bin the steady window's records as t, e, tau
+    const std::vector<double> steady = Doubles(Slurp(dir + "/plot/steady_" + std::to_string(k) + ".bin"));
+    size_t row = 0;
+    for (const StepRecord& r : records) {
+      if (r.t_s < sum.steady_from_s - 1e-9) continue;
+      ASSERT_LT(row * 7 + 6, steady.size());
+      const VehicleSample& v = r.vehicles[static_cast<size_t>(k - 1)];
+      const double want[7] = {r.t_s, v.e_m[0], v.e_m[1], v.e_m[2], v.tau_mps2[0], v.tau_mps2[1], v.tau_mps2[2]};
+      for (int c = 0; c < 7; ++c) ASSERT_EQ(steady[row * 7 + static_cast<size_t>(c)], want[c]) << row << " " << c;
+      ++row;
+    }
+    EXPECT_GT(row, 0u);
+    EXPECT_EQ(steady.size(), row * 7);
+  }
+  // AND report.gp reads them as such, and gnuplot drew every figure
+  const std::string gp = Slurp(dir + "/report.gp");
+  EXPECT_NE(gp.find("binary format='%31double' endian=little"), std::string::npos);
+  EXPECT_NE(gp.find("binary format='%7double' endian=little"), std::string::npos);
+  for (const char* png : {"fig4_trajectory_3d.png", "fig5_errors.png", "fig7_control_steady.png", "sliding.png"}) {
+    EXPECT_GT(fs::file_size(dir + "/" + png), 10000u) << png;
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
