@@ -104,10 +104,12 @@ MonitorApp::~MonitorApp() {
 }
 
 runlog::Record* MonitorApp::NewRecord(const char* rejected) {
-  record_.Clear();
-  record_.set_wall_s(std::chrono::duration<double>(Clock::now() - started_).count());
-  if (rejected != nullptr) record_.set_rejected(rejected);
-  return &record_;
+  record_ = nullptr;
+  arena_.Reset();  // keeps its first block: no allocation per record
+  record_ = google::protobuf::Arena::CreateMessage<runlog::Record>(&arena_);
+  record_->set_wall_s(std::chrono::duration<double>(Clock::now() - started_).count());
+  if (rejected != nullptr) record_->set_rejected(rejected);
+  return record_;
 }
 
 void MonitorApp::LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected) {
@@ -125,7 +127,7 @@ void MonitorApp::LogTelemetry(const msg::Telemetry& m, const engine::VehicleSamp
   t->set_messages_delivered(m.messages_delivered());
   t->set_messages_lost(m.messages_lost());
   t->set_messages_late(m.messages_late());
-  log_->Write(&record_);
+  log_->Write(record_);
 }
 
 void MonitorApp::OnFleet(const msg::FleetState& m) {
@@ -169,7 +171,7 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
   v->set_held_bank_rad(m.held_bank_rad());
   v->set_lost(m.lost());
   v->set_losses(m.losses());
-  log_->Write(&record_);
+  log_->Write(record_);
   log_lock.unlock();
   if (why != nullptr) {
     ++rejected_[i];
@@ -194,7 +196,7 @@ void MonitorApp::OnStatus(const msg::Status& st) {
     r->set_role(st.role());
     r->set_state(st.state());
     r->set_message(st.message().to_string());
-    log_->Write(&record_);
+    log_->Write(record_);
   }
   cv_.notify_all();
 }

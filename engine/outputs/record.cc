@@ -51,7 +51,10 @@ void WriteCsvRow(std::ostream& out, const StepRecord& r) {
   // Shortest round-trip form (std::to_chars): strtod reads back the very
   // same double, in about a third of the bytes and a tenth of the time of
   // printf's %.17g.
-  std::string line(r.vehicles.size() * kColumnsPerVehicle * 25 + 32, '\0');
+  // One buffer per thread, grown once: a row of 100 vehicles is 77 kB, and
+  // allocating and zeroing it per row showed in the monitor's profile.
+  thread_local std::string line;
+  line.resize(std::max(line.size(), r.vehicles.size() * kColumnsPerVehicle * 25 + 32));
   char* p = line.data();
   char* const end = line.data() + line.size();
   p = std::to_chars(p, end, r.t_s).ptr;
