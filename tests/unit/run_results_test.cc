@@ -34,6 +34,13 @@ std::string Slurp(const std::string& path) {
   return s.str();
 }
 
+LoadedScenario Generated(int vehicles, double horizon_s) {
+  GenerateOptions g;
+  g.vehicles = vehicles;
+  g.horizon_s = horizon_s;
+  return LoadScenarioText(GenerateScenario(g), "generated_" + std::to_string(vehicles));
+}
+
 std::vector<StepRecord> Records(const LoadedScenario& s) {
   Engine eng(s.scenario);
   std::vector<StepRecord> records;
@@ -129,10 +136,7 @@ TEST(ReportTraceTest, KeepsEveryVehicleUpToSixteenElseSixteenSpreadOverTheIds) {
 TEST(ReportTraceTest, AVehicleTheTraceLacksIsDrawnFromTimeseriesCsvTheSame) {
   // GIVEN 20 vehicles, a full-rate timeseries.csv and a trace that lacks
   // the vehicle of the largest tail error, which the report always draws
-  GenerateOptions g;
-  g.vehicles = 20;
-  g.horizon_s = 2.0;
-  const LoadedScenario s = LoadScenarioText(GenerateScenario(g), "generated_20");
+  const LoadedScenario s = Generated(20, 2.0);
   const std::vector<StepRecord> records = Records(s);
   const std::string dir_records = TempDir("report_records"), dir_trace = TempDir("report_trace");
   const Summary sum = WriteRunResults(dir_records, s, records, SummaryOptions(), Json::object());
@@ -180,10 +184,7 @@ std::vector<double> Doubles(const std::string& bytes) {
 
 TEST(ReportTest, PlotFilesHoldTheRecordsExactlyAsRowsOfDoubles) {
   // GIVEN a 3-vehicle run of 2 s at 100 Hz (201 records)
-  GenerateOptions g;
-  g.vehicles = 3;
-  g.horizon_s = 2.0;
-  const LoadedScenario s = LoadScenarioText(GenerateScenario(g), "generated_3");
+  const LoadedScenario s = Generated(3, 2.0);
   const std::vector<StepRecord> records = Records(s);
   const std::string dir = TempDir("report_binary");
   const Summary sum = WriteRunResults(dir, s, records, SummaryOptions(), Json::object());
