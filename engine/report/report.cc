@@ -24,13 +24,13 @@ namespace {
 
 constexpr int kMaxPlotted = 16;
 
-// report.gp's gnuplot function c(1, s, a): the column of signal s
-// (SignalId), axis a of vehicle 1 in timeseries.csv and in plot/full_<k>.bin.
-// Each signal's index is a gnuplot variable too: sig_p = 0, sig_pd = 1, ...
-// (for users' own figures; the report's name columns by number, PlotColumn).
-
+// report.gp's gnuplot function c(i, s, a): the column of signal s
+// (SignalId), axis a of vehicle i (from 1) in timeseries.csv, and with i = 1
+// in plot/full_<k>.bin. Each signal's index is a gnuplot variable too:
+// sig_p = 0, sig_pd = 1, ... (for users' own figures; the report's name
+// columns by number, PlotColumn).
 std::string ColumnFunction() {
-  std::string f = "c(i, s, a) = 2 + s * 3 + a\n";
+  std::string f = "c(i, s, a) = 2 + (i - 1) * " + std::to_string(kColumnsPerVehicle) + " + s * 3 + a\n";
   for (size_t k = 0; k < kSignalCount; ++k) f += "sig_" + std::string(kSignals[k].column) + " = " + std::to_string(k) + "\n";
   return f;
 }
@@ -290,8 +290,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   // time with 16 vehicles). `gnuplot report.gp` alone draws them all.
   std::vector<std::pair<double, std::string>> figures;  // (points, gnuplot commands)
   const double fm = static_cast<double>(m), fr = static_cast<double>(full_rows), sr = static_cast<double>(steady_rows);
-  g << "cs(i, s, a) = 2 + (i - 1) * 6 + s * 3 + a\n"
-    << "if (!exists(\"part\")) part = 0\n"
+  g << "if (!exists(\"part\")) part = 0\n"
     // Fig. 4's markers: every tenth of the run.
     << "stats full(1)" << full_format << " using 1 nooutput\n"
     << "m = int(STATS_records / 10)\nm = m < 1 ? 1 : m\n";

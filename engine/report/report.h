@@ -13,10 +13,11 @@ namespace swarm::engine {
 
 // Writes DIR/report.md, DIR/report.gp and DIR/fig*.png from the run's
 // records. The figures are drawn from one pair of small files per vehicle
-// (gnuplot reads a file once per curve): DIR/plot/full_<i>.csv (the whole
-// run at about 1000 rows: t and the signals (engine/outputs/signals.h) of vehicle i, named as in
-// timeseries.csv without the vehicle number) and DIR/plot/steady_<i>.csv (the
-// steady window at full rate, to show chattering: t, e, tau). `description`
+// drawn (gnuplot reads a file once per curve), k for the k-th of them:
+// DIR/plot/full_<k>.bin (the whole run at about 1000 rows: t and the
+// signals (engine/outputs/signals.h) in timeseries.csv's order) and
+// DIR/plot/steady_<k>.bin (the steady window at full rate, to show
+// chattering: t, e, tau), little-endian doubles (docs/output-format.md). `description`
 // is a Markdown paragraph under the title. Throws std::runtime_error if
 // gnuplot fails.
 void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
