@@ -104,7 +104,6 @@ MonitorApp::~MonitorApp() {
 }
 
 runlog::Record* MonitorApp::NewRecord(const char* rejected) {
-  record_ = nullptr;
   arena_.Reset();  // keeps its first block: no allocation per record
   record_ = google::protobuf::Arena::CreateMessage<runlog::Record>(&arena_);
   record_->set_wall_s(std::chrono::duration<double>(Clock::now() - started_).count());

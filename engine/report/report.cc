@@ -212,7 +212,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
   // timeseries.csv) and plot/steady_<k>.bin (the steady window at every
   // control step: t, e, tau), as little-endian doubles, which gnuplot reads
   // without parsing text (a third of the report's time with 16 vehicles
-  // when they were CSV, and the formatting of them another tenth).
+  // when they were CSV).
   MakeDirectories(dir + "/plot");
   // A figure with a hundred curves shows nothing and takes gnuplot seconds
   // per figure: the per-vehicle figures draw at most kMaxPlotted vehicles,
@@ -266,7 +266,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     steady_rows = std::max(steady_rows, steady_rows_k);
   }
   // A file's records: its columns (docs/output-format.md), native to gnuplot.
-  const std::string full_format = " binary format='%" + std::to_string(1 + 3 * kSignalCount) + "double' endian=little";
+  const std::string full_format = " binary format='%" + std::to_string(1 + kColumnsPerVehicle) + "double' endian=little";
   const std::string file = "full(i)" + full_format, steady = "steady(i) binary format='%7double' endian=little";
   const double horizon = s.horizon_s;
   std::ostringstream g;
