@@ -139,7 +139,8 @@ class Inbox {
   // the vectors keep their room: no allocation per message.
   void Offer(long sent, long deliver, const T& value) {
     auto it = pending_.end();
-    while (it != pending_.begin() && std::prev(it)->first > deliver) --it;
+    const auto first = pending_.begin() + static_cast<long>(head_);
+    while (it != first && std::prev(it)->first > deliver) --it;
     pending_.insert(it, {deliver, Entry{sent, value}});
   }
   void OfferLost(long due) {
@@ -150,12 +151,14 @@ class Inbox {
   // A new receiver at step r: what was delivered before is gone.
   void Restart(long r) {
     newest_.reset();
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(head_));
+    head_ = 0;
     EraseUpTo(&pending_, r - 1, [](const auto& p) { return p.first; });
     EraseUpTo(&lost_, r - 1, [](long d) { return d; });
   }
   // The newest message delivered by step k, or null.
   const Entry* At(long k, LinkCounts* counts) {
-    size_t used = 0;
+    size_t used = head_;
     for (; used < pending_.size() && pending_[used].first <= k; ++used) {
       const Entry& e = pending_[used].second;
       ++counts->delivered;
@@ -167,7 +170,19 @@ class Inbox {
       newest_ = e;
       used_ = false;
     }
-    pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(used));
+    // The used ones are dropped from the front in bulk, once they are as
+    // many as those left: each entry is moved about once. (A leader's states
+    // come some 24 steps ahead; moving the rest down at every step, 6 kB,
+    // was most of the 7% of an agent process's perf samples at 100 vehicles
+    // that its leader feed took.)
+    head_ = used;
+    if (head_ == pending_.size()) {
+      pending_.clear();
+      head_ = 0;
+    } else if (2 * head_ >= pending_.size()) {
+      pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(head_));
+      head_ = 0;
+    }
     size_t lost = 0;
     while (lost < lost_.size() && lost_[lost] <= k) ++lost;
     counts->lost += lost;
@@ -183,7 +198,8 @@ class Inbox {
     while (n < v->size() && key((*v)[n]) <= last) ++n;
     v->erase(v->begin(), v->begin() + static_cast<long>(n));
   }
-  std::vector<std::pair<long, Entry>> pending_;  // by delivery step, in order
+  std::vector<std::pair<long, Entry>> pending_;  // by delivery step, in order; from head_ on not yet delivered
+  size_t head_ = 0;
   std::vector<long> lost_;                       // would-be delivery steps of lost messages, in order
   std::optional<Entry> newest_;
   bool used_ = false;
