@@ -12,7 +12,13 @@
 //                 [&](const swarm::msg::Clock& clock) { ... });
 //
 // A callback may also take the sample's writer (WriterId: its GUID), to
-// tell one writer's samples from another's on the same topic.
+// tell one writer's samples from another's on the same topic. One that
+// keeps the sample past the call (posts it to a work queue) takes it by
+// rvalue, with the dds::kMoveSamples tag, and moves it instead of copying it:
+// the next take deserializes into a fresh one.
+//
+//   Reader<Batch, BatchPubSubType> r(participant, topic, dds::kMoveSamples,
+//       [&](Batch&& b) { queue.Post([b = std::move(b)] { ... }); });
 #ifndef SWARM_DDS_READER_H_
 #define SWARM_DDS_READER_H_
 
@@ -49,11 +55,16 @@ struct WriterId {
   bool operator!=(const WriterId& o) const { return value != o.value; }
 };
 
+// The tag of a Reader whose callback takes each sample by rvalue.
+struct MoveSamples {};
+inline constexpr MoveSamples kMoveSamples{};
+
 template <class T, class PubSubType>
 class Reader {
  public:
   using Callback = std::function<void(const T&)>;
   using SourcedCallback = std::function<void(const T&, const WriterId&)>;
+  using MovingCallback = std::function<void(T&&)>;
 
   // Throws std::invalid_argument for an empty callback or an unknown profile,
   // std::runtime_error if Fast DDS refuses the topic or the DataReader.
@@ -62,6 +73,16 @@ class Reader {
       : Reader(participant, topic_name, Sourced(std::move(callback)), profile) {}
   Reader(Participant& participant, const std::string& topic_name, SourcedCallback callback,
          const std::string& profile = kStreamReaderProfile)
+      : Reader(participant, topic_name, Taking(std::move(callback)), profile, 0) {}
+  Reader(Participant& participant, const std::string& topic_name, MoveSamples, MovingCallback callback,
+         const std::string& profile = kStreamReaderProfile)
+      : Reader(participant, topic_name, Taking(std::move(callback)), profile, 0) {}
+
+ private:
+  // What the listener calls: the sample is its own, to read or to move from.
+  using TakingCallback = std::function<void(T&, const WriterId&)>;
+  Reader(Participant& participant, const std::string& topic_name, TakingCallback callback, const std::string& profile,
+         int /*the constructor the others delegate to*/)
       : listener_(std::move(callback)), alive_(participant.alive_token()), topic_name_(topic_name) {
     namespace fdds = eprosima::fastdds::dds;
     using eprosima::fastrtps::types::ReturnCode_t;
@@ -87,6 +108,8 @@ class Reader {
     }
   }
 
+
+ public:
   ~Reader() { Close(); }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -124,9 +147,17 @@ class Reader {
     if (!cb) return {};
     return [cb = std::move(cb)](const T& sample, const WriterId&) { cb(sample); };
   }
+  static TakingCallback Taking(SourcedCallback cb) {
+    if (!cb) return {};
+    return [cb = std::move(cb)](T& sample, const WriterId& writer) { cb(sample, writer); };
+  }
+  static TakingCallback Taking(MovingCallback cb) {
+    if (!cb) return {};
+    return [cb = std::move(cb)](T& sample, const WriterId&) { cb(std::move(sample)); };
+  }
 
   struct Listener : public eprosima::fastdds::dds::DataReaderListener {
-    explicit Listener(SourcedCallback cb) : callback(std::move(cb)) {}
+    explicit Listener(TakingCallback cb) : callback(std::move(cb)) {}
 
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
       using eprosima::fastrtps::types::ReturnCode_t;
@@ -163,9 +194,9 @@ class Reader {
       matched_cv.notify_all();
     }
 
-    SourcedCallback callback;
+    TakingCallback callback;
     std::mutex take_mutex;
-    T sample;  // reused by take_next_sample, guarded by take_mutex
+    T sample;  // reused by take_next_sample (moved from by a MovingCallback), guarded by take_mutex
     std::mutex matched_mutex;
     std::condition_variable matched_cv;
     std::atomic<int> matched{0};

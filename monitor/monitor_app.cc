@@ -19,6 +19,13 @@ namespace swarm::monitor {
 using runtime::Clock;
 
 namespace {
+// Straight into the record's own (arena) Vec3: no temporary to copy.
+void ToLog(const msg::Vec3& from, runlog::Vec3* to) {
+  to->set_x(from.x());
+  to->set_y(from.y());
+  to->set_z(from.z());
+}
+
 std::string Seconds(Clock::duration d) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3f", std::chrono::duration<double>(d).count());
@@ -79,20 +86,22 @@ MonitorApp::MonitorApp(const engine::LoadedScenario& scenario, const runtime::Op
   status_->Watch(watched);
   for (size_t g = 0; g < layout_.size(); ++g) {
     telemetry_subs_.push_back(std::make_unique<dds::Reader<msg::TelemetryBatch, msg::TelemetryBatchPubSubType>>(
-        *participant_, dds::TelemetryTopic(layout_.Name(g)),
-        [this, g](const msg::TelemetryBatch& b) {
+        *participant_, dds::TelemetryTopic(layout_.Name(g)), dds::kMoveSamples,
+        [this, g](msg::TelemetryBatch&& b) {
           // Its telemetry is the agent process's heartbeat: on receipt, however
           // far behind the work is.
           if (b.id() == layout_.Name(g) &&
               std::any_of(b.records().begin(), b.records().end(), [&](const msg::Telemetry& m) { return Ours(g, m); })) {
             status_->Alive(layout_.Name(g));
           }
-          work_.Post([this, g, b] { OnTelemetryBatch(g, b); });
+          // Moved, not copied, into the job (a batch of 100 vehicles is 80 kB).
+          work_.Post([this, g, b = std::move(b)] { OnTelemetryBatch(g, b); });
         },
         dds::kLogReaderProfile));
   }
   fleet_sub_ = std::make_unique<dds::Reader<msg::FleetState, msg::FleetStatePubSubType>>(
-      *participant_, dds::FleetTopic(), [this](const msg::FleetState& m) { work_.Post([this, m] { OnFleet(m); }); },
+      *participant_, dds::FleetTopic(), dds::kMoveSamples,
+      [this](msg::FleetState&& m) { work_.Post([this, m = std::move(m)] { OnFleet(m); }); },
       dds::kLogReaderProfile);
 }
 
@@ -103,17 +112,19 @@ MonitorApp::~MonitorApp() {
   status_.reset();
 }
 
-runlog::Record* MonitorApp::NewRecord(const char* rejected) {
+double MonitorApp::WallS() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+
+runlog::Record* MonitorApp::NewRecord(const char* rejected, double wall_s) {
   arena_.Reset();  // keeps its first block: no allocation per record
   record_ = google::protobuf::Arena::CreateMessage<runlog::Record>(&arena_);
-  record_->set_wall_s(std::chrono::duration<double>(Clock::now() - started_).count());
+  record_->set_wall_s(wall_s);
   if (rejected != nullptr) record_->set_rejected(rejected);
   return record_;
 }
 
-void MonitorApp::LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected) {
-  std::lock_guard<std::mutex> log_lock(log_mu_);
-  runlog::Telemetry* t = NewRecord(rejected)->mutable_telemetry();
+void MonitorApp::LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected,
+                              double wall_s) {
+  runlog::Telemetry* t = NewRecord(rejected, wall_s)->mutable_telemetry();
   t->set_id(m.id());
   t->set_step(m.step());
   t->set_t_s(m.t_s());
@@ -141,37 +152,40 @@ void MonitorApp::OnFleet(const msg::FleetState& m) {
     ++rejected_fleet_;
     return;
   }
-  for (size_t k = 0; k < size; ++k) OnState((m.first_id() - 1 + k) % n_, m.vehicles()[k]);
-  // Steps at which no vehicle controls have no telemetry to finish them.
+  // Both locks once for the sample, and one time for all its records (the
+  // time it was logged): per state, they showed in the monitor's profile.
   std::lock_guard<std::mutex> lock(mu_);
+  {
+    std::lock_guard<std::mutex> log_lock(log_mu_);
+    const double wall_s = WallS();
+    for (size_t k = 0; k < size; ++k) OnState((m.first_id() - 1 + k) % n_, m.vehicles()[k], wall_s);
+  }
+  // Steps at which no vehicle controls have no telemetry to finish them.
   Flush();
 }
 
-void MonitorApp::OnState(size_t i, const msg::VehicleState& m) {
-  std::lock_guard<std::mutex> lock(mu_);
+void MonitorApp::OnState(size_t i, const msg::VehicleState& m, double wall_s) {
   const char* why = m.id() != i + 1 ? "unknown id" : (!runtime::Finite(m) ? "not finite" : nullptr);
-  std::unique_lock<std::mutex> log_lock(log_mu_);
-  runlog::VehicleState* v = NewRecord(why)->mutable_state();
+  runlog::VehicleState* v = NewRecord(why, wall_s)->mutable_state();
   v->set_id(m.id());
   v->set_step(m.step());
   v->set_t_s(m.t_s());
-  *v->mutable_p_m() = engine::ToLog(runtime::FromMsg(m.p_m()));
-  *v->mutable_v_mps() = engine::ToLog(runtime::FromMsg(m.v_mps()));
-  *v->mutable_a_mps2() = engine::ToLog(runtime::FromMsg(m.a_mps2()));
+  ToLog(m.p_m(), v->mutable_p_m());
+  ToLog(m.v_mps(), v->mutable_v_mps());
+  ToLog(m.a_mps2(), v->mutable_a_mps2());
   v->set_speed_mps(m.speed_mps());
   v->set_chi_rad(m.chi_rad());
   v->set_gamma_rad(m.gamma_rad());
   v->set_rejected_commands(m.rejected_commands());
   v->set_late_commands(m.late_commands());
   v->set_missed_commands(m.missed_commands());
-  *v->mutable_b_wind_mps2() = engine::ToLog(runtime::FromMsg(m.b_wind_mps2()));
+  ToLog(m.b_wind_mps2(), v->mutable_b_wind_mps2());
   v->set_held_thrust_minus_drag_per_mass_mps2(m.held_thrust_minus_drag_per_mass_mps2());
   v->set_held_load_factor(m.held_load_factor());
   v->set_held_bank_rad(m.held_bank_rad());
   v->set_lost(m.lost());
   v->set_losses(m.losses());
   log_->Write(record_);
-  log_lock.unlock();
   if (why != nullptr) {
     ++rejected_[i];
     return;
@@ -190,7 +204,7 @@ void MonitorApp::OnStatus(const msg::Status& st) {
     // Only the log's mutex: this runs synchronously inside Publish() for the
     // monitor's own status, which may be called with mu_ held.
     std::lock_guard<std::mutex> lock(log_mu_);
-    runlog::Status* r = NewRecord(nullptr)->mutable_status();
+    runlog::Status* r = NewRecord(nullptr, WallS())->mutable_status();
     r->set_id(st.id());
     r->set_role(st.role());
     r->set_state(st.state());
@@ -210,20 +224,24 @@ void MonitorApp::OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b) {
     ++rejected_batches_;  // not group g's batch, or nothing in it: none of it can be attributed
     return;
   }
-  for (const msg::Telemetry& m : b.records()) {
-    const bool ours = Ours(g, m);
-    // A record of a vehicle of another group: refused (as foreign) and counted with the group's first.
-    const size_t i = ours ? m.id() - 1 : layout_.Name(g) - 1;
-    OnTelemetry(i, m);
+  {
+    std::lock_guard<std::mutex> log_lock(log_mu_);
+    const double wall_s = WallS();  // the batch's records were logged at one time
+    for (const msg::Telemetry& m : b.records()) {
+      const bool ours = Ours(g, m);
+      // A record of a vehicle of another group: refused (as foreign) and counted with the group's first.
+      const size_t i = ours ? m.id() - 1 : layout_.Name(g) - 1;
+      OnTelemetry(i, m, wall_s);
+    }
   }
   Flush();
 }
 
-void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m) {
+void MonitorApp::OnTelemetry(size_t i, const msg::Telemetry& m, double wall_s) {
   const engine::VehicleSample v = runtime::SampleOf(m);
   const RowAssembler::Verdict verdict =
       rows_.Offer(i, m.id(), m.step(), runtime::Finite(m), m.t_s(), v, runtime::LinksOf(m, neighbour_ids_[i]));
-  LogTelemetry(m, v, RowAssembler::Why(verdict));
+  LogTelemetry(m, v, RowAssembler::Why(verdict), wall_s);
   if (verdict != RowAssembler::Verdict::kAccepted) {
     ++rejected_[i];
     return;
@@ -251,7 +269,9 @@ void MonitorApp::Flush() {
   }
   flushed_next_ = rows_.next();
   last_progress_ = Clock::now();
-  cv_.notify_all();
+  // Run() waits for the last row; it looks at the progress every 50 ms of
+  // its own. Woken at every flush, it took mu_ from under this thread.
+  if (rows_.done()) cv_.notify_all();
 }
 
 void MonitorApp::WatchLiveGraph(const engine::StepRecord& r) {

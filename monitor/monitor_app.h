@@ -38,14 +38,16 @@ class MonitorApp {
   int Run();
 
  private:
-  void OnTelemetry(size_t i, const msg::Telemetry& m);  // one record, with mu_ held; Flush() after
+  // One record logged at `wall_s`, with mu_ and log_mu_ held; Flush() after.
+  void OnTelemetry(size_t i, const msg::Telemetry& m, double wall_s);
   void OnFleet(const msg::FleetState& m);  // every vehicle's OnState
-  void OnState(size_t i, const msg::VehicleState& m);
+  void OnState(size_t i, const msg::VehicleState& m, double wall_s);  // with mu_ and log_mu_ held
   void OnStatus(const msg::Status& s);
-  runlog::Record* NewRecord(const char* rejected);  // with log_mu_ held
+  runlog::Record* NewRecord(const char* rejected, double wall_s);  // with log_mu_ held
+  double WallS() const;  // seconds since the monitor started: a record's wall_s
   void OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b);
   bool Ours(size_t g, const msg::Telemetry& m) const;  // a record of a vehicle of group g
-  void LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected);
+  void LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected, double wall_s);  // log_mu_ held
   void Flush();  // complete rows in order, with mu_ held
   void PrintStatus(const engine::StepRecord& r);
   void WriteRolling(const engine::StepRecord& r);  // chattering over the last second

@@ -135,8 +135,16 @@ void ReadRunLog(const std::string& path, runlog::Header* header,
   }
 }
 
+void ToLog(const core::Vec3& from, runlog::Vec3* to) {
+  to->set_x(from.x());
+  to->set_y(from.y());
+  to->set_z(from.z());
+}
+
 void ToLog(const VehicleSample& v, runlog::Telemetry* t) {
-#define SWARM_SIGNAL_TO_LOG(member, column, unit, meaning) *t->mutable_##member() = ToLog(v.member);
+  // Into the message's own Vec3s (on its arena, if it has one): a
+  // temporary per signal, copied in, showed in the monitor's profile.
+#define SWARM_SIGNAL_TO_LOG(member, column, unit, meaning) ToLog(v.member, t->mutable_##member());
   SWARM_RECORDED_SIGNALS(SWARM_SIGNAL_TO_LOG)
 #undef SWARM_SIGNAL_TO_LOG
 }

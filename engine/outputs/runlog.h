@@ -45,6 +45,7 @@ void ReadRunLog(const std::string& path, runlog::Header* header,
 std::vector<StepRecord> StepRecordsFromLog(const std::string& path, runlog::Header* header);
 
 runlog::Vec3 ToLog(const core::Vec3& v);
+void ToLog(const core::Vec3& from, runlog::Vec3* to);
 // A file's schema with every file it imports, as a serialized
 // FileDescriptorSet (the run log's header, MCAP's protobuf schemas).
 std::string SchemaOf(const google::protobuf::FileDescriptor* file);
