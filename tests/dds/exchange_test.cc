@@ -113,6 +113,56 @@ TEST(ExchangeTest, ThousandKeyedSamplesArriveInOrderPerInstance) {
   sink.ExpectAll(kIds, kSteps);
 }
 
+// GIVEN a reader whose callback takes each sample by rvalue (kMoveSamples)
+//   and moves it into a list it keeps, as the monitor moves samples into its
+//   work queue
+// WHEN 200 fleet samples of 1 to 50 vehicles each are published
+// THEN every kept sample is whole: the next take did not reuse what was moved
+//   out, nor leave an earlier sample's vehicles in a later one.
+TEST(ExchangeTest, AMovingReaderKeepsEverySampleWhole) {
+  using FleetWriter = Writer<msg::FleetState, msg::FleetStatePubSubType>;
+  using FleetReader = Reader<msg::FleetState, msg::FleetStatePubSubType>;
+  Participant publisher_participant(LoopbackConfig("exchange_move_pub"));
+  Participant subscriber_participant(LoopbackConfig("exchange_move_sub"));
+  const std::string topic = PrivateTopic("fleet");
+  std::mutex mutex;
+  std::vector<msg::FleetState> kept;
+  FleetReader reader(subscriber_participant, topic, kMoveSamples, [&](msg::FleetState&& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    kept.push_back(std::move(m));
+  });
+  FleetWriter writer(publisher_participant, topic);
+  ASSERT_TRUE(writer.WaitForMatched(1, milliseconds(10000)));
+  ASSERT_TRUE(reader.WaitForMatched(1, milliseconds(10000)));
+  constexpr uint32_t kSamples = 200;
+  const auto size_of = [](uint32_t k) { return 1 + (k * 7) % 50; };  // sizes up and down
+  for (uint32_t k = 0; k < kSamples; ++k) {
+    msg::FleetState m;
+    m.first_id(k);
+    for (uint32_t i = 0; i < size_of(k); ++i) m.vehicles().push_back(MakeState(i + 1, k));
+    ASSERT_TRUE(writer.write(m));
+    if ((k + 1) % 16 == 0) {
+      ASSERT_TRUE(writer.WaitForAcknowledgments(milliseconds(5000)));
+    }
+  }
+  ASSERT_TRUE(WaitUntil([&] { return reader.received() >= kSamples; }, milliseconds(10000)))
+      << "received " << reader.received();
+  EXPECT_EQ(reader.errors(), 0u);
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(kept.size(), kSamples);
+  for (uint32_t k = 0; k < kSamples; ++k) {
+    const msg::FleetState& m = kept[k];
+    ASSERT_EQ(m.first_id(), k);
+    ASSERT_EQ(m.vehicles().size(), size_of(k)) << "sample " << k;
+    for (uint32_t i = 0; i < m.vehicles().size(); ++i) {
+      const msg::VehicleState& v = m.vehicles()[i];
+      ASSERT_EQ(v.id(), i + 1);
+      ASSERT_EQ(v.step(), k);
+      ASSERT_EQ(v.p_m().x(), 1000.0 * (i + 1) + k) << "sample " << k << " vehicle " << i + 1;
+    }
+  }
+}
+
 // Publishing side of the two-process test, run as `dds_test --writer-child`.
 int RunWriterChild(int argc, char** argv) {
   if (argc != 6) return 3;

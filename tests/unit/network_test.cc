@@ -139,6 +139,47 @@ TEST(InboxTest, TheNewestBySendStepIsUsedAndSupersededOnesAreLate) {
   EXPECT_EQ(in.At(9, &n)->value, 16);
 }
 
+// GIVEN an inbox whose sender is 24 steps ahead (as the leader's states
+//   are), with every 5th message delivered 3 steps late (overtaken) and a
+//   restart at step 300
+// WHEN it is read at every step, through the bulk drops of used messages
+// THEN each step sees the newest message delivered by then, the counts are
+//   those of the deliveries, and the restart forgets only what came before.
+TEST(InboxTest, ASenderFarAheadIsReadStepByStepThroughTheBulkDrops) {
+  Inbox<long> in;
+  LinkCounts n;
+  constexpr long kAhead = 24, kLast = 500, kRestart = 300;
+  const auto delivery = [](long s) { return s + (s % 5 == 0 ? 3 : 0); };
+  long offered = 0;
+  for (long k = 0; k <= kLast; ++k) {
+    for (; offered <= k + kAhead; ++offered) in.Offer(offered, delivery(offered), 1000 + offered);
+    if (k == kRestart) in.Restart(k);
+    const Inbox<long>::Entry* e = in.At(k, &n);
+    // The newest sent by k that was delivered by k: k itself, unless k is
+    // a late one (then k - 1), counted from the restart on.
+    long want = delivery(k) <= k ? k : k - 1;
+    if (k >= kRestart && want < kRestart) want = -1;
+    if (want < 0) {
+      EXPECT_EQ(e, nullptr) << "step " << k;
+      continue;
+    }
+    ASSERT_NE(e, nullptr) << "step " << k;
+    EXPECT_EQ(e->sent, want) << "step " << k;
+    EXPECT_EQ(e->value, 1000 + want) << "step " << k;
+  }
+  // Delivered by kLast: every message sent by kLast - 3, and those after it
+  // that are not late ones; the restart drops what was delivered by step
+  // 299 and not yet read (nothing: each step reads its own), so all count.
+  uint64_t delivered = 0, late = 0;
+  for (long s = 0; s <= kLast + kAhead; ++s) {
+    if (delivery(s) > kLast) continue;
+    ++delivered;
+    if (s % 5 == 0) ++late;  // older than what was there when it came
+  }
+  EXPECT_EQ(n.delivered, delivered);
+  EXPECT_EQ(n.late, late);
+}
+
 TEST(FaultsTest, FailFreezeRejoinCutAndLeaderLossApplyOverTheirSteps) {
   NetworkSpec net;
   using K = Fault::Kind;
