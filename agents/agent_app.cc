@@ -230,8 +230,11 @@ uint64_t AgentApp::Rejected() const {
 
 void AgentApp::SendTelemetry() {
   if (telemetry_.records().empty()) return;
-  telemetry_out_.push_back(telemetry_);
-  telemetry_.records().clear();
+  // Moved, not copied (a copy of its records showed in the agents' profile).
+  telemetry_out_.push_back(std::move(telemetry_));
+  telemetry_ = msg::TelemetryBatch();
+  telemetry_.id(id_);
+  telemetry_.records().reserve(dds::kTelemetryBatchSteps);
 }
 
 void AgentApp::Send(std::unique_lock<std::mutex>& lock) {

@@ -289,9 +289,9 @@ void GroupLink::LogThread() {
     lock.unlock();
     msg::TelemetryBatch out;
     out.id(layout_.Name(group_));
-    for (const msg::TelemetryBatch& b : posted) {
-      for (const msg::Telemetry& r : b.records()) {
-        out.records().push_back(r);
+    for (msg::TelemetryBatch& b : posted) {
+      for (msg::Telemetry& r : b.records()) {
+        out.records().push_back(std::move(r));
         if (out.records().size() == dds::kBatchMax) {
           telemetry_pub_->write(out);
           out.records().clear();
