@@ -43,6 +43,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   patience_ = runtime::WritePatience(o_, s_.scenario.timing.control_period_s);
   heard_from_.assign(neighbour_ids_.size(), Clock::now());
   telemetry_.id(id);
+  telemetry_.records().reserve(dds::kTelemetryBatchSteps);
   // Neighbour-restricted: this controller hears each neighbour's errors and
   // nothing else; a neighbour whose controller runs in this process on the
   // bus, the others through the GroupLink's reader of their process.

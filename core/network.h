@@ -171,10 +171,8 @@ class Inbox {
       used_ = false;
     }
     // The used ones are dropped from the front in bulk, once they are as
-    // many as those left: each entry is moved about once. (A leader's states
-    // come some 24 steps ahead; moving the rest down at every step, 6 kB,
-    // was most of the 7% of an agent process's perf samples at 100 vehicles
-    // that its leader feed took.)
+    // many as those left: each entry is moved at most once (a leader's
+    // states come some 24 steps ahead).
     head_ = used;
     if (head_ == pending_.size()) {
       pending_.clear();
@@ -199,7 +197,7 @@ class Inbox {
     v->erase(v->begin(), v->begin() + static_cast<long>(n));
   }
   std::vector<std::pair<long, Entry>> pending_;  // by delivery step, in order; from head_ on not yet delivered
-  size_t head_ = 0;
+  size_t head_ = 0;                              // first entry of pending_ not yet delivered
   std::vector<long> lost_;                       // would-be delivery steps of lost messages, in order
   std::optional<Entry> newest_;
   bool used_ = false;

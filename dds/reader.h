@@ -15,7 +15,7 @@
 // tell one writer's samples from another's on the same topic. One that
 // keeps the sample past the call (posts it to a work queue) takes it by
 // rvalue, with the dds::kMoveSamples tag, and moves it instead of copying it:
-// the next take deserializes into a fresh one.
+// the next take deserializes into the same, emptied, sample.
 //
 //   Reader<Batch, BatchPubSubType> r(participant, topic, dds::kMoveSamples,
 //       [&](Batch&& b) { queue.Post([b = std::move(b)] { ... }); });
@@ -70,46 +70,20 @@ class Reader {
   // std::runtime_error if Fast DDS refuses the topic or the DataReader.
   Reader(Participant& participant, const std::string& topic_name, Callback callback,
          const std::string& profile = kStreamReaderProfile)
-      : Reader(participant, topic_name, Sourced(std::move(callback)), profile) {}
+      : listener_(Taking(std::move(callback))), alive_(participant.alive_token()), topic_name_(topic_name) {
+    Open(participant, profile);
+  }
   Reader(Participant& participant, const std::string& topic_name, SourcedCallback callback,
          const std::string& profile = kStreamReaderProfile)
-      : Reader(participant, topic_name, Taking(std::move(callback)), profile, 0) {}
+      : listener_(Taking(std::move(callback))), alive_(participant.alive_token()), topic_name_(topic_name) {
+    Open(participant, profile);
+  }
   Reader(Participant& participant, const std::string& topic_name, MoveSamples, MovingCallback callback,
          const std::string& profile = kStreamReaderProfile)
-      : Reader(participant, topic_name, Taking(std::move(callback)), profile, 0) {}
-
- private:
-  // What the listener calls: the sample is its own, to read or to move from.
-  using TakingCallback = std::function<void(T&, const WriterId&)>;
-  Reader(Participant& participant, const std::string& topic_name, TakingCallback callback, const std::string& profile,
-         int /*the constructor the others delegate to*/)
-      : listener_(std::move(callback)), alive_(participant.alive_token()), topic_name_(topic_name) {
-    namespace fdds = eprosima::fastdds::dds;
-    using eprosima::fastrtps::types::ReturnCode_t;
-    if (!listener_.callback) {
-      throw std::invalid_argument("DDS: Reader on '" + topic_name + "' needs a callback");
-    }
-    subscriber_ = participant.subscriber();
-    if (subscriber_ == nullptr) throw std::runtime_error("DDS: participant has no subscriber");
-    fdds::Topic* topic = participant.GetTopic<PubSubType>(topic_name);
-    fdds::DataReaderQos qos;
-    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw std::invalid_argument("No DDS data reader profile '" + profile + "' in '" +
-                                  participant.profiles_file() + "'");
-    }
-    const fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
-    reader_ = subscriber_->create_datareader(topic, qos, &listener_, mask);
-    if (reader_ == nullptr) {
-      throw std::runtime_error("DDS: create_datareader(" + topic_name + ", " + profile + ") failed" +
-                               (participant.security_identity().empty()
-                                    ? std::string()
-                                    : " (denied by the permissions of identity '" +
-                                          participant.security_identity() + "'?)"));
-    }
+      : listener_(Taking(std::move(callback))), alive_(participant.alive_token()), topic_name_(topic_name) {
+    Open(participant, profile);
   }
 
-
- public:
   ~Reader() { Close(); }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -142,10 +116,12 @@ class Reader {
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
 
  private:
-  // Empty stays empty: the constructor refuses it.
-  static SourcedCallback Sourced(Callback cb) {
+  // What the listener calls: the sample is its own, to read or to move from.
+  using TakingCallback = std::function<void(T&, const WriterId&)>;
+  // Empty stays empty: Open() refuses it.
+  static TakingCallback Taking(Callback cb) {
     if (!cb) return {};
-    return [cb = std::move(cb)](const T& sample, const WriterId&) { cb(sample); };
+    return [cb = std::move(cb)](T& sample, const WriterId&) { cb(sample); };
   }
   static TakingCallback Taking(SourcedCallback cb) {
     if (!cb) return {};
@@ -154,6 +130,33 @@ class Reader {
   static TakingCallback Taking(MovingCallback cb) {
     if (!cb) return {};
     return [cb = std::move(cb)](T& sample, const WriterId&) { cb(std::move(sample)); };
+  }
+
+  // The DataReader, once listener_ has its callback.
+  void Open(Participant& participant, const std::string& profile) {
+    const std::string& topic_name = topic_name_;
+    namespace fdds = eprosima::fastdds::dds;
+    using eprosima::fastrtps::types::ReturnCode_t;
+    if (!listener_.callback) {
+      throw std::invalid_argument("DDS: Reader on '" + topic_name + "' needs a callback");
+    }
+    subscriber_ = participant.subscriber();
+    if (subscriber_ == nullptr) throw std::runtime_error("DDS: participant has no subscriber");
+    fdds::Topic* topic = participant.GetTopic<PubSubType>(topic_name);
+    fdds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::invalid_argument("No DDS data reader profile '" + profile + "' in '" +
+                                  participant.profiles_file() + "'");
+    }
+    const fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
+    reader_ = subscriber_->create_datareader(topic, qos, &listener_, mask);
+    if (reader_ == nullptr) {
+      throw std::runtime_error("DDS: create_datareader(" + topic_name + ", " + profile + ") failed" +
+                               (participant.security_identity().empty()
+                                    ? std::string()
+                                    : " (denied by the permissions of identity '" +
+                                          participant.security_identity() + "'?)"));
+    }
   }
 
   struct Listener : public eprosima::fastdds::dds::DataReaderListener {

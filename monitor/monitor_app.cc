@@ -270,7 +270,7 @@ void MonitorApp::Flush() {
   flushed_next_ = rows_.next();
   last_progress_ = Clock::now();
   // Run() waits for the last row; it looks at the progress every 50 ms of
-  // its own. Woken at every flush, it took mu_ from under this thread.
+  // its own. Woken at every flush, it could take mu_ from under this thread.
   if (rows_.done()) cv_.notify_all();
 }
 

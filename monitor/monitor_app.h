@@ -47,7 +47,8 @@ class MonitorApp {
   double WallS() const;  // seconds since the monitor started: a record's wall_s
   void OnTelemetryBatch(size_t g, const msg::TelemetryBatch& b);
   bool Ours(size_t g, const msg::Telemetry& m) const;  // a record of a vehicle of group g
-  void LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected, double wall_s);  // log_mu_ held
+  // With log_mu_ held.
+  void LogTelemetry(const msg::Telemetry& m, const engine::VehicleSample& v, const char* rejected, double wall_s);
   void Flush();  // complete rows in order, with mu_ held
   void PrintStatus(const engine::StepRecord& r);
   void WriteRolling(const engine::StepRecord& r);  // chattering over the last second

@@ -40,9 +40,7 @@ std::string SchemaOf(const google::protobuf::FileDescriptor* file) {
 
 runlog::Vec3 ToLog(const core::Vec3& v) {
   runlog::Vec3 m;
-  m.set_x(v.x());
-  m.set_y(v.y());
-  m.set_z(v.z());
+  ToLog(v, &m);
   return m;
 }
 
@@ -63,6 +61,7 @@ RunLogWriter::RunLogWriter(const std::string& path, runlog::Header header)
 RunLogWriter::~RunLogWriter() { Abort(); }
 
 void RunLogWriter::Write(runlog::Record* r) {
+  if (done_) return;  // the file is closed (see runlog.h)
   r->set_seq(seq_++);
   // Into one buffer, written out a megabyte at a time: a stream per record
   // (SerializeDelimitedToOstream) cost an allocation and a small write each,

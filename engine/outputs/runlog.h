@@ -18,7 +18,10 @@ class RunLogWriter {
   // Writes the magic and the header (with the schema filled in). Throws std::runtime_error.
   RunLogWriter(const std::string& path, runlog::Header header);
   ~RunLogWriter();
-  void Write(runlog::Record* record);  // assigns record->seq
+  // Assigns record->seq. After Commit() or Abort() a record is dropped: the
+  // log is complete (the monitor's own "done", which says its outputs are
+  // complete, and any status heard after it are not in it).
+  void Write(runlog::Record* record);
   void Commit();
   // A failed run: what was written so far is kept as PATH.incomplete.
   void Abort();
