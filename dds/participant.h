@@ -133,6 +133,12 @@ class Participant {
   bool loopback_only() const { return loopback_only_; }
   // The identity the participant authenticated as; empty without security.
   const std::string& security_identity() const { return security_identity_; }
+  // What an endpoint that Fast DDS refused may say of the cause: under
+  // DDS-Security, the identity's permissions; without it, "".
+  std::string DeniedHint() const {
+    return security_identity_.empty() ? std::string()
+                                      : " (denied by the permissions of identity '" + security_identity_ + "'?)";
+  }
   // Expires when the participant is destroyed; Writer and Reader hold it so
   // that they neither use nor delete entities of a destroyed participant.
   std::weak_ptr<void> alive_token() const { return alive_; }

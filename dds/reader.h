@@ -152,10 +152,7 @@ class Reader {
     reader_ = subscriber_->create_datareader(topic, qos, &listener_, mask);
     if (reader_ == nullptr) {
       throw std::runtime_error("DDS: create_datareader(" + topic_name + ", " + profile + ") failed" +
-                               (participant.security_identity().empty()
-                                    ? std::string()
-                                    : " (denied by the permissions of identity '" +
-                                          participant.security_identity() + "'?)"));
+                               participant.DeniedHint());
     }
   }
 

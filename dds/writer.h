@@ -57,10 +57,7 @@ class Writer {
                                             fdds::StatusMask::publication_matched());
     if (writer_ == nullptr) {
       throw std::runtime_error("DDS: create_datawriter(" + topic_name + ", " + profile + ") failed" +
-                               (participant.security_identity().empty()
-                                    ? std::string()
-                                    : " (denied by the permissions of identity '" +
-                                          participant.security_identity() + "'?)"));
+                               participant.DeniedHint());
     }
   }
 
