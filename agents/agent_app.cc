@@ -231,10 +231,10 @@ uint64_t AgentApp::Rejected() const {
 
 void AgentApp::SendTelemetry() {
   if (telemetry_.records().empty()) return;
-  // Moved, not copied (a copy of its records showed in the agents' profile).
+  // Moved, not copied (a copy of its records showed in the agents' profile):
+  // what is left keeps its id, and its records are cleared.
   telemetry_out_.push_back(std::move(telemetry_));
-  telemetry_ = msg::TelemetryBatch();
-  telemetry_.id(id_);
+  telemetry_.records().clear();
   telemetry_.records().reserve(dds::kTelemetryBatchSteps);
 }
 

@@ -174,10 +174,7 @@ class Inbox {
     // many as those left: each entry is moved at most once (a leader's
     // states come some 24 steps ahead).
     head_ = used;
-    if (head_ == pending_.size()) {
-      pending_.clear();
-      head_ = 0;
-    } else if (2 * head_ >= pending_.size()) {
+    if (2 * head_ >= pending_.size()) {
       pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(head_));
       head_ = 0;
     }
@@ -196,7 +193,7 @@ class Inbox {
     while (n < v->size() && key((*v)[n]) <= last) ++n;
     v->erase(v->begin(), v->begin() + static_cast<long>(n));
   }
-  std::vector<std::pair<long, Entry>> pending_;  // by delivery step, in order; from head_ on not yet delivered
+  std::vector<std::pair<long, Entry>> pending_;  // by delivery step, in order
   size_t head_ = 0;                              // first entry of pending_ not yet delivered
   std::vector<long> lost_;                       // would-be delivery steps of lost messages, in order
   std::optional<Entry> newest_;

@@ -19,13 +19,6 @@ namespace swarm::monitor {
 using runtime::Clock;
 
 namespace {
-// Straight into the record's own (arena) Vec3: no temporary to copy.
-void ToLog(const msg::Vec3& from, runlog::Vec3* to) {
-  to->set_x(from.x());
-  to->set_y(from.y());
-  to->set_z(from.z());
-}
-
 std::string Seconds(Clock::duration d) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3f", std::chrono::duration<double>(d).count());
@@ -170,16 +163,16 @@ void MonitorApp::OnState(size_t i, const msg::VehicleState& m, double wall_s) {
   v->set_id(m.id());
   v->set_step(m.step());
   v->set_t_s(m.t_s());
-  ToLog(m.p_m(), v->mutable_p_m());
-  ToLog(m.v_mps(), v->mutable_v_mps());
-  ToLog(m.a_mps2(), v->mutable_a_mps2());
+  engine::ToLog(runtime::FromMsg(m.p_m()), v->mutable_p_m());
+  engine::ToLog(runtime::FromMsg(m.v_mps()), v->mutable_v_mps());
+  engine::ToLog(runtime::FromMsg(m.a_mps2()), v->mutable_a_mps2());
   v->set_speed_mps(m.speed_mps());
   v->set_chi_rad(m.chi_rad());
   v->set_gamma_rad(m.gamma_rad());
   v->set_rejected_commands(m.rejected_commands());
   v->set_late_commands(m.late_commands());
   v->set_missed_commands(m.missed_commands());
-  ToLog(m.b_wind_mps2(), v->mutable_b_wind_mps2());
+  engine::ToLog(runtime::FromMsg(m.b_wind_mps2()), v->mutable_b_wind_mps2());
   v->set_held_thrust_minus_drag_per_mass_mps2(m.held_thrust_minus_drag_per_mass_mps2());
   v->set_held_load_factor(m.held_load_factor());
   v->set_held_bank_rad(m.held_bank_rad());
