@@ -61,7 +61,7 @@ uint32_t Crc(uint32_t crc, const std::string& bytes) {
 }  // namespace
 
 McapWriter::McapWriter(const std::string& path, const std::string& profile, const std::string& library)
-    : out_(path, std::ios::binary | std::ios::trunc), path_(path) {
+    : out_(path), path_(path) {
   if (!out_) throw std::runtime_error(path + ": cannot write");
   Emit(std::string(kMagic, kMagicSize));
   std::string h;

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/outputs/output_file.h"
+
 namespace swarm::engine {
 
 class McapWriter {
@@ -51,7 +53,7 @@ class McapWriter {
   void Emit(const std::string& record);  // into the file, CRC of the data section kept
   void FlushChunk();
 
-  std::ofstream out_;
+  OutputFile out_;  // lets go of the page cache behind it (output_file.h)
   std::string path_;
   uint64_t offset_ = 0;
   uint32_t data_crc_ = 0;

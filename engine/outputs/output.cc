@@ -40,7 +40,7 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
 TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles)
     : tmp_(dir + "/timeseries.csv.partial"), final_(dir + "/timeseries.csv") {
   MakeRunDirectories(dir, dir);
-  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  out_.open(tmp_);
   if (!out_) throw std::invalid_argument("--out " + dir + ": cannot write " + tmp_);
   WriteCsvHeader(out_, vehicles);
 }

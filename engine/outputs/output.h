@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/outputs/output_file.h"
 #include "engine/outputs/record.h"
 #include "engine/outputs/summary.h"
 #include "engine/scenario/describe.h"
@@ -24,7 +25,7 @@ class TimeseriesWriter {
 
  private:
   std::string tmp_, final_;
-  std::ofstream out_;
+  OutputFile out_;  // lets go of the page cache behind it (output_file.h)
   bool done_ = false;
 };
 

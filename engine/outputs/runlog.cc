@@ -48,7 +48,7 @@ core::Vec3 FromLog(const runlog::Vec3& v) { return core::Vec3(v.x(), v.y(), v.z(
 
 RunLogWriter::RunLogWriter(const std::string& path, runlog::Header header)
     : path_(path), tmp_(path + ".partial") {
-  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  out_.open(tmp_);
   if (!out_) throw std::runtime_error("cannot write " + tmp_);
   header.set_format("swarm-runlog");
   header.set_format_version(1);

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "engine/outputs/output_file.h"
 #include "engine/outputs/record.h"
 #include "runlog.pb.h"
 
@@ -31,7 +32,7 @@ class RunLogWriter {
   void Flush();  // buffer_ to the file
   static constexpr size_t kFlushBytes = 1 << 20;
   std::string path_, tmp_;
-  std::ofstream out_;
+  OutputFile out_;  // lets go of the page cache behind it (output_file.h)
   std::string buffer_;  // delimited records not yet written
   uint64_t seq_ = 0;
   bool done_ = false;

@@ -1,0 +1,168 @@
+// OutputFile (engine/outputs/output_file.h): every byte written arrives, in
+// order, whatever the sizes of the writes; a failed write or open says so;
+// and the page cache behind the file is let go as it is written.
+#include "engine/outputs/output_file.h"
+
+#include <fcntl.h>
+#include <linux/magic.h>
+#include <sys/mman.h>
+#include <sys/vfs.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace swarm::engine {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("swarm_output_file_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(OutputFileTest, EveryByteArrivesInOrderWhateverTheSizesOfTheWrites) {
+  // GIVEN writes of one character, of a few bytes, of just under, just over
+  // and several times the buffer, crossing the advice's boundaries
+  const std::string path = TempPath("bytes");
+  std::mt19937 rng(7);
+  std::string expected;
+  {
+    OutputFile out(path);
+    ASSERT_TRUE(out);
+    const size_t sizes[] = {1, 7, OutputFile::kBufferBytes - 3, OutputFile::kBufferBytes + 5,
+                            3 * OutputFile::kBufferBytes, 100, 0};
+    while (expected.size() < 2 * OutputFile::kDropBytes + 12345) {
+      const size_t n = sizes[rng() % std::size(sizes)];
+      std::string piece(n, '\0');
+      for (char& c : piece) c = static_cast<char>('a' + rng() % 26);
+      if (n == 1) {
+        out.put(piece[0]);
+      } else if (n == 100) {
+        out << piece;  // formatted
+      } else {
+        out.write(piece.data(), static_cast<std::streamsize>(n));
+      }
+      expected += piece;
+    }
+    ASSERT_TRUE(out);
+    // WHEN it is closed
+    out.close();
+    EXPECT_TRUE(out);
+    EXPECT_EQ(out.written(), expected.size());
+  }
+  // THEN the file holds exactly what was written
+  const std::string got = ReadAll(path);
+  ASSERT_EQ(got.size(), expected.size());
+  EXPECT_TRUE(got == expected);
+  std::filesystem::remove(path);
+}
+
+TEST(OutputFileTest, AFileThatCannotBeOpenedFailsTheStream) {
+  OutputFile out(TempPath("no_such_dir") + "/x.csv");
+  EXPECT_FALSE(out);
+  EXPECT_FALSE(out.is_open());
+}
+
+TEST(OutputFileTest, AFailedWriteFailsTheStreamAndItsClose) {
+  // /dev/full refuses every write (ENOSPC): the stream must not look whole.
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  OutputFile out("/dev/full");
+  ASSERT_TRUE(out);
+  const std::string piece(3 * OutputFile::kBufferBytes, 'x');  // more than the buffer: written at once
+  out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+  EXPECT_FALSE(out);
+  OutputFile small("/dev/full");
+  small << "a few bytes, still in the buffer";
+  EXPECT_TRUE(small);
+  small.close();  // the buffer's write fails here
+  EXPECT_FALSE(small);
+}
+
+TEST(OutputFileTest, NotARegularFileIsWrittenWholeWithoutTheAdvice) {
+  // A pipe refuses sync_file_range and posix_fadvise: the bytes still go through.
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const std::string fifo = "/proc/self/fd/" + std::to_string(fds[1]);
+  std::string got;
+  {
+    OutputFile out(fifo);
+    ASSERT_TRUE(out);
+    ::close(fds[1]);
+    const std::string piece(OutputFile::kDropBytes / 8, 'p');
+    std::thread reader([&] {
+      char b[65536];
+      for (ssize_t n; (n = ::read(fds[0], b, sizeof b)) > 0;) got.append(b, static_cast<size_t>(n));
+    });
+    for (int k = 0; k < 20; ++k) out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    out.close();
+    EXPECT_TRUE(out);
+    reader.join();
+  }
+  ::close(fds[0]);
+  EXPECT_EQ(got.size(), 20 * (OutputFile::kDropBytes / 8));
+  EXPECT_EQ(got.find_first_not_of('p'), std::string::npos);
+}
+
+// Pages of `path` in the page cache.
+size_t ResidentBytes(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  const auto size = static_cast<size_t>(std::filesystem::file_size(path));
+  void* map = ::mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
+  ::close(fd);
+  if (map == MAP_FAILED) return 0;
+  const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
+  std::vector<unsigned char> in((size + page - 1) / page);
+  size_t resident = 0;
+  if (::mincore(map, size, in.data()) == 0) {
+    for (unsigned char c : in) resident += (c & 1) ? page : 0;
+  }
+  ::munmap(map, size);
+  return resident;
+}
+
+TEST(OutputFileTest, ThePageCacheBehindTheFileIsLetGo) {
+  const std::string path = TempPath("cache");
+  struct statfs fs {};
+  ASSERT_EQ(::statfs(std::filesystem::temp_directory_path().c_str(), &fs), 0);
+  if (fs.f_type == TMPFS_MAGIC) GTEST_SKIP() << "the temporary folder is a tmpfs: its pages cannot be dropped";
+  // GIVEN 8 pieces of kDropBytes, each flushed and then made clean on the
+  // disk by another descriptor's fdatasync (so the test does not depend on
+  // how fast the disk writes back; a dirty page is never dropped)
+  const std::string piece(OutputFile::kDropBytes, 'c');
+  OutputFile out(path);
+  ASSERT_TRUE(out);
+  const int sync_fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(sync_fd, 0);
+  for (int k = 0; k < 8; ++k) {
+    out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    out.flush();
+    ASSERT_EQ(::fdatasync(sync_fd), 0);
+  }
+  ::close(sync_fd);
+  out.close();
+  ASSERT_TRUE(out);
+  // THEN at most the last three pieces are in the page cache, not all 8
+  // (a std::ofstream keeps all of them; kernel read-ahead cannot add pages
+  // here: nothing read the file)
+  const size_t resident = ResidentBytes(path);
+  EXPECT_LE(resident, 3 * OutputFile::kDropBytes) << resident / (1 << 20) << " MiB of 128 resident";
+  EXPECT_EQ(std::filesystem::file_size(path), 8 * OutputFile::kDropBytes);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace swarm::engine
