@@ -466,6 +466,8 @@ int MonitorApp::Run() {
   reason(monitor_rejected, "samples rejected by the monitor");
   reason(leader_rejected, "samples rejected by the leader (implausible clock, bad followed state, another run's status)");
   reason(status_rejected, "status samples of another run rejected");
+  // A sample's work that threw (logged as it happened): its records may be missing.
+  reason(work_.failed(), "of the monitor's sample jobs failed (monitor.log says why; their samples may be missing)");
   for (const RowAssembler::Loss& l : rows_.losses()) {
     // An unplanned loss (real time) is a degradation; a planned fault is the experiment.
     const double period = s_.scenario.timing.control_period_s;
@@ -501,6 +503,12 @@ int MonitorApp::Run() {
   header["assumptions"] = engine::AssumptionsToJson(assumptions);
   if (assumptions.checked && !assumptions.held()) engine::log::Warn("monitor: " + engine::AssumptionsSentence(assumptions));
   const Clock::time_point summary_from = Clock::now();
+  {
+    // The run log first: one that could not be written whole (a full disk)
+    // fails the run here, before summary.json says anything of it.
+    std::lock_guard<std::mutex> log_lock(log_mu_);
+    log_->Close();
+  }
   const engine::Summary sum = results_->Finish(header);
   for (const std::string& w : sum.network.warnings) engine::log::Warn("monitor: " + w);
   engine::WriteFileAtomically(o_.out + "/chattering_rolling.csv", rolling_.str());

@@ -62,7 +62,7 @@ uint32_t Crc(uint32_t crc, const std::string& bytes) {
 
 McapWriter::McapWriter(const std::string& path, const std::string& profile, const std::string& library)
     : out_(path), path_(path) {
-  if (!out_) throw std::runtime_error(path + ": cannot write");
+  if (!out_) throw std::runtime_error(CannotWrite(path, out_));
   Emit(std::string(kMagic, kMagicSize));
   std::string h;
   Str(&h, profile);
@@ -258,7 +258,7 @@ void McapWriter::Close() {
   out_.write(summary.data(), static_cast<std::streamsize>(summary.size()));
   out_.close();
   closed_ = true;
-  if (!out_) throw std::runtime_error(path_ + ": write failed");
+  if (!out_) throw std::runtime_error(CannotWrite(path_, out_));
 }
 
 }  // namespace swarm::engine

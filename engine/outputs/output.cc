@@ -41,15 +41,21 @@ TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles)
     : tmp_(dir + "/timeseries.csv.partial"), final_(dir + "/timeseries.csv") {
   MakeRunDirectories(dir, dir);
   out_.open(tmp_);
-  if (!out_) throw std::invalid_argument("--out " + dir + ": cannot write " + tmp_);
+  if (!out_) throw std::invalid_argument("--out " + dir + ": " + CannotWrite(tmp_, out_));
   WriteCsvHeader(out_, vehicles);
 }
 
 void TimeseriesWriter::Write(const StepRecord& r) { WriteCsvRow(out_, r); }
 
-void TimeseriesWriter::Commit() {
+void TimeseriesWriter::Close() {
+  if (closed_) return;
+  closed_ = true;
   out_.close();
-  if (!out_) throw std::runtime_error("cannot write " + tmp_);
+  if (!out_) throw std::runtime_error(CannotWrite(tmp_, out_));
+}
+
+void TimeseriesWriter::Commit() {
+  Close();
   std::error_code ec;
   std::filesystem::rename(tmp_, final_, ec);
   if (ec) throw std::runtime_error("cannot rename " + tmp_ + ": " + ec.message());
@@ -58,7 +64,8 @@ void TimeseriesWriter::Commit() {
 
 void TimeseriesWriter::Abort() {
   if (done_) return;
-  out_.close();
+  if (!closed_) out_.close();
+  closed_ = true;
   std::error_code ec;
   std::filesystem::remove(tmp_, ec);
   done_ = true;
@@ -141,8 +148,11 @@ void RunResults::Add(const StepRecord& r) {
 }
 
 namespace {
-// summary.json and network.csv, then timeseries.csv renamed into place.
+// timeseries.csv closed (a failed write throws here, before any other file
+// is written), summary.json and network.csv, then timeseries.csv renamed
+// into place: a run whose CSV is not whole leaves no summary.json either.
 void WriteSummaryFiles(const std::string& dir, const Summary& sum, const Json& header, long every, TimeseriesWriter* csv) {
+  csv->Close();
   Json h = header;
   h["timeseries_every"] = every;  // timeseries.csv's rows: every N-th step and the last
   WriteFileAtomically(dir + "/summary.json", SummaryJson(sum, h));

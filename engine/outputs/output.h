@@ -19,13 +19,18 @@ class TimeseriesWriter {
  public:
   TimeseriesWriter(const std::string& dir, int vehicles);  // throws std::runtime_error
   void Write(const StepRecord& r);
-  void Commit();   // close and rename into place
+  // Writes what is buffered and closes the file; throws std::runtime_error
+  // naming the file and the reason if any write failed (a full disk). The
+  // file stays partial until Commit().
+  void Close();
+  void Commit();   // Close() and rename into place
   void Abort();    // remove the partial file
   ~TimeseriesWriter();
 
  private:
   std::string tmp_, final_;
   OutputFile out_;  // lets go of the page cache behind it (output_file.h)
+  bool closed_ = false;
   bool done_ = false;
 };
 

@@ -8,25 +8,32 @@
 
 namespace swarm::engine {
 
-OutputFile::Buf::Buf() : buffer_(kBufferBytes) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+// No put area while no file is open: a write then fails at once (overflow).
+OutputFile::Buf::Buf() : buffer_(kBufferBytes) { setp(nullptr, nullptr); }
 
 OutputFile::Buf::~Buf() { Close(); }
 
 bool OutputFile::Buf::Open(const std::string& path) {
   Close();
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  failed_ = fd_ < 0;
+  failed_ = false;
+  error_ = 0;
+  if (fd_ < 0) Fail(errno);
   advise_ = true;
-  written_ = started_ = dropped_ = 0;
-  setp(buffer_.data(), buffer_.data() + buffer_.size());
+  written_ = started_ = begun1_ = begun2_ = 0;
+  if (fd_ >= 0) setp(buffer_.data(), buffer_.data() + buffer_.size());
   return fd_ >= 0;
 }
 
 bool OutputFile::Buf::Close() {
   if (fd_ < 0) return !failed_;
   bool ok = Drain();
-  if (::close(fd_) != 0) ok = false;
+  if (::close(fd_) != 0) {
+    Fail(errno);
+    ok = false;
+  }
   fd_ = -1;
+  setp(nullptr, nullptr);
   return ok && !failed_;
 }
 
@@ -36,7 +43,11 @@ bool OutputFile::Buf::WriteAll(const char* p, size_t n) {
     const ssize_t w = ::write(fd_, p, n);
     if (w < 0) {
       if (errno == EINTR) continue;
-      failed_ = true;
+      Fail(errno);
+      return false;
+    }
+    if (w == 0) {  // no progress (not seen on a file): not whole
+      Fail(EIO);
       return false;
     }
     p += w;
@@ -47,7 +58,13 @@ bool OutputFile::Buf::WriteAll(const char* p, size_t n) {
   return true;
 }
 
+void OutputFile::Buf::Fail(int e) {
+  if (!failed_) error_ = e;
+  failed_ = true;
+}
+
 bool OutputFile::Buf::Drain() {
+  if (fd_ < 0) return false;
   const size_t n = static_cast<size_t>(pptr() - pbase());
   setp(buffer_.data(), buffer_.data() + buffer_.size());
   return n == 0 ? !failed_ : WriteAll(buffer_.data(), n);
@@ -59,28 +76,29 @@ void OutputFile::Buf::LetGo() {
 #ifdef __linux__
   if (::sync_file_range(fd_, static_cast<off_t>(started_), static_cast<off_t>(written_ - started_),
                         SYNC_FILE_RANGE_WRITE) != 0) {
-    if (errno == EIO) {
-      failed_ = true;  // the disk refused them: the file is not whole
+    if (errno == EIO || errno == ENOSPC) {
+      Fail(errno);  // the write-out failed: the file is not whole
       return;
     }
     if (errno == ESPIPE || errno == EINVAL) advise_ = false;  // not a regular file, or no such advice here
   }
 #endif
+  // The bytes whose write-out began at the last call leave the page cache,
+  // and those of the call before once more (a page still being written is
+  // skipped, and gets this second try): [begun2_, begun).
   const uint64_t begun = started_;
   started_ = written_;
-  // The bytes whose write-out began at least kDropBytes ago leave the page
-  // cache; the range before them once more (a page then still being
-  // written is skipped, and gets this second try).
-  const uint64_t from = dropped_ >= kDropBytes ? dropped_ - kDropBytes : 0;
-  if (advise_ && begun > from) {
-    const int e = ::posix_fadvise(fd_, static_cast<off_t>(from), static_cast<off_t>(begun - from), POSIX_FADV_DONTNEED);
+  if (advise_ && begun > begun2_) {
+    const int e = ::posix_fadvise(fd_, static_cast<off_t>(begun2_), static_cast<off_t>(begun - begun2_),
+                                  POSIX_FADV_DONTNEED);
     if (e == ESPIPE || e == EINVAL) advise_ = false;
   }
-  dropped_ = begun;
+  begun2_ = begun1_;
+  begun1_ = begun;
 }
 
 OutputFile::Buf::int_type OutputFile::Buf::overflow(int_type c) {
-  if (!Drain()) return traits_type::eof();
+  if (!Drain()) return traits_type::eof();  // also when no file is open
   if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
   *pptr() = traits_type::to_char_type(c);
   pbump(1);
@@ -88,7 +106,7 @@ OutputFile::Buf::int_type OutputFile::Buf::overflow(int_type c) {
 }
 
 std::streamsize OutputFile::Buf::xsputn(const char* s, std::streamsize n) {
-  if (n <= 0) return 0;
+  if (n <= 0 || fd_ < 0) return 0;
   const auto size = static_cast<size_t>(n);
   if (size <= static_cast<size_t>(epptr() - pptr())) {
     std::memcpy(pptr(), s, size);
@@ -116,6 +134,13 @@ void OutputFile::open(const std::string& path) {
   } else {
     setstate(std::ios::failbit);
   }
+}
+
+std::string OutputFile::error() const { return buf_.error() == 0 ? "" : std::strerror(buf_.error()); }
+
+std::string CannotWrite(const std::string& path, const OutputFile& file) {
+  const std::string why = file.error();
+  return "cannot write " + path + (why.empty() ? "" : ": " + why);
 }
 
 void OutputFile::close() {

@@ -9,8 +9,9 @@
 //   (sync_file_range, which does not wait), and the pages of the bytes
 //   written at least kDropBytes before are dropped from the cache
 //   (posix_fadvise DONTNEED, which skips a page still dirty or being
-//   written). So the file takes some 16-32 MiB of the page cache, not all
-//   of its size, and the kernel hands the same pages over again. On this
+//   written; it gets a second try at the next call). So, on a disk that
+//   keeps up, the file takes some 16-48 MiB of the page cache, not all of
+//   its size, and the kernel hands the same pages over again. On this
 //   project's VM a page the kernel hands out for the first time since boot
 //   costs about ten times a reused one: `dd` of 1000 MiB to a new file took
 //   3.8 s of system time buffered and 0.36 s with oflag=nocache (the same
@@ -19,9 +20,12 @@
 //   ninth session). Once every page has been used, the two cost the same.
 // Both are hints: on a file system that ignores them (tmpfs), or for a
 // file that is not a regular one (a pipe), it is a plain buffered file.
-// Write errors are the stream's: a failed write(2) sets badbit, and so
-// does a failed close; no data is lost by the advice (a dirty page is
-// never dropped). No fsync: a run's outputs are as durable as std::ofstream's.
+// Write errors are the stream's: a failed write(2) sets badbit, a failed
+// close failbit, and so does a write-out that sync_file_range reports
+// failed (EIO, ENOSPC) at the next write; error() says why. No data is lost
+// by the advice (a dirty page is never dropped). No fsync: a run's outputs
+// are as durable as std::ofstream's. Writing while no file is open fails at
+// once. 64-bit builds only (off_t of 64 bits).
 #pragma once
 
 #include <cstdint>
@@ -52,6 +56,9 @@ class OutputFile : public std::ostream {
   void close();
   // Bytes handed to the kernel so far (the buffer not counted).
   uint64_t written() const { return buf_.written(); }
+  // Why the first failure failed ("No space left on device"), or "" if
+  // nothing has: for the message that names the file.
+  std::string error() const;
 
  private:
   class Buf : public std::streambuf {
@@ -62,6 +69,7 @@ class OutputFile : public std::ostream {
     bool Close();  // false if anything failed
     bool is_open() const { return fd_ >= 0; }
     uint64_t written() const { return written_; }
+    int error() const { return error_; }
 
    protected:
     int_type overflow(int_type c) override;
@@ -70,17 +78,23 @@ class OutputFile : public std::ostream {
 
    private:
     bool Drain();  // the buffer to the file; false on a failed write(2)
+    void Fail(int e);  // the first failure's errno is kept
     bool WriteAll(const char* p, size_t n);
     void LetGo();  // the page-cache advice, every kDropBytes
     std::vector<char> buffer_;
     int fd_ = -1;
     bool failed_ = false;
+    int error_ = 0;            // errno of the first failure
     bool advise_ = true;       // false once the file refused the advice (not a regular file)
     uint64_t written_ = 0;     // bytes handed to write(2)
-    uint64_t started_ = 0;     // writeback started up to here
-    uint64_t dropped_ = 0;     // dropped from the page cache up to here (as asked)
+    uint64_t started_ = 0;     // write-out started up to here
+    uint64_t begun1_ = 0;      // where the last LetGo's write-out began
+    uint64_t begun2_ = 0;      // where the one before began
   };
   Buf buf_;
 };
+
+// "cannot write PATH: No space left on device" (the reason when `file` has one).
+std::string CannotWrite(const std::string& path, const OutputFile& file);
 
 }  // namespace swarm::engine

@@ -49,19 +49,19 @@ core::Vec3 FromLog(const runlog::Vec3& v) { return core::Vec3(v.x(), v.y(), v.z(
 RunLogWriter::RunLogWriter(const std::string& path, runlog::Header header)
     : path_(path), tmp_(path + ".partial") {
   out_.open(tmp_);
-  if (!out_) throw std::runtime_error("cannot write " + tmp_);
+  if (!out_) throw std::runtime_error(CannotWrite(tmp_, out_));
   header.set_format("swarm-runlog");
   header.set_format_version(1);
   std::set<std::string> seen;
   AddWithDependencies(runlog::Header::descriptor()->file(), &seen, header.mutable_schema());
   out_.write(kRunLogMagic, 8);
-  if (!pb::util::SerializeDelimitedToOstream(header, &out_)) throw std::runtime_error("cannot write " + tmp_);
+  if (!pb::util::SerializeDelimitedToOstream(header, &out_)) throw std::runtime_error(CannotWrite(tmp_, out_));
 }
 
 RunLogWriter::~RunLogWriter() { Abort(); }
 
 void RunLogWriter::Write(runlog::Record* r) {
-  if (done_) return;  // the file is closed (see runlog.h)
+  if (done_ || closed_) return;  // the file is closed (see runlog.h)
   r->set_seq(seq_++);
   // Into one buffer, written out a megabyte at a time: a stream per record
   // (SerializeDelimitedToOstream) cost an allocation and a small write each,
@@ -85,10 +85,16 @@ void RunLogWriter::Flush() {
   buffer_.clear();
 }
 
-void RunLogWriter::Commit() {
+void RunLogWriter::Close() {
+  if (closed_) return;
+  closed_ = true;
   Flush();
   out_.close();
-  if (!out_) throw std::runtime_error("cannot write " + tmp_);
+  if (!out_) throw std::runtime_error(CannotWrite(tmp_, out_));
+}
+
+void RunLogWriter::Commit() {
+  Close();
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
   if (ec) throw std::runtime_error("cannot rename " + tmp_ + ": " + ec.message());
@@ -97,8 +103,11 @@ void RunLogWriter::Commit() {
 
 void RunLogWriter::Abort() {
   if (done_) return;
-  Flush();
-  out_.close();
+  if (!closed_) {
+    Flush();
+    out_.close();
+    closed_ = true;
+  }
   // What was logged before the failure is kept, under a name that says so.
   std::error_code ec;
   std::filesystem::rename(tmp_, path_ + ".incomplete", ec);

@@ -23,6 +23,10 @@ class RunLogWriter {
   // log is complete (the monitor's own "done", which says its outputs are
   // complete, and any status heard after it are not in it).
   void Write(runlog::Record* record);
+  // Writes what is buffered and closes the file; throws std::runtime_error
+  // naming the file and the reason if any write failed (a full disk). Later
+  // records are dropped, as after Commit(), which renames it into place.
+  void Close();
   void Commit();
   // A failed run: what was written so far is kept as PATH.incomplete.
   void Abort();
@@ -35,6 +39,7 @@ class RunLogWriter {
   OutputFile out_;  // lets go of the page cache behind it (output_file.h)
   std::string buffer_;  // delimited records not yet written
   uint64_t seq_ = 0;
+  bool closed_ = false;
   bool done_ = false;
 };
 

@@ -30,7 +30,8 @@
 #      named, by the launcher and by hand (9d, 9e); SIGTERM is said (9f);
 #      out-of-range input is exit 2 (9g); in real time a killed agent is a
 #      lost vehicle, the run goes on degraded (9h), and with --restart-agents
-#      a new agent process rejoins it (9i);
+#      a new agent process rejoins it (9i); a full disk fails the run,
+#      naming the file and the cause, with no result left (9j);
 #  10. imperfect networks and lost vehicles in lockstep (docs/network.md):
 #      paper_lossy and paper_vehicle_loss over DDS equal the engine bit for
 #      bit (timeseries, network figures, network.csv), with one agent per
@@ -50,6 +51,7 @@ launched=()
 cleanup() {
   for p in "${launched[@]}"; do kill -TERM "$p" 2>/dev/null; done
   eth0_watch_stop
+  mountpoint -q "$tmp/full" 2>/dev/null && umount "$tmp/full"
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -946,6 +948,26 @@ if [ -z "$wrong" ] && [ ! -e "$tmp/e2sim" ] && [ ! -e "$tmp/e2run" ]; then
   ok "out-of-range numbers, bad flags and bad --out are bad input: exit 2 with the file, line and field, nothing written"
 else
   bad "bad input not refused as expected:$wrong"
+fi
+
+# 9j. A full disk: the run fails (exit 1), naming the file and the cause, and
+#     leaves neither timeseries.csv nor summary.json (a 1 MiB tmpfs; root).
+full="$tmp/full"
+mkdir -p "$full"
+if mount -t tmpfs -o size=1m swarm-it-full "$full" 2>/dev/null; then
+  "$swarm" run "$scenario" --out "$full/run" > "$tmp/full.out" 2>&1
+  rc=$?
+  if [ $rc -eq 1 ] &&
+     grep -qE "cannot write $full/run/(run\.swlog|timeseries\.csv)\.partial: No space left on device" "$tmp/full.out" &&
+     [ ! -e "$full/run/timeseries.csv" ] && [ ! -e "$full/run/timeseries.csv.partial" ] &&
+     [ ! -e "$full/run/summary.json" ]; then
+    ok "a full disk fails the run (exit 1) naming the file and 'No space left on device', with no result left"
+  else
+    bad "full disk: exit $rc, $(grep -m1 'cannot write' "$tmp/full.out"), files: $(ls "$full/run" | tr '\n' ' ')"
+  fi
+  umount "$full"
+else
+  echo "SKIP: 9j (cannot mount a tmpfs here)"
 fi
 
 # 10. Impaired scenarios in lockstep: the DDS run equals the engine. Besides

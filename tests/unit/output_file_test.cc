@@ -4,9 +4,7 @@
 #include "engine/outputs/output_file.h"
 
 #include <fcntl.h>
-#include <linux/magic.h>
 #include <sys/mman.h>
-#include <sys/vfs.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -70,10 +68,16 @@ TEST(OutputFileTest, EveryByteArrivesInOrderWhateverTheSizesOfTheWrites) {
   std::filesystem::remove(path);
 }
 
-TEST(OutputFileTest, AFileThatCannotBeOpenedFailsTheStream) {
+TEST(OutputFileTest, AFileThatCannotBeOpenedFailsTheStreamAndSaysWhy) {
   OutputFile out(TempPath("no_such_dir") + "/x.csv");
   EXPECT_FALSE(out);
   EXPECT_FALSE(out.is_open());
+  EXPECT_EQ(out.error(), "No such file or directory");
+  EXPECT_EQ(CannotWrite("x.csv", out), "cannot write x.csv: No such file or directory");
+  // Nor does a stream with no file take bytes (std::ofstream's behaviour).
+  OutputFile none;
+  none << "lost";
+  EXPECT_FALSE(none);
 }
 
 TEST(OutputFileTest, AFailedWriteFailsTheStreamAndItsClose) {
@@ -89,10 +93,11 @@ TEST(OutputFileTest, AFailedWriteFailsTheStreamAndItsClose) {
   EXPECT_TRUE(small);
   small.close();  // the buffer's write fails here
   EXPECT_FALSE(small);
+  EXPECT_EQ(small.error(), "No space left on device");
 }
 
-TEST(OutputFileTest, NotARegularFileIsWrittenWholeWithoutTheAdvice) {
-  // A pipe refuses sync_file_range and posix_fadvise: the bytes still go through.
+TEST(OutputFileTest, NotARegularFileIsWrittenWhole) {
+  // A pipe refuses sync_file_range and posix_fadvise (ESPIPE): the bytes still go through.
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
   const std::string fifo = "/proc/self/fd/" + std::to_string(fds[1]);
@@ -116,29 +121,45 @@ TEST(OutputFileTest, NotARegularFileIsWrittenWholeWithoutTheAdvice) {
   EXPECT_EQ(got.find_first_not_of('p'), std::string::npos);
 }
 
-// Pages of `path` in the page cache.
-size_t ResidentBytes(const std::string& path) {
+// Bytes of `path` in the page cache, or -1 if they cannot be counted.
+long ResidentBytes(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return 0;
+  if (fd < 0) return -1;
   const auto size = static_cast<size_t>(std::filesystem::file_size(path));
   void* map = ::mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
   ::close(fd);
-  if (map == MAP_FAILED) return 0;
+  if (map == MAP_FAILED) return -1;
   const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
   std::vector<unsigned char> in((size + page - 1) / page);
-  size_t resident = 0;
+  long resident = -1;
   if (::mincore(map, size, in.data()) == 0) {
-    for (unsigned char c : in) resident += (c & 1) ? page : 0;
+    resident = 0;
+    for (unsigned char c : in) resident += (c & 1) ? static_cast<long>(page) : 0;
   }
   ::munmap(map, size);
   return resident;
 }
 
+// True if this file system drops a clean file's pages when asked (not
+// tmpfs, nor an overlay on one): a small file written, synced, let go.
+bool DropsCleanPages(const std::string& path) {
+  {
+    std::ofstream(path, std::ios::binary) << std::string(1 << 20, 'd');
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool asked = ::fdatasync(fd) == 0 && ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED) == 0;
+  ::close(fd);
+  const long resident = ResidentBytes(path);
+  std::filesystem::remove(path);
+  return asked && resident >= 0 && resident < (1 << 19);
+}
+
 TEST(OutputFileTest, ThePageCacheBehindTheFileIsLetGo) {
   const std::string path = TempPath("cache");
-  struct statfs fs {};
-  ASSERT_EQ(::statfs(std::filesystem::temp_directory_path().c_str(), &fs), 0);
-  if (fs.f_type == TMPFS_MAGIC) GTEST_SKIP() << "the temporary folder is a tmpfs: its pages cannot be dropped";
+  if (!DropsCleanPages(TempPath("probe"))) {
+    GTEST_SKIP() << "the temporary folder's file system keeps its pages (a tmpfs?)";
+  }
   // GIVEN 8 pieces of kDropBytes, each flushed and then made clean on the
   // disk by another descriptor's fdatasync (so the test does not depend on
   // how fast the disk writes back; a dirty page is never dropped)
@@ -158,8 +179,9 @@ TEST(OutputFileTest, ThePageCacheBehindTheFileIsLetGo) {
   // THEN at most the last three pieces are in the page cache, not all 8
   // (a std::ofstream keeps all of them; kernel read-ahead cannot add pages
   // here: nothing read the file)
-  const size_t resident = ResidentBytes(path);
-  EXPECT_LE(resident, 3 * OutputFile::kDropBytes) << resident / (1 << 20) << " MiB of 128 resident";
+  const long resident = ResidentBytes(path);
+  ASSERT_GE(resident, 0) << "mincore";
+  EXPECT_LE(resident, static_cast<long>(3 * OutputFile::kDropBytes)) << resident / (1 << 20) << " MiB of 128 resident";
   EXPECT_EQ(std::filesystem::file_size(path), 8 * OutputFile::kDropBytes);
   std::filesystem::remove(path);
 }

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -394,6 +395,48 @@ TEST(CliTest, SimRefusesBadInputWithoutWritingOutput) {
   EXPECT_EQ(RunCli("sim " + kScenarios + "paper.pbtxt", dir), 2);  // no --out
   // THEN nothing was written
   EXPECT_FALSE(fs::exists(out));
+}
+
+// A file system of its own, `size` big, mounted on `dir` for the life of
+// this object (root only: mounted() is false elsewhere).
+class SmallDisk {
+ public:
+  SmallDisk(const fs::path& dir, const std::string& size) : dir_(dir) {
+    fs::create_directories(dir_);
+    mounted_ = std::system(("mount -t tmpfs -o size=" + size + " swarm-small-disk " + dir_.string() + " 2>/dev/null").c_str()) == 0;
+  }
+  ~SmallDisk() {
+    if (mounted_) {
+      EXPECT_EQ(std::system(("umount " + dir_.string()).c_str()), 0);
+    }
+  }
+  bool mounted() const { return mounted_; }
+
+ private:
+  fs::path dir_;
+  bool mounted_ = false;
+};
+
+TEST(CliTest, SimOnAFullDiskFailsNamingTheCauseAndLeavesNoResult) {
+  const TempDir dir;
+  // GIVEN a run folder on a 1 MiB disk (the paper's timeseries.csv is some 26 MB)
+  const SmallDisk disk(dir.path() / "disk", "1m");
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  const fs::path out = dir.path() / "disk" / "run";
+  // WHEN the paper is simulated into it
+  const int code = RunCli("sim " + kScenarios + "paper.pbtxt --out " + out.string(), dir);
+  std::ifstream in(dir.path() / "cli.log");
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // THEN it fails, saying which file and why, and leaves no result behind:
+  // no timeseries.csv (whole or partial) and no summary.json of a run whose
+  // series is not whole
+  EXPECT_EQ(code, 1) << log;
+  EXPECT_NE(log.find("cannot write " + (out / "timeseries.csv.partial").string() + ": No space left on device"),
+            std::string::npos)
+      << log;
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv.partial"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
 
 TEST(CliTest, SimWritesTheRunFolder) {
