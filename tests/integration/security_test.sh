@@ -158,6 +158,12 @@ if [ -n "$frozen" ] && [ $rc -eq 3 ] && [ $flood_rc -eq 0 ] && cmp -s "$tmp/sim/
   ok "flooded plain run, agent 2 frozen 1.5 s in it: exit 3 (degraded), identical to the engine; $(cut -d: -f2 "$tmp/flood.log" | cut -d, -f1-2); counted:$counts"
 else
   bad "flooded plain run: agent 2 frozen: ${frozen:-no (not found)}, exit $rc, flood exit $flood_rc ($(cat "$tmp/flood.log")), identical: $(cmp -s "$tmp/sim/timeseries.csv" "$tmp/flooded/timeseries.csv" && echo yes || echo no), not counted:$missing;$counts; $(grep -E '^swarm run:' "$tmp/flooded.log" | tail -n 3 | cut -c1-300)"
+  # The processes' own last words (the folder goes with $tmp): what each
+  # waited for when the run stopped (a stall at step 0 was seen once, 2026-12-24).
+  for f in "$tmp"/flooded/logs/*.log; do
+    echo "--- $(basename "$f"), last lines:"
+    tail -n 6 "$f" | cut -c1-300
+  done
 fi
 "$swarm" run "$scenario" --secure=sign --agents-per-process 1 --domain $flood_domain --run-id "sflood-$$" --out "$tmp/sflooded" > "$tmp/sflooded.log" 2>&1 &
 launcher=$!
