@@ -27,14 +27,11 @@ bool OutputFile::Buf::Open(const std::string& path) {
 
 bool OutputFile::Buf::Close() {
   if (fd_ < 0) return !failed_;
-  bool ok = Drain();
-  if (::close(fd_) != 0) {
-    Fail(errno);
-    ok = false;
-  }
+  Drain();  // a failed write is kept in failed_
+  if (::close(fd_) != 0) Fail(errno);
   fd_ = -1;
   setp(nullptr, nullptr);
-  return ok && !failed_;
+  return !failed_;
 }
 
 bool OutputFile::Buf::WriteAll(const char* p, size_t n) {

@@ -43,7 +43,7 @@ class OutputFile : public std::ostream {
 
   OutputFile();
   // Creates or truncates `path` (mode 0666 less the umask, as std::ofstream);
-  // on failure the stream is failed (!*this) and errno says why.
+  // on failure the stream is failed (!*this) and error() says why.
   explicit OutputFile(const std::string& path);
   ~OutputFile() override;
   OutputFile(const OutputFile&) = delete;

@@ -61,7 +61,7 @@ RunLogWriter::RunLogWriter(const std::string& path, runlog::Header header)
 RunLogWriter::~RunLogWriter() { Abort(); }
 
 void RunLogWriter::Write(runlog::Record* r) {
-  if (done_ || closed_) return;  // the file is closed (see runlog.h)
+  if (closed_) return;  // closed, or committed or aborted (see runlog.h)
   r->set_seq(seq_++);
   // Into one buffer, written out a megabyte at a time: a stream per record
   // (SerializeDelimitedToOstream) cost an allocation and a small write each,

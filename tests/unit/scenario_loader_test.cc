@@ -419,7 +419,7 @@ class SmallDisk {
 
 TEST(CliTest, SimOnAFullDiskFailsNamingTheCauseAndLeavesNoResult) {
   const TempDir dir;
-  // GIVEN a run folder on a 1 MiB disk (the paper's timeseries.csv is some 26 MB)
+  // GIVEN a run folder on a 1 MiB disk (the paper's timeseries.csv is some 28 MB)
   const SmallDisk disk(dir.path() / "disk", "1m");
   if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
   const fs::path out = dir.path() / "disk" / "run";
