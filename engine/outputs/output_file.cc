@@ -14,7 +14,7 @@ OutputFile::Buf::Buf() : buffer_(kBufferBytes) { setp(nullptr, nullptr); }
 OutputFile::Buf::~Buf() { Close(); }
 
 bool OutputFile::Buf::Open(const std::string& path) {
-  Close();
+  if (fd_ >= 0) return false;  // one open already: it stays as it is (std::filebuf::open)
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   failed_ = false;
   error_ = 0;
@@ -119,6 +119,14 @@ std::streamsize OutputFile::Buf::xsputn(const char* s, std::streamsize n) {
 
 int OutputFile::Buf::sync() { return Drain() ? 0 : -1; }
 
+OutputFile::Buf::pos_type OutputFile::Buf::seekoff(off_type off, std::ios_base::seekdir dir,
+                                                   std::ios_base::openmode which) {
+  if (fd_ < 0 || off != 0 || dir != std::ios_base::cur || (which & std::ios_base::out) == 0) {
+    return pos_type(off_type(-1));
+  }
+  return pos_type(static_cast<off_type>(written_ + static_cast<uint64_t>(pptr() - pbase())));
+}
+
 OutputFile::OutputFile() : std::ostream(nullptr) { rdbuf(&buf_); }
 
 OutputFile::OutputFile(const std::string& path) : OutputFile() { open(path); }
@@ -141,7 +149,8 @@ std::string CannotWrite(const std::string& path, const OutputFile& file) {
 }
 
 void OutputFile::close() {
-  if (!buf_.Close()) setstate(std::ios::failbit);
+  // With no file open, a failure, as std::ofstream::close.
+  if (!buf_.is_open() || !buf_.Close()) setstate(std::ios::failbit);
 }
 
 }  // namespace swarm::engine

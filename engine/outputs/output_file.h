@@ -24,8 +24,11 @@
 // close failbit, and so does a write-out that sync_file_range reports
 // failed (EIO, ENOSPC) at the next write; error() says why. No data is lost
 // by the advice (a dirty page is never dropped). No fsync: a run's outputs
-// are as durable as std::ofstream's. Writing while no file is open fails at
-// once. 64-bit builds only (off_t of 64 bits).
+// are as durable as std::ofstream's. As std::ofstream: writing while no
+// file is open fails at once, open() while one is open fails and leaves it
+// open (its errors are not lost), close() with none open sets failbit, and
+// tellp() gives the bytes written so far (no other seek). 64-bit builds only
+// (off_t of 64 bits).
 #pragma once
 
 #include <cstdint>
@@ -49,10 +52,12 @@ class OutputFile : public std::ostream {
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
 
-  void open(const std::string& path);  // as the constructor; sets failbit if it cannot
+  // As the constructor; sets failbit if it cannot, or if a file is open
+  // already (which stays open, as it was).
+  void open(const std::string& path);
   bool is_open() const { return buf_.is_open(); }
   // Writes what is buffered and closes the file; sets failbit if a write or
-  // the close failed (also an earlier one).
+  // the close failed (also an earlier one), or if no file was open.
   void close();
   // Bytes handed to the kernel so far (the buffer not counted).
   uint64_t written() const { return buf_.written(); }
@@ -75,6 +80,9 @@ class OutputFile : public std::ostream {
     int_type overflow(int_type c) override;
     std::streamsize xsputn(const char* s, std::streamsize n) override;
     int sync() override;
+    // tellp(): the position at the end (bytes written and buffered); any
+    // other seek fails.
+    pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override;
 
    private:
     bool Drain();  // the buffer to the file; false on a failed write(2)

@@ -80,6 +80,39 @@ TEST(OutputFileTest, AFileThatCannotBeOpenedFailsTheStreamAndSaysWhy) {
   EXPECT_FALSE(none);
 }
 
+TEST(OutputFileTest, OpenCloseAndTellpAreStdOfstreams) {
+  // GIVEN a file that failed to write (/dev/full), still open
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  OutputFile out("/dev/full");
+  ASSERT_TRUE(out);
+  EXPECT_EQ(out.tellp(), 0);
+  out << "0123456789";
+  // tellp counts the buffered bytes too
+  EXPECT_EQ(out.tellp(), 10);
+  // WHEN another file is opened on it
+  const std::string other = TempPath("second_open.csv");
+  out.open(other);
+  // THEN that fails and the first file stays open with its bytes: its
+  // failure is not lost behind the second open
+  EXPECT_FALSE(out);
+  EXPECT_TRUE(out.is_open());
+  EXPECT_FALSE(std::filesystem::exists(other));
+  out.clear();
+  out.close();
+  EXPECT_FALSE(out);
+  EXPECT_EQ(out.error(), "No space left on device");
+  // AND a close with no file open fails, as std::ofstream's
+  const std::string path = TempPath("closed_twice.csv");
+  OutputFile twice(path);
+  twice << "x";
+  twice.close();
+  EXPECT_TRUE(twice);
+  twice.close();
+  EXPECT_FALSE(twice);
+  EXPECT_EQ(ReadAll(path), "x");
+  std::filesystem::remove(path);
+}
+
 TEST(OutputFileTest, AFailedWriteFailsTheStreamAndItsClose) {
   // /dev/full refuses every write (ENOSPC): the stream must not look whole.
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
