@@ -127,7 +127,8 @@ std::string SignalName(int sig) {
 }
 
 // "plant was killed by signal 9 (SIGKILL) (not by swarm run): no last
-// words; its log ends: ..." or "agent 3 exited with code 1: agent 3 stalled at ...".
+// words; its log ends: ..." ("agents 51-100 were killed ..." for one process
+// of several controllers) or "agent 3 exited with code 1: agent 3 stalled at ...".
 std::string Describe(const Child& c) {
   const std::string words = LastWords(c.log);
   if (WIFEXITED(c.status)) {
@@ -138,7 +139,9 @@ std::string Describe(const Child& c) {
   }
   if (WIFSIGNALED(c.status)) {
     const std::string last = LastLine(c.log);
-    return c.name + " was killed by signal " + SignalName(WTERMSIG(c.status)) + " (not by swarm run): no last words" +
+    const bool several = c.name.rfind("agents ", 0) == 0;  // one process of several controllers
+    return c.name + (several ? " were" : " was") + " killed by signal " + SignalName(WTERMSIG(c.status)) +
+           " (not by swarm run): no last words" +
            (last.empty() ? "; its log is empty" : "; its log ends: " + last);
   }
   return c.name + " stopped";

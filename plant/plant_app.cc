@@ -237,16 +237,22 @@ bool PlantApp::NextStep() {
 
 std::string PlantApp::MissingCommands() const {
   std::ostringstream o;
-  o << "plant: no command for step " << step_ << " within " << o_.step_timeout_s << " s from vehicle";
-  bool first = true;
+  o << "plant: no command for step " << step_ << " within " << o_.step_timeout_s << " s ";
+  // The silent ones as ranges; then those that sent only invalid commands
+  // (a writer that never answered for the step, its agent's first, or
+  // another participant's), which do not answer either.
+  std::vector<uint32_t> silent, invalid;
   for (size_t i = 0; i < n_; ++i) {
     if (gate_->expected(i) && !gate_->answered(i)) {
-      o << (first ? " " : ", ") << i + 1;
-      // An invalid command from a writer that never answered for it (its
-      // agent's first step, or another participant) does not answer.
-      if (gate_->only_invalid(i)) o << " (only invalid commands, none from its agent's known writer)";
-      first = false;
+      (gate_->only_invalid(i) ? invalid : silent).push_back(static_cast<uint32_t>(i + 1));
     }
+  }
+  const auto from = [](const std::vector<uint32_t>& ids) {
+    return (ids.size() == 1 ? "from vehicle " : "from vehicles ") + runtime::IdsInProse(ids);
+  };
+  if (!silent.empty()) o << from(silent);
+  if (!invalid.empty()) {
+    o << (silent.empty() ? "" : "; ") << from(invalid) << " (only invalid commands, none from its agent's known writer)";
   }
   // An agent whose command writer is gone (its process died) is the cause;
   // the others may only be waiting for its error.
@@ -256,7 +262,7 @@ std::string PlantApp::MissingCommands() const {
 }
 
 std::string PlantApp::GoneAgents(bool except_done, Clock::time_point now) const {
-  std::string lost;
+  std::vector<uint32_t> lost;
   for (size_t i = 0; i < n_; ++i) {
     const auto id = static_cast<uint32_t>(i + 1);
     const uint32_t process = layout_.Name(layout_.GroupOf(id));  // its agent process's status id
@@ -265,14 +271,19 @@ std::string PlantApp::GoneAgents(bool except_done, Clock::time_point now) const 
     // another's failure, heard just before this look) left with a word of its
     // own, which Trouble() passes on: neither is gone without a word.
     if (!gone || (except_done && (status_->Seen(process, runtime::RunState::kDone) || status_->Failed(process)))) continue;
-    lost += (lost.empty() ? "" : ", ") + std::to_string(id);
+    lost.push_back(id);
   }
-  return lost;
+  return runtime::IdsInProse(lost);
 }
 
 std::string PlantApp::GoneMessage(const std::string& vehicles) {
-  return "the agent of vehicle " + vehicles + " is gone (its command writer left, or nothing from it for " +
-         std::to_string(runtime::kSilentLimit.count()) + " s)";
+  const std::string limit = std::to_string(runtime::kSilentLimit.count());
+  if (vehicles.find_first_of(",-") == std::string::npos) {
+    return "the agent of vehicle " + vehicles + " is gone (its command writer left, or nothing from it for " + limit +
+           " s)";
+  }
+  return "the agents of vehicles " + vehicles + " are gone (their command writers left, or nothing from them for " +
+         limit + " s)";
 }
 
 void PlantApp::NoteLosses(Clock::time_point now) {

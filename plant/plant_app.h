@@ -54,7 +54,7 @@ class PlantApp {
   // Real time, losses survived: marks the vehicles whose agent is gone or
   // silent for LossSilenceS as lost (their inputs stay held), with mu_ held.
   void NoteLosses(runtime::Clock::time_point now);
-  // "2, 5": the vehicles whose agent is gone: its command writer left, or it
+  // "2, 5" or "1-500" (runtime::IdsInProse): the vehicles whose agent is gone: its command writer left, or it
   // has been silent (runtime::Silent) at `now`; optionally not counting
   // agents that said they are done.
   std::string GoneAgents(bool except_done, runtime::Clock::time_point now) const;

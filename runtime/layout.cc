@@ -21,6 +21,21 @@ std::string IdRanges(const std::vector<uint32_t>& ids) {
   return s;
 }
 
+std::string IdsInProse(const std::vector<uint32_t>& ids) {
+  std::string s;
+  for (size_t k = 0; k < ids.size();) {
+    size_t e = k;
+    while (e + 1 < ids.size() && ids[e + 1] == ids[e] + 1) ++e;
+    if (e >= k + 2) {
+      s += (s.empty() ? "" : ", ") + std::to_string(ids[k]) + "-" + std::to_string(ids[e]);
+    } else {
+      for (size_t j = k; j <= e; ++j) s += (s.empty() ? "" : ", ") + std::to_string(ids[j]);
+    }
+    k = e + 1;
+  }
+  return s;
+}
+
 Layout::Layout(uint32_t vehicles) {
   for (uint32_t id = 1; id <= vehicles; ++id) groups_.push_back({id});
   Index();

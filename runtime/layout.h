@@ -57,5 +57,8 @@ std::map<uint32_t, std::string> AgentGroupNames(const Layout& layout);
 
 // "1-3,7": ascending ids as ranges (the form --id takes).
 std::string IdRanges(const std::vector<uint32_t>& ids);
+// "1, 2", "3-5, 9": ascending ids for a message, three or more in a row as
+// a range (the 500 vehicles of a host lost are one range, not 500 numbers).
+std::string IdsInProse(const std::vector<uint32_t>& ids);
 
 }  // namespace swarm::runtime

@@ -707,12 +707,12 @@ fi
 #      to the engine, or fails naming agent 2, and nobody else is blamed.
 freeze_agent_run frozenls 2 4.5
 # Blame: a "gone" verdict whose list of names holds anyone but agent 2
-# ("agent 2: the plant, the leader, the monitor are gone", "the agent of
-# vehicle 1, 2 is gone"). What each process waited for when the launcher
+# ("agent 2: the plant, the leader, the monitor are gone", "the agents of
+# vehicles 1, 2 are gone"). What each process waited for when the launcher
 # stopped it ("(at the stop: ... agent 1 is gone)": it had been stopped by
 # then) is a report, not blame.
 blamed=$(grep -hE "(is|are) gone" "$tmp/frozenls/logs/"*.log "$tmp/frozenls.log" 2>/dev/null | grep -v "(at the stop: " |
-         grep -oE "(((the (plant|leader|monitor))|agent [0-9]+)(, )?)+ (is|are) gone|vehicles? [0-9, ]+ is gone" |
+         grep -oE "(((the (plant|leader|monitor))|agent [0-9]+)(, )?)+ (is|are) gone|vehicles? [0-9, -]+ (is|are) gone" |
          grep -vE "^(agent 2|vehicle 2) is gone$" | head -n 2 | tr '\n' ';')
 blamed_lines=$(grep -hE "(is|are) gone" "$tmp/frozenls/logs/"*.log 2>/dev/null | grep -v "(at the stop: " | cut -c1-200 | head -n 3)
 outcome=""

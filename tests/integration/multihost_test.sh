@@ -261,7 +261,7 @@ if want cut; then
   reason=$(grep -h "gone\|failed\|no command" "$tmp/cut/logs/plant.log" | tail -n 1)
   left=""
   for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && left="$left $p"; done
-  if echo "$codes" | grep -qv ' 0 0 0 0 0 0 0 0' && echo "$reason" | grep -qE "vehicle 3, 4, 5 is gone|agent 3, agent 4, agent 5 are gone" &&
+  if echo "$codes" | grep -qv ' 0 0 0 0 0 0 0 0' && echo "$reason" | grep -qE "vehicles 3-5 are gone|agent 3, agent 4, agent 5 are gone" &&
      [ -z "$left" ]; then
     ok "link of host 3 cut: every process stopped (exit codes$codes); plant: $reason"
   else
