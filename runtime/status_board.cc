@@ -333,7 +333,8 @@ std::string StatusBoard::Trouble() const {
   const auto now = Clock::now();
   if (Gone(now - kGoneGrace).empty()) return "";
   const std::string gone = Gone(now);
-  const bool several = gone.find(", ") != std::string::npos;
+  // Several names, or one process of several controllers ("agents 1-500").
+  const bool several = gone.find(", ") != std::string::npos || gone.rfind("agents ", 0) == 0;
   return StatusName(my_id_) + ": " + gone + (several ? " are" : " is") + " gone (no status for " +
          std::to_string(kSilentLimit.count()) + " s: killed, frozen or cut off)";
 }

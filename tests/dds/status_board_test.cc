@@ -86,6 +86,10 @@ TEST_F(StatusBoardTest, AWatchedProcessThatStopsBeatingIsGoneAfterTheLimit) {
   EXPECT_EQ(plant->Gone(last + plant->DeafSince(last) + kSilentLimit + milliseconds(100)), "agent 5");
   ASSERT_TRUE(WaitUntil([&] { return !plant->Trouble().empty(); }, kSilentLimit + std::chrono::seconds(2)));
   EXPECT_NE(plant->Trouble().find("agent 5 is gone"), std::string::npos) << plant->Trouble();
+  // AND a process of several controllers is named as they are, in the plural
+  SetAgentGroupNames({{5, "agents 5-9"}});
+  EXPECT_NE(plant->Trouble().find("agents 5-9 are gone"), std::string::npos) << plant->Trouble();
+  SetAgentGroupNames({});
 }
 
 TEST_F(StatusBoardTest, TheTimeAProcessWasFrozenItselfIsNotCountedAgainstOthers) {
