@@ -632,7 +632,7 @@ wait_for_t() { for _ in $(seq 1 600); do grep -q "$2" "$1" 2>/dev/null && return
 freeze_agent_run() {
   local name=$1 id=$2 seconds=$3
   shift 3
-  "$swarm" run "$tmp/p20.pbtxt" --agents-per-process 1 "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
+  "$swarm" run "${freeze_scenario:-$tmp/p20.pbtxt}" --agents-per-process 1 "$@" --out "$tmp/$name" > "$tmp/$name.log" 2>&1 &
   local launcher=$!
   launched+=("$launcher")
   wait_for_t "$tmp/$name.log" "t =    5"
@@ -744,8 +744,14 @@ fi
 # 9c1. The same at 1x for 12 s, longer than the agent's own step watchdog
 #      (10 s + 1 s): on waking it does not fail by that watchdog (its own
 #      stall restarts it, runtime::WatchOnce) but rejoins; exit 3, vehicle 3
-#      lost and back, nobody failed.
+#      lost and back, nobody failed. Over 30 s, not 20: frozen from t = 5 s
+#      it wakes at about 17 s and must catch up 12 s of samples before it is
+#      back; on a loaded CI host the 3 s a 20 s horizon left were once not
+#      enough (the run ended first, and the agent named the others gone).
+sed 's/horizon_s: 100/horizon_s: 30/' "$scenario" > "$tmp/p30.pbtxt"
+freeze_scenario="$tmp/p30.pbtxt"
 freeze_agent_run frozen12 3 12 --realtime=1
+unset freeze_scenario
 if [ -n "$victim" ] && [ $rc -eq 3 ] && grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = [0-9.]* s.*, back at t = " "$tmp/frozen12.log" &&
    grep -qE "${L}agent 3: own stall: its heartbeat thread woke [0-9]+ ms late" "$tmp/frozen12/logs/agent3.log" &&
    ! grep -qE "${L}swarm_[a-z]+: failed:" "$tmp/frozen12/logs/"*.log; then
