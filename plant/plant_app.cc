@@ -256,12 +256,12 @@ std::string PlantApp::MissingCommands() const {
   }
   // An agent whose command writer is gone (its process died) is the cause;
   // the others may only be waiting for its error.
-  const std::string lost = GoneAgents(/*except_done=*/false, Clock::now());
+  const std::vector<uint32_t> lost = GoneAgents(/*except_done=*/false, Clock::now());
   if (!lost.empty()) o << "; " << GoneMessage(lost);
   return o.str();
 }
 
-std::string PlantApp::GoneAgents(bool except_done, Clock::time_point now) const {
+std::vector<uint32_t> PlantApp::GoneAgents(bool except_done, Clock::time_point now) const {
   std::vector<uint32_t> lost;
   for (size_t i = 0; i < n_; ++i) {
     const auto id = static_cast<uint32_t>(i + 1);
@@ -273,17 +273,17 @@ std::string PlantApp::GoneAgents(bool except_done, Clock::time_point now) const 
     if (!gone || (except_done && (status_->Seen(process, runtime::RunState::kDone) || status_->Failed(process)))) continue;
     lost.push_back(id);
   }
-  return runtime::IdsInProse(lost);
+  return lost;
 }
 
-std::string PlantApp::GoneMessage(const std::string& vehicles) {
+std::string PlantApp::GoneMessage(const std::vector<uint32_t>& vehicles) {
   const std::string limit = std::to_string(runtime::kSilentLimit.count());
-  if (vehicles.find_first_of(",-") == std::string::npos) {
-    return "the agent of vehicle " + vehicles + " is gone (its command writer left, or nothing from it for " + limit +
-           " s)";
+  const std::string ids = runtime::IdsInProse(vehicles);
+  if (vehicles.size() == 1) {
+    return "the agent of vehicle " + ids + " is gone (its command writer left, or nothing from it for " + limit + " s)";
   }
-  return "the agents of vehicles " + vehicles + " are gone (their command writers left, or nothing from them for " +
-         limit + " s)";
+  return "the agents of vehicles " + ids + " are gone (their command writers left, or nothing from them for " + limit +
+         " s)";
 }
 
 void PlantApp::NoteLosses(Clock::time_point now) {
@@ -306,7 +306,7 @@ void PlantApp::NoteLosses(Clock::time_point now) {
 std::string PlantApp::LostAgents() {
   // An agent that said it is done may leave (real time: before the last step).
   const auto now = Clock::now();
-  const std::string lost = GoneAgents(/*except_done=*/true, now);
+  const std::vector<uint32_t> lost = GoneAgents(/*except_done=*/true, now);
   if (lost.empty()) {
     lost_since_.reset();
     return "";

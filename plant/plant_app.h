@@ -54,11 +54,12 @@ class PlantApp {
   // Real time, losses survived: marks the vehicles whose agent is gone or
   // silent for LossSilenceS as lost (their inputs stay held), with mu_ held.
   void NoteLosses(runtime::Clock::time_point now);
-  // "2, 5" or "1-500" (runtime::IdsInProse): the vehicles whose agent is gone: its command writer left, or it
+  // The vehicles whose agent is gone (ascending): its command writer left, or it
   // has been silent (runtime::Silent) at `now`; optionally not counting
   // agents that said they are done.
-  std::string GoneAgents(bool except_done, runtime::Clock::time_point now) const;
-  static std::string GoneMessage(const std::string& vehicles);
+  std::vector<uint32_t> GoneAgents(bool except_done, runtime::Clock::time_point now) const;
+  // "the agent of vehicle 3 is gone (...)", "the agents of vehicles 3-5 are gone (...)".
+  static std::string GoneMessage(const std::vector<uint32_t>& vehicles);
 
   const engine::LoadedScenario& s_;
   runtime::Options o_;

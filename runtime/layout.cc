@@ -8,33 +8,31 @@
 
 namespace swarm::runtime {
 
-std::string IdRanges(const std::vector<uint32_t>& ids) {
-  std::string s;
-  for (size_t k = 0; k < ids.size();) {
-    size_t e = k;
-    while (e + 1 < ids.size() && ids[e + 1] == ids[e] + 1) ++e;
-    if (!s.empty()) s += ',';
-    s += std::to_string(ids[k]);
-    if (e > k) s += "-" + std::to_string(ids[e]);
-    k = e + 1;
-  }
-  return s;
-}
+namespace {
 
-std::string IdsInProse(const std::vector<uint32_t>& ids) {
+// Ascending ids written run by run: a run of at least `min_range` ids in a
+// row as "first-last", a shorter one id by id; pieces joined by `sep`.
+std::string JoinRuns(const std::vector<uint32_t>& ids, const char* sep, size_t min_range) {
   std::string s;
+  const auto put = [&](const std::string& piece) { s += (s.empty() ? "" : sep) + piece; };
   for (size_t k = 0; k < ids.size();) {
     size_t e = k;
     while (e + 1 < ids.size() && ids[e + 1] == ids[e] + 1) ++e;
-    if (e >= k + 2) {
-      s += (s.empty() ? "" : ", ") + std::to_string(ids[k]) + "-" + std::to_string(ids[e]);
+    if (e - k + 1 >= min_range) {
+      put(std::to_string(ids[k]) + "-" + std::to_string(ids[e]));
     } else {
-      for (size_t j = k; j <= e; ++j) s += (s.empty() ? "" : ", ") + std::to_string(ids[j]);
+      for (size_t j = k; j <= e; ++j) put(std::to_string(ids[j]));
     }
     k = e + 1;
   }
   return s;
 }
+
+}  // namespace
+
+std::string IdRanges(const std::vector<uint32_t>& ids) { return JoinRuns(ids, ",", 2); }
+
+std::string IdsInProse(const std::vector<uint32_t>& ids) { return JoinRuns(ids, ", ", 3); }
 
 Layout::Layout(uint32_t vehicles) {
   for (uint32_t id = 1; id <= vehicles; ++id) groups_.push_back({id});
