@@ -6,6 +6,18 @@
 
 namespace swarm::agents {
 
+namespace {
+
+// The entry of a step that must be there.
+template <class T>
+const T& At(const StepMap<T>& m, uint64_t step) {
+  const T* v = m.find(step);
+  SWARM_ASSERT(v != nullptr);
+  return *v;
+}
+
+}  // namespace
+
 StepAssembler::StepAssembler(const core::NetworkSpec& net, int index, const std::vector<int>& neighbours,
                              double period_s, Limits limits)
     : net_(net),
@@ -33,8 +45,7 @@ StepAssembler::Verdict StepAssembler::OfferState(uint64_t step, bool finite, con
   const Verdict v = Check(step, finite, limits_.state_ahead);
   if (v != Verdict::kAccepted) return v;
   if (step < current_ || (step == current_ && begun_)) return Verdict::kStale;
-  if (states_.count(step) != 0) return Verdict::kDuplicate;
-  states_.emplace(step, m);
+  if (!states_.emplace(step, m)) return Verdict::kDuplicate;
   if (limits_.realtime && step > current_) SkipTo(step);  // the plant moved on without this agent's steps
   return Verdict::kAccepted;
 }
@@ -42,8 +53,7 @@ StepAssembler::Verdict StepAssembler::OfferState(uint64_t step, bool finite, con
 StepAssembler::Verdict StepAssembler::OfferLeader(uint64_t step, bool finite, const core::LeaderBroadcast& l) {
   const Verdict v = Check(step, finite, limits_.leader_ahead);
   if (v != Verdict::kAccepted) return v;
-  if (static_cast<long>(step) < feed_.next_offer() || leaders_.count(step) != 0) return Verdict::kDuplicate;
-  leaders_.emplace(step, l);
+  if (static_cast<long>(step) < feed_.next_offer() || !leaders_.emplace(step, l)) return Verdict::kDuplicate;
   OfferLeaders();
   return Verdict::kAccepted;
 }
@@ -54,29 +64,30 @@ StepAssembler::Verdict StepAssembler::OfferNeighbour(size_t slot, uint64_t step,
   const Verdict v = Check(step, finite, limits_.state_ahead);
   if (v != Verdict::kAccepted) return v;
   if (static_cast<long>(step) < links_.next_offer(slot)) return Verdict::kStale;
-  if (errors_[slot].count(step) != 0) return Verdict::kDuplicate;
-  errors_[slot].emplace(step, m);
+  if (!errors_[slot].emplace(step, m)) return Verdict::kDuplicate;
   return Verdict::kAccepted;
 }
 
 void StepAssembler::OfferLeaders() {
   // In step order: each state's fate is drawn at its step (core::LeaderFeed).
-  for (auto it = leaders_.begin(); it != leaders_.end() && static_cast<long>(it->first) == feed_.next_offer();) {
-    feed_.Offer(static_cast<long>(it->first), &it->second);
-    it = leaders_.erase(it);
+  for (auto* e = leaders_.front(); e != nullptr && static_cast<long>(e->first) == feed_.next_offer();
+       e = leaders_.front()) {
+    const uint64_t s = e->first;
+    feed_.Offer(static_cast<long>(s), &e->second);
+    leaders_.erase(s);
   }
 }
 
 bool StepAssembler::Begin() {
   if (begun_) return true;
-  if (finished_ || states_.count(current_) == 0) return false;
+  if (finished_ || !states_.contains(current_)) return false;
   const long k = static_cast<long>(current_);
   if (feed_.next_offer() <= k - feed_.min_delay_steps()) return false;  // a leader state it may deliver is not here
   mode_ = feed_.StepOffered(k);
   restarted_ = feed_.restarted();
   restart_pending_ = restart_pending_ || restarted_;
   if (restarted_) links_.Restart(k);
-  own_p_[current_] = states_.at(current_).p_m;
+  own_p_.set(current_, At(states_, current_).p_m);
   leader_.reset();
   if (mode_ == core::VehicleMode::kRunning) {
     leader_ = core::ExtrapolateLeader(feed_.newest()->value, k - feed_.newest()->sent, period_);
@@ -87,7 +98,7 @@ bool StepAssembler::Begin() {
 
 const core::Measurement* StepAssembler::state() const {
   if (!begun_) return nullptr;
-  return &states_.at(current_);
+  return &At(states_, current_);
 }
 
 const core::LeaderBroadcast* StepAssembler::leader() const { return begun_ && leader_ ? &*leader_ : nullptr; }
@@ -109,21 +120,22 @@ bool StepAssembler::OfferNeighbours(size_t slot) {
       mode_cache_[slot] = neighbour_modes_[slot].Step(s, nullptr);  // in step order, once per step
       mode_step_[slot] = s;
     }
-    auto it = errors_[slot].find(static_cast<uint64_t>(s));
+    const uint64_t us = static_cast<uint64_t>(s);
+    const core::NeighbourMessage* m = errors_[slot].find(us);
     if (mode_cache_[slot] == core::VehicleMode::kRunning) {
-      if (it == errors_[slot].end()) {
+      if (m == nullptr) {
         if (!(limits_.realtime && waived_[slot])) break;  // not here yet
-        links_.Offer(slot, s, nullptr, own_p_.at(static_cast<uint64_t>(s)));  // a silent neighbour: not waited for
+        links_.Offer(slot, s, nullptr, At(own_p_, us));  // a silent neighbour: not waited for
         continue;
       }
-      links_.Offer(slot, s, &it->second, own_p_.at(static_cast<uint64_t>(s)));
-      errors_[slot].erase(it);
+      links_.Offer(slot, s, m, At(own_p_, us));
+      errors_[slot].erase(us);
     } else {
-      if (it != errors_[slot].end()) {
+      if (m != nullptr) {
         ++refused_later_;  // an error for a step its sender did not control at
-        errors_[slot].erase(it);
+        errors_[slot].erase(us);
       }
-      links_.Offer(slot, s, nullptr, own_p_.at(static_cast<uint64_t>(s)));
+      links_.Offer(slot, s, nullptr, At(own_p_, us));
     }
   }
   return links_.next_offer(slot) > k - links_.min_delay_steps(slot);
@@ -148,7 +160,7 @@ void StepAssembler::Complete() {
   // Own positions are kept while some link still has errors of theirs to offer.
   long oldest = static_cast<long>(current_) + 1;
   for (size_t slot = 0; slot < neighbours_.size(); ++slot) oldest = std::min(oldest, links_.next_offer(slot));
-  own_p_.erase(own_p_.begin(), own_p_.lower_bound(static_cast<uint64_t>(std::max(oldest, 0L))));
+  own_p_.erase_before(static_cast<uint64_t>(std::max(oldest, 0L)));
   begun_ = false;
   live_taken_ = false;
   track_.reset();
@@ -171,15 +183,15 @@ void StepAssembler::SkipTo(uint64_t step) {
     const long k = static_cast<long>(current_);
     if (!begun_) {
       while (feed_.next_offer() <= k) {
-        const auto it = leaders_.find(static_cast<uint64_t>(feed_.next_offer()));
-        if (it != leaders_.end()) {
-          feed_.Offer(it->first, &it->second);
-          leaders_.erase(it);
+        const uint64_t s = static_cast<uint64_t>(feed_.next_offer());
+        if (const core::LeaderBroadcast* l = leaders_.find(s)) {
+          feed_.Offer(static_cast<long>(s), l);
+          leaders_.erase(s);
         } else {
           feed_.Offer(feed_.next_offer(), nullptr, /*sent=*/false);  // never came
         }
       }
-      if (states_.count(current_) == 0) states_.emplace(current_, states_.at(step));  // position for the range
+      if (!states_.contains(current_)) states_.emplace(current_, At(states_, step));  // position for the range (a copy)
       Begin();
     }
     for (size_t slot = 0; slot < neighbours_.size(); ++slot) {
@@ -189,11 +201,12 @@ void StepAssembler::SkipTo(uint64_t step) {
           mode_cache_[slot] = neighbour_modes_[slot].Step(s, nullptr);
           mode_step_[slot] = s;
         }
-        const auto it = errors_[slot].find(static_cast<uint64_t>(s));
-        const bool sent = it != errors_[slot].end() && mode_cache_[slot] == core::VehicleMode::kRunning;
-        if (it != errors_[slot].end() && !sent) ++refused_later_;  // from a neighbour that did not control then
-        links_.Offer(slot, s, sent ? &it->second : nullptr, own_p_.at(static_cast<uint64_t>(s)));
-        if (it != errors_[slot].end()) errors_[slot].erase(it);
+        const uint64_t us = static_cast<uint64_t>(s);
+        const core::NeighbourMessage* m = errors_[slot].find(us);
+        const bool sent = m != nullptr && mode_cache_[slot] == core::VehicleMode::kRunning;
+        if (m != nullptr && !sent) ++refused_later_;  // from a neighbour that did not control then
+        links_.Offer(slot, s, sent ? m : nullptr, At(own_p_, us));
+        if (m != nullptr) errors_[slot].erase(us);
       }
     }
     if (!live_taken_) Live();
@@ -201,7 +214,7 @@ void StepAssembler::SkipTo(uint64_t step) {
   }
 }
 
-bool StepAssembler::HasState() const { return begun_ || states_.count(current_) != 0; }
+bool StepAssembler::HasState() const { return begun_ || states_.contains(current_); }
 
 bool StepAssembler::HasLeader() const {
   return begun_ || feed_.next_offer() > static_cast<long>(current_) - feed_.min_delay_steps();

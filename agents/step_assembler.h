@@ -32,10 +32,10 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <vector>
 
+#include "agents/step_map.h"
 #include "core/agent.h"
 #include "core/network.h"
 #include "core/plant.h"
@@ -128,10 +128,11 @@ class StepAssembler {
   std::vector<core::LeaderModeFeed> neighbour_modes_;  // per slot: whether it controls at a step
   std::vector<long> mode_step_;                    // per slot: the step of mode_cache_
   std::vector<core::VehicleMode> mode_cache_;
-  std::map<uint64_t, core::Measurement> states_;
-  std::map<uint64_t, core::LeaderBroadcast> leaders_;  // received, not yet offered to feed_
-  std::vector<std::map<uint64_t, core::NeighbourMessage>> errors_;  // per slot: received, not yet offered
-  std::map<uint64_t, core::Vec3> own_p_;  // own positions of the steps still to offer errors of
+  // By step (agents/step_map.h: no allocation per sample).
+  StepMap<core::Measurement> states_;
+  StepMap<core::LeaderBroadcast> leaders_;  // received, not yet offered to feed_
+  std::vector<StepMap<core::NeighbourMessage>> errors_;  // per slot: received, not yet offered
+  StepMap<core::Vec3> own_p_;  // own positions of the steps still to offer errors of
   std::vector<char> waived_;              // per slot: real time, not waited for
   bool begun_ = false;
   core::VehicleMode mode_ = core::VehicleMode::kRunning;

@@ -55,6 +55,7 @@ swarm_unit_test(assumptions_test swarm_engine assumptions_test.cc)
 # (pure: no DDS; built with the DDS processes).
 if(SWARM_BUILD_DDS)
   swarm_unit_test(step_assembler_test swarm_step_assembler step_assembler_test.cc)
+  swarm_unit_test(step_map_test swarm_step_assembler step_map_test.cc)
   swarm_unit_test(command_gate_test swarm_command_gate command_gate_test.cc)
   swarm_unit_test(workers_test swarm_command_gate workers_test.cc)
   swarm_unit_test(row_assembler_test swarm_row_assembler row_assembler_test.cc)
