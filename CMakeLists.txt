@@ -13,6 +13,21 @@ option(SWARM_BUILD_TESTS "Build the tests" ON)
 option(SWARM_BUILD_DDS "Build the DDS processes (needs Fast DDS and fastddsgen)" ON)
 option(SWARM_FUZZ "Build the fuzz targets (clang: libFuzzer, ASan, UBSan; tools/fuzz.sh)" OFF)
 option(SWARM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (tools/sanitize.sh)" OFF)
+# Link-time optimisation of Release builds: the accessors of the DDS types
+# that fastddsgen generates (swarm_topics.cxx: every x(), every getter and
+# constructor) are out of line, and the processes call them per value;
+# inlined across files, the agent process runs some 16% fewer instructions
+# (docs/benchmarks.md). Sanitizer and fuzz builds (RelWithDebInfo) are as before.
+option(SWARM_LTO "Link-time optimisation (IPO) in Release builds" ON)
+if(SWARM_LTO)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT swarm_ipo_ok OUTPUT swarm_ipo_why LANGUAGES CXX)
+  if(swarm_ipo_ok)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
+  else()
+    message(STATUS "SWARM_LTO: link-time optimisation not supported here, built without: ${swarm_ipo_why}")
+  endif()
+endif()
 if(SWARM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
