@@ -49,24 +49,43 @@ double HighFrequencyEnergyFraction(const std::vector<double>& x, double dt_s, do
   // Bins k and n-k both have frequency k / (n dt); sum |X_k|^2 / n over the
   // low band (|f| <= cutoff) and compare with the total (Parseval).
   const size_t kmax = static_cast<size_t>(std::floor(cutoff_hz * n * dt_s));
+  const size_t kend = std::min(kmax, n / 2);  // the last bin summed
   const double kTwoPi = 6.283185307179586476925;
+  // Each bin rotates a phasor instead of calling sin/cos per sample; that
+  // rotation is a chain of dependent multiplications, so kLanes bins go
+  // through the samples together (independent chains the CPU overlaps:
+  // a summary of 100 vehicles over 100 s spent some 0.4 s here, one bin at
+  // a time). Each bin's arithmetic, and the order the bins are summed in,
+  // are those of one bin at a time: the same result to the last bit.
+  constexpr size_t kLanes = 4;
   double low = 0.0;
-  for (size_t k = 0; k <= kmax && k <= n / 2; ++k) {
-    double re = 0.0, im = 0.0;
-    // Rotate a phasor instead of calling sin/cos per sample.
-    const double dth = -kTwoPi * static_cast<double>(k) / static_cast<double>(n);
-    const double cd = std::cos(dth), sd = std::sin(dth);
-    double c = 1.0, s = 0.0;
-    for (size_t m = 0; m < n; ++m) {
-      re += x[m] * c;
-      im += x[m] * s;
-      const double c2 = c * cd - s * sd;
-      s = c * sd + s * cd;
-      c = c2;
+  for (size_t k0 = 0; k0 <= kend; k0 += kLanes) {
+    const size_t lanes = std::min(kLanes, kend + 1 - k0);
+    double re[kLanes] = {}, im[kLanes] = {}, c[kLanes], s[kLanes], cd[kLanes], sd[kLanes];
+    for (size_t l = 0; l < kLanes; ++l) {
+      const size_t k = k0 + (l < lanes ? l : 0);  // unused lanes repeat a bin and are not summed
+      const double dth = -kTwoPi * static_cast<double>(k) / static_cast<double>(n);
+      cd[l] = std::cos(dth);
+      sd[l] = std::sin(dth);
+      c[l] = 1.0;
+      s[l] = 0.0;
     }
-    const double power = (re * re + im * im) / n;
-    const bool self_paired = (k == 0) || (2 * k == n);
-    low += self_paired ? power : 2.0 * power;
+    for (size_t m = 0; m < n; ++m) {
+      const double xm = x[m];
+      for (size_t l = 0; l < kLanes; ++l) {
+        re[l] += xm * c[l];
+        im[l] += xm * s[l];
+        const double c2 = c[l] * cd[l] - s[l] * sd[l];
+        s[l] = c[l] * sd[l] + s[l] * cd[l];
+        c[l] = c2;
+      }
+    }
+    for (size_t l = 0; l < lanes; ++l) {
+      const size_t k = k0 + l;
+      const double power = (re[l] * re[l] + im[l] * im[l]) / n;
+      const bool self_paired = (k == 0) || (2 * k == n);
+      low += self_paired ? power : 2.0 * power;
+    }
   }
   const double frac = 1.0 - low / total;
   return frac < 0.0 ? 0.0 : frac;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 #include <vector>
 
 namespace swarm::core {
@@ -106,6 +107,56 @@ TEST(ChatteringTest, HeldValuesDoNotCountAsSignChanges) {
   const std::vector<double> x{0, 0, 1, 1, 1, 2, 2, 1, 1, 0};
   // Increments +1, +1, -1, -1 (zeros skipped): one reversal in 9 dt.
   EXPECT_NEAR(IncrementSignChangesPerSecond(x, kDt), 1.0 / (9 * kDt), 1e-12);
+}
+
+// HighFrequencyEnergyFraction as it was written before its bins went
+// through the samples four at a time: one bin at a time.
+double OneBinAtATime(const std::vector<double>& x, double dt_s, double cutoff_hz) {
+  const size_t n = x.size();
+  if (n == 0) return 0.0;
+  double total = 0.0;
+  for (double v : x) total += v * v;
+  if (total == 0.0) return 0.0;
+  const size_t kmax = static_cast<size_t>(std::floor(cutoff_hz * n * dt_s));
+  const double kTwoPi = 6.283185307179586476925;
+  double low = 0.0;
+  for (size_t k = 0; k <= kmax && k <= n / 2; ++k) {
+    double re = 0.0, im = 0.0;
+    const double dth = -kTwoPi * static_cast<double>(k) / static_cast<double>(n);
+    const double cd = std::cos(dth), sd = std::sin(dth);
+    double c = 1.0, s = 0.0;
+    for (size_t m = 0; m < n; ++m) {
+      re += x[m] * c;
+      im += x[m] * s;
+      const double c2 = c * cd - s * sd;
+      s = c * sd + s * cd;
+      c = c2;
+    }
+    const double power = (re * re + im * im) / n;
+    low += (k == 0 || 2 * k == n) ? power : 2.0 * power;
+  }
+  const double frac = 1.0 - low / total;
+  return frac < 0.0 ? 0.0 : frac;
+}
+
+TEST(ChatteringTest, HighFrequencyFractionIsTheOneBinAtATimeSumToTheLastBit) {
+  // GIVEN random signals of many lengths (odd, even, shorter than the lanes)
+  // and cut-offs that end the bins at every lane and at the Nyquist bin
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int cases = 0;
+  for (size_t n : {1u, 2u, 3u, 5u, 8u, 17u, 100u, 101u, 999u, 1000u, 4001u}) {
+    std::vector<double> x(n);
+    for (double& v : x) v = g(rng) + 0.3 * std::sin(0.05 * static_cast<double>(&v - x.data()));
+    for (double cutoff : {0.0, 0.1, 0.5, 1.0, 1.3, 2.0, 7.7, 50.0, 1e3}) {
+      // THEN the four-lane sum equals the one-bin sum exactly (same
+      // arithmetic per bin, bins added in the same order)
+      EXPECT_EQ(HighFrequencyEnergyFraction(x, kDt, cutoff), OneBinAtATime(x, kDt, cutoff))
+          << "n " << n << ", cut-off " << cutoff << " Hz";
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 99);
 }
 
 TEST(ChatteringTest, ShortSignalsGiveZero) {
