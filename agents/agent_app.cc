@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -85,6 +86,8 @@ void AgentApp::OnState(const msg::VehicleState& m) {
   if (!have_first_state_) {
     have_first_state_ = true;  // the run has started: the step timeout counts from here
     last_progress_ = Clock::now();
+    first_state_at_ = last_progress_;
+    first_state_step_ = m.step();
     std::fill(heard_from_.begin(), heard_from_.end(), last_progress_);  // and a neighbour's silence
   }
   Advance();
@@ -285,6 +288,23 @@ void AgentApp::WaiveSilentNeighbours() {
   }
 }
 
+std::string AgentApp::OverByTheClock() const {
+  const auto now = Clock::now();
+  const double past_s = runtime::PastTheEndS(o_, period_, first_state_step_, static_cast<uint64_t>(last_step_),
+                                             std::chrono::duration<double>(now - first_state_at_).count());
+  if (past_s <= 0.0) return "";
+  // Another process failed, or a foreign one: WatchOnce names that.
+  if (!status_.OtherFailure().empty() || !status_.Mismatch().empty() || status_.Trouble().empty()) return "";
+  const std::string gone = status_.Gone(now);
+  if (gone.empty()) return "";
+  char when[160];
+  std::snprintf(when, sizeof when, "its last step, t = %.2f s, was due %.2f s ago at %gx real time",
+                static_cast<double>(last_step_) * period_, past_s, o_.realtime_factor);
+  return "agent " + std::to_string(id_) + ": the run is over by the clock (" + when + "), and " + gone +
+         " left without a done this agent heard: it fell behind (frozen or starved of the CPU; at step " +
+         std::to_string(steps_.current()) + " of " + std::to_string(last_step_) + ") and stops";
+}
+
 std::string AgentApp::Missing() const {
   std::ostringstream o;
   o << "agent " << id_ << " stalled at step " << steps_.current() << ": waiting for";
@@ -348,7 +368,11 @@ int AgentApp::Run() {
     if (done_ && in_flight_ == 0 && errors_out_.empty() && commands_out_.empty() && telemetry_out_.empty()) break;
     if (Clock::now() < next_watch) continue;
     next_watch = Clock::now() + watch_period;
-    if (o_.realtime_factor > 0.0 && have_first_state_ && !done_) WaiveSilentNeighbours();
+    if (o_.realtime_factor > 0.0 && have_first_state_ && !done_) {
+      WaiveSilentNeighbours();
+      const std::string over = OverByTheClock();
+      if (!over.empty()) runtime::Fail(status_, over);
+    }
     runtime::WatchOnce(status_, limit, last_progress_, [&] { return Missing(); });
   }
   // The snapshot for the done line, while no listener can change it.

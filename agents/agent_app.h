@@ -114,6 +114,12 @@ class AgentApp {
   std::vector<runtime::Clock::time_point> heard_from_;  // last error sample per neighbour slot
   runtime::Clock::time_point last_progress_;
   bool have_first_state_ = false;  // a state from the plant has arrived: the run has started
+  runtime::Clock::time_point first_state_at_;  // when, and of which step
+  uint64_t first_state_step_ = 0;
+  // Real time, with mu_ held: the run is over by the clock and the others
+  // have left (this agent woke too late to hear their done): why it stops,
+  // or empty.
+  std::string OverByTheClock() const;
   std::atomic<int64_t> last_telemetry_ns_{0};  // when telemetry was last sent (steady clock): a heartbeat
 
   msg::TelemetryBatch telemetry_;  // computed steps not yet handed over (dds::kTelemetryBatchSteps at a time)

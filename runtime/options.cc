@@ -199,6 +199,11 @@ std::chrono::milliseconds WritePatience(const Options& o, double period_s) {
   return std::chrono::milliseconds(std::max<long>(2, static_cast<long>(1000.0 * period_s / o.realtime_factor)));
 }
 
+double PastTheEndS(const Options& o, double period_s, uint64_t first_step, uint64_t last_step, double since_first_s) {
+  if (o.realtime_factor <= 0.0 || last_step < first_step) return -1.0;  // lockstep: the clock says nothing
+  return since_first_s - static_cast<double>(last_step - first_step) * period_s / o.realtime_factor;
+}
+
 double NeighbourSilenceS(const Options& o, double period_s) {
   return o.realtime_factor > 0.0 ? std::max(0.05, 3.0 * period_s / o.realtime_factor) : 0.0;
 }

@@ -112,6 +112,12 @@ double LossSilenceS(const Options& o, double period_s);
 // An agent stops waiting for a neighbour's errors after this long without
 // one: 50 ms, or 3 control periods at a slow pace.
 double NeighbourSilenceS(const Options& o, double period_s);
+// Real time: how long ago, in wall seconds, the plant's last step (`last_step`)
+// was due by the clock, for a process that heard the plant's first state
+// (of step `first_step`) `since_first_s` ago; negative while the run is
+// still on. The plant paces its steps by the wall clock whoever lags, so
+// past that (and the plant's own slack) the run is over.
+double PastTheEndS(const Options& o, double period_s, uint64_t first_step, uint64_t last_step, double since_first_s);
 // How long a write may be retried (Writer::WriteReliably): in lockstep 5 s (a
 // lost sample stalls the step); in real time one control period of wall
 // time, at least 2 ms (a reader that died may hold a shared-memory buffer

@@ -96,5 +96,25 @@ TEST(OptionsTest, TheDomainFromTheEnvironmentIsCheckedToo) {
   unsetenv("SWARM_DDS_DOMAIN");
 }
 
+// PastTheEndS: when the plant's last step was due by the clock, for an agent
+// that woke late (frozen, starved) and must tell "the run is over" from
+// "the others are gone".
+TEST(OptionsTest, PastTheEndCountsFromTheFirstStateHeardAtTheRunsPace) {
+  Options o;
+  o.realtime_factor = 1.0;
+  // GIVEN 3000 steps of 10 ms at 1x, the first state heard at step 0
+  // THEN the last step is due 30 s after it
+  EXPECT_NEAR(PastTheEndS(o, 0.01, 0, 3000, 29.0), -1.0, 1e-12);
+  EXPECT_NEAR(PastTheEndS(o, 0.01, 0, 3000, 32.5), 2.5, 1e-12);
+  // AND a first state heard at step 1000 leaves 20 s
+  EXPECT_NEAR(PastTheEndS(o, 0.01, 1000, 3000, 21.0), 1.0, 1e-12);
+  // AND at 4x the same steps take a quarter of the wall time
+  o.realtime_factor = 4.0;
+  EXPECT_NEAR(PastTheEndS(o, 0.01, 0, 3000, 8.0), 0.5, 1e-12);
+  // AND in lockstep the clock never says the run is over
+  o.realtime_factor = 0.0;
+  EXPECT_LT(PastTheEndS(o, 0.01, 0, 3000, 1e6), 0.0);
+}
+
 }  // namespace
 }  // namespace swarm::runtime

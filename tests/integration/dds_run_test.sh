@@ -26,7 +26,8 @@
 #      another scenario is refused (9b); an agent frozen in lockstep longer
 #      than the silence limit blames nobody on waking (9c0); a frozen agent in
 #      real time makes the run degraded, exit 3 (9c), and one frozen longer
-#      than its own step watchdog rejoins (9c1); kill -9 of the plant, leader or monitor is
+#      than its own step watchdog rejoins (9c1), and one frozen past the end says
+#      on waking that the run is over by the clock (9c2); kill -9 of the plant, leader or monitor is
 #      named, by the launcher and by hand (9d, 9e); SIGTERM is said (9f);
 #      out-of-range input is exit 2 (9g); in real time a killed agent is a
 #      lost vehicle, the run goes on degraded (9h), and with --restart-agents
@@ -758,6 +759,24 @@ if [ -n "$victim" ] && [ $rc -eq 3 ] && grep -q "swarm run: the run is DEGRADED:
   ok "an agent frozen 12 s at 1x real time rejoins, not failed by its own watchdog: exit 3 ($(lost_and_back_of "$tmp/frozen12.log"))"
 else
   bad "agent frozen 12 s at 1x (pid ${victim:-not found}): exit $rc; $(grep -hE 'failed:|^swarm run:' "$tmp/frozen12.log" "$tmp/frozen12/logs/"*.log 2>/dev/null | tail -n 3 | cut -c1-300); agent 3: $(grep -E 'own stall|silent for|gone' "$tmp/frozen12/logs/agent3.log" | head -n 4 | cut -c1-200 | tr '\n' ' ')"
+fi
+
+# 9c2. Frozen past the end: at 1x over 10 s, agent 3 frozen from t = 5 s for
+#      8 s wakes after the plant, the leader and the monitor have finished
+#      and left (their done statuses came while it could not hear). It must
+#      say that the run is over by the clock, not that the others are gone
+#      as if they had failed; the run itself is degraded (exit 3), vehicle 3
+#      lost.
+sed 's/horizon_s: 100/horizon_s: 10/' "$scenario" > "$tmp/p10.pbtxt"
+freeze_scenario="$tmp/p10.pbtxt"
+freeze_agent_run frozen_past 3 8 --realtime=1
+unset freeze_scenario
+if [ -n "$victim" ] && [ $rc -eq 3 ] && grep -q "swarm run: the run is DEGRADED: .*vehicle 3 lost from t = " "$tmp/frozen_past.log" &&
+   grep -qE "${L}swarm_agent: failed: agent 3: the run is over by the clock \(its last step, t = 10.00 s, was due [0-9.]+ s ago at 1x real time\), and .* left without a done this agent heard" "$tmp/frozen_past/logs/agent3.log" &&
+   ! grep -qE "${L}swarm_[a-z]+: failed:" "$tmp/frozen_past/logs/"{plant,leader,monitor,agent1,agent2,agent4,agent5}.log; then
+  ok "an agent frozen past the end of the run says on waking that the run is over by the clock: exit 3 ($(grep -oE 'was due [0-9.]+ s ago' "$tmp/frozen_past/logs/agent3.log"))"
+else
+  bad "agent frozen past the end (pid ${victim:-not found}): exit $rc; agent 3: $(grep -E 'failed|gone|over by' "$tmp/frozen_past/logs/agent3.log" 2>/dev/null | tail -n 2 | cut -c1-300 | tr '\n' ' ')"
 fi
 
 # 9h. Real time: kill -9 of agent 3 mid-run. The run goes on without it (the
