@@ -139,8 +139,7 @@ std::string Describe(const Child& c) {
   }
   if (WIFSIGNALED(c.status)) {
     const std::string last = LastLine(c.log);
-    const bool several = c.name.rfind("agents ", 0) == 0;  // one process of several controllers
-    return c.name + (several ? " were" : " was") + " killed by signal " + SignalName(WTERMSIG(c.status)) +
+    return c.name + (runtime::NamesSeveral(c.name) ? " were" : " was") + " killed by signal " + SignalName(WTERMSIG(c.status)) +
            " (not by swarm run): no last words" +
            (last.empty() ? "; its log is empty" : "; its log ends: " + last);
   }

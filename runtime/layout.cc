@@ -111,6 +111,10 @@ std::map<uint32_t, std::string> AgentGroupNames(const Layout& layout) {
   return names;
 }
 
+bool NamesSeveral(const std::string& name) {
+  return name.find(", ") != std::string::npos || name.rfind("agents ", 0) == 0;
+}
+
 std::vector<uint32_t> Layout::Names() const {
   std::vector<uint32_t> names;
   for (size_t g = 0; g < size(); ++g) names.push_back(Name(g));

@@ -55,6 +55,12 @@ class Layout {
 // group name -> "agents 1-500" (runtime::SetAgentGroupNames).
 std::map<uint32_t, std::string> AgentGroupNames(const Layout& layout);
 
+// True when a process name from a message stands for several: one agent
+// process of several controllers ("agents 1-500", as AgentGroupNames and the
+// launcher name it) or a list of names ("the plant, agent 3"), so that the
+// verb agrees ("are gone", "were killed").
+bool NamesSeveral(const std::string& name);
+
 // "1-3,7": ascending ids as ranges (the form --id takes).
 std::string IdRanges(const std::vector<uint32_t>& ids);
 // "1, 2", "3-5, 9": ascending ids for a message, three or more in a row as

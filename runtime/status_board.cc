@@ -4,6 +4,7 @@
 
 #include "dds/topics.h"
 #include "engine/cmdline/log.h"
+#include "runtime/layout.h"
 #include "runtime/security_grants.h"
 
 namespace swarm::runtime {
@@ -333,9 +334,7 @@ std::string StatusBoard::Trouble() const {
   const auto now = Clock::now();
   if (Gone(now - kGoneGrace).empty()) return "";
   const std::string gone = Gone(now);
-  // Several names, or one process of several controllers ("agents 1-500").
-  const bool several = gone.find(", ") != std::string::npos || gone.rfind("agents ", 0) == 0;
-  return StatusName(my_id_) + ": " + gone + (several ? " are" : " is") + " gone (no status for " +
+  return StatusName(my_id_) + ": " + gone + (NamesSeveral(gone) ? " are" : " is") + " gone (no status for " +
          std::to_string(kSilentLimit.count()) + " s: killed, frozen or cut off)";
 }
 
