@@ -91,6 +91,7 @@ void GroupLink::Dispatch(F&& f) {
 void GroupLink::Open() {
   leader_sub_ = std::make_unique<dds::Reader<msg::LeaderBlock, msg::LeaderBlockPubSubType>>(
       participant_, dds::LeaderTopic(), [this](const msg::LeaderBlock& b) {
+        if (alive_ && !b.states().empty()) alive_(runtime::kLeaderStatusId);
         Dispatch([&] {
           for (const auto& f : leader_handlers_) f(b);
         });
@@ -99,12 +100,15 @@ void GroupLink::Open() {
       participant_, dds::StatesTopic(layout_.Name(group_)), [this](const msg::StateBatch& b) {
         Dispatch([&] {
           if (b.states().empty()) ++rejected_;  // carries nothing: not a valid sample
+          bool ours = false;
           for (const msg::VehicleState& s : b.states()) {
             const auto it = state_handlers_.find(s.id());
             if (it == state_handlers_.end()) {
               ++rejected_;  // not a vehicle of this process
               continue;
             }
+            if (!ours && alive_) alive_(runtime::kPlantStatusId);  // once per batch of ours
+            ours = true;
             it->second(s);
           }
         });

@@ -51,6 +51,11 @@ class GroupLink {
   // Registration, before Open(): where each sample goes.
   void OnState(uint32_t id, std::function<void(const msg::VehicleState&)> f);
   void OnLeader(std::function<void(const msg::LeaderBlock&)> f);
+  // A sample of status id `id`'s (the plant's states, the leader's block) was
+  // received: it lives (runtime::StatusBoard::Alive). An agent catching up a
+  // backlog (woken from a freeze, starved of the CPU) reads that process's
+  // data before the statuses queued behind it.
+  void OnAlive(std::function<void(uint32_t)> f) { alive_ = std::move(f); }
   // Vehicle `sender`'s errors (a neighbour in another group) for one controller.
   void OnError(uint32_t sender, std::function<void(const msg::TrackingError&)> f);
   // Creates the readers: samples flow from now on.
@@ -120,6 +125,7 @@ class GroupLink {
   std::vector<size_t> error_groups_in_;   // the group of each error_subs_ entry
   std::map<uint32_t, std::function<void(const msg::VehicleState&)>> state_handlers_;
   std::vector<std::function<void(const msg::LeaderBlock&)>> leader_handlers_;
+  std::function<void(uint32_t)> alive_;
   std::map<uint32_t, std::vector<std::function<void(const msg::TrackingError&)>>> error_handlers_;
   std::atomic<uint64_t> rejected_{0};
   mutable std::mutex received_mu_;

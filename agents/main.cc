@@ -48,6 +48,7 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
   status.Watch(watched);
   // The process's DDS endpoints, batched (group_link.h).
   swarm::agents::GroupLink link(s, o, layout, o.ids, participant);
+  link.OnAlive([&status](uint32_t id) { status.Alive(id); });  // their data: the plant and the leader live
   std::vector<std::unique_ptr<swarm::agents::AgentApp>> apps;
   // The readers closed before any controller is destroyed: a callback
   // reaches the controllers.
