@@ -116,7 +116,8 @@ double NeighbourSilenceS(const Options& o, double period_s);
 // was due by the clock, for a process that heard the plant's first state
 // (of step `first_step`) `since_first_s` ago; negative while the run is
 // still on. The plant paces its steps by the wall clock whoever lags, so
-// past that (and the plant's own slack) the run is over.
+// past that the run is over, or ending (a plant that lagged may still be
+// at its last steps: the caller also asks whether the others have left).
 double PastTheEndS(const Options& o, double period_s, uint64_t first_step, uint64_t last_step, double since_first_s);
 // How long a write may be retried (Writer::WriteReliably): in lockstep 5 s (a
 // lost sample stalls the step); in real time one control period of wall
