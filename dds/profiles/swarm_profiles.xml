@@ -51,6 +51,19 @@
              heartbeat's repair (100 ms steps, docs/benchmarks.md). -->
         <segment_size>8388608</segment_size>
         <port_queue_capacity>2048</port_queue_capacity>
+        <!-- 30 s (default 1 s): how long a port's listener may be stalled
+             before the other processes mark the port broken and Fast DDS
+             regenerates it. A process stopped for a while (SIGSTOP, a
+             debugger, a starved CPU) is no dead one: the run's own rule names
+             it gone after 3 s of silence and it may rejoin, and 2.9's
+             regeneration can lose what is sent during it (a 1.5 s to 3 s
+             freeze under a flood of samples left an agent deaf to its
+             neighbours, tests/integration/security_test.sh). A dead process's
+             port is found by its released file lock when opened, and until
+             then a full queue only drops (reliability repairs). The cost:
+             opening, for the first time, the port of a process stalled in
+             its wait blocks the opener up to this long. -->
+        <healthy_check_timeout_ms>30000</healthy_check_timeout_ms>
       </transport_descriptor>
       <!-- UDPv4 bound to loopback only. maxInitialPeersRange 64: an initial
            peer without a port expands to the metatraffic ports of participant
