@@ -3,15 +3,20 @@
 # builds that tag locally with debootstrap first; elsewhere `docker build` pulls it.
 # Build from the repository root: docker build -f docker/Dockerfile -t swarm .
 ARG BASE=debian:bookworm
+# Link-time optimisation of the binaries (CMakeLists.txt, SWARM_LTO): on, as in
+# a release build; the compose test turns it off to build faster
+# (--build-arg SWARM_LTO=OFF), the results being the same.
+ARG SWARM_LTO=ON
 
 FROM ${BASE} AS build
+ARG SWARM_LTO
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       cmake g++ make libeigen3-dev libprotobuf-dev protobuf-compiler libfastrtps-dev fastddsgen nlohmann-json3-dev \
       libcli11-dev libspdlog-dev zlib1g-dev \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src
-RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DSWARM_BUILD_TESTS=OFF >/dev/null \
+RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DSWARM_BUILD_TESTS=OFF -DSWARM_LTO="${SWARM_LTO}" >/dev/null \
  && cmake --build /build -j"$(nproc)" --target swarm swarm_leader swarm_plant swarm_agent swarm_monitor \
  && mkdir -p /out/bin \
  && cp /build/cli/swarm /build/leader/swarm_leader /build/plant/swarm_plant /build/agents/swarm_agent \

@@ -54,7 +54,9 @@ cleanup() {
 trap cleanup EXIT
 
 "$src/docker/make-base-image.sh" || { bad "base image"; echo "$passes passed, $fails failed"; exit 1; }
-if docker build -q -f "$src/docker/Dockerfile" -t swarm:latest "$src" > "$tmp/build.log" 2>&1; then
+# Without link-time optimisation: the image builds in less time, and its
+# binaries compute the same results (checked below against the engine).
+if docker build -q --build-arg SWARM_LTO=OFF -f "$src/docker/Dockerfile" -t swarm:latest "$src" > "$tmp/build.log" 2>&1; then
   ok "image swarm:latest built ($(docker image inspect swarm:latest --format '{{.Size}}' | awk '{ printf "%.0f MB", $1 / 1e6 }'))"
 else
   bad "docker build failed: $(tail -n 5 "$tmp/build.log")"
