@@ -27,6 +27,7 @@
 #include "engine/outputs/summary.h"
 #include "engine/scenario/scenario_loader.h"
 #include "runtime/layout.h"
+#include "runtime/proc_stat.h"
 #include "runtime/security_grants.h"
 
 namespace swarm::cli {
@@ -46,7 +47,8 @@ struct Child {
   bool running = false;
   int status = 0;
   long max_rss_kb = 0;  // peak resident set size, from wait4
-  double cpu_s = 0.0;   // user + system CPU time, from wait4
+  double cpu_s = 0.0;   // user + system CPU time, from wait4 (with the children it waited for)
+  double children_cpu_s = -1.0;  // of that, its waited-for children's (the monitor's gnuplot); < 0: unknown
   std::vector<std::string> argv;  // to start it again (--restart-agents)
   int restarts = 0;
 };
@@ -499,11 +501,17 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
     const auto now = std::chrono::steady_clock::now();
     for (Child& c : children) {
       if (!c.running) continue;
+      // Exited? Then, before it is reaped, its own CPU and its children's
+      // (wait4 gives their sum).
+      siginfo_t info{};
+      if (waitid(P_PID, c.pid, &info, WEXITED | WNOHANG | WNOWAIT) != 0 || info.si_pid != c.pid) continue;
+      const std::optional<runtime::ProcessCpu> split = runtime::ReadProcessCpu(c.pid);
       struct rusage ru {};
-      if (wait4(c.pid, &c.status, WNOHANG, &ru) == c.pid) {
+      if (wait4(c.pid, &c.status, 0, &ru) == c.pid) {
         c.running = false;
         c.max_rss_kb = ru.ru_maxrss;
         c.cpu_s = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+        c.children_cpu_s = split ? split->children_s : -1.0;
         --alive;
         if (!exited_ok(c) && survive_loss && c.name.rfind("agent", 0) == 0) {
           std::cerr << "swarm run: " << Describe(c) << "; the run goes on without it (the plant holds its last "
@@ -595,7 +603,15 @@ int RunCommand(const std::vector<std::string>& args, const std::string& self_exe
         << " MiB over " << agents << "\n";
     }
     for (const Child& c : children) {
-      if (c.name.rfind("agent", 0) != 0) r << "CPU " << c.name << ": " << c.cpu_s << " s\n";
+      if (c.name.rfind("agent", 0) != 0) {
+        r << "CPU " << c.name << ": " << c.cpu_s << " s";
+        // The monitor's report is drawn by gnuplot, its child, after the last row.
+        if (c.children_cpu_s > 0.0) {
+          r << " (its own " << c.cpu_s - c.children_cpu_s << " s, its children's " << c.children_cpu_s
+            << " s: " << (c.name == "monitor" ? "the report's gnuplot" : "processes it started") << ")";
+        }
+        r << "\n";
+      }
     }
     if (agents > 0) r << "CPU agents: " << agents_cpu << " s over " << agents << "\n";
     std::ofstream(out + "/logs/resources.txt") << r.str();
