@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace swarm::core {
 
@@ -154,7 +155,10 @@ constexpr uint64_t kNeighbourStream = 1, kLeaderStream = 2;
 
 template <class Payload>
 BasicLeaderFeed<Payload>::BasicLeaderFeed(const NetworkSpec& net, int i, double period_s)
-    : net_(net), i_(i), channel_(net.LeaderLink(i), net.seed, kLeaderStream, 0, i, period_s) {}
+    : net_(net),
+      i_(i),
+      channel_(net.LeaderLink(i), net.seed, kLeaderStream, 0, i, period_s),
+      perfect_(std::is_same_v<Payload, NoPayload> && !net.enabled()) {}
 
 template <class Payload>
 void BasicLeaderFeed<Payload>::Offer(long s, const Payload* state_s, bool sent) {
@@ -170,6 +174,17 @@ void BasicLeaderFeed<Payload>::Offer(long s, const Payload* state_s, bool sent) 
 
 template <class Payload>
 VehicleMode BasicLeaderFeed<Payload>::Step(long k, const Payload* state_k) {
+  if (perfect_) {
+    if (next_offer_ <= k) {
+      SWARM_ASSERT(k == next_offer_);
+      ++next_offer_;
+      ++counts_.delivered;
+      perfect_newest_.sent = k;
+      newest_ = &perfect_newest_;
+    }
+    restarted_ = false;
+    return VehicleMode::kRunning;
+  }
   if (next_offer_ <= k) Offer(k, state_k);
   return StepOffered(k);
 }
@@ -209,12 +224,22 @@ void FleetModes::Forget(long before) {
 }
 
 NeighbourLinks::NeighbourLinks(const NetworkSpec& net, int i, const std::vector<int>& neighbours, double period_s)
-    : net_(net), i_(i), neighbours_(neighbours), inboxes_(neighbours.size()), next_offer_(neighbours.size(), 0) {
+    : net_(net),
+      i_(i),
+      neighbours_(neighbours),
+      inboxes_(neighbours.size()),
+      next_offer_(neighbours.size(), 0),
+      perfect_(!net.enabled()) {
   for (int j : neighbours_) channels_.emplace_back(net.Link(j, i), net.seed, kNeighbourStream, j, i, period_s);
 }
 
 void NeighbourLinks::Offer(size_t slot, long s, const NeighbourMessage* m, const Vec3& own_p_m) {
   SWARM_ASSERT(slot < channels_.size() && s == next_offer_[slot]);
+  if (perfect_) {
+    if (m != nullptr) inboxes_[slot].Offer(s, s, m->error);
+    ++next_offer_[slot];
+    return;
+  }
   const double distance = m != nullptr ? (m->p_m - own_p_m).norm() : -1.0;
   const LinkChannel::Delivery d = channels_[slot].Send(s, m != nullptr, LinkCut(net_, neighbours_[slot], i_, s), distance);
   if (d.fate == LinkChannel::Fate::kDelivered) {

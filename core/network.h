@@ -245,6 +245,14 @@ class BasicLeaderFeed {
   long next_offer_ = 0;
   bool restarted_ = false;
   LinkCounts counts_;
+  // A mode replica (NoPayload) under perfect links and no faults (the
+  // paper): Step(k) says kRunning with what Offer and StepOffered would
+  // leave (the state of k delivered at k, counted), without the link and
+  // the inbox. Every neighbour of every agent runs one, the plant and the
+  // monitor one per vehicle: they were some 5% of the agent process's
+  // instructions.
+  bool perfect_ = false;
+  typename Inbox<Payload>::Entry perfect_newest_{};
 };
 using LeaderFeed = BasicLeaderFeed<LeaderBroadcast>;
 using LeaderModeFeed = BasicLeaderFeed<NoPayload>;
@@ -297,6 +305,10 @@ class NeighbourLinks {
   std::vector<Inbox<ErrorTriple>> inboxes_;
   std::vector<long> next_offer_;
   LinkCounts counts_;
+  // Perfect links and no faults (the paper): a message sent at s is
+  // delivered at s, and Offer skips the link's draws, the cut and the range
+  // (what the general path computes to the same end).
+  bool perfect_ = false;
 };
 
 // The graph the controllers couple over at one step (docs/network.md): the

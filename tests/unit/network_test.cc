@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 #include <vector>
 
@@ -260,6 +262,35 @@ TEST(LeaderFeedTest, AModeOnlyReplicaHasTheFeedsModesAndCountsAtEveryStep) {
   EXPECT_GT(full.counts().lost, 0u);
 }
 
+TEST(LeaderFeedTest, AModeOnlyReplicaUnderPerfectLinksAgreesWithTheFullFeed) {
+  // GIVEN perfect links and no faults (the paper: the replica takes its
+  // short cut, the feed with the leader's states the general path)
+  NetworkSpec net;
+  ASSERT_FALSE(net.enabled());
+  LeaderFeed full(net, 3, kT);
+  LeaderModeFeed replica(net, 3, kT);
+  LeaderBroadcast b;
+  for (long k = 0; k < 300; ++k) {
+    b.t_s = static_cast<double>(k) * kT;
+    // WHEN both step on, each step asked once or, every seventh, twice
+    for (int again = 0; again < (k % 7 == 0 ? 2 : 1); ++again) {
+      const VehicleMode m = full.Step(k, &b);
+      // THEN they agree on the mode, the restart, the newest state's step and the counts
+      ASSERT_EQ(replica.Step(k, nullptr), m) << k;
+      ASSERT_EQ(m, VehicleMode::kRunning) << k;
+      ASSERT_EQ(replica.restarted(), full.restarted()) << k;
+      ASSERT_NE(replica.newest(), nullptr);
+      ASSERT_NE(full.newest(), nullptr);
+      ASSERT_EQ(replica.newest()->sent, full.newest()->sent) << k;
+      ASSERT_EQ(replica.next_offer(), full.next_offer()) << k;
+      ASSERT_EQ(replica.counts().delivered, full.counts().delivered) << k;
+      ASSERT_EQ(replica.counts().lost, full.counts().lost) << k;
+      ASSERT_EQ(replica.counts().late, full.counts().late) << k;
+    }
+  }
+  EXPECT_EQ(full.counts().delivered, 300u);
+}
+
 TEST(ExtrapolateLeaderTest, ConstantAccelerationAndTheFrameTurnedAtItsRate) {
   LeaderBroadcast b;
   b.t_s = 1.0;
@@ -297,6 +328,54 @@ TEST(NeighbourLinksTest, AnEdgeDropsPastTheAgeLimitAndComesBackWithFreshData) {
   }
   // Its step-1 error serves up to step 1 + 3 = 4; back at step 8.
   EXPECT_EQ(live_1, (std::vector<bool>{true, true, true, true, true, false, false, false, true, true, true, true}));
+}
+
+TEST(NeighbourLinksTest, PerfectLinksGiveWhatTheGeneralPathGives) {
+  // GIVEN perfect links and no faults (Offer's short cut), and the same
+  // links with a fault that never touches them (the general path: the
+  // draws, the cut and the range are computed)
+  NetworkSpec perfect;
+  perfect.max_age_steps = 2;
+  NetworkSpec general = perfect;
+  general.faults.push_back({Fault::Kind::kFreeze, 9, -1, 100000, 100001});
+  ASSERT_FALSE(perfect.enabled());
+  ASSERT_TRUE(general.enabled());
+  NeighbourLinks a(perfect, 0, {1, 2, 3}, kT), b(general, 0, {1, 2, 3}, kT);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int dropped = 0;
+  for (long k = 0; k < 400; ++k) {
+    // WHEN each neighbour sends at some steps (not at others), with
+    // positions far apart and near
+    for (size_t slot = 0; slot < 3; ++slot) {
+      NeighbourMessage m;
+      m.error.e = Vec3(u(rng), u(rng), static_cast<double>(k));
+      m.p_m = Vec3::Constant(1000.0 * u(rng));
+      const bool sends = u(rng) < 0.7;
+      a.Offer(slot, k, sends ? &m : nullptr, Vec3::Zero());
+      b.Offer(slot, k, sends ? &m : nullptr, Vec3::Zero());
+    }
+    if (k == 200) {
+      a.Restart(k);
+      b.Restart(k);
+    }
+    // THEN the live errors (which, and their values) and the counts agree
+    const auto la = a.Live(k), lb = b.Live(k);
+    ASSERT_EQ(la.size(), lb.size());
+    for (size_t slot = 0; slot < la.size(); ++slot) {
+      ASSERT_EQ(la[slot] == nullptr, lb[slot] == nullptr) << k << " " << slot;
+      dropped += la[slot] == nullptr;
+      if (la[slot] != nullptr) {
+        ASSERT_EQ(la[slot]->e, lb[slot]->e) << k << " " << slot;
+      }
+    }
+    ASSERT_EQ(a.counts().delivered, b.counts().delivered) << k;
+    ASSERT_EQ(a.counts().lost, b.counts().lost) << k;
+    ASSERT_EQ(a.counts().late, b.counts().late) << k;
+  }
+  // AND edges did drop (past the age limit) at times: the case is not trivial
+  EXPECT_GT(dropped, 0);
+  EXPECT_GT(a.counts().delivered, 700u);
 }
 
 TEST(CoupledErrorTest, ADroppedEdgeLeavesItsTermOutAndTheOthersKeepTheirWeights) {
