@@ -108,7 +108,9 @@ void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
     ++rejected_;  // unknown id on this neighbour's topic
     return;
   }
-  heard_from_[slot] = Clock::now();
+  // Only a neighbour heard over DDS can fall silent alone (a clock read per
+  // error on the bus showed in the agents' profile).
+  if (remote_[slot]) heard_from_[slot] = Clock::now();
   const core::NeighbourMessage nm{runtime::FromMsg(m), runtime::FromMsg(m.p_m())};
   if (!Accepted(steps_.OfferNeighbour(slot, m.step(), runtime::Finite(m), nm))) return;
   ++received_from_[slot];

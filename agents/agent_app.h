@@ -111,7 +111,7 @@ class AgentApp {
   uint64_t rejected_ = 0;
   uint64_t completed_ = 0;  // steps whose command was sent (real time may skip some)
   std::vector<uint64_t> received_from_;  // error samples per neighbour slot
-  std::vector<runtime::Clock::time_point> heard_from_;  // last error sample per neighbour slot
+  std::vector<runtime::Clock::time_point> heard_from_;  // last error sample per neighbour slot heard over DDS
   runtime::Clock::time_point last_progress_;
   bool have_first_state_ = false;  // a state from the plant has arrived: the run has started
   runtime::Clock::time_point first_state_at_;  // when, and of which step
