@@ -39,11 +39,24 @@ mkdir -p "$out"
 work=$(mktemp -d /tmp/swarm-sweep.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 
-# One case: a scenario file with the network block, swarm sim, one CSV row.
-# A run whose plant leaves its domain (the formation broke up) is a row too.
+# One case: a scenario file with the network block, swarm sim, one CSV row in
+# its own file (cases run in parallel: rows written to one shared pipe could
+# interleave). A run whose plant leaves its domain (the formation broke up) is
+# a row too.
 run_case() {
   local ctl=$1 lat=$2 loss=$3 dir="$work/$1-$2-$3"
-  local file="$dir.pbtxt"
+  local file="$dir.pbtxt" row
+  row=$(run_one "$ctl" "$lat" "$loss" "$dir" "$file")
+  # Exactly one row of the header's 8 fields, or the case failed (exit 255 stops xargs).
+  if [[ ! $row =~ ^$ctl,$lat,$loss,(ok,[^,]+,[^,]+,[^,]+,[0-9]+|diverged,,,,)$ ]]; then
+    echo "sweep: case $ctl $lat $loss made no row ('$row'); its log ends:" >&2
+    tail -n 5 "$dir.log" >&2
+    exit 255
+  fi
+  printf '%s\n' "$row" > "$dir.row.tmp" && mv "$dir.row.tmp" "$dir.row"
+}
+run_one() {
+  local ctl=$1 lat=$2 loss=$3 dir=$4 file=$5
   sed "s/horizon_s: 100/horizon_s: $horizon/" "$root/scenarios/paper.pbtxt" > "$file"
   if [ "$lat" != 0 ] || [ "$loss" != 0 ]; then
     printf 'network {\n  seed: 1\n  link { latency_s: %s loss: %s }\n  max_age_s: %s\n}\n' "$lat" "$loss" \
@@ -63,16 +76,22 @@ PY
   fi
   rm -rf "$dir"
 }
-export -f run_case
+export -f run_case run_one
 export work root swarm horizon
 
 cases=()
 for c in $controllers; do for l in $latencies; do for p in $losses; do cases+=("$c $l $p"); done; done; done
 echo "sweep: ${#cases[@]} runs of $horizon s, $jobs at a time -> $out"
 start=$(date +%s)
+printf '%s\n' "${cases[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_case "$0" "$1" "$2"'
+rows=("$work"/*.row)
+if [ "${#rows[@]}" != "${#cases[@]}" ] || [ ! -e "${rows[0]}" ]; then
+  echo "$0: ${#cases[@]} cases ran but only $(ls "$work" | grep -c '\.row$') wrote their row" >&2
+  exit 1
+fi
 {
   echo "controller,latency_s,loss,status,rms_e_steady_m,max_abs_e_tail_m,mean_tv_tau_per_s,edge_drops"
-  printf '%s\n' "${cases[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_case "$0" "$1" "$2"' | sort -t, -k1,1 -k3,3g -k2,2g
+  cat "${rows[@]}" | sort -t, -k1,1 -k3,3g -k2,2g
 } > "$out/sweep.csv.tmp"
 mv "$out/sweep.csv.tmp" "$out/sweep.csv"
 echo "sweep: done in $(( $(date +%s) - start )) s"
