@@ -393,7 +393,10 @@ int AgentApp::Run() {
   link_.Finish(patience_ + std::chrono::seconds(1), !silent_neighbour);
   status_.Publish(runtime::RunState::kDone);
   engine::log::Info(done.str());
-  if (o_.with_monitor) runtime::AwaitMonitor(status_);
+  // The monitor's done is awaited once for the process, by RunAgents, after
+  // every controller's Run: a thread per controller polling for it kept a
+  // process of 500 controllers at a third of a core while the monitor wrote
+  // the outputs.
   return runtime::kExitOk;
 }
 

@@ -50,6 +50,8 @@ class AgentApp {
   AgentApp(const engine::LoadedScenario& scenario, const runtime::Options& options, uint32_t id, LocalBus& bus,
            runtime::StatusBoard& status, GroupLink& link);
   ~AgentApp();
+  // Steps the controller to the run's end (or its failure) and returns the
+  // exit code; the wait for the monitor's done is the process's (RunAgents).
   int Run();
   void Wake() { cv_.notify_all(); }  // news on the status board
 

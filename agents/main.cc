@@ -5,6 +5,7 @@
 
 #include "agents/agent_app.h"
 #include "engine/cmdline/log.h"
+#include "runtime/lifecycle.h"
 #include "runtime/security_grants.h"
 
 namespace {
@@ -87,6 +88,9 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
     // neighbours in other processes, and nothing else.
     swarm::engine::log::Info(runtime::StatusName(link.name()) + ": error samples received over DDS from vehicles: " +
                              link.ReceivedFrom() + "; refused " + std::to_string(link.rejected()));
+    // The outputs are the monitor's: the process waits for its done (once,
+    // for all its controllers), and fails if it fails or is never heard.
+    if (o.with_monitor) runtime::AwaitMonitor(status);
   }
   return code;
 }
