@@ -1,6 +1,6 @@
 #include "core/network.h"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
@@ -262,70 +262,6 @@ std::vector<const ErrorTriple*> NeighbourLinks::Live(long k) {
     if (e != nullptr && k - e->sent <= net_.max_age_steps) live[slot] = &e->value;
   }
   return live;
-}
-
-LiveGraph AnalyzeLiveGraph(const Graph& g, const std::vector<char>& controls,
-                           const std::vector<std::vector<int>>& dropped, const std::vector<char>& leader_fresh) {
-  const int n = g.size();
-  std::vector<int> idx;  // live vehicles, in order
-  std::vector<int> pos(n, -1);
-  for (int i = 0; i < n; ++i) {
-    if (controls[i]) {
-      pos[i] = static_cast<int>(idx.size());
-      idx.push_back(i);
-    }
-  }
-  LiveGraph out;
-  out.vehicles = static_cast<int>(idx.size());
-  const int m = out.vehicles;
-  if (m == 0) return out;
-  // hears(i, j): i uses j's error.
-  const auto hears = [&](int i, int j) {
-    return controls[i] && controls[j] && g.weight(i, j) > 0.0 &&
-           std::find(dropped[i].begin(), dropped[i].end(), j) == dropped[i].end();
-  };
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(m, m), l2 = Eigen::MatrixXd::Zero(m, m);
-  for (int a = 0; a < m; ++a) {
-    const int i = idx[a];
-    h(a, a) = g.lambda(i);
-    for (int j : g.neighbours(i)) {
-      const int b = pos[j];
-      if (b < 0 || !hears(i, j)) continue;
-      ++out.live_edges;
-      h(a, a) += g.weight(i, j);
-      h(a, b) -= g.weight(i, j);
-      if (hears(j, i)) {
-        l2(a, a) += g.weight(i, j);
-        l2(a, b) -= g.weight(i, j);
-      }
-    }
-  }
-  const Eigen::MatrixXd sym = 0.5 * (h + h.transpose());
-  out.min_eig_h_sym = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym, Eigen::EigenvaluesOnly).eigenvalues()(0);
-  if (m >= 2) {
-    out.algebraic_connectivity =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(l2, Eigen::EigenvaluesOnly).eigenvalues()(1);
-  }
-  // Who is informed: hears the leader freshly, or hears someone informed.
-  std::vector<char> informed(n, 0);
-  for (int i : idx) informed[i] = leader_fresh[i];
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int i : idx) {
-      if (informed[i]) continue;
-      for (int j : g.neighbours(i)) {
-        if (informed[j] && hears(i, j)) {
-          informed[i] = 1;
-          changed = true;
-          break;
-        }
-      }
-    }
-  }
-  for (int i : idx) {
-    if (!informed[i]) out.cut_off.push_back(i);
-  }
-  return out;
 }
 
 }  // namespace swarm::core

@@ -311,24 +311,4 @@ class NeighbourLinks {
   bool perfect_ = false;
 };
 
-// The graph the controllers couple over at one step (docs/network.md): the
-// vehicles that control, and the edges they hear. Agent i's coupled error
-// (Eq. 46) keeps lambda_i and a_ij of the edges it hears and leaves the
-// dropped ones out, so its row of H_live = Lambda + L_live loses a_ij on
-// the diagonal and -a_ij off it. H_live is no longer symmetric when only one
-// direction of an edge is dropped; its symmetric part must stay positive
-// definite for the Lyapunov argument of Section 3 (H > 0).
-struct LiveGraph {
-  int vehicles = 0;                    // that control
-  int live_edges = 0;                  // directed: j -> i heard by i
-  double algebraic_connectivity = 0;   // lambda_2 of L of the edges heard both ways (0: split)
-  double min_eig_h_sym = 0;            // smallest eigenvalue of (H_live + H_live^T) / 2
-  std::vector<int> cut_off;            // indices that neither hear the leader nor anyone who does (transitively)
-};
-
-// `controls[i]`: vehicle i controls; `dropped[i]`: the indices whose edge
-// to i is dropped; `leader_fresh[i]`: its leader state is within the age limit.
-LiveGraph AnalyzeLiveGraph(const Graph& g, const std::vector<char>& controls,
-                           const std::vector<std::vector<int>>& dropped, const std::vector<char>& leader_fresh);
-
 }  // namespace swarm::core

@@ -12,7 +12,7 @@ FROM ${BASE} AS build
 ARG SWARM_LTO
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      cmake g++ make libeigen3-dev libprotobuf-dev protobuf-compiler libfastrtps-dev fastddsgen nlohmann-json3-dev \
+      cmake g++ make libeigen3-dev libspectra-dev libprotobuf-dev protobuf-compiler libfastrtps-dev fastddsgen nlohmann-json3-dev \
       libcli11-dev libspdlog-dev zlib1g-dev \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src

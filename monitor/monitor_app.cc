@@ -268,15 +268,15 @@ void MonitorApp::Flush() {
 }
 
 void MonitorApp::WatchLiveGraph(const engine::StepRecord& r) {
-  // As the run goes (docs/network.md): the live graph of this row, when its
-  // links differ from the last row's; a warning when it splits, leaves a
+  // As the run goes (docs/network.md): the live graph of this row, as the
+  // summary worked it out (results_ has just taken the row; its eigenvalues
+  // again only when its links changed); a warning when it splits, leaves a
   // vehicle cut off from the leader or H_live loses definiteness, a note
   // when that ends. The summary has the totals.
-  const engine::LiveGraphInputs in = engine::LiveGraphInputsOf(r, s_.scenario.network.leader_max_age_steps);
-  if (in.key == live_key_) return;
-  live_key_ = in.key;
-  const core::LiveGraph g = core::AnalyzeLiveGraph(*s_.scenario.graph, in.controls, in.dropped, in.fresh);
-  const bool split = engine::IsSplit(g), cut = engine::IsCutOff(g), not_pd = engine::IsNotPositiveDefinite(g);
+  const engine::LiveGraph* g = results_->live_graph();
+  if (g == nullptr) return;
+  const bool split = engine::IsSplit(*g), cut = engine::IsCutOff(*g), not_pd = engine::IsNotPositiveDefinite(*g);
+  if (split == live_split_ && cut == live_cut_ && not_pd == live_not_pd_) return;
   char at[64];
   std::snprintf(at, sizeof at, " at t = %.2f s", r.t_s);
   const auto say = [&](bool now, bool& was, const std::string& what) {
@@ -286,7 +286,7 @@ void MonitorApp::WatchLiveGraph(const engine::StepRecord& r) {
   };
   say(split, live_split_, "the live graph is split (algebraic connectivity 0)");
   std::string who;
-  for (int i : g.cut_off) who += " " + std::to_string(i + 1);
+  for (int i : g->cut_off) who += " " + std::to_string(i + 1);
   say(cut, live_cut_, "vehicles cut off from the leader (no fresh leader state, nor a live path to one):" + who);
   say(not_pd, live_not_pd_, "H of the live graph is not positive definite (symmetric part)");
 }

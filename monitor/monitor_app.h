@@ -71,7 +71,6 @@ class MonitorApp {
   std::unique_ptr<engine::ReportTrace> trace_;   // what report.md draws
   std::vector<std::vector<uint32_t>> neighbour_ids_;  // per vehicle, ascending: the telemetry's dropped mask
   void WatchLiveGraph(const engine::StepRecord& r);  // warns as the live graph changes, with mu_ held
-  std::string live_key_;
   bool live_split_ = false, live_cut_ = false, live_not_pd_ = false;
   std::vector<uint64_t> rejected_, agent_rejected_;
   std::vector<uint64_t> agent_rejected_now_, agent_rejected_base_;  // per agent process incarnation (a restart counts from 0)

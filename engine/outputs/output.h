@@ -57,6 +57,7 @@ class RunResults {
   void Add(const StepRecord& r);  // steps ascending
   Summary Finish(const Json& header);  // once
   size_t records() const { return sum_.records(); }
+  const LiveGraph* live_graph() const { return sum_.live_graph(); }  // Summarizer::live_graph
   // `o` with the scenario's network, graph and leader age limit.
   static SummaryOptions WithScenario(const SummaryOptions& o, const LoadedScenario& s);
 

@@ -97,7 +97,7 @@ struct Summarizer::State {
   bool live_graph = false;
   bool live_first = true;
   std::string live_key;
-  core::LiveGraph live;
+  LiveGraph live;
   double first_split = -1, first_cut = -1, first_not_pd = -1;
 
   void AddVehicles(const StepRecord& r);
@@ -156,6 +156,10 @@ Summarizer::Summarizer(size_t vehicles, double control_period_s, double horizon_
 Summarizer::~Summarizer() = default;
 
 size_t Summarizer::records() const { return st_->records; }
+
+const LiveGraph* Summarizer::live_graph() const {
+  return st_->network && st_->live_graph && !st_->live_first ? &st_->live : nullptr;
+}
 
 void Summarizer::Add(const StepRecord& r) {
   State& s = *st_;
@@ -261,7 +265,7 @@ void Summarizer::State::AddLiveGraph(const StepRecord& r) {
   NetworkFigures* nf = &out.network;
   const LiveGraphInputs in = LiveGraphInputsOf(r, o.leader_max_age_steps);
   if (live_first || in.key != live_key) {
-    live = core::AnalyzeLiveGraph(*o.graph, in.controls, in.dropped, in.fresh);
+    live = AnalyzeLiveGraph(*o.graph, in.controls, in.dropped, in.fresh);
     nf->live_graph.push_back({r.t_s, live.vehicles, live.live_edges, static_cast<int>(live.cut_off.size()),
                               live.algebraic_connectivity, live.min_eig_h_sym});
     if (live_first || live.algebraic_connectivity < nf->min_algebraic_connectivity) {

@@ -13,6 +13,7 @@
 #include "core/assumptions.h"
 #include "core/chattering.h"
 #include "core/network.h"
+#include "engine/outputs/live_graph.h"
 #include "engine/outputs/record.h"
 
 namespace swarm::engine {
@@ -72,7 +73,7 @@ struct FaultFigures {
   double reconverge_s = -1.0;  // rejoin, freeze end: until its |e_l| stays within the band; -1: never
 };
 
-// What core::AnalyzeLiveGraph takes, from one step's links; `key` spells it
+// What AnalyzeLiveGraph takes, from one step's links; `key` spells it
 // out, the same for two steps with the same live graph. A leader state older
 // than `leader_max_age_steps` (< 0: none) is not fresh.
 struct LiveGraphInputs {
@@ -82,11 +83,11 @@ struct LiveGraphInputs {
 };
 LiveGraphInputs LiveGraphInputsOf(const StepRecord& r, long leader_max_age_steps);
 // The three conditions the summary and the monitor warn of.
-inline bool IsSplit(const core::LiveGraph& g) { return g.vehicles >= 2 && g.algebraic_connectivity <= 1e-9; }
-inline bool IsNotPositiveDefinite(const core::LiveGraph& g) { return g.vehicles > 0 && g.min_eig_h_sym <= 1e-9; }
-inline bool IsCutOff(const core::LiveGraph& g) { return !g.cut_off.empty(); }
+inline bool IsSplit(const LiveGraph& g) { return g.vehicles >= 2 && g.algebraic_connectivity <= 1e-9; }
+inline bool IsNotPositiveDefinite(const LiveGraph& g) { return g.vehicles > 0 && g.min_eig_h_sym <= 1e-9; }
+inline bool IsCutOff(const LiveGraph& g) { return !g.cut_off.empty(); }
 
-// The live graph (core::AnalyzeLiveGraph) from one step on, until the next point.
+// The live graph (AnalyzeLiveGraph) from one step on, until the next point.
 struct LiveGraphPoint {
   double t_s = 0.0;
   int vehicles = 0, live_edges = 0, cut_off = 0;
@@ -149,6 +150,10 @@ class Summarizer {
   void Add(const StepRecord& r);  // r.vehicles.size() == vehicles; steps ascending
   Summary Finish();               // once, after the last Add
   size_t records() const;         // added so far
+  // The live graph of the last record added (AnalyzeLiveGraph, worked out
+  // again only when its links changed); null for records without links or
+  // without the scenario's graph (SummaryOptions::graph).
+  const LiveGraph* live_graph() const;
 
  private:
   struct State;

@@ -38,6 +38,7 @@ target_compile_definitions(scenario_loader_test PRIVATE SWARM_CLI_PATH="$<TARGET
 add_dependencies(scenario_loader_test swarm)
 swarm_unit_test(paper_reproduction_test swarm_engine paper_reproduction_test.cc)
 swarm_unit_test(generate_test swarm_engine generate_test.cc)
+swarm_unit_test(live_graph_test swarm_engine live_graph_test.cc)
 swarm_unit_test(runlog_test swarm_engine runlog_test.cc)
 swarm_unit_test(output_file_test swarm_engine output_file_test.cc)
 swarm_unit_test(signals_test swarm_engine signals_test.cc)

@@ -1,7 +1,8 @@
 // core/network: the simulated links (delivery step, loss sequences for a
 // seed, Gilbert-Elliott bursts, range, cuts), the age limit and edge drop
 // and recovery, the faults' schedule, leader extrapolation, the coupled
-// error with a changed neighbour set and the live graph's figures.
+// error with a changed neighbour set (the live graph's figures:
+// live_graph_test.cc).
 #include "core/network.h"
 
 #include <gtest/gtest.h>
@@ -388,26 +389,6 @@ TEST(CoupledErrorTest, ADroppedEdgeLeavesItsTermOutAndTheOthersKeepTheirWeights)
   const ErrorTriple dropped = CoupledError(1.5, own, {{0.5, e2}});
   EXPECT_NEAR((full.e - (1.5 * own.e + 2.0 * (own.e - e1.e) + 0.5 * (own.e - e2.e))).norm(), 0, 1e-15);
   EXPECT_NEAR((dropped.e - (1.5 * own.e + 0.5 * (own.e - e2.e))).norm(), 0, 1e-15);
-}
-
-TEST(LiveGraphTest, DropsAndFailuresShowInConnectivityDefinitenessAndLeaderReach) {
-  // Path 0-1-2, unit weights, lambda = (1, 0.001, 0.001).
-  const Graph g(3, {{0, 1, 1.0}, {1, 2, 1.0}}, {1.0, 0.001, 0.001});
-  const std::vector<char> all{1, 1, 1};
-  const LiveGraph full = AnalyzeLiveGraph(g, all, {{}, {}, {}}, all);
-  EXPECT_EQ(full.vehicles, 3);
-  EXPECT_EQ(full.live_edges, 4);
-  EXPECT_NEAR(full.algebraic_connectivity, 1.0, 1e-12);  // path of 3: lambda_2 = 1
-  EXPECT_GT(full.min_eig_h_sym, 0.0);
-  EXPECT_TRUE(full.cut_off.empty());
-  // Vehicle 1 fails: 0 and 2 are split; 2 still hears the leader.
-  const LiveGraph failed = AnalyzeLiveGraph(g, {1, 0, 1}, {{}, {}, {}}, {1, 0, 1});
-  EXPECT_EQ(failed.vehicles, 2);
-  EXPECT_NEAR(failed.algebraic_connectivity, 0.0, 1e-12);
-  // Only 0 hears the leader, and 1 drops 0's edge: 1 and 2 are cut off.
-  const LiveGraph cut = AnalyzeLiveGraph(g, all, {{}, {0}, {}}, {1, 0, 0});
-  EXPECT_EQ(cut.cut_off, (std::vector<int>{1, 2}));
-  EXPECT_NEAR(cut.algebraic_connectivity, 0.0, 1e-12);  // 0-1 heard one way only
 }
 
 }  // namespace
