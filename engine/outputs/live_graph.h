@@ -37,11 +37,12 @@ LiveGraph AnalyzeLiveGraph(const core::Graph& g, const std::vector<char>& contro
                            const std::vector<std::vector<int>>& dropped, const std::vector<char>& leader_fresh);
 
 // How SmallestEigenvalues solves. kAuto: dense up to kDenseEigenUpTo rows
-// (a few hundred microseconds), sparse above. A dense solve is O(m^3): of
-// 1000 live vehicles some 0.2 s, four of them at every step whose links
-// changed, where the sparse one takes milliseconds.
+// (where the two cost about the same, some 50 us), sparse above. A dense
+// solve is O(m^3): 0.5 ms at 100 rows against the sparse one's 0.1 ms,
+// some 0.2 s at 1000 against a few milliseconds; the live graph needs two
+// at every step whose links changed.
 enum class EigenMethod { kAuto, kDense, kSparse };
-inline constexpr int kDenseEigenUpTo = 128;
+inline constexpr int kDenseEigenUpTo = 48;
 
 // The k smallest eigenvalues, ascending, of the symmetric matrix `a` (its
 // lower triangle is read), 1 <= k < a.rows(). Sparse: Lanczos in
