@@ -48,7 +48,7 @@ run_case() {
   local file="$dir.pbtxt" row
   row=$(run_one "$ctl" "$lat" "$loss" "$dir" "$file")
   # Exactly one row of the header's 8 fields, or the case failed (exit 255 stops xargs).
-  if [[ ! $row =~ ^$ctl,$lat,$loss,(ok,[^,]+,[^,]+,[^,]+,[0-9]+|diverged,,,,)$ ]]; then
+  if [[ ! $row =~ ^$ctl,$lat,$loss,(ok,[^,]*,[^,]*,[^,]*,[0-9]+|diverged,,,,)$ ]]; then
     echo "sweep: case $ctl $lat $loss made no row ('$row'); its log ends:" >&2
     tail -n 5 "$dir.log" >&2
     exit 255
@@ -68,8 +68,9 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 f = s["fleet"]
 n = s.get("network", {})
-print("%s,%s,%s,ok,%.9g,%.9g,%.9g,%s" % (sys.argv[2], sys.argv[3], sys.argv[4], f["rms_e_steady_m"],
-      f["max_abs_e_tail_m"], f["mean_tv_tau_per_s"], n.get("edge_drops", 0)))
+num = lambda v: "" if v is None else "%.9g" % v  # null: no survivor had the figure (summary.json)
+print("%s,%s,%s,ok,%s,%s,%s,%s" % (sys.argv[2], sys.argv[3], sys.argv[4], num(f["rms_e_steady_m"]),
+      num(f["max_abs_e_tail_m"]), num(f["mean_tv_tau_per_s"]), n.get("edge_drops", 0)))
 PY
   else
     echo "$ctl,$lat,$loss,diverged,,,,"

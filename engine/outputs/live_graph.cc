@@ -41,22 +41,58 @@ class LdltShiftSolve {
   Eigen::Index n_;
 };
 
+using Ldlt = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower>;
+
+// Factorises a - sigma I into `ldlt` and returns how many eigenvalues of a
+// lie below sigma: by Sylvester's law of inertia, the negative d_i of
+// P (a - sigma I) P^T = L D L^T (the ordering P is a congruence). -1 when the
+// factorisation fails (a zero pivot, or not finite).
+int Below(const SparseMatrix& a, double sigma, Ldlt* ldlt) {
+  SparseMatrix identity(a.rows(), a.cols());
+  identity.setIdentity();
+  ldlt->compute(SparseMatrix(a - sigma * identity));
+  if (ldlt->info() != Eigen::Success || !ldlt->vectorD().allFinite()) return -1;
+  return static_cast<int>((ldlt->vectorD().array() < 0.0).count());
+}
+
 // None when it cannot answer for sure: the dense solver then does.
 std::optional<std::vector<double>> SparseSmallest(const SparseMatrix& a, int k) {
   const int m = static_cast<int>(a.rows());
-  double scale = 0.0;
-  for (int i = 0; i < m; ++i) scale = std::max(scale, std::abs(a.coeff(i, i)));
-  if (!(scale > 0.0) || !std::isfinite(scale)) return std::nullopt;
-  const double sigma = -1e-3 * scale;
-  SparseMatrix identity(m, m);
-  identity.setIdentity();
-  // Sylvester: a - sigma I = P^T L D L^T P has as many negative d_i as a has
-  // eigenvalues below sigma. None: the eigenvalues nearest sigma are the
-  // smallest ones.
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower> ldlt(SparseMatrix(a - sigma * identity));
-  if (ldlt.info() != Eigen::Success) return std::nullopt;
-  if ((ldlt.vectorD().array() <= 0.0).any()) return std::nullopt;
+  // The lower triangle's diagonal and off-diagonal row sums (Gershgorin).
+  Eigen::VectorXd diag = Eigen::VectorXd::Zero(m), off = Eigen::VectorXd::Zero(m);
+  for (int c = 0; c < m; ++c) {
+    for (SparseMatrix::InnerIterator it(a, c); it; ++it) {
+      if (it.row() == c) diag[c] = it.value();
+      if (it.row() > c) off[it.row()] += std::abs(it.value()), off[c] += std::abs(it.value());
+    }
+  }
+  const double scale = diag.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0) || !std::isfinite(scale) || !off.allFinite()) return std::nullopt;
+  // The shift: below every eigenvalue, near the smallest but not too near
+  // (1/(lambda - sigma) of the others must not drown in its rounding). A
+  // Laplacian's 0 or a positive definite H lies above sigma = -1e-3
+  // max|a_ii| (one factorisation). Otherwise bisection by the inertia, from
+  // Gershgorin's bound (below which none lies), brackets the smallest within
+  // 1e-3 max|a_ii|, and sigma goes that much below the bracket.
+  const double step = 1e-3 * scale;
+  Ldlt ldlt;
+  double sigma = -step;
+  const int below = Below(a, sigma, &ldlt);
+  if (below < 0) return std::nullopt;
+  if (below > 0) {
+    double lo = (diag - off).minCoeff() - step, hi = sigma;
+    for (int i = 0; i < 60 && hi - lo > step; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      const int n = Below(a, mid, &ldlt);
+      if (n < 0) return std::nullopt;
+      (n == 0 ? lo : hi) = mid;
+    }
+    sigma = lo - step;
+    if (Below(a, sigma, &ldlt) != 0) return std::nullopt;
+  }
   try {
+    // Every eigenvalue lies above sigma: those nearest it are the smallest
+    // (the largest of (a - sigma I)^-1, which Lanczos finds first).
     LdltShiftSolve op(ldlt, m);
     Spectra::SymEigsShiftSolver<LdltShiftSolve> eig(op, k, std::min(m, std::max(2 * k + 1, 20)), sigma);
     eig.init();  // Spectra's own fixed-seed start: the same numbers in every run
@@ -73,12 +109,13 @@ std::optional<std::vector<double>> SparseSmallest(const SparseMatrix& a, int k) 
 }  // namespace
 
 std::vector<double> SmallestEigenvalues(const SparseMatrix& a, int k, EigenMethod method, bool* by_sparse) {
-  if (a.rows() != a.cols() || k < 1 || k >= a.rows()) {
+  if (a.rows() != a.cols() || k < 1 || k > a.rows()) {
     throw std::invalid_argument("SmallestEigenvalues: " + std::to_string(k) + " of a " + std::to_string(a.rows()) +
                                 "x" + std::to_string(a.cols()) + " matrix");
   }
-  const bool sparse =
-      method == EigenMethod::kSparse || (method == EigenMethod::kAuto && a.rows() > kDenseEigenUpTo);
+  // Spectra wants fewer eigenvalues than rows (a 2 x 2 Laplacian's two: dense).
+  const bool sparse = k < a.rows() && (method == EigenMethod::kSparse ||
+                                       (method == EigenMethod::kAuto && a.rows() > kDenseEigenUpTo));
   std::optional<std::vector<double>> ev;
   if (sparse) ev = SparseSmallest(a, k);
   if (by_sparse != nullptr) *by_sparse = ev.has_value();

@@ -45,16 +45,17 @@ enum class EigenMethod { kAuto, kDense, kSparse };
 inline constexpr int kDenseEigenUpTo = 48;
 
 // The k smallest eigenvalues, ascending, of the symmetric matrix `a` (its
-// lower triangle is read), 1 <= k < a.rows(). Sparse: Lanczos in
-// shift-invert mode (Spectra) about sigma = -1e-3 max|a_ii|, by a sparse
-// LDL^T factorisation of a - sigma I whose D first proves (Sylvester's
-// inertia) that no eigenvalue lies below sigma, so that the ones nearest
-// sigma are the smallest; where it cannot (an eigenvalue below sigma: H not positive
-// definite), or the factorisation or Lanczos fails, the dense solver
-// answers. Both agree within about 1e-14 of the largest |a_ii|
-// (tests/unit/live_graph_test.cc). `by_sparse`, when given: whether the
-// sparse solver answered. Throws std::invalid_argument for a k out of range
-// or a matrix that is not square.
+// lower triangle is read), 1 <= k <= a.rows(). Sparse (k < a.rows()):
+// Lanczos in shift-and-invert mode (Spectra) about a shift sigma below every
+// eigenvalue and near the smallest, on a sparse LDL^T factorisation of
+// a - sigma I whose D proves, by Sylvester's law of inertia, that no
+// eigenvalue lies below sigma: sigma = -1e-3 max|a_ii| when that holds (a
+// Laplacian, a positive definite H), else found by bisection on that count
+// from Gershgorin's lower bound. Where the factorisation or Lanczos fails,
+// the dense solver answers. Both agree within about 1e-14 of the largest
+// |a_ii| (tests/unit/live_graph_test.cc). `by_sparse`, when given: whether
+// the sparse solver answered. Throws std::invalid_argument for a k out of
+// range or a matrix that is not square.
 std::vector<double> SmallestEigenvalues(const Eigen::SparseMatrix<double>& a, int k,
                                         EigenMethod method = EigenMethod::kAuto, bool* by_sparse = nullptr);
 

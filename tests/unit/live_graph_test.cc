@@ -1,8 +1,9 @@
 // engine/outputs/live_graph: the live graph's figures (connectivity, H's
-// definiteness, leader reach) for small graphs, and for large ones, where
-// the eigenvalues come from the sparse solver, against closed forms and the
-// dense solver; the sparse solver's refusal of a matrix whose smallest
-// eigenvalue is not the one nearest its shift.
+// definiteness, leader reach) for small graphs (two vehicles included) and
+// large ones (the sparse solver's), against closed forms and the dense
+// solver; the sparse solver itself against the dense one, on a positive
+// definite matrix and on one whose smallest eigenvalue lies far below the
+// one nearest the first shift (the bisection by inertia).
 #include "engine/outputs/live_graph.h"
 
 #include <gtest/gtest.h>
@@ -87,6 +88,12 @@ TEST(LiveGraphTest, DropsAndFailuresShowInConnectivityDefinitenessAndLeaderReach
   const LiveGraph cut = AnalyzeLiveGraph(g, all, {{}, {0}, {}}, {1, 0, 0});
   EXPECT_EQ(cut.cut_off, (std::vector<int>{1, 2}));
   EXPECT_EQ(cut.algebraic_connectivity, 0.0);  // 0-1 heard one way only
+  // Two vehicles that hear each other: L = [[1, -1], [-1, 1]], lambda_2 = 2
+  // (all of a 2 x 2 matrix's eigenvalues: the dense solver's).
+  const LiveGraph pair = AnalyzeLiveGraph(g, {1, 1, 0}, {{}, {}, {}}, {1, 1, 0});
+  EXPECT_EQ(pair.vehicles, 2);
+  EXPECT_NEAR(pair.algebraic_connectivity, 2.0, 1e-12);
+  EXPECT_GT(pair.min_eig_h_sym, 0.0);
   // One vehicle alone: H_sym is its lambda + nothing.
   const LiveGraph alone = AnalyzeLiveGraph(g, {1, 0, 0}, {{}, {}, {}}, {1, 0, 0});
   EXPECT_EQ(alone.vehicles, 1);
@@ -118,7 +125,9 @@ TEST(LiveGraphTest, ALargeGridHasItsClosedFormConnectivity) {
 TEST(LiveGraphTest, ALargeGraphWithOneWayDropsEqualsTheDenseSolution) {
   // 20 x 20, random weights and lambda, a quarter of the directed edges
   // dropped one way: H_live is not symmetric, L of the edges heard both ways
-  // loses them. Each figure as the dense solver finds it.
+  // loses them. Each figure as the dense solver finds it. With these drops
+  // the edges heard both ways leave it split (lambda_2 0 by the search) and
+  // H_sym has an eigenvalue below the first shift (the bisection's case).
   std::mt19937 rng(7);
   const int side = 20, n = side * side;
   const Graph g = Grid(side, &rng);
@@ -134,8 +143,10 @@ TEST(LiveGraphTest, ALargeGraphWithOneWayDropsEqualsTheDenseSolution) {
   const std::vector<char> all(n, 1);
   const LiveGraph live = AnalyzeLiveGraph(g, all, dropped, all);
   const Dense want = DenseFigures(g, dropped);
+  EXPECT_LT(want.min_eig_h_sym, -0.01);
   EXPECT_NEAR(live.min_eig_h_sym, want.min_eig_h_sym, 1e-12);
-  EXPECT_NEAR(live.algebraic_connectivity, want.lambda2, 1e-12);
+  EXPECT_EQ(live.algebraic_connectivity, 0.0);
+  EXPECT_NEAR(want.lambda2, 0.0, 1e-12);
   // The same with fewer drops, so that the graph heard both ways stays
   // connected (above, it may split: then both are 0 or near it).
   for (auto& d : dropped) d.resize(std::min<size_t>(d.size(), 1));
@@ -147,7 +158,7 @@ TEST(LiveGraphTest, ALargeGraphWithOneWayDropsEqualsTheDenseSolution) {
   EXPECT_NEAR(fewer.min_eig_h_sym, want_fewer.min_eig_h_sym, 1e-12);
 }
 
-TEST(LiveGraphTest, SparseSolverAgreesWithDenseAndRefusesWhatItCannotProve) {
+TEST(LiveGraphTest, SparseSolverAgreesWithDenseAndFindsAnEigenvalueFarBelowItsFirstShift) {
   // A Laplacian plus a diagonal (positive definite): sparse = dense.
   std::mt19937 rng(3);
   const Graph g = Grid(15, &rng);
@@ -174,9 +185,9 @@ TEST(LiveGraphTest, SparseSolverAgreesWithDenseAndRefusesWhatItCannotProve) {
   ASSERT_EQ(sparse.size(), 3u);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(sparse[k], dense[k], 1e-12) << k;
   EXPECT_LT(dense[0], dense[1]);
-  // Eigenvalues -5, 0.001, 1.01, ...: 0.001 lies nearest the shift (-0.005),
-  // -5 is the smallest. The inertia sees the eigenvalue below the shift and
-  // the dense solver answers.
+  // Eigenvalues -5, 0.001, 1.01, ...: 0.001 lies nearest the first shift
+  // (-0.005), -5 is the smallest. The inertia sees the eigenvalue below it,
+  // and bisection moves the shift below -5.
   const int m = 200;
   std::vector<Eigen::Triplet<double>> d;
   for (int i = 0; i < m; ++i) d.emplace_back(i, i, i == 0 ? -5.0 : i == 1 ? 0.001 : 1.0 + 0.01 * i);
@@ -184,11 +195,14 @@ TEST(LiveGraphTest, SparseSolverAgreesWithDenseAndRefusesWhatItCannotProve) {
   SparseMatrix a(m, m);
   a.setFromTriplets(d.begin(), d.end());
   const std::vector<double> smallest = SmallestEigenvalues(a, 2, EigenMethod::kSparse, &by_sparse);
-  EXPECT_FALSE(by_sparse);
+  EXPECT_TRUE(by_sparse);
   EXPECT_NEAR(smallest[0], -5.0, 1e-12);
   EXPECT_NEAR(smallest[1], 0.001, 1e-12);
+  // Every eigenvalue: the dense solver's, whatever the method.
+  EXPECT_EQ(SmallestEigenvalues(a, m, EigenMethod::kSparse, &by_sparse).size(), static_cast<size_t>(m));
+  EXPECT_FALSE(by_sparse);
   EXPECT_THROW(SmallestEigenvalues(a, 0), std::invalid_argument);
-  EXPECT_THROW(SmallestEigenvalues(a, m), std::invalid_argument);
+  EXPECT_THROW(SmallestEigenvalues(a, m + 1), std::invalid_argument);
   EXPECT_THROW(SmallestEigenvalues(SparseMatrix(3, 4), 1), std::invalid_argument);
 }
 
