@@ -49,7 +49,7 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
   // nothing else; a neighbour whose controller runs in this process on the
   // bus, the others through the GroupLink's reader of their process.
   for (size_t slot = 0; slot < neighbour_ids_.size(); ++slot) {
-    const auto on_error = [this, slot](const msg::TrackingError& m) { Locked([&] { OnError(slot, m); }); };
+    const auto on_error = [this, slot](const msg::TrackingError& m) { Locked([&] { return OnError(slot, m); }); };
     if (bus_.Hosts(neighbour_ids_[slot])) {
       bus_.Subscribe(neighbour_ids_[slot], on_error);
       remote_.push_back(0);
@@ -58,8 +58,8 @@ AgentApp::AgentApp(const engine::LoadedScenario& scenario, const runtime::Option
       remote_.push_back(1);
     }
   }
-  link_.OnLeader([this](const msg::LeaderBlock& m) { Locked([&] { OnLeader(m); }); });
-  link_.OnState(id, [this](const msg::VehicleState& m) { Locked([&] { OnState(m); }); });
+  link_.OnLeader([this](const msg::LeaderBlock& m) { Locked([&] { return OnLeader(m); }); });
+  link_.OnState(id, [this](const msg::VehicleState& m) { Locked([&] { return OnState(m); }); });
 }
 
 AgentApp::~AgentApp() = default;
@@ -67,7 +67,32 @@ AgentApp::~AgentApp() = default;
 template <class F>
 void AgentApp::Locked(F&& f) {
   std::unique_lock<std::mutex> lock(mu_);
-  f();
+  if (!f()) return;  // nothing new to step on (refused)
+  if (GroupLink::Dispatching()) {
+    // A listener callback: after its other samples (group_link.h).
+    if (!deferred_) {
+      deferred_ = true;
+      GroupLink::Defer(this);
+    }
+    return;
+  }
+  Advance();
+  Send(lock);
+}
+
+void AgentApp::PrefetchObject() const { core::PrefetchBytes(this, sizeof(AgentApp)); }
+
+void AgentApp::PrefetchData() const {
+  steps_.Prefetch();
+  // Where this step's telemetry record goes.
+  const auto& records = telemetry_.records();
+  if (records.size() < records.capacity()) core::PrefetchBytes(records.data() + records.size(), sizeof(records[0]));
+}
+
+void AgentApp::AdvanceDeferred() {
+  std::unique_lock<std::mutex> lock(mu_);
+  deferred_ = false;  // a sample from now on asks again
+  Advance();
   Send(lock);
 }
 
@@ -77,12 +102,12 @@ bool AgentApp::Accepted(StepAssembler::Verdict v) {
   return false;
 }
 
-void AgentApp::OnState(const msg::VehicleState& m) {
+bool AgentApp::OnState(const msg::VehicleState& m) {
   if (m.id() != id_) {
     ++rejected_;  // not this vehicle's state
-    return;
+    return false;
   }
-  if (!Accepted(steps_.OfferState(m.step(), runtime::Finite(m), runtime::FromMsg(m)))) return;
+  if (!Accepted(steps_.OfferState(m.step(), runtime::Finite(m), runtime::FromMsg(m)))) return false;
   if (!have_first_state_) {
     have_first_state_ = true;  // the run has started: the step timeout counts from here
     last_progress_ = Clock::now();
@@ -90,31 +115,32 @@ void AgentApp::OnState(const msg::VehicleState& m) {
     first_state_step_ = m.step();
     std::fill(heard_from_.begin(), heard_from_.end(), last_progress_);  // and a neighbour's silence
   }
-  Advance();
+  return true;
 }
 
-void AgentApp::OnLeader(const msg::LeaderBlock& block) {
+bool AgentApp::OnLeader(const msg::LeaderBlock& block) {
   if (block.states().empty()) ++rejected_;  // carries nothing: not a valid sample
   // Each state stands on its own: a bad one is rejected and counted, the
   // others of the block are used.
+  bool any = false;
   for (const msg::LeaderState& m : block.states()) {
-    Accepted(steps_.OfferLeader(m.step(), runtime::Finite(m), runtime::FromMsg(m)));
+    any = Accepted(steps_.OfferLeader(m.step(), runtime::Finite(m), runtime::FromMsg(m))) || any;
   }
-  Advance();
+  return any;
 }
 
-void AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
+bool AgentApp::OnError(size_t slot, const msg::TrackingError& m) {
   if (m.id() != neighbour_ids_[slot]) {
     ++rejected_;  // unknown id on this neighbour's topic
-    return;
+    return false;
   }
   // Only a neighbour heard over DDS can fall silent alone (a clock read per
   // error on the bus showed in the agents' profile).
   if (remote_[slot]) heard_from_[slot] = Clock::now();
   const core::NeighbourMessage nm{runtime::FromMsg(m), runtime::FromMsg(m.p_m())};
-  if (!Accepted(steps_.OfferNeighbour(slot, m.step(), runtime::Finite(m), nm))) return;
+  if (!Accepted(steps_.OfferNeighbour(slot, m.step(), runtime::Finite(m), nm))) return false;
   ++received_from_[slot];
-  Advance();
+  return true;
 }
 
 void AgentApp::LogLinks(uint64_t k, const std::vector<uint32_t>& dropped) {

@@ -14,6 +14,27 @@ namespace {
 // Listener callbacks running on this thread (nested: a callback's posts
 // reach other controllers through the LocalBus, whose posts nest in turn).
 thread_local int dispatch_depth = 0;
+// The controllers to advance before this thread's outermost callback ends
+// (GroupLink::Defer), in the order asked; more join while they advance.
+thread_local std::vector<GroupLink::Deferred*> deferred;
+
+void AdvanceDeferred() {
+  // By index: advancing one may queue others behind it. Should one throw,
+  // the rest stay queued for this thread's next callback (advancing one
+  // twice does nothing the second time).
+  size_t k = 0;
+  try {
+    for (; k < deferred.size(); ++k) {
+      if (k + 2 < deferred.size()) deferred[k + 2]->PrefetchObject();
+      if (k + 1 < deferred.size()) deferred[k + 1]->PrefetchData();
+      deferred[k]->AdvanceDeferred();
+    }
+  } catch (...) {
+    deferred.erase(deferred.begin(), deferred.begin() + static_cast<long>(std::min(k + 1, deferred.size())));
+    throw;
+  }
+  deferred.clear();
+}
 
 }  // namespace
 
@@ -75,11 +96,21 @@ void GroupLink::OnError(uint32_t sender, std::function<void(const msg::TrackingE
   error_handlers_[sender].push_back(std::move(f));
 }
 
+bool GroupLink::Dispatching() { return dispatch_depth > 0; }
+
+void GroupLink::Defer(Deferred* d) {
+  SWARM_ASSERT(dispatch_depth > 0);
+  deferred.push_back(d);
+}
+
 template <class F>
 void GroupLink::Dispatch(F&& f) {
   ++dispatch_depth;
   try {
     f();
+    // Still inside the callback: what the deferred controllers post and
+    // hand over on the LocalBus is deferred and batched in turn.
+    if (dispatch_depth == 1) AdvanceDeferred();
   } catch (...) {
     // What the other controllers posted in this callback still goes out.
     if (--dispatch_depth == 0) Flush();

@@ -214,6 +214,20 @@ void StepAssembler::SkipTo(uint64_t step) {
   }
 }
 
+void StepAssembler::Prefetch() const {
+  // What Begin and NeighboursReady read first: the per-neighbour arrays
+  // (their headers are in this object, in the cache by now), then the
+  // entries behind them.
+  core::PrefetchBytes(errors_.data(), errors_.size() * sizeof(errors_[0]));
+  core::PrefetchBytes(mode_step_.data(), mode_step_.size() * sizeof(mode_step_[0]));
+  core::PrefetchBytes(mode_cache_.data(), mode_cache_.size() * sizeof(mode_cache_[0]));
+  core::PrefetchBytes(neighbour_modes_.data(), neighbour_modes_.size() * sizeof(neighbour_modes_[0]));
+  links_.Prefetch();
+  states_.Prefetch();
+  own_p_.Prefetch();
+  for (const auto& e : errors_) e.Prefetch();
+}
+
 bool StepAssembler::HasState() const { return begun_ || states_.contains(current_); }
 
 bool StepAssembler::HasLeader() const {

@@ -99,6 +99,9 @@ class StepAssembler {
   void Waive(size_t slot, bool waived) { waived_[slot] = waived ? 1 : 0; }
   bool waived(size_t slot) const { return waived_[slot] != 0; }
 
+  // A hint to the memory: this assembler's per-neighbour data is read soon.
+  void Prefetch() const;
+
   // What the current step still waits for (for messages).
   bool HasState() const;
   bool HasLeader() const;

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/types.h"
+
 namespace swarm::agents {
 
 template <class T>
@@ -25,6 +27,10 @@ class StepMap {
   using Entry = std::pair<uint64_t, T>;
 
   bool empty() const { return head_ == entries_.size(); }
+  // A hint to the memory (no effect): the lowest entries are read next.
+  void Prefetch() const {
+    if (head_ < entries_.size()) core::PrefetchBytes(entries_.data() + head_, sizeof(Entry));
+  }
   size_t size() const { return entries_.size() - head_; }
   bool contains(uint64_t step) const { return find(step) != nullptr; }
 

@@ -185,6 +185,10 @@ class Inbox {
     used_ = true;
     return newest_ ? &*newest_ : nullptr;
   }
+  // A hint to the memory (no effect on results): the entries read next.
+  void Prefetch() const {
+    if (head_ < pending_.size()) PrefetchBytes(pending_.data() + head_, sizeof(pending_[0]));
+  }
 
  private:
   template <class V, class Key>
@@ -296,6 +300,13 @@ class NeighbourLinks {
   // The errors to couple at step k: null for a dropped edge.
   std::vector<const ErrorTriple*> Live(long k);
   const LinkCounts& counts() const { return counts_; }  // as of the last Live
+  // A hint to the memory (no effect on results): what Offer and Live read.
+  void Prefetch() const {
+    PrefetchBytes(channels_.data(), channels_.size() * sizeof(channels_[0]));
+    PrefetchBytes(inboxes_.data(), inboxes_.size() * sizeof(inboxes_[0]));
+    PrefetchBytes(next_offer_.data(), next_offer_.size() * sizeof(next_offer_[0]));
+    for (const auto& inbox : inboxes_) inbox.Prefetch();
+  }
 
  private:
   const NetworkSpec& net_;

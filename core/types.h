@@ -49,6 +49,15 @@ inline double NormalDraw(uint64_t seed, uint64_t key) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586476925 * u2);
 }
 
+// A hint to the memory that [p, p + bytes) is read soon: no effect on any
+// result (an agent process of 500 controllers is memory-bound; see
+// agents/group_link.h, deferred steps).
+inline void PrefetchBytes(const void* p, size_t bytes) {
+  const char* c = static_cast<const char*>(p);
+  for (size_t off = 0; off < bytes; off += 64) __builtin_prefetch(c + off);
+  if (bytes > 0) __builtin_prefetch(c + bytes - 1);
+}
+
 // Broken internal invariant: abort with file and line. Not for bad user input
 // (that is std::invalid_argument, raised where the input is checked).
 [[noreturn]] inline void AssertFail(const char* expr, const char* file, int line) {
