@@ -3,7 +3,7 @@ add_library(swarm_local_bus INTERFACE)
 target_link_libraries(swarm_local_bus INTERFACE swarm_runtime)
 
 # What a control step has (pure: core only), unit-tested on its own.
-add_library(swarm_step_assembler STATIC step_assembler.cc)
+add_library(swarm_step_assembler STATIC step_assembler.cc deferred_steps.cc)
 target_include_directories(swarm_step_assembler PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_step_assembler PUBLIC swarm_core)
 swarm_warnings(swarm_step_assembler)

@@ -68,11 +68,11 @@ template <class F>
 void AgentApp::Locked(F&& f) {
   std::unique_lock<std::mutex> lock(mu_);
   if (!f()) return;  // nothing new to step on (refused)
-  if (GroupLink::Dispatching()) {
-    // A listener callback: after its other samples (group_link.h).
+  if (DeferredSteps::Dispatching()) {
+    // A listener callback: after its other samples (agents/deferred_steps.h).
     if (!deferred_) {
       deferred_ = true;
-      GroupLink::Defer(this);
+      DeferredSteps::Defer(this);
     }
     return;
   }

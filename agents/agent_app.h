@@ -35,7 +35,7 @@
 
 namespace swarm::agents {
 
-class AgentApp final : private GroupLink::Deferred {
+class AgentApp final : private DeferredSteps::Step {
  public:
   // The controller of vehicle `id` on `participant`, which must outlive it.
   // Neighbours that `bus` hosts (controllers of this process) are heard
@@ -58,13 +58,13 @@ class AgentApp final : private GroupLink::Deferred {
  private:
   // The sample handlers offer what they accept (true if anything) and do not
   // step: Locked steps (Advance, Send) at once, or after the listener
-  // callback's other samples (GroupLink::Defer).
+  // callback's other samples (DeferredSteps).
   bool OnState(const msg::VehicleState& m);
   bool OnLeader(const msg::LeaderBlock& block);
   void SendTelemetry();  // the batch so far, with mu_ held
   uint64_t Rejected() const;  // samples refused so far, with mu_ held
   bool OnError(size_t slot, const msg::TrackingError& m);
-  void AdvanceDeferred() override;  // GroupLink::Deferred
+  void AdvanceDeferred() override;  // DeferredSteps::Step
   void PrefetchObject() const override;
   void PrefetchData() const override;
   // A state or error is at most one step ahead in lockstep (the old window, 2, kept
@@ -79,7 +79,7 @@ class AgentApp final : private GroupLink::Deferred {
   // telemetry to the GroupLink (which writes them, see group_link.h).
   void Send(std::unique_lock<std::mutex>& lock);
   // Runs f (a listener's work: an offer, true if accepted) with mu_ held,
-  // then Advance and Send, or defers them (GroupLink::Defer).
+  // then Advance and Send, or defers them (DeferredSteps).
   template <class F>
   void Locked(F&& f);
   std::string Missing() const;
@@ -109,7 +109,7 @@ class AgentApp final : private GroupLink::Deferred {
   StepAssembler steps_;  // the current step and what it has
   bool done_ = false;
   bool work_due_ = false;  // something for Run's thread to write (Send)
-  bool deferred_ = false;  // queued with GroupLink::Defer, not yet advanced
+  bool deferred_ = false;  // queued with DeferredSteps::Defer, not yet stepped
   int in_flight_ = 0;      // Sends between their unlock and their Post (guarded by mu_)
   std::string failure_;
   core::ControllerState cstate_;

@@ -9,35 +9,6 @@
 
 namespace swarm::agents {
 
-namespace {
-
-// Listener callbacks running on this thread (nested: a callback's posts
-// reach other controllers through the LocalBus, whose posts nest in turn).
-thread_local int dispatch_depth = 0;
-// The controllers to advance before this thread's outermost callback ends
-// (GroupLink::Defer), in the order asked; more join while they advance.
-thread_local std::vector<GroupLink::Deferred*> deferred;
-
-void AdvanceDeferred() {
-  // By index: advancing one may queue others behind it. Should one throw,
-  // the rest stay queued for this thread's next callback (advancing one
-  // twice does nothing the second time).
-  size_t k = 0;
-  try {
-    for (; k < deferred.size(); ++k) {
-      if (k + 2 < deferred.size()) deferred[k + 2]->PrefetchObject();
-      if (k + 1 < deferred.size()) deferred[k + 1]->PrefetchData();
-      deferred[k]->AdvanceDeferred();
-    }
-  } catch (...) {
-    deferred.erase(deferred.begin(), deferred.begin() + static_cast<long>(std::min(k + 1, deferred.size())));
-    throw;
-  }
-  deferred.clear();
-}
-
-}  // namespace
-
 GroupLink::GroupLink(const engine::LoadedScenario& scenario, const runtime::Options& options,
                      const runtime::Layout& layout, const std::vector<uint32_t>& ids, dds::Participant& participant)
     : layout_(layout),
@@ -96,27 +67,19 @@ void GroupLink::OnError(uint32_t sender, std::function<void(const msg::TrackingE
   error_handlers_[sender].push_back(std::move(f));
 }
 
-bool GroupLink::Dispatching() { return dispatch_depth > 0; }
-
-void GroupLink::Defer(Deferred* d) {
-  SWARM_ASSERT(dispatch_depth > 0);
-  deferred.push_back(d);
-}
-
 template <class F>
 void GroupLink::Dispatch(F&& f) {
-  ++dispatch_depth;
+  // What the deferred controllers post and hand over on the LocalBus while
+  // they step is deferred and batched in turn; the outermost callback then
+  // writes it (also when one threw: what the others posted still goes out).
+  const bool outermost = !DeferredSteps::Dispatching();
   try {
-    f();
-    // Still inside the callback: what the deferred controllers post and
-    // hand over on the LocalBus is deferred and batched in turn.
-    if (dispatch_depth == 1) AdvanceDeferred();
+    DeferredSteps::AsCallback(std::forward<F>(f));
   } catch (...) {
-    // What the other controllers posted in this callback still goes out.
-    if (--dispatch_depth == 0) Flush();
+    if (outermost) Flush();
     throw;
   }
-  if (--dispatch_depth == 0) Flush();
+  if (outermost) Flush();
 }
 
 void GroupLink::Open() {
@@ -203,7 +166,7 @@ void GroupLink::Post(std::vector<msg::TrackingError> errors, std::vector<msg::Co
     commands_.insert(commands_.end(), std::make_move_iterator(commands.begin()),
                      std::make_move_iterator(commands.end()));
   }
-  if (dispatch_depth == 0) Flush();
+  if (!DeferredSteps::Dispatching()) Flush();
 }
 
 std::vector<GroupLink::Pending> GroupLink::Batches(std::vector<msg::TrackingError>& errors,

@@ -17,16 +17,8 @@
 // retries in order (WriteReliably); telemetry (a log writer that may block
 // for seconds) always goes to its log thread. So no listener blocks.
 //
-// Deferred steps: a controller that a listener callback gives a sample does
-// not step at once; it asks (Defer) to be advanced once the callback has
-// handed out all its samples, in the order asked, and a controller stepped
-// then hands its errors to the others on the LocalBus, which are deferred
-// in turn. So a state batch of 500 vehicles steps each about twice (its
-// track, then its control once its neighbours' errors are in), not once per
-// sample (its state and each neighbour's error): measured at 1000 vehicles,
-// the agents' steps are memory-bound, and each step touches the whole
-// controller. The results do not depend on it: StepAssembler orders what
-// arrives by step.
+// Deferred steps (agents/deferred_steps.h): within a listener callback the
+// controllers step after its samples, not on each.
 //
 // Neighbour restriction: a process has readers only for its own group's
 // states and for the errors its vehicles' neighbours send it; each sample's
@@ -45,6 +37,7 @@
 #include <thread>
 #include <vector>
 
+#include "agents/deferred_steps.h"
 #include "core/graph.h"
 #include "runtime/layout.h"
 #include "runtime/process.h"
@@ -80,27 +73,6 @@ class GroupLink {
   uint32_t StatusIdOf(uint32_t id) const { return layout_.Name(layout_.GroupOf(id)); }
   // The reader of remote vehicle `id`'s group has lost its writer.
   bool Gone(uint32_t id) const;
-
-  // A controller to advance after the current listener callback's samples.
-  class Deferred {
-   public:
-    virtual void AdvanceDeferred() = 0;  // takes the controller's lock itself
-    // Hints to the memory for what AdvanceDeferred will read, asked for
-    // controllers further down the queue while one advances: the object
-    // itself two ahead, then what it points to (read from the object, by
-    // then in the cache) one ahead.
-    virtual void PrefetchObject() const = 0;
-    virtual void PrefetchData() const = 0;
-
-   protected:
-    ~Deferred() = default;
-  };
-  // True inside a listener callback on this thread (also while its deferred
-  // controllers advance): Defer() then queues.
-  static bool Dispatching();
-  // Queues `d` on this thread, to advance before the callback's samples go
-  // out. Only while Dispatching(); the caller asks once until it advances.
-  static void Defer(Deferred* d);
 
   // From any thread, with no controller's lock held.
   void Post(std::vector<msg::TrackingError> errors, std::vector<msg::Command> commands,
