@@ -286,7 +286,6 @@ void AgentApp::Send(std::unique_lock<std::mutex>& lock) {
   // which writes what goes over DDS when the listener callback that runs
   // this ends (one sample per topic), or at once outside one.
   for (const msg::TrackingError& e : errors) bus_.Deliver(e);
-  if (!telemetry.empty()) last_telemetry_ns_ = Clock::now().time_since_epoch().count();
   link_.Post(std::move(errors), std::move(commands), std::move(telemetry));
   lock.lock();
   // Run's thread waits for this only once done (a wake-up per send would
@@ -381,14 +380,16 @@ int AgentApp::Run() {
   // The listeners compute each step (pure: StepAssembler, core) and write its
   // error and command with one try each, which never sleeps; a write that
   // finds no room, and all telemetry (a writer that may block 5 s), is this
-  // thread's. The watch over the others every 50 ms.
-  auto next_watch = Clock::now();
+  // thread's.
   // Real time watches for silent neighbours every 50 ms; lockstep only for a
-  // stall (10 s by default): every 250 ms (a process of 1000 controllers
-  // otherwise wakes 20000 times a second for it).
-  const auto watch_period = std::chrono::milliseconds(o_.realtime_factor > 0.0 ? 50 : 250);
+  // stall (10 s by default) or another's failure: every 250 ms, or longer in
+  // a large process (runtime::WatchPeriod), its controllers' first looks
+  // spread over the period (each one's stall is still seen within it, and
+  // another process's failure by the first of them to look).
+  const auto watch_period = runtime::WatchPeriod(o_, o_.ids.size());
+  auto next_watch = Clock::now() + watch_period * static_cast<long>(id_ % 16) / 16;
   for (;;) {
-    cv_.wait_for(lock, watch_period, [&] { return work_due_ || (done_ && in_flight_ == 0); });
+    cv_.wait_until(lock, next_watch, [&] { return work_due_ || (done_ && in_flight_ == 0); });
     if (work_due_ || done_) {
       work_due_ = false;
       Send(lock);

@@ -21,7 +21,6 @@
 // process's own thread, so no listener sleeps or blocks on a full history.
 #pragma once
 
-#include <atomic>
 #include <map>
 #include <memory>
 #include <optional>
@@ -130,7 +129,6 @@ class AgentApp final : private DeferredSteps::Step {
   // have left (this agent woke too late to hear their done): why it stops,
   // or empty.
   std::string OverByTheClock() const;
-  std::atomic<int64_t> last_telemetry_ns_{0};  // when telemetry was last sent (steady clock): a heartbeat
 
   msg::TelemetryBatch telemetry_;  // computed steps not yet handed over (dds::kTelemetryBatchSteps at a time)
 };

@@ -199,6 +199,14 @@ std::chrono::milliseconds WritePatience(const Options& o, double period_s) {
   return std::chrono::milliseconds(std::max<long>(2, static_cast<long>(1000.0 * period_s / o.realtime_factor)));
 }
 
+std::chrono::milliseconds WatchPeriod(const Options& o, size_t controllers) {
+  if (o.realtime_factor > 0.0) return std::chrono::milliseconds(50);
+  const auto spread = std::chrono::microseconds(2500) * static_cast<long>(controllers);
+  const auto cap = std::chrono::milliseconds(static_cast<long>(100.0 * WaiterStepTimeout_s(o)));  // a tenth
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::max<std::chrono::microseconds>(std::chrono::milliseconds(250), std::min<std::chrono::microseconds>(spread, cap)));
+}
+
 double PastTheEndS(const Options& o, double period_s, uint64_t first_step, uint64_t last_step, double since_first_s) {
   if (o.realtime_factor <= 0.0 || last_step < first_step) return -1.0;  // lockstep: the clock says nothing
   return since_first_s - static_cast<double>(last_step - first_step) * period_s / o.realtime_factor;

@@ -124,5 +124,13 @@ double PastTheEndS(const Options& o, double period_s, uint64_t first_step, uint6
 // time, at least 2 ms (a reader that died may hold a shared-memory buffer
 // until it is found gone: the pace must not wait for it).
 std::chrono::milliseconds WritePatience(const Options& o, double period_s);
+// How often each controller's thread of an agent process of `controllers`
+// looks at the others (AgentApp::Run): in real time every 50 ms (silent
+// neighbours, the clock); in lockstep, where it looks only for a stall or
+// another process's failure, 250 ms for a small process and longer for a
+// large one, so that the process looks some 400 times a second whatever its
+// size (500 controllers at 250 ms woke 2000 times a second, a tenth of the
+// agents' CPU at 1000 vehicles), but at most a tenth of the stall timeout.
+std::chrono::milliseconds WatchPeriod(const Options& o, size_t controllers);
 
 }  // namespace swarm::runtime

@@ -116,5 +116,26 @@ TEST(OptionsTest, PastTheEndCountsFromTheFirstStateHeardAtTheRunsPace) {
   EXPECT_LT(PastTheEndS(o, 0.01, 0, 3000, 1e6), 0.0);
 }
 
+// The agents' threads look at the others: a large process's threads less
+// often each, so that the process looks about as often whatever its size.
+TEST(OptionsTest, TheWatchPeriodSpreadsOverAProcesssControllersWithinATenthOfTheStallTimeout) {
+  using std::chrono::milliseconds;
+  Options o;
+  o.step_timeout_s = 10.0;  // the waiters' limit: 11 s
+  // GIVEN lockstep: 250 ms up to 100 controllers, then 2.5 ms a controller
+  EXPECT_EQ(WatchPeriod(o, 1), milliseconds(250));
+  EXPECT_EQ(WatchPeriod(o, 100), milliseconds(250));
+  EXPECT_EQ(WatchPeriod(o, 200), milliseconds(500));
+  // AND never beyond a tenth of the waiters' stall limit
+  EXPECT_EQ(WatchPeriod(o, 500), milliseconds(1100));
+  EXPECT_EQ(WatchPeriod(o, 100000), milliseconds(1100));
+  o.step_timeout_s = 1.0;  // 2 s: a tenth is below the floor, which holds
+  EXPECT_EQ(WatchPeriod(o, 500), milliseconds(250));
+  // AND in real time every 50 ms, whatever the size (silent neighbours, the clock)
+  o.realtime_factor = 2.0;
+  EXPECT_EQ(WatchPeriod(o, 1), milliseconds(50));
+  EXPECT_EQ(WatchPeriod(o, 500), milliseconds(50));
+}
+
 }  // namespace
 }  // namespace swarm::runtime
