@@ -51,7 +51,7 @@ inline double NormalDraw(uint64_t seed, uint64_t key) {
 
 // A hint to the memory that [p, p + bytes) is read soon: no effect on any
 // result (an agent process of 500 controllers is memory-bound; see
-// agents/group_link.h, deferred steps).
+// agents/deferred_steps.h).
 inline void PrefetchBytes(const void* p, size_t bytes) {
   const char* c = static_cast<const char*>(p);
   for (size_t off = 0; off < bytes; off += 64) __builtin_prefetch(c + off);
