@@ -143,7 +143,7 @@ int Sim(const std::vector<std::string>& args) {
   if (report) {
     engine::WriteReport(out, "Run " + s.scenario.name + " (" + core::ControllerName(s.scenario.controller.type) + ")",
                         "In-process engine, scenario `" + s.path + "`.\n\n" + engine::AssumptionsSentence(assumptions),
-                        sum, trace);
+                        sum, trace, results.csv_index());
   }
   std::cout << "sim " << s.scenario.name << " (" << core::ControllerName(s.scenario.controller.type)
             << "): max |e| over the last 20% = " << sum.max_abs_e_tail_m

@@ -527,7 +527,7 @@ int MonitorApp::Run() {
   const Clock::time_point report_from = Clock::now();
   try {
     engine::WriteReport(o_.out, "Run " + s_.scenario.name + " (" + core::ControllerName(s_.scenario.controller.type) + ")",
-                        description.str(), sum, *trace_);
+                        description.str(), sum, *trace_, results_->csv_index());
   } catch (const std::exception& e) {
     engine::log::Warn(std::string("monitor: no report: ") + e.what());  // the data files are complete
   }

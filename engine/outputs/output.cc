@@ -43,9 +43,27 @@ TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles)
   out_.open(tmp_);
   if (!out_) throw std::invalid_argument("--out " + dir + ": " + CannotWrite(tmp_, out_));
   WriteCsvHeader(out_, vehicles);
+  const std::streamoff header = out_.tellp();
+  // Offsets within a row are 32 bits (a row is at most 25 bytes a cell).
+  const uint64_t row_bytes = static_cast<uint64_t>(vehicles) * kColumnsPerVehicle * 25 + 32;
+  if (header > 0 && row_bytes <= UINT32_MAX) {
+    index_ = CsvIndex(vehicles);
+    indexed_ = true;
+    bytes_ = static_cast<uint64_t>(header);
+  }
 }
 
-void TimeseriesWriter::Write(const StepRecord& r) { WriteCsvRow(out_, r); }
+void TimeseriesWriter::Write(const StepRecord& r) {
+  if (!indexed_ || static_cast<int>(r.vehicles.size()) != index_.vehicles()) {
+    indexed_ = false;
+    WriteCsvRow(out_, r);
+    return;
+  }
+  const auto [row, size] = FormatCsvRow(r, index_.NextOffsets());
+  out_.write(row, static_cast<std::streamsize>(size));
+  index_.AddRow(bytes_, r.t_s);
+  bytes_ += size;
+}
 
 void TimeseriesWriter::Close() {
   if (closed_) return;

@@ -26,10 +26,16 @@ class TimeseriesWriter {
   void Commit();   // Close() and rename into place
   void Abort();    // remove the partial file
   ~TimeseriesWriter();
+  // Where the rows written so far lie (record.h), or null if the file's
+  // offsets are not known (a stream that cannot tell its position).
+  const CsvIndex* index() const { return indexed_ ? &index_ : nullptr; }
 
  private:
   std::string tmp_, final_;
   OutputFile out_;  // lets go of the page cache behind it (output_file.h)
+  CsvIndex index_;
+  bool indexed_ = false;
+  uint64_t bytes_ = 0;  // written so far (the header and the rows)
   bool closed_ = false;
   bool done_ = false;
 };
@@ -58,6 +64,8 @@ class RunResults {
   Summary Finish(const Json& header);  // once
   size_t records() const { return sum_.records(); }
   const LiveGraph* live_graph() const { return sum_.live_graph(); }  // Summarizer::live_graph
+  // timeseries.csv's rows (TimeseriesWriter::index), for WriteReport.
+  const CsvIndex* csv_index() const { return csv_.index(); }
   // `o` with the scenario's network, graph and leader age limit.
   static SummaryOptions WithScenario(const SummaryOptions& o, const LoadedScenario& s);
 

@@ -47,7 +47,7 @@ void WriteCsvHeader(std::ostream& out, int vehicles) {
   out << '\n';
 }
 
-void WriteCsvRow(std::ostream& out, const StepRecord& r) {
+std::pair<const char*, size_t> FormatCsvRow(const StepRecord& r, uint32_t* offsets) {
   // Shortest round-trip form (std::to_chars): strtod reads back the very
   // same double, in about a third of the bytes and a tenth of the time of
   // printf's %.17g.
@@ -55,10 +55,12 @@ void WriteCsvRow(std::ostream& out, const StepRecord& r) {
   // allocating and zeroing it per row showed in the monitor's profile.
   thread_local std::string line;
   line.resize(std::max(line.size(), r.vehicles.size() * kColumnsPerVehicle * 25 + 32));
-  char* p = line.data();
+  char* const begin = line.data();
+  char* p = begin;
   char* const end = line.data() + line.size();
   p = std::to_chars(p, end, r.t_s).ptr;
   for (const VehicleSample& v : r.vehicles) {
+    if (offsets != nullptr) *offsets++ = static_cast<uint32_t>(p - begin);
     for (const SignalInfo& s : kSignals) {
       const core::Vec3& x = v.*s.field;
       for (int a = 0; a < 3; ++a) {
@@ -67,8 +69,29 @@ void WriteCsvRow(std::ostream& out, const StepRecord& r) {
       }
     }
   }
+  if (offsets != nullptr) *offsets = static_cast<uint32_t>(p - begin);
   *p++ = '\n';
-  out.write(line.data(), p - line.data());
+  return {begin, static_cast<size_t>(p - begin)};
+}
+
+void WriteCsvRow(std::ostream& out, const StepRecord& r) {
+  const auto [row, size] = FormatCsvRow(r);
+  out.write(row, static_cast<std::streamsize>(size));
+}
+
+std::pair<uint64_t, uint64_t> CsvIndex::Cells(size_t row, int i) const {
+  const uint32_t* o = &offsets_[row * (static_cast<size_t>(n_) + 1) + static_cast<size_t>(i)];
+  return {start_[row] + o[0], start_[row] + o[1]};
+}
+
+uint32_t* CsvIndex::NextOffsets() {
+  offsets_.resize((t_.size() + 1) * (static_cast<size_t>(n_) + 1));
+  return &offsets_[t_.size() * (static_cast<size_t>(n_) + 1)];
+}
+
+void CsvIndex::AddRow(uint64_t start, double t_s) {
+  start_.push_back(start);
+  t_.push_back(t_s);
 }
 
 std::vector<StepRecord> ReadTimeseriesCsv(const std::string& path) {

@@ -2,8 +2,10 @@
 // DDS monitor, and the writers of timeseries.csv (docs/output-format.md).
 #pragma once
 
+#include <cstdint>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/agent.h"
@@ -70,8 +72,40 @@ struct StepRecord {
   std::vector<VehicleLinks> links;  // per vehicle
 };
 
+// Where the rows of a timeseries.csv and each vehicle's cells in them lie,
+// noted as TimeseriesWriter writes them: a report that lacks a vehicle's
+// curves reads just its cells back (a few hundred bytes a row), not every row
+// whole (for 100 vehicles at every step, 550 MB that the kernel copied at the
+// end of the run: a fifth of the monitor's CPU, docs/benchmarks.md). It costs
+// 4 bytes per vehicle and row, and 16 per row (about 1.5% of the CSV).
+class CsvIndex {
+ public:
+  explicit CsvIndex(int vehicles = 0) : n_(vehicles) {}
+  int vehicles() const { return n_; }
+  size_t rows() const { return t_.size(); }
+  double t(size_t row) const { return t_[row]; }  // its first cell, as written
+  // The bytes [first, last) of vehicle index i's cells in `row`: from the
+  // comma before its first cell to the end of its last one.
+  std::pair<uint64_t, uint64_t> Cells(size_t row, int i) const;
+  // For the writer: room for one row's n + 1 offsets (vehicle i's comma,
+  // then the newline, from the row's start), filled by FormatCsvRow; then
+  // AddRow with where the row starts in the file.
+  uint32_t* NextOffsets();
+  void AddRow(uint64_t start, double t_s);
+
+ private:
+  int n_;
+  std::vector<double> t_;
+  std::vector<uint64_t> start_;    // per row: its first byte in the file
+  std::vector<uint32_t> offsets_;  // n_ + 1 per row
+};
+
 void WriteCsvHeader(std::ostream& out, int vehicles);
 void WriteCsvRow(std::ostream& out, const StepRecord& r);
+// The row WriteCsvRow writes, in a buffer of this thread (valid until its
+// next call); if `offsets` is not null, it gets where each vehicle's cells
+// and the newline begin in the row (r.vehicles.size() + 1 entries).
+std::pair<const char*, size_t> FormatCsvRow(const StepRecord& r, uint32_t* offsets = nullptr);
 
 // Reads a timeseries.csv written by WriteCsvRow. Throws std::runtime_error
 // naming the file and line on malformed input.

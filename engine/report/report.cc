@@ -1,11 +1,13 @@
 #include "engine/report/report.h"
 
+#include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
+#include <cerrno>
 #include <cstring>
 #include <cmath>
 #include <csignal>
@@ -143,6 +145,63 @@ void ReadVehicleFromCsv(const std::string& path, int i, std::vector<double>* t, 
   }
 }
 
+// The same from the rows' offsets that `index` noted as the file was
+// written: vehicle i's cells alone, a few hundred bytes a row. The file's
+// pages may have left the page cache (engine::OutputFile lets them go), so
+// the kernel is first told every range that will be read (it fetches them
+// together), then each is read. A row whose cells are not what the index
+// says (the file changed since) is an error, never misread.
+void ReadVehicleCells(const std::string& path, const CsvIndex& index, int i, std::vector<double>* t,
+                      std::vector<VehicleSample>* samples) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error("report: cannot read " + path + ": " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  const size_t rows = index.rows();
+  for (size_t r = 0; r < rows; ++r) {
+    const auto [first, last] = index.Cells(r, i);
+    ::posix_fadvise(fd, static_cast<off_t>(first), static_cast<off_t>(last - first), POSIX_FADV_WILLNEED);  // a hint
+  }
+  t->reserve(rows);
+  samples->reserve(rows);
+  std::string buffer;
+  for (size_t r = 0; r < rows; ++r) {
+    const std::string where = path + ":" + std::to_string(r + 2);  // line 1 is the header
+    const auto [first, last] = index.Cells(r, i);
+    buffer.resize(last - first);
+    size_t got = 0;
+    while (got < buffer.size()) {
+      const ssize_t k = ::pread(fd, buffer.data() + got, buffer.size() - got, static_cast<off_t>(first + got));
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) throw std::runtime_error(where + ": cannot read vehicle " + std::to_string(i + 1) + "'s cells" +
+                                           (k < 0 ? std::string(": ") + std::strerror(errno) : std::string(" (the file is shorter)")));
+      got += static_cast<size_t>(k);
+    }
+    const char* p = buffer.data();
+    const char* const end = buffer.data() + buffer.size();
+    double cells[kColumnsPerVehicle];
+    for (size_t c = 0; c < kColumnsPerVehicle; ++c) {
+      const std::from_chars_result n = p < end && *p == ',' ? std::from_chars(p + 1, end, cells[c])
+                                                             : std::from_chars_result{p, std::errc::invalid_argument};
+      if (n.ec != std::errc()) {
+        throw std::runtime_error(where + ": expected a number for vehicle " + std::to_string(i + 1) +
+                                 " where the file was written (it changed since)");
+      }
+      p = n.ptr;
+    }
+    if (p != end) {
+      throw std::runtime_error(where + ": vehicle " + std::to_string(i + 1) +
+                               "'s cells do not end where the file was written (it changed since)");
+    }
+    VehicleSample v;
+    for (size_t k = 0; k < kSignalCount; ++k) SignalOf(v, k) = core::Vec3(cells[3 * k], cells[3 * k + 1], cells[3 * k + 2]);
+    t->push_back(index.t(r));
+    samples->push_back(v);
+  }
+}
+
 }  // namespace
 
 void RunGnuplot(const std::string& dir, const std::string& script, int parts) {
@@ -203,7 +262,7 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
 }
 
 void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
-                 const Summary& s, const ReportTrace& trace) {
+                 const Summary& s, const ReportTrace& trace, const CsvIndex* csv) {
   if (trace.t().empty()) throw std::invalid_argument("report: no records");
   const int n = trace.vehicles();
   // gnuplot reads a file once per curve, so one wide file made a 50-vehicle
@@ -239,7 +298,11 @@ void WriteReport(const std::string& dir, const std::string& title, const std::st
     std::vector<double> csv_t;
     std::vector<VehicleSample> csv_samples;
     if (samples == nullptr) {
-      ReadVehicleFromCsv(dir + "/timeseries.csv", i, &csv_t, &csv_samples);
+      if (csv != nullptr && csv->vehicles() == n) {
+        ReadVehicleCells(dir + "/timeseries.csv", *csv, i, &csv_t, &csv_samples);
+      } else {
+        ReadVehicleFromCsv(dir + "/timeseries.csv", i, &csv_t, &csv_samples);
+      }
       t = &csv_t;
       samples = &csv_samples;
       read_back += " " + std::to_string(i + 1);

@@ -49,9 +49,10 @@ class ReportTrace {
 
 // As above, from a trace: swarm sim and the monitor, which do not keep
 // every record. DIR/timeseries.csv must be complete if the trace lacks a
-// plotted vehicle.
+// plotted vehicle; with `csv` (where its rows lie, as RunResults wrote it)
+// only that vehicle's cells are read back, else every row whole.
 void WriteReport(const std::string& dir, const std::string& title, const std::string& description,
-                 const Summary& summary, const ReportTrace& trace);
+                 const Summary& summary, const ReportTrace& trace, const CsvIndex* csv = nullptr);
 
 struct ComparedRun {
   std::string label;  // e.g. "lpf_smc (runs/paper-...)"

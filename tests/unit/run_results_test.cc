@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -151,23 +152,129 @@ TEST(ReportTraceTest, AVehicleTheTraceLacksIsDrawnFromTimeseriesCsvTheSame) {
   }
   ReportTrace trace(20, kept);
   for (const StepRecord& r : records) trace.Add(r);
-  // WHEN the report is drawn from all records, and from the trace
+  // (and the same files streamed, as swarm sim and the monitor write them,
+  // whose index says where each vehicle's cells are)
+  const std::string dir_indexed = TempDir("report_indexed");
+  RunResults results(dir_indexed, s, SummaryOptions());
+  for (const StepRecord& r : records) results.Add(r);
+  results.Finish(Json::object());
+  ASSERT_NE(results.csv_index(), nullptr);
+  EXPECT_EQ(results.csv_index()->rows(), records.size());
+  // WHEN the report is drawn from all records, from the trace reading the
+  // CSV's rows whole, and from the trace reading the vehicle's cells alone
   WriteReport(dir_records, "t", "d", sum, records);
   WriteReport(dir_trace, "t", "d", sum, trace);
+  WriteReport(dir_indexed, "t", "d", sum, trace, results.csv_index());
   // THEN every plotted vehicle's data files are the same bytes
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir_records + "/plot")) {
     const std::string name = e.path().filename().string();
     if (name.rfind("full_", 0) != 0 && name.rfind("steady_", 0) != 0) continue;
     EXPECT_EQ(Slurp(e.path().string()), Slurp(dir_trace + "/plot/" + name)) << name;
+    EXPECT_EQ(Slurp(e.path().string()), Slurp(dir_indexed + "/plot/" + name)) << name;
     ++files;
   }
   EXPECT_EQ(files, 32);  // 16 vehicles, two files each
   // AND report.md says which vehicle came from timeseries.csv
-  EXPECT_NE(Slurp(dir_trace + "/report.md").find("The curves of UAV " + std::to_string(worst + 1) + " are drawn from timeseries.csv"),
-            std::string::npos);
+  for (const std::string& dir : {dir_trace, dir_indexed}) {
+    EXPECT_NE(Slurp(dir + "/report.md").find("The curves of UAV " + std::to_string(worst + 1) + " are drawn from timeseries.csv"),
+              std::string::npos)
+        << dir;
+  }
   fs::remove_all(dir_records);
   fs::remove_all(dir_trace);
+  fs::remove_all(dir_indexed);
+}
+
+// A streamed run (RunResults, as swarm sim and the monitor write it) of 20
+// vehicles, and a trace that lacks vehicle `missing`.
+struct StreamedRun {
+  std::string dir;
+  Summary sum;
+  std::unique_ptr<RunResults> results;
+  std::unique_ptr<ReportTrace> trace;
+};
+StreamedRun Streamed(const LoadedScenario& s, const std::vector<StepRecord>& records, const std::string& name,
+                     long csv_every, int missing) {
+  StreamedRun run;
+  run.dir = TempDir(name);
+  SummaryOptions o;
+  o.csv_every = csv_every;
+  run.results = std::make_unique<RunResults>(run.dir, s, o);
+  std::vector<int> kept;
+  for (int i = 0; i < 20; ++i) {
+    if (i != missing) kept.push_back(i);
+  }
+  run.trace = std::make_unique<ReportTrace>(20, kept);
+  for (const StepRecord& r : records) {
+    run.results->Add(r);
+    run.trace->Add(r);
+  }
+  run.sum = run.results->Finish(Json::object());
+  return run;
+}
+
+int Worst(const Summary& sum) {
+  int worst = 0;
+  for (const VehicleFigures& v : sum.vehicles) {
+    if (v.max_abs_e_tail_m > sum.vehicles[static_cast<size_t>(worst)].max_abs_e_tail_m) worst = v.id - 1;
+  }
+  return worst;
+}
+
+TEST(ReportTraceTest, ADecimatedCsvGivesTheSameCurvesThroughItsIndexAsReadWhole) {
+  // GIVEN a CSV of every 3rd step (and the last: 3 does not divide the
+  // steps), so its rows are not the trace's, and a trace that lacks the
+  // vehicle the report must draw
+  const LoadedScenario s = Generated(20, 2.0);
+  const std::vector<StepRecord> records = Records(s);
+  ASSERT_NE((records.size() - 1) % 3, 0u);
+  const int worst = Worst(Streamed(s, records, "probe", 1, -1).sum);
+  StreamedRun whole = Streamed(s, records, "whole", 3, worst), indexed = Streamed(s, records, "indexed", 3, worst);
+  ASSERT_EQ(Worst(whole.sum), worst);
+  // WHEN one report reads the vehicle's rows whole and the other its cells alone
+  WriteReport(whole.dir, "t", "d", whole.sum, *whole.trace);
+  WriteReport(indexed.dir, "t", "d", indexed.sum, *indexed.trace, indexed.results->csv_index());
+  // THEN their files are the same bytes
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(whole.dir + "/plot")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(Slurp(e.path().string()), Slurp(indexed.dir + "/plot/" + name)) << name;
+    ++files;
+  }
+  EXPECT_EQ(files, 32);
+  EXPECT_EQ(Slurp(whole.dir + "/report.md"), Slurp(indexed.dir + "/report.md"));
+  EXPECT_EQ(indexed.results->csv_index()->rows(), (records.size() - 1) / 3 + 2);
+  fs::remove_all(TempDir("probe"));
+  fs::remove_all(whole.dir);
+  fs::remove_all(indexed.dir);
+}
+
+TEST(ReportTraceTest, ACsvChangedSinceItsIndexIsAnErrorNamingItsLineNeverMisread) {
+  // GIVEN a streamed run whose trace lacks the vehicle the report draws,
+  // and its timeseries.csv changed afterwards: one byte more at the start
+  // of line 6 (row 5), so every later byte is one off the index
+  const LoadedScenario s = Generated(20, 2.0);
+  const std::vector<StepRecord> records = Records(s);
+  const int worst = Worst(Streamed(s, records, "probe", 1, -1).sum);
+  StreamedRun run = Streamed(s, records, "changed", 1, worst);
+  const std::string csv = run.dir + "/timeseries.csv";
+  std::string text = Slurp(csv);
+  size_t at = 0;
+  for (int line = 1; line < 6; ++line) at = text.find('\n', at) + 1;
+  text.insert(at, " ");
+  std::ofstream(csv, std::ios::binary | std::ios::trunc) << text;
+  // WHEN the report reads the vehicle back through the index
+  // THEN it fails at line 6, naming the file, the line and the vehicle
+  try {
+    WriteReport(run.dir, "t", "d", run.sum, *run.trace, run.results->csv_index());
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(csv + ":6: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("vehicle " + std::to_string(worst + 1)), std::string::npos) << e.what();
+  }
+  fs::remove_all(TempDir("probe"));
+  fs::remove_all(run.dir);
 }
 
 // Little-endian doubles, as docs/output-format.md says (what gnuplot's
