@@ -52,7 +52,6 @@ class AgentApp final : private DeferredSteps::Step {
   // Steps the controller to the run's end (or its failure) and returns the
   // exit code; the wait for the monitor's done is the process's (RunAgents).
   int Run();
-  void Wake() { cv_.notify_all(); }  // news on the status board
 
  private:
   // The sample handlers offer what they accept (true if anything) and do not

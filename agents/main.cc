@@ -33,16 +33,10 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
   runtime::SetAgentGroupNames(runtime::AgentGroupNames(layout));
   // One status for the process (its group's first vehicle id), whatever the
   // number of its controllers: each is a member (ready when all are, ...).
-  struct Wakers {
-    std::mutex mu;
-    std::vector<swarm::agents::AgentApp*> apps;
-    void All() {
-      std::lock_guard<std::mutex> lock(mu);
-      for (auto* a : apps) a->Wake();
-    }
-  } wakers;
+  // Its news wakes no controller: each looks at the board at its own watch
+  // period (AgentApp::Run, runtime::WatchPeriod).
   runtime::StatusBoard status(participant, layout.Name(layout.GroupOf(o.ids.front())), runtime::Role::kAgent,
-                              runtime::MakeIdentity(s, o), [&wakers](const swarm::msg::Status&) { wakers.All(); });
+                              runtime::MakeIdentity(s, o));
   status.SetMembers(o.ids.size());
   std::vector<uint32_t> watched{runtime::kPlantStatusId, runtime::kLeaderStatusId};
   if (o.with_monitor) watched.push_back(runtime::kMonitorStatusId);
@@ -55,18 +49,9 @@ int RunAgents(const swarm::engine::LoadedScenario& s, const runtime::Options& o)
   // reaches the controllers.
   struct CloseAll {
     swarm::agents::GroupLink& link;
-    Wakers& wakers;
-    ~CloseAll() {
-      link.CloseReaders();
-      std::lock_guard<std::mutex> lock(wakers.mu);
-      wakers.apps.clear();  // the status board outlives the controllers
-    }
-  } close_all{link, wakers};
-  for (uint32_t id : o.ids) {
-    apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, bus, status, link));
-    std::lock_guard<std::mutex> lock(wakers.mu);
-    wakers.apps.push_back(apps.back().get());
-  }
+    ~CloseAll() { link.CloseReaders(); }
+  } close_all{link};
+  for (uint32_t id : o.ids) apps.push_back(std::make_unique<swarm::agents::AgentApp>(s, o, id, bus, status, link));
   bus.Seal();
   link.Open();
   int code = runtime::kExitRuntime;
