@@ -222,10 +222,23 @@ void GroupLink::Flush() {
   std::vector<msg::Command> commands;
   {
     std::lock_guard<std::mutex> lock(out_mu_);
+    if (errors_.empty() && commands_.empty()) return;
     errors.swap(errors_);
     commands.swap(commands_);
+    // Counted before out_mu_ is let go: a Finish on another thread, whose
+    // own Flush finds nothing left, still waits for these (a controller's
+    // last command, taken by a listener's flush, was once acknowledged-for
+    // before it was written: docs/known-issues.md).
+    flushing_.fetch_add(1);
   }
-  if (errors.empty() && commands.empty()) return;
+  struct Flushed {
+    GroupLink& g;
+    ~Flushed() {
+      std::lock_guard<std::mutex> lock(g.queue_mu_);
+      g.flushing_.fetch_sub(1);
+      g.idle_cv_.notify_all();
+    }
+  } flushed{*this};
   std::vector<Pending> batches = Batches(errors, commands);
   // One try each, and only while nothing is queued before them; another
   // thread writing now (try_lock fails) or a full history: the stream
@@ -346,7 +359,8 @@ void GroupLink::Finish(std::chrono::milliseconds timeout, bool errors_too) {
   Flush();
   {
     std::unique_lock<std::mutex> lock(queue_mu_);
-    idle_cv_.wait_for(lock, timeout, [&] { return backlog_.empty() && telemetry_.empty() && writing_ == 0; });
+    idle_cv_.wait_for(lock, timeout,
+                      [&] { return backlog_.empty() && telemetry_.empty() && writing_ == 0 && flushing_.load() == 0; });
   }
   command_pub_->WaitForAcknowledgments(std::chrono::seconds(2));
   telemetry_pub_->WaitForAcknowledgments(std::chrono::seconds(2));

@@ -151,6 +151,10 @@ class GroupLink {
   std::deque<Pending> backlog_;
   std::deque<msg::TelemetryBatch> telemetry_;  // for the log thread
   size_t writing_ = 0;  // batches the threads have taken and not finished
+  // Flushes that have taken posted samples and not yet written or queued
+  // them all: counted when taken (with out_mu_ held), uncounted with
+  // queue_mu_ held, so that Finish waits for another thread's flush too.
+  std::atomic<size_t> flushing_{0};
   bool stop_ = false;
 
   std::mutex ready_mu_;
