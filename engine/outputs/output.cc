@@ -37,8 +37,8 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   if (ec) throw std::runtime_error("cannot rename " + tmp + ": " + ec.message());
 }
 
-TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles)
-    : tmp_(dir + "/timeseries.csv.partial"), final_(dir + "/timeseries.csv") {
+TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles, size_t max_index_bytes)
+    : tmp_(dir + "/timeseries.csv.partial"), final_(dir + "/timeseries.csv"), max_index_bytes_(max_index_bytes) {
   MakeRunDirectories(dir, dir);
   out_.open(tmp_);
   if (!out_) throw std::invalid_argument("--out " + dir + ": " + CannotWrite(tmp_, out_));
@@ -63,6 +63,11 @@ void TimeseriesWriter::Write(const StepRecord& r) {
   out_.write(row, static_cast<std::streamsize>(size));
   index_.AddRow(bytes_, r.t_s);
   bytes_ += size;
+  if (index_.bytes() > max_index_bytes_) {
+    // A very long run at every row: the report reads rows whole instead.
+    indexed_ = false;
+    index_ = CsvIndex();
+  }
 }
 
 void TimeseriesWriter::Close() {

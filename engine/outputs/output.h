@@ -17,7 +17,8 @@ namespace swarm::engine {
 
 class TimeseriesWriter {
  public:
-  TimeseriesWriter(const std::string& dir, int vehicles);  // throws std::runtime_error
+  // Throws std::runtime_error. `max_index_bytes`: index()'s cap.
+  TimeseriesWriter(const std::string& dir, int vehicles, size_t max_index_bytes = kMaxIndexBytes);
   void Write(const StepRecord& r);
   // Writes what is buffered and closes the file; throws std::runtime_error
   // naming the file and the reason if any write failed (a full disk). The
@@ -27,13 +28,17 @@ class TimeseriesWriter {
   void Abort();    // remove the partial file
   ~TimeseriesWriter();
   // Where the rows written so far lie (record.h), or null if the file's
-  // offsets are not known (a stream that cannot tell its position).
+  // offsets are not known (a stream that cannot tell its position), or the
+  // index grew beyond its cap (by default kMaxIndexBytes, which 1000
+  // vehicles at every row of 100 Hz reach after some 10 minutes simulated).
   const CsvIndex* index() const { return indexed_ ? &index_ : nullptr; }
+  static constexpr size_t kMaxIndexBytes = size_t{256} << 20;
 
  private:
   std::string tmp_, final_;
   OutputFile out_;  // lets go of the page cache behind it (output_file.h)
   CsvIndex index_;
+  size_t max_index_bytes_;
   bool indexed_ = false;
   uint64_t bytes_ = 0;  // written so far (the header and the rows)
   bool closed_ = false;

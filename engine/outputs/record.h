@@ -77,7 +77,8 @@ struct StepRecord {
 // curves reads just its cells back (a few hundred bytes a row), not every row
 // whole (for 100 vehicles at every step, 550 MB that the kernel copied at the
 // end of the run: a fifth of the monitor's CPU, docs/benchmarks.md). It costs
-// 4 bytes per vehicle and row, and 16 per row (about 1.5% of the CSV).
+// 4 bytes per vehicle and row, and 16 per row (under 1% of the CSV: a
+// vehicle's cells are some 550 bytes a row).
 class CsvIndex {
  public:
   explicit CsvIndex(int vehicles = 0) : n_(vehicles) {}
@@ -92,6 +93,9 @@ class CsvIndex {
   // AddRow with where the row starts in the file.
   uint32_t* NextOffsets();
   void AddRow(uint64_t start, double t_s);
+  size_t bytes() const {  // held, capacity included
+    return offsets_.capacity() * sizeof(uint32_t) + t_.capacity() * sizeof(double) + start_.capacity() * sizeof(uint64_t);
+  }
 
  private:
   int n_;

@@ -250,6 +250,48 @@ TEST(ReportTraceTest, ADecimatedCsvGivesTheSameCurvesThroughItsIndexAsReadWhole)
   fs::remove_all(indexed.dir);
 }
 
+TEST(TimeseriesWriterTest, ItsIndexHasEveryRowsCellsUntilItOutgrowsItsCap) {
+  // GIVEN the records of 20 vehicles (201 rows), and a writer whose index may hold 8 kB
+  const LoadedScenario s = Generated(20, 2.0);
+  const std::vector<StepRecord> records = Records(s);
+  const std::string dir = TempDir("index_cap");
+  TimeseriesWriter csv(dir, 20, 8 * 1024);
+  // WHEN the rows are written
+  size_t indexed_rows = 0;
+  for (const StepRecord& r : records) {
+    csv.Write(r);
+    if (csv.index() != nullptr) indexed_rows = csv.index()->rows();
+  }
+  // THEN it indexed every row while under the cap (84 bytes a row and
+  // its growth: some tens of rows), and none once beyond it
+  EXPECT_GT(indexed_rows, 20u);
+  EXPECT_LT(indexed_rows, records.size());
+  EXPECT_EQ(csv.index(), nullptr);
+  // AND a writer with the default cap indexes every row, each vehicle's
+  // cells where the file has them
+  const std::string dir2 = TempDir("index_full");
+  {
+    TimeseriesWriter full(dir2, 20);
+    for (const StepRecord& r : records) full.Write(r);
+    full.Commit();
+    ASSERT_NE(full.index(), nullptr);
+    ASSERT_EQ(full.index()->rows(), records.size());
+    const std::string text = Slurp(dir2 + "/timeseries.csv");
+    for (size_t row : {size_t{0}, records.size() / 2, records.size() - 1}) {
+      for (int i : {0, 7, 19}) {
+        const auto [first, last] = full.index()->Cells(row, i);
+        EXPECT_EQ(text[first], ',');
+        EXPECT_TRUE(text[last] == ',' || text[last] == '\n');
+        EXPECT_EQ(std::count(text.begin() + static_cast<long>(first), text.begin() + static_cast<long>(last), ','),
+                  static_cast<long>(kColumnsPerVehicle));
+      }
+      EXPECT_EQ(full.index()->t(row), records[row].t_s);
+    }
+  }
+  fs::remove_all(dir);
+  fs::remove_all(dir2);
+}
+
 TEST(ReportTraceTest, ACsvChangedSinceItsIndexIsAnErrorNamingItsLineNeverMisread) {
   // GIVEN a streamed run whose trace lacks the vehicle the report draws,
   // and its timeseries.csv changed afterwards: one byte more at the start
