@@ -149,8 +149,8 @@ void ReadVehicleFromCsv(const std::string& path, int i, std::vector<double>* t, 
 // written: vehicle i's cells alone, a few hundred bytes a row. The file's
 // pages may have left the page cache (engine::OutputFile lets them go), so
 // the kernel is first told every range that will be read (it fetches them
-// together), then each is read. A row whose cells are not what the index
-// says (the file changed since) is an error, never misread.
+// together), then each is read. A row whose cells are not where the index
+// says (the file changed since) is an error, not read from the wrong place.
 void ReadVehicleCells(const std::string& path, const CsvIndex& index, int i, std::vector<double>* t,
                       std::vector<VehicleSample>* samples) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -168,14 +168,14 @@ void ReadVehicleCells(const std::string& path, const CsvIndex& index, int i, std
   samples->reserve(rows);
   std::string buffer;
   for (size_t r = 0; r < rows; ++r) {
-    const std::string where = path + ":" + std::to_string(r + 2);  // line 1 is the header
+    const auto where = [&] { return path + ":" + std::to_string(r + 2); };  // line 1 is the header
     const auto [first, last] = index.Cells(r, i);
     buffer.resize(last - first);
     size_t got = 0;
     while (got < buffer.size()) {
       const ssize_t k = ::pread(fd, buffer.data() + got, buffer.size() - got, static_cast<off_t>(first + got));
       if (k < 0 && errno == EINTR) continue;
-      if (k <= 0) throw std::runtime_error(where + ": cannot read vehicle " + std::to_string(i + 1) + "'s cells" +
+      if (k <= 0) throw std::runtime_error(where() + ": cannot read vehicle " + std::to_string(i + 1) + "'s cells" +
                                            (k < 0 ? std::string(": ") + std::strerror(errno) : std::string(" (the file is shorter)")));
       got += static_cast<size_t>(k);
     }
@@ -186,13 +186,13 @@ void ReadVehicleCells(const std::string& path, const CsvIndex& index, int i, std
       const std::from_chars_result n = p < end && *p == ',' ? std::from_chars(p + 1, end, cells[c])
                                                              : std::from_chars_result{p, std::errc::invalid_argument};
       if (n.ec != std::errc()) {
-        throw std::runtime_error(where + ": expected a number for vehicle " + std::to_string(i + 1) +
+        throw std::runtime_error(where() + ": expected a number for vehicle " + std::to_string(i + 1) +
                                  " where the file was written (it changed since)");
       }
       p = n.ptr;
     }
     if (p != end) {
-      throw std::runtime_error(where + ": vehicle " + std::to_string(i + 1) +
+      throw std::runtime_error(where() + ": vehicle " + std::to_string(i + 1) +
                                "'s cells do not end where the file was written (it changed since)");
     }
     VehicleSample v;
