@@ -129,8 +129,8 @@ std::chrono::milliseconds WritePatience(const Options& o, double period_s);
 // neighbours, the clock); in lockstep, where it looks only for a stall or
 // another process's failure, 250 ms for a small process and longer for a
 // large one, so that the process looks some 400 times a second whatever its
-// size (500 controllers at 250 ms woke 2000 times a second), but at most a
-// tenth of the stall timeout.
+// size (500 controllers at 250 ms woke 2000 times a second), but above 250 ms
+// at most a tenth of the stall timeout.
 std::chrono::milliseconds WatchPeriod(const Options& o, size_t controllers);
 
 }  // namespace swarm::runtime

@@ -49,7 +49,6 @@ TimeseriesWriter::TimeseriesWriter(const std::string& dir, int vehicles, size_t 
   if (header > 0 && row_bytes <= UINT32_MAX) {
     index_ = CsvIndex(vehicles);
     indexed_ = true;
-    bytes_ = static_cast<uint64_t>(header);
   }
 }
 
@@ -59,12 +58,13 @@ void TimeseriesWriter::Write(const StepRecord& r) {
     WriteCsvRow(out_, r);
     return;
   }
+  const std::streamoff start = out_.tellp();  // bytes written so far, its buffer's included
   const auto [row, size] = FormatCsvRow(r, index_.NextOffsets());
   out_.write(row, static_cast<std::streamsize>(size));
-  index_.AddRow(bytes_, r.t_s);
-  bytes_ += size;
-  if (index_.bytes() > max_index_bytes_) {
-    // A very long run at every row: the report reads rows whole instead.
+  index_.AddRow(static_cast<uint64_t>(start), r.t_s);
+  if (start < 0 || index_.bytes() > max_index_bytes_) {
+    // A failed stream (the run fails at Close), or a very long run at every
+    // row: the report reads rows whole instead.
     indexed_ = false;
     index_ = CsvIndex();
   }

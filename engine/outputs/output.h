@@ -40,7 +40,6 @@ class TimeseriesWriter {
   CsvIndex index_;
   size_t max_index_bytes_;
   bool indexed_ = false;
-  uint64_t bytes_ = 0;  // written so far (the header and the rows)
   bool closed_ = false;
   bool done_ = false;
 };

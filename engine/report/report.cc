@@ -104,6 +104,24 @@ std::vector<int> PlottedVehicles(const Summary& s, int n) {
   return shown;
 }
 
+// One vehicle's cells (WriteCsvRow's layout) from p, at the comma before
+// its first one: the sample, and where its last cell ends; null at a cell
+// that is not ",<number>" (*comma: whether its comma was there). to_chars
+// writes NaN (a vehicle that does not control) as "nan" or "-nan", which
+// from_chars reads back.
+const char* ParseVehicleCells(const char* p, const char* end, VehicleSample* v, bool* comma) {
+  double cells[kColumnsPerVehicle];
+  for (size_t c = 0; c < kColumnsPerVehicle; ++c) {
+    *comma = p < end && *p == ',';
+    if (!*comma) return nullptr;
+    const std::from_chars_result r = std::from_chars(p + 1, end, cells[c]);
+    if (r.ec != std::errc()) return nullptr;
+    p = r.ptr;
+  }
+  for (size_t k = 0; k < kSignalCount; ++k) SignalOf(*v, k) = core::Vec3(cells[3 * k], cells[3 * k + 1], cells[3 * k + 2]);
+  return p;
+}
+
 // Vehicle index i's time and signals from every row of a timeseries.csv
 // (WriteCsvRow's layout), reading no other vehicle's cells.
 void ReadVehicleFromCsv(const std::string& path, int i, std::vector<double>* t, std::vector<VehicleSample>* samples) {
@@ -112,34 +130,24 @@ void ReadVehicleFromCsv(const std::string& path, int i, std::vector<double>* t, 
   std::string line;
   std::getline(in, line);  // the header
   const size_t first = 1 + static_cast<size_t>(i) * kColumnsPerVehicle;  // its first cell's column
-  double cells[kColumnsPerVehicle];
   for (long row = 2; std::getline(in, line); ++row) {
     const char* p = line.data();
     const char* const end = line.data() + line.size();
-    // WriteCsvRow's to_chars writes NaN (a vehicle that does not control)
-    // as "nan" or "-nan", which from_chars reads back.
-    const auto number = [&](double* x) {
-      const std::from_chars_result r = std::from_chars(p, end, *x);
-      if (r.ec != std::errc()) {
-        throw std::runtime_error(path + ":" + std::to_string(row) + ": expected a number for vehicle " +
-                                 std::to_string(i + 1));
-      }
-      p = r.ptr;
-    };
+    const auto where = [&] { return path + ":" + std::to_string(row); };
     double time = 0.0;
-    number(&time);
+    const std::from_chars_result r = std::from_chars(p, end, time);
+    if (r.ec != std::errc()) throw std::runtime_error(where() + ": expected a number for vehicle " + std::to_string(i + 1));
+    p = r.ptr;
     // At the comma before column 1; on to the one before its first cell.
     for (size_t c = 1; c < first && p != nullptr; ++c) {
       p = p + 1 < end ? static_cast<const char*>(std::memchr(p + 1, ',', static_cast<size_t>(end - p - 1))) : nullptr;
     }
-    if (p == nullptr) throw std::runtime_error(path + ":" + std::to_string(row) + ": too few columns");
-    for (size_t c = 0; c < kColumnsPerVehicle; ++c) {
-      if (p >= end || *p != ',') throw std::runtime_error(path + ":" + std::to_string(row) + ": too few columns");
-      ++p;
-      number(&cells[c]);
-    }
+    if (p == nullptr) throw std::runtime_error(where() + ": too few columns");
     VehicleSample v;
-    for (size_t k = 0; k < kSignalCount; ++k) SignalOf(v, k) = core::Vec3(cells[3 * k], cells[3 * k + 1], cells[3 * k + 2]);
+    bool comma = false;
+    if (ParseVehicleCells(p, end, &v, &comma) == nullptr) {
+      throw std::runtime_error(where() + (comma ? ": expected a number for vehicle " + std::to_string(i + 1) : ": too few columns"));
+    }
     t->push_back(time);
     samples->push_back(v);
   }
@@ -179,24 +187,18 @@ void ReadVehicleCells(const std::string& path, const CsvIndex& index, int i, std
                                            (k < 0 ? std::string(": ") + std::strerror(errno) : std::string(" (the file is shorter)")));
       got += static_cast<size_t>(k);
     }
-    const char* p = buffer.data();
     const char* const end = buffer.data() + buffer.size();
-    double cells[kColumnsPerVehicle];
-    for (size_t c = 0; c < kColumnsPerVehicle; ++c) {
-      const std::from_chars_result n = p < end && *p == ',' ? std::from_chars(p + 1, end, cells[c])
-                                                             : std::from_chars_result{p, std::errc::invalid_argument};
-      if (n.ec != std::errc()) {
-        throw std::runtime_error(where() + ": expected a number for vehicle " + std::to_string(i + 1) +
-                                 " where the file was written (it changed since)");
-      }
-      p = n.ptr;
+    VehicleSample v;
+    bool comma = false;
+    const char* const p = ParseVehicleCells(buffer.data(), end, &v, &comma);
+    if (p == nullptr) {
+      throw std::runtime_error(where() + ": expected a number for vehicle " + std::to_string(i + 1) +
+                               " where the file was written (it changed since)");
     }
     if (p != end) {
       throw std::runtime_error(where() + ": vehicle " + std::to_string(i + 1) +
                                "'s cells do not end where the file was written (it changed since)");
     }
-    VehicleSample v;
-    for (size_t k = 0; k < kSignalCount; ++k) SignalOf(v, k) = core::Vec3(cells[3 * k], cells[3 * k + 1], cells[3 * k + 2]);
     t->push_back(index.t(r));
     samples->push_back(v);
   }

@@ -134,6 +134,15 @@ TEST(ReportTraceTest, KeepsEveryVehicleUpToSixteenElseSixteenSpreadOverTheIds) {
   EXPECT_EQ(large.t().size(), 2u);
 }
 
+// The vehicle index of the largest tail error (the report always draws it).
+int Worst(const Summary& sum) {
+  int worst = 0;
+  for (const VehicleFigures& v : sum.vehicles) {
+    if (v.max_abs_e_tail_m > sum.vehicles[static_cast<size_t>(worst)].max_abs_e_tail_m) worst = v.id - 1;
+  }
+  return worst;
+}
+
 TEST(ReportTraceTest, AVehicleTheTraceLacksIsDrawnFromTimeseriesCsvTheSame) {
   // GIVEN 20 vehicles, a full-rate timeseries.csv and a trace that lacks
   // the vehicle of the largest tail error, which the report always draws
@@ -142,10 +151,7 @@ TEST(ReportTraceTest, AVehicleTheTraceLacksIsDrawnFromTimeseriesCsvTheSame) {
   const std::string dir_records = TempDir("report_records"), dir_trace = TempDir("report_trace");
   const Summary sum = WriteRunResults(dir_records, s, records, SummaryOptions(), Json::object());
   WriteRunResults(dir_trace, s, records, SummaryOptions(), Json::object());
-  int worst = 0;
-  for (const VehicleFigures& v : sum.vehicles) {
-    if (v.max_abs_e_tail_m > sum.vehicles[static_cast<size_t>(worst)].max_abs_e_tail_m) worst = v.id - 1;
-  }
+  const int worst = Worst(sum);
   std::vector<int> kept;
   for (int i = 0; i < 20; ++i) {
     if (i != worst) kept.push_back(i);
@@ -212,14 +218,6 @@ StreamedRun Streamed(const LoadedScenario& s, const std::vector<StepRecord>& rec
   }
   run.sum = run.results->Finish(Json::object());
   return run;
-}
-
-int Worst(const Summary& sum) {
-  int worst = 0;
-  for (const VehicleFigures& v : sum.vehicles) {
-    if (v.max_abs_e_tail_m > sum.vehicles[static_cast<size_t>(worst)].max_abs_e_tail_m) worst = v.id - 1;
-  }
-  return worst;
 }
 
 TEST(ReportTraceTest, ADecimatedCsvGivesTheSameCurvesThroughItsIndexAsReadWhole) {
