@@ -29,8 +29,9 @@ class TimeseriesWriter {
   ~TimeseriesWriter();
   // Where the rows written so far lie (record.h), or null if the file's
   // offsets are not known (a stream that cannot tell its position), or the
-  // index grew beyond its cap (by default kMaxIndexBytes, which 1000
-  // vehicles at every row of 100 Hz reach after some 10 minutes simulated).
+  // index grew beyond its cap (by default kMaxIndexBytes: by count, 1000
+  // vehicles at every row of 100 Hz, 4 kB a row, reach it within 6-11
+  // minutes simulated, the vectors' growth included).
   const CsvIndex* index() const { return indexed_ ? &index_ : nullptr; }
   static constexpr size_t kMaxIndexBytes = size_t{256} << 20;
 
